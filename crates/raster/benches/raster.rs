@@ -1,0 +1,2 @@
+//! Raster-core benchmark: fill rate and setup rate.
+fn main() {}

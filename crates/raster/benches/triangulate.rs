@@ -1,0 +1,2 @@
+//! Triangulation benchmark: ours against the `earcut` crate.
+fn main() {}

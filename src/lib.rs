@@ -1,0 +1,11 @@
+//! Umbra: a real-time scene engine that renders on the CPU.
+//!
+//! This facade re-exports the engine's crates under short names, so a user
+//! depends on `umbra` alone.
+
+pub use umbra_assets as assets;
+pub use umbra_raster as raster;
+pub use umbra_runtime as runtime;
+pub use umbra_scene as scene;
+pub use umbra_shade as shade;
+pub use umbra_shadow as shadow;
