@@ -1,10 +1,32 @@
 //! Umbra's raster core: the tail of the viewing pipeline.
 //!
-//! Clip-space vertices with attributes go in; fragments come out through a
-//! [`FragmentShader`] callback. This crate knows nothing of lights, materials
-//! or the ECS.
+//! Clip-space vertices with attributes go in ([`ClipVertex`]); covered
+//! pixels come out through a [`FragmentShader`] callback. In between, a
+//! [`Rasterizer`] clips in homogeneous space, divides by w, maps to the
+//! viewport, snaps to 1/256 pixel, culls, bins triangles into 64×64 tiles and
+//! rasterizes the tiles in parallel, each row by row with exact integer edge
+//! functions and the top-left fill rule (SPEC §1, §3). Polygons become
+//! triangles through [`triangulate_polygon_2d`] and
+//! [`triangulate_polygon_3d`] (SPEC §2).
+//!
+//! This crate knows nothing of lights, materials or the ECS, and does no I/O.
 #![warn(missing_docs)]
 
+mod bin;
+mod clip;
+mod depth;
+mod framebuffer;
+mod rasterizer;
+mod scanline;
+mod setup;
+mod shader;
+mod state;
 mod triangulate;
 
+pub use clip::ClipVertex;
+pub use framebuffer::{Framebuffer, FramebufferError, MAX_FRAMEBUFFER_SIZE, TILE_SIZE};
+pub use rasterizer::{DrawError, DrawStats, Rasterizer, ThreadPoolError};
+pub use setup::SUBPIXEL_BITS;
+pub use shader::{Fragment, FragmentShader};
+pub use state::{CullMode, DepthTest, DrawState, Interpolation};
 pub use triangulate::{TriangulateError, triangulate_polygon_2d, triangulate_polygon_3d};

@@ -24,7 +24,10 @@ impl std::fmt::Display for TriangulateError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Self::TooFewPoints { distinct } => {
-                write!(f, "polygon has {distinct} distinct points, needs at least 3")
+                write!(
+                    f,
+                    "polygon has {distinct} distinct points, needs at least 3"
+                )
             }
             Self::ZeroArea => write!(f, "polygon encloses no area"),
             Self::NonFinite { index } => write!(f, "point {index} is not finite"),

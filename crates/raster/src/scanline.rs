@@ -1,0 +1,170 @@
+//! Row-by-row traversal of one tile (SPEC §3): for each pixel row, the
+//! covered span is found exactly from the edges, then walked left to right
+//! with the depth test, attribute interpolation and the fragment shader.
+
+use crate::depth::DepthCompare;
+use crate::framebuffer::{TILE_SIZE, TileMut};
+use crate::setup::{SUBPIXEL_ONE, Triangle};
+use crate::shader::{Fragment, FragmentShader};
+
+/// Fragment counts of one tile.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub(crate) struct TileCounts {
+    /// Pixel centres covered (before the depth test).
+    pub covered: u64,
+    /// Fragments that passed the depth test and were shaded.
+    pub shaded: u64,
+}
+
+impl std::ops::Add for TileCounts {
+    type Output = Self;
+    fn add(self, other: Self) -> Self {
+        Self {
+            covered: self.covered + other.covered,
+            shaded: self.shaded + other.shaded,
+        }
+    }
+}
+
+/// Everything a tile needs from its draw call.
+pub(crate) struct DrawInputs<'a, const N: usize, S> {
+    pub triangles: &'a [Triangle],
+    /// Three attribute vectors per triangle, in setup order.
+    pub attrs: &'a [[[f32; N]; 3]],
+    pub shader: &'a S,
+}
+
+/// Rasterizes the triangles listed in `bin` into `tile`, in list order.
+///
+/// `D` is the depth comparison, `WRITE` whether depth is written and
+/// `PERSPECTIVE` whether attributes are interpolated perspective-correctly:
+/// all fixed per draw, so they are compile-time parameters here.
+pub(crate) fn raster_tile<
+    const N: usize,
+    S: FragmentShader<N>,
+    D: DepthCompare,
+    const WRITE: bool,
+    const PERSPECTIVE: bool,
+>(
+    mut tile: TileMut<'_>,
+    bin: &[u32],
+    inputs: &DrawInputs<'_, N, S>,
+) -> TileCounts {
+    let mut counts = TileCounts::default();
+    for &index in bin {
+        let tri = &inputs.triangles[index as usize];
+        let attrs = &inputs.attrs[index as usize];
+        counts = counts
+            + raster_triangle::<N, S, D, WRITE, PERSPECTIVE>(&mut tile, tri, attrs, inputs.shader);
+    }
+    counts
+}
+
+/// Rasterizes one triangle into `tile`.
+#[inline]
+fn raster_triangle<
+    const N: usize,
+    S: FragmentShader<N>,
+    D: DepthCompare,
+    const WRITE: bool,
+    const PERSPECTIVE: bool,
+>(
+    tile: &mut TileMut<'_>,
+    tri: &Triangle,
+    attrs: &[[f32; N]; 3],
+    shader: &S,
+) -> TileCounts {
+    let mut counts = TileCounts::default();
+    let row_first = tri.px_min[1].max(tile.y0);
+    let row_last = tri.px_max[1].min(tile.y1 - 1);
+    let col_lo = tri.px_min[0].max(tile.x0);
+    let col_hi = tri.px_max[0].min(tile.x1 - 1);
+    if row_first > row_last || col_lo > col_hi {
+        return counts;
+    }
+    let depth_dx = tri.depth_dx as f32;
+    let edge_step = tri.a.map(|a| a * SUBPIXEL_ONE);
+
+    for row in row_first..=row_last {
+        let Some((first, last)) = tri.row_span(row, col_lo, col_hi) else {
+            continue;
+        };
+        counts.covered += u64::from(last - first + 1);
+        let row_start = ((row - tile.y0) * TILE_SIZE + (first - tile.x0)) as usize;
+        let span = (last - first + 1) as usize;
+        let depth_row = &mut tile.depth[row_start..row_start + span];
+        let color_row = &mut tile.color[row_start..row_start + span];
+        let depth_first = (tri.depth_origin
+            + tri.depth_dx * f64::from(first)
+            + tri.depth_dy * f64::from(row)) as f32;
+        // Exact integer edge values, stepped per pixel: no drift, and exact
+        // weights at vertices that sit on pixel centres.
+        let mut edges = if N > 0 {
+            tri.edge_values(first, row)
+        } else {
+            [0; 3]
+        };
+
+        for (k, (stored_depth, stored_color)) in
+            depth_row.iter_mut().zip(color_row.iter_mut()).enumerate()
+        {
+            let depth = depth_first + depth_dx * k as f32;
+            if D::passes(depth, *stored_depth) {
+                if WRITE {
+                    *stored_depth = depth;
+                }
+                let attrs = if N > 0 {
+                    interpolate::<N, PERSPECTIVE>(tri, &edges, attrs)
+                } else {
+                    [0.0; N]
+                };
+                let fragment = Fragment {
+                    x: first + k as u32,
+                    y: row,
+                    depth,
+                    primitive: tri.primitive,
+                    attrs,
+                };
+                let color = shader.shade(&fragment);
+                *stored_color = shader.blend(*stored_color, color);
+                counts.shaded += 1;
+            }
+            if N > 0 {
+                for (e, step) in edges.iter_mut().zip(edge_step) {
+                    *e += step;
+                }
+            }
+        }
+    }
+    counts
+}
+
+/// The vertex weights at a pixel with edge values `edges`: screen-space
+/// barycentrics `λ_k = E_k / area`, or, in perspective mode,
+/// `μ_k = (λ_k / w_k) / Σ_j (λ_j / w_j)`. Computed in `f64` so that a
+/// weight of exactly 0 or 1 comes out exactly.
+#[inline(always)]
+pub(crate) fn weights<const PERSPECTIVE: bool>(tri: &Triangle, edges: &[i64; 3]) -> [f32; 3] {
+    let lambda = edges.map(|e| e as f64 * tri.inv_area);
+    if PERSPECTIVE {
+        let q = [
+            lambda[0] * tri.inv_w[0],
+            lambda[1] * tri.inv_w[1],
+            lambda[2] * tri.inv_w[2],
+        ];
+        let inv_sum = 1.0 / (q[0] + q[1] + q[2]);
+        q.map(|q| (q * inv_sum) as f32)
+    } else {
+        lambda.map(|l| l as f32)
+    }
+}
+
+#[inline(always)]
+fn interpolate<const N: usize, const PERSPECTIVE: bool>(
+    tri: &Triangle,
+    edges: &[i64; 3],
+    attrs: &[[f32; N]; 3],
+) -> [f32; N] {
+    let w = weights::<PERSPECTIVE>(tri, edges);
+    std::array::from_fn(|c| attrs[0][c] * w[0] + attrs[1][c] * w[1] + attrs[2][c] * w[2])
+}

@@ -1,0 +1,303 @@
+//! Triangle setup: perspective divide, viewport, snapping to fixed point,
+//! integer edge functions, the top-left rule and back-face culling.
+//!
+//! Screen space has its origin at the top-left corner of the image, x to the
+//! right, y down, in pixels; pixel (i, j) has its centre at (i + ½, j + ½)
+//! (SPEC §1). Vertices are snapped to a grid of 1/256 pixel
+//! ([`SUBPIXEL_BITS`] = 8, SPEC §3), and coverage is decided on that grid in
+//! exact integer arithmetic, which is what makes shared edges watertight.
+//!
+//! Range: clipping keeps every vertex inside the guard band, so a
+//! fixed-point coordinate has magnitude below 2^24, an edge coefficient below
+//! 2^25 and an edge-function value below 2^51: `i64` never overflows.
+
+use crate::clip::ClipPoint;
+use crate::state::CullMode;
+
+/// Fractional bits of snapped screen coordinates.
+pub const SUBPIXEL_BITS: u32 = 8;
+
+/// One pixel in fixed-point units.
+pub(crate) const SUBPIXEL_ONE: i64 = 1 << SUBPIXEL_BITS;
+
+/// Half a pixel in fixed-point units: the offset of a pixel centre.
+pub(crate) const SUBPIXEL_HALF: i64 = SUBPIXEL_ONE / 2;
+
+/// A vertex after the perspective divide and the viewport transform.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ScreenVertex {
+    /// Snapped x, fixed point.
+    pub x: i64,
+    /// Snapped y, fixed point.
+    pub y: i64,
+    /// `z_clip / w_clip`.
+    pub depth: f64,
+    /// `1 / w_clip`.
+    pub inv_w: f64,
+}
+
+/// Maps clip space to the screen of one viewport.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Viewport {
+    pub width: u32,
+    pub height: u32,
+}
+
+impl Viewport {
+    /// Divides by w, maps NDC to pixels (y flipped: NDC y is up) and snaps.
+    /// `None` when the result is not finite (clipping guarantees it is for
+    /// any finite input; this is the last line of defence).
+    #[inline]
+    pub fn project<const N: usize>(&self, p: &ClipPoint<N>) -> Option<ScreenVertex> {
+        let inv_w = 1.0 / p.pos.w;
+        let x_ndc = p.pos.x * inv_w;
+        let y_ndc = p.pos.y * inv_w;
+        let x_px = (x_ndc + 1.0) * 0.5 * f64::from(self.width);
+        let y_px = (1.0 - y_ndc) * 0.5 * f64::from(self.height);
+        let depth = p.pos.z * inv_w;
+        if !(x_px.is_finite() && y_px.is_finite() && depth.is_finite() && inv_w > 0.0) {
+            return None;
+        }
+        let scale = SUBPIXEL_ONE as f64;
+        Some(ScreenVertex {
+            x: (x_px * scale).round() as i64,
+            y: (y_px * scale).round() as i64,
+            depth,
+            inv_w,
+        })
+    }
+}
+
+/// A triangle ready for traversal: everything the per-pixel loop needs,
+/// computed once.
+///
+/// Edge `k` is the edge opposite vertex `k`, from vertex `k+1` to vertex
+/// `k+2`; its edge function `E_k(p) = a_k (p.x − x_{k+1}) + b_k (p.y − y_{k+1})`
+/// is positive inside. `E_k / area` is the screen-space barycentric weight
+/// of vertex `k`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Triangle {
+    /// Snapped vertex x, fixed point.
+    pub x: [i64; 3],
+    /// Snapped vertex y, fixed point.
+    pub y: [i64; 3],
+    /// ∂E_k/∂x per fixed-point unit.
+    pub a: [i64; 3],
+    /// ∂E_k/∂y per fixed-point unit.
+    pub b: [i64; 3],
+    /// 0 for top and left edges, −1 otherwise: `E_k + bias_k ≥ 0` is inside.
+    pub bias: [i64; 3],
+    /// 1 / (twice the signed area), fixed-point units squared.
+    pub inv_area: f64,
+    /// Depth at the centre of pixel (0, 0)'s plane, and its per-pixel slopes.
+    pub depth_origin: f64,
+    /// ∂depth/∂x per pixel.
+    pub depth_dx: f64,
+    /// ∂depth/∂y per pixel.
+    pub depth_dy: f64,
+    /// `1/w` per vertex, scaled so the largest is 1 (the perspective weights
+    /// are invariant to a common factor; the scaling keeps them far from
+    /// underflow and overflow).
+    pub inv_w: [f64; 3],
+    /// Bounding box of the covered pixel centres, inclusive, clamped to the
+    /// framebuffer.
+    pub px_min: [u32; 2],
+    /// See `px_min`.
+    pub px_max: [u32; 2],
+    /// Index of the source triangle in the draw call.
+    pub primitive: u32,
+    /// Whether vertices 1 and 2 were swapped to make the area positive (the
+    /// attributes must be swapped the same way).
+    pub swapped: bool,
+}
+
+/// What setup made of a triangle.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Setup {
+    /// Ready to rasterize.
+    Ready(Triangle),
+    /// Removed by back-face culling.
+    Culled,
+    /// Zero area after snapping, or it covers no pixel centre.
+    Empty,
+}
+
+/// Sets up the triangle `v` (in its original order) for a `width`×`height`
+/// framebuffer.
+pub(crate) fn setup_triangle(
+    v: [ScreenVertex; 3],
+    cull: CullMode,
+    width: u32,
+    height: u32,
+    primitive: u32,
+) -> Setup {
+    // Twice the signed area in y-down screen coordinates. Positive means the
+    // vertices run clockwise as the viewer sees them; front faces run
+    // counter-clockwise (state.rs), so they have negative area here.
+    let area = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[1].y - v[0].y) * (v[2].x - v[0].x);
+    if area == 0 {
+        return Setup::Empty;
+    }
+    let front = area < 0;
+    match cull {
+        CullMode::Back if !front => return Setup::Culled,
+        CullMode::Front if front => return Setup::Culled,
+        _ => {}
+    }
+    // Traversal wants positive area: swap front faces' last two vertices.
+    let swapped = area < 0;
+    let v = if swapped { [v[0], v[2], v[1]] } else { v };
+    let area = area.abs();
+
+    let x = v.map(|p| p.x);
+    let y = v.map(|p| p.y);
+
+    let px_min = [
+        pixel_at_or_after(*x.iter().min().expect("three vertices")),
+        pixel_at_or_after(*y.iter().min().expect("three vertices")),
+    ];
+    let px_max = [
+        pixel_at_or_before(*x.iter().max().expect("three vertices")),
+        pixel_at_or_before(*y.iter().max().expect("three vertices")),
+    ];
+    let limits = [i64::from(width) - 1, i64::from(height) - 1];
+    let px_min = [px_min[0].max(0), px_min[1].max(0)];
+    let px_max = [px_max[0].min(limits[0]), px_max[1].min(limits[1])];
+    if px_min[0] > px_max[0] || px_min[1] > px_max[1] {
+        return Setup::Empty;
+    }
+
+    let mut a = [0i64; 3];
+    let mut b = [0i64; 3];
+    let mut bias = [0i64; 3];
+    for k in 0..3 {
+        let (from, to) = ((k + 1) % 3, (k + 2) % 3);
+        let dx = x[to] - x[from];
+        let dy = y[to] - y[from];
+        a[k] = -dy;
+        b[k] = dx;
+        // Top-left rule (SPEC §1, §3) for this winding on a y-down screen:
+        // a top edge is horizontal and runs to the right, a left edge runs up.
+        let top = dy == 0 && dx > 0;
+        let left = dy < 0;
+        bias[k] = if top || left { 0 } else { -1 };
+    }
+
+    let inv_area = 1.0 / area as f64;
+    // depth(p) = Σ depth_k E_k(p) / area, affine in screen space.
+    let depth = v.map(|p| p.depth);
+    let one = SUBPIXEL_ONE as f64;
+    let mut depth_dx = 0.0;
+    let mut depth_dy = 0.0;
+    for k in 0..3 {
+        depth_dx += depth[k] * a[k] as f64;
+        depth_dy += depth[k] * b[k] as f64;
+    }
+    depth_dx *= inv_area * one;
+    depth_dy *= inv_area * one;
+    // Plane through vertex 0, evaluated at the pixel-(0, 0) centre.
+    let centre = SUBPIXEL_HALF as f64;
+    let depth_origin = depth[0]
+        + depth_dx * (centre - x[0] as f64) / one
+        + depth_dy * (centre - y[0] as f64) / one;
+
+    let max_inv_w = v[0].inv_w.max(v[1].inv_w).max(v[2].inv_w);
+    let inv_w = v.map(|p| p.inv_w / max_inv_w);
+
+    Setup::Ready(Triangle {
+        x,
+        y,
+        a,
+        b,
+        bias,
+        inv_area,
+        depth_origin,
+        depth_dx,
+        depth_dy,
+        inv_w,
+        px_min: px_min.map(|p| p as u32),
+        px_max: px_max.map(|p| p as u32),
+        primitive,
+        swapped,
+    })
+}
+
+/// The first pixel index whose centre lies at or after fixed coordinate `c`.
+#[inline]
+fn pixel_at_or_after(c: i64) -> i64 {
+    ceil_div(c - SUBPIXEL_HALF, SUBPIXEL_ONE)
+}
+
+/// The last pixel index whose centre lies at or before fixed coordinate `c`.
+#[inline]
+fn pixel_at_or_before(c: i64) -> i64 {
+    (c - SUBPIXEL_HALF).div_euclid(SUBPIXEL_ONE)
+}
+
+/// ⌈n / d⌉ for d > 0.
+#[inline]
+pub(crate) fn ceil_div(n: i64, d: i64) -> i64 {
+    -(-n).div_euclid(d)
+}
+
+impl Triangle {
+    /// The pixel columns `[first, last]` of row `row` whose centres the
+    /// triangle covers, intersected with `[x_lo, x_hi]`; `None` when empty.
+    ///
+    /// Exact: each edge bounds the span through one integer division, so the
+    /// span is the set of centres with `E_k + bias_k ≥ 0` for all three
+    /// edges, no more and no less.
+    #[inline]
+    pub fn row_span(&self, row: u32, x_lo: u32, x_hi: u32) -> Option<(u32, u32)> {
+        let py = i64::from(row) * SUBPIXEL_ONE + SUBPIXEL_HALF;
+        let mut first = i64::from(x_lo);
+        let mut last = i64::from(x_hi);
+        for k in 0..3 {
+            let from = (k + 1) % 3;
+            // Edge value (with bias) at the centre of pixel column 0.
+            let at_zero = self.a[k] * (SUBPIXEL_HALF - self.x[from])
+                + self.b[k] * (py - self.y[from])
+                + self.bias[k];
+            let step = self.a[k] * SUBPIXEL_ONE;
+            match step.signum() {
+                // at_zero + step·i ≥ 0  ⇔  i ≥ ⌈−at_zero / step⌉
+                1 => first = first.max(ceil_div(-at_zero, step)),
+                // ⇔  i ≤ ⌊at_zero / −step⌋
+                -1 => last = last.min(at_zero.div_euclid(-step)),
+                _ => {
+                    if at_zero < 0 {
+                        return None;
+                    }
+                }
+            }
+        }
+        (first <= last).then_some((first as u32, last as u32))
+    }
+
+    /// The unbiased edge values at the centre of pixel (`col`, `row`).
+    #[inline]
+    pub fn edge_values(&self, col: u32, row: u32) -> [i64; 3] {
+        let px = i64::from(col) * SUBPIXEL_ONE + SUBPIXEL_HALF;
+        let py = i64::from(row) * SUBPIXEL_ONE + SUBPIXEL_HALF;
+        std::array::from_fn(|k| {
+            let from = (k + 1) % 3;
+            self.a[k] * (px - self.x[from]) + self.b[k] * (py - self.y[from])
+        })
+    }
+
+    /// Whether some pixel centre of the rectangle `[x0, x1]×[y0, y1]`
+    /// (inclusive pixel indices) might be covered: false only when one edge
+    /// excludes the whole rectangle.
+    #[inline]
+    pub fn may_touch(&self, x0: u32, y0: u32, x1: u32, y1: u32) -> bool {
+        (0..3).all(|k| {
+            let from = (k + 1) % 3;
+            // The corner where the edge function is largest.
+            let col = if self.a[k] > 0 { x1 } else { x0 };
+            let row = if self.b[k] > 0 { y1 } else { y0 };
+            let px = i64::from(col) * SUBPIXEL_ONE + SUBPIXEL_HALF;
+            let py = i64::from(row) * SUBPIXEL_ONE + SUBPIXEL_HALF;
+            self.a[k] * (px - self.x[from]) + self.b[k] * (py - self.y[from]) + self.bias[k] >= 0
+        })
+    }
+}
