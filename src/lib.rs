@@ -9,3 +9,8 @@ pub use umbra_runtime as runtime;
 pub use umbra_scene as scene;
 pub use umbra_shade as shade;
 pub use umbra_shadow as shadow;
+
+/// The README's code, compiled and run as a doctest so it cannot rot.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
