@@ -11,7 +11,7 @@ use crate::framebuffer::Framebuffer;
 use crate::scanline::{DrawInputs, TileCounts, raster_tile};
 use crate::setup::{ScreenVertex, Setup, Triangle, Viewport, setup_triangle};
 use crate::shader::FragmentShader;
-use crate::state::{DepthTest, DrawState, Interpolation};
+use crate::state::{CullMode, DepthTest, DrawState, Interpolation};
 
 /// What one draw call did, triangle by triangle and fragment by fragment.
 ///
@@ -110,9 +110,17 @@ impl std::error::Error for ThreadPoolError {}
 #[derive(Default)]
 pub struct Rasterizer {
     pool: Option<rayon::ThreadPool>,
+    scratch: Scratch,
+}
+
+/// The working memory of draw calls, kept between them.
+#[derive(Default)]
+struct Scratch {
     triangles: Vec<Triangle>,
-    /// A `Vec<[[f32; N]; 3]>` for the `N` of the last draw.
+    /// The `AttrStore<N>` of the last draw's `N`.
     attrs: Option<Box<dyn Any + Send>>,
+    /// Per-chunk output of parallel setup.
+    chunks: Vec<(Vec<Triangle>, DrawStats)>,
     bins: Bins,
 }
 
@@ -158,57 +166,137 @@ impl Rasterizer {
         shader: &S,
     ) -> Result<DrawStats, DrawError> {
         validate_indices(vertices.len(), triangles)?;
-        let mut attrs = self.take_attr_store::<N>();
-        let mut stats = DrawStats {
-            submitted: triangles.len() as u64,
-            ..DrawStats::default()
+        let scratch = &mut self.scratch;
+        let mut store = scratch.take_attr_store::<N>();
+        let stats = match &self.pool {
+            Some(pool) => pool.install(|| {
+                scratch.draw(framebuffer, vertices, triangles, state, shader, &mut store)
+            }),
+            None => scratch.draw(framebuffer, vertices, triangles, state, shader, &mut store),
         };
-        self.triangles.clear();
-        set_up_all(
-            framebuffer,
-            vertices,
-            triangles,
-            state,
-            &mut self.triangles,
-            &mut attrs,
-            &mut stats,
-        );
-        stats.rasterized = self.triangles.len() as u64;
+        scratch.attrs = Some(Box::new(store));
+        Ok(stats)
+    }
+}
 
+impl Scratch {
+    fn draw<const N: usize, S: FragmentShader<N>>(
+        &mut self,
+        framebuffer: &mut Framebuffer,
+        vertices: &[ClipVertex<N>],
+        triangles: &[[u32; 3]],
+        state: &DrawState,
+        shader: &S,
+        store: &mut AttrStore<N>,
+    ) -> DrawStats {
+        let mut stats = self.set_up(framebuffer, vertices, triangles, state, store);
         self.bins
             .reset(framebuffer.tiles_x(), framebuffer.tiles_y());
         for (index, tri) in self.triangles.iter().enumerate() {
             self.bins.insert(index as u32, tri);
         }
-
         let inputs = DrawInputs {
             triangles: &self.triangles,
-            attrs: &attrs,
+            attrs: &store.attrs,
             shader,
         };
-        let bins = &self.bins;
-        let counts = match &self.pool {
-            Some(pool) => pool.install(|| raster_all(framebuffer, bins, &inputs, state)),
-            None => raster_all(framebuffer, bins, &inputs, state),
-        };
+        let counts = raster_all(framebuffer, &self.bins, &inputs, state);
         stats.fragments_covered = counts.covered;
         stats.fragments_shaded = counts.shaded;
-        self.attrs = Some(Box::new(attrs));
-        Ok(stats)
+        stats
     }
 
-    /// The attribute buffer of the last draw if it had the same `N`, emptied.
-    fn take_attr_store<const N: usize>(&mut self) -> Vec<[[f32; N]; 3]> {
-        let mut store = match self
-            .attrs
-            .take()
-            .map(|b| b.downcast::<Vec<[[f32; N]; 3]>>())
-        {
-            Some(Ok(store)) => *store,
-            _ => Vec::new(),
+    /// Sets up every triangle into `self.triangles` and `store.attrs`, in
+    /// submission order. Large draws are cut into fixed-size chunks set up
+    /// in parallel and concatenated in order, so the result does not depend
+    /// on the thread count.
+    fn set_up<const N: usize>(
+        &mut self,
+        framebuffer: &Framebuffer,
+        vertices: &[ClipVertex<N>],
+        triangles: &[[u32; 3]],
+        state: &DrawState,
+        store: &mut AttrStore<N>,
+    ) -> DrawStats {
+        let mut stats = DrawStats {
+            submitted: triangles.len() as u64,
+            ..DrawStats::default()
         };
-        store.clear();
-        store
+        self.triangles.clear();
+        store.attrs.clear();
+        let setup = SetupContext::new(framebuffer, state);
+        let chunk_count = triangles.len().div_ceil(SETUP_CHUNK);
+        if chunk_count <= 1 {
+            setup.run(
+                vertices,
+                triangles,
+                0,
+                &mut self.triangles,
+                &mut store.attrs,
+                &mut stats,
+            );
+        } else {
+            self.chunks.resize_with(chunk_count, Default::default);
+            store.chunks.resize_with(chunk_count, Vec::new);
+            self.chunks[..chunk_count]
+                .par_iter_mut()
+                .zip(store.chunks[..chunk_count].par_iter_mut())
+                .enumerate()
+                .for_each(|(c, ((chunk_triangles, chunk_stats), chunk_attrs))| {
+                    let first = c * SETUP_CHUNK;
+                    let part = &triangles[first..(first + SETUP_CHUNK).min(triangles.len())];
+                    chunk_triangles.clear();
+                    chunk_attrs.clear();
+                    *chunk_stats = DrawStats::default();
+                    setup.run(
+                        vertices,
+                        part,
+                        first,
+                        chunk_triangles,
+                        chunk_attrs,
+                        chunk_stats,
+                    );
+                });
+            for ((chunk_triangles, chunk_stats), chunk_attrs) in self.chunks[..chunk_count]
+                .iter()
+                .zip(&store.chunks[..chunk_count])
+            {
+                self.triangles.extend_from_slice(chunk_triangles);
+                store.attrs.extend_from_slice(chunk_attrs);
+                stats += *chunk_stats;
+            }
+        }
+        stats.rasterized = self.triangles.len() as u64;
+        stats
+    }
+
+    /// The attribute store of the last draw if it had the same `N`.
+    fn take_attr_store<const N: usize>(&mut self) -> AttrStore<N> {
+        match self.attrs.take().map(|b| b.downcast::<AttrStore<N>>()) {
+            Some(Ok(store)) => *store,
+            _ => AttrStore::default(),
+        }
+    }
+}
+
+/// Triangles per setup chunk: large enough to amortise a task, small enough
+/// to balance two cores on a mesh of a few thousand triangles.
+const SETUP_CHUNK: usize = 2048;
+
+/// Per-vertex attributes of the set-up triangles, for one `N`.
+struct AttrStore<const N: usize> {
+    /// Three attribute vectors per triangle in `Rasterizer::triangles`.
+    attrs: Vec<[[f32; N]; 3]>,
+    /// Per-chunk output of parallel setup.
+    chunks: Vec<Vec<[[f32; N]; 3]>>,
+}
+
+impl<const N: usize> Default for AttrStore<N> {
+    fn default() -> Self {
+        Self {
+            attrs: Vec::new(),
+            chunks: Vec::new(),
+        }
     }
 }
 
@@ -227,76 +315,97 @@ fn validate_indices(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<(), D
     Ok(())
 }
 
-/// Clips, projects and sets up every triangle, in order.
-fn set_up_all<const N: usize>(
-    framebuffer: &Framebuffer,
-    vertices: &[ClipVertex<N>],
-    triangles: &[[u32; 3]],
-    state: &DrawState,
-    out: &mut Vec<Triangle>,
-    out_attrs: &mut Vec<[[f32; N]; 3]>,
-    stats: &mut DrawStats,
-) {
-    let (width, height) = (framebuffer.width(), framebuffer.height());
-    let volume = ClipVolume::new(width, height);
-    let viewport = Viewport { width, height };
-    let mut polygon = [ClipPoint::<N>::ORIGIN; MAX_CLIPPED_VERTICES];
-    let mut projected = [None::<ScreenVertex>; MAX_CLIPPED_VERTICES];
+/// What setup needs to know about the target and the draw state.
+#[derive(Clone, Copy)]
+struct SetupContext {
+    volume: ClipVolume,
+    viewport: Viewport,
+    cull: CullMode,
+}
 
-    for (primitive, tri) in triangles.iter().enumerate() {
-        let corners = tri.map(|i| &vertices[i as usize]);
-        if !corners.iter().all(|v| v.pos_clip.is_finite()) {
-            stats.rejected += 1;
-            continue;
+impl SetupContext {
+    fn new(framebuffer: &Framebuffer, state: &DrawState) -> Self {
+        let (width, height) = (framebuffer.width(), framebuffer.height());
+        Self {
+            volume: ClipVolume::new(width, height),
+            viewport: Viewport { width, height },
+            cull: state.cull,
         }
-        let points = corners.map(ClipPoint::from);
-        let codes = points.map(|p| volume.outcode(p.pos));
-        if codes[0] & codes[1] & codes[2] != 0 {
-            stats.outside += 1;
-            continue;
-        }
-        let crossed = codes[0] | codes[1] | codes[2];
-        let len = if crossed == 0 {
-            polygon[..3].copy_from_slice(&points);
-            3
-        } else {
-            stats.clipped += 1;
-            volume.clip_triangle(points, crossed, &mut polygon)
-        };
-        if len < 3 {
-            stats.outside += 1;
-            continue;
-        }
-        for (slot, point) in projected.iter_mut().zip(&polygon[..len]) {
-            *slot = viewport.project(point);
-        }
-        let before = out.len();
-        let mut culled = false;
-        // The clipped polygon is convex: a fan from its first vertex.
-        for i in 1..len - 1 {
-            let (Some(a), Some(b), Some(c)) = (projected[0], projected[i], projected[i + 1]) else {
+    }
+
+    /// Clips, projects and sets up `triangles` (the first of which is
+    /// triangle `first_primitive` of the draw), appending to `out` and
+    /// `out_attrs` in order.
+    fn run<const N: usize>(
+        &self,
+        vertices: &[ClipVertex<N>],
+        triangles: &[[u32; 3]],
+        first_primitive: usize,
+        out: &mut Vec<Triangle>,
+        out_attrs: &mut Vec<[[f32; N]; 3]>,
+        stats: &mut DrawStats,
+    ) {
+        let Viewport { width, height } = self.viewport;
+        let mut polygon = [ClipPoint::<N>::ORIGIN; MAX_CLIPPED_VERTICES];
+        let mut projected = [None::<ScreenVertex>; MAX_CLIPPED_VERTICES];
+
+        for (offset, tri) in triangles.iter().enumerate() {
+            let primitive = (first_primitive + offset) as u32;
+            let corners = tri.map(|i| &vertices[i as usize]);
+            if !corners.iter().all(|v| v.pos_clip.is_finite()) {
+                stats.rejected += 1;
                 continue;
-            };
-            match setup_triangle([a, b, c], state.cull, width, height, primitive as u32) {
-                Setup::Ready(t) => {
-                    let mut vertex_attrs =
-                        [polygon[0].attrs, polygon[i].attrs, polygon[i + 1].attrs];
-                    if t.swapped {
-                        vertex_attrs.swap(1, 2);
-                    }
-                    out.push(t);
-                    out_attrs.push(vertex_attrs);
-                }
-                Setup::Culled => culled = true,
-                Setup::Empty => {}
             }
-        }
-        if out.len() > before {
-            stats.visible += 1;
-        } else if culled {
-            stats.culled += 1;
-        } else {
-            stats.empty += 1;
+            let points = corners.map(ClipPoint::from);
+            let codes = points.map(|p| self.volume.outcode(p.pos));
+            if codes[0] & codes[1] & codes[2] != 0 {
+                stats.outside += 1;
+                continue;
+            }
+            let crossed = codes[0] | codes[1] | codes[2];
+            let len = if crossed == 0 {
+                polygon[..3].copy_from_slice(&points);
+                3
+            } else {
+                stats.clipped += 1;
+                self.volume.clip_triangle(points, crossed, &mut polygon)
+            };
+            if len < 3 {
+                stats.outside += 1;
+                continue;
+            }
+            for (slot, point) in projected.iter_mut().zip(&polygon[..len]) {
+                *slot = self.viewport.project(point);
+            }
+            let before = out.len();
+            let mut culled = false;
+            // The clipped polygon is convex: a fan from its first vertex.
+            for i in 1..len - 1 {
+                let (Some(a), Some(b), Some(c)) = (projected[0], projected[i], projected[i + 1])
+                else {
+                    continue;
+                };
+                match setup_triangle([a, b, c], self.cull, width, height, primitive) {
+                    Setup::Ready(t) => {
+                        let mut vertex_attrs =
+                            [polygon[0].attrs, polygon[i].attrs, polygon[i + 1].attrs];
+                        if t.swapped {
+                            vertex_attrs.swap(1, 2);
+                        }
+                        out.push(t);
+                        out_attrs.push(vertex_attrs);
+                    }
+                    Setup::Culled => culled = true,
+                    Setup::Empty => {}
+                }
+            }
+            if out.len() > before {
+                stats.visible += 1;
+            } else if culled {
+                stats.culled += 1;
+            } else {
+                stats.empty += 1;
+            }
         }
     }
 }

@@ -431,3 +431,73 @@ fn out_of_range_indices_are_an_error_and_draw_nothing() {
         })
     );
 }
+
+/// Orthographic projections (w = 1 everywhere), in the standard and the
+/// reversed depth convention, cover what the 2D projection of the triangle
+/// covers, and clip at their near and far planes.
+#[test]
+fn orthographic_projections_cover_and_clip_correctly() {
+    let (w, h) = (64u32, 48u32);
+    let view = glam::Mat4::look_at_rh(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y);
+    let (near, far) = (1.0f32, 9.0f32);
+    let projections = [
+        (
+            "standard",
+            glam::Mat4::orthographic_rh(-4.0, 4.0, -3.0, 3.0, near, far),
+        ),
+        (
+            "reversed",
+            glam::Mat4::orthographic_rh(-4.0, 4.0, -3.0, 3.0, far, near),
+        ),
+    ];
+    // World units to pixels: 8 units over 64 px.
+    let to_screen =
+        |p: Vec3| DVec2::new((f64::from(p.x) + 4.0) * 8.0, (3.0 - f64::from(p.y)) * 8.0);
+    let tris: [(&str, [Vec3; 3], bool); 3] = [
+        (
+            "inside the depth range",
+            [
+                Vec3::new(-3.0, -2.0, 0.0),
+                Vec3::new(3.5, -1.0, 2.0),
+                Vec3::new(0.5, 2.5, -1.0),
+            ],
+            true,
+        ),
+        (
+            "beyond the far plane",
+            [
+                Vec3::new(-3.0, -2.0, -5.0),
+                Vec3::new(3.5, -1.0, -6.0),
+                Vec3::new(0.5, 2.5, -7.0),
+            ],
+            false,
+        ),
+        (
+            "in front of the near plane",
+            [
+                Vec3::new(-3.0, -2.0, 4.5),
+                Vec3::new(3.5, -1.0, 4.2),
+                Vec3::new(0.5, 2.5, 4.9),
+            ],
+            false,
+        ),
+    ];
+    for (projection_name, projection) in projections {
+        for (name, tri, visible) in tris {
+            let positions: Vec<Vec4> = tri
+                .iter()
+                .map(|&p| projection * view * p.extend(1.0))
+                .collect();
+            let (counts, _) = coverage_counts(w, h, &positions, &[[0, 1, 2]], CullMode::None);
+            let screen = tri.map(to_screen);
+            let case = format!("{projection_name}: {name}");
+            assert_coverage_matches(
+                &counts,
+                w,
+                h,
+                |x, y| visible && inside_2d(screen, DVec2::new(x, y)),
+                &case,
+            );
+        }
+    }
+}

@@ -213,8 +213,10 @@ fn culling_removes_the_selected_faces() {
 fn output_is_bit_identical_for_any_thread_count() {
     let (w, h) = (301u32, 187u32);
     let mut rng = Rng::new(99);
-    let draws: Vec<(Vec<ClipVertex<3>>, Vec<[u32; 3]>)> = (0..3)
-        .map(|_| {
+    // Triangle counts on both sides of the parallel-setup chunk size.
+    let draws: Vec<(Vec<ClipVertex<3>>, Vec<[u32; 3]>)> = [1000, 5000, 2049]
+        .into_iter()
+        .map(|triangle_count| {
             let vertices: Vec<ClipVertex<3>> = (0..1500)
                 .map(|_| {
                     let p = Vec4::new(
@@ -226,7 +228,7 @@ fn output_is_bit_identical_for_any_thread_count() {
                     ClipVertex::new(p, [0, 1, 2].map(|_| rng.range(0.0, 1.0) as f32))
                 })
                 .collect();
-            let triangles = (0..1000)
+            let triangles = (0..triangle_count)
                 .map(|_| [0, 1, 2].map(|_| (rng.next_u64() % 1500) as u32))
                 .collect();
             (vertices, triangles)
