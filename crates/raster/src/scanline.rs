@@ -85,15 +85,23 @@ fn raster_triangle<
     let depth_dx = tri.depth_dx as f32;
     let edge_step = tri.a.map(|a| a * SUBPIXEL_ONE);
 
+    // Inside a tile the triangle covers entirely (common for large
+    // triangles), every row's span is the whole tile row.
+    let covers_all = tri.covers_all(col_lo, row_first, col_hi, row_last);
     for row in row_first..=row_last {
-        let Some((first, last)) = tri.row_span(row, col_lo, col_hi) else {
+        let span = if covers_all {
+            Some((col_lo, col_hi))
+        } else {
+            tri.row_span(row, col_lo, col_hi)
+        };
+        let Some((first, last)) = span else {
             continue;
         };
         counts.covered += u64::from(last - first + 1);
         let row_start = ((row - tile.y0) * TILE_SIZE + (first - tile.x0)) as usize;
-        let span = (last - first + 1) as usize;
-        let depth_row = &mut tile.depth[row_start..row_start + span];
-        let color_row = &mut tile.color[row_start..row_start + span];
+        let span_len = (last - first + 1) as usize;
+        let depth_row = &mut tile.depth[row_start..row_start + span_len];
+        let color_row = &mut tile.color[row_start..row_start + span_len];
         let depth_first = (tri.depth_origin
             + tri.depth_dx * f64::from(first)
             + tri.depth_dy * f64::from(row)) as f32;

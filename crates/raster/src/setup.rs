@@ -290,14 +290,33 @@ impl Triangle {
     /// excludes the whole rectangle.
     #[inline]
     pub fn may_touch(&self, x0: u32, y0: u32, x1: u32, y1: u32) -> bool {
+        // An edge function is affine, so its largest value over the
+        // rectangle is at the corner its gradient points to.
         (0..3).all(|k| {
-            let from = (k + 1) % 3;
-            // The corner where the edge function is largest.
             let col = if self.a[k] > 0 { x1 } else { x0 };
             let row = if self.b[k] > 0 { y1 } else { y0 };
-            let px = i64::from(col) * SUBPIXEL_ONE + SUBPIXEL_HALF;
-            let py = i64::from(row) * SUBPIXEL_ONE + SUBPIXEL_HALF;
-            self.a[k] * (px - self.x[from]) + self.b[k] * (py - self.y[from]) + self.bias[k] >= 0
+            self.biased_edge_at(k, col, row) >= 0
         })
+    }
+
+    /// Whether every pixel centre of the rectangle `[x0, x1]×[y0, y1]` is
+    /// covered: then traversal can skip the per-row span search.
+    #[inline]
+    pub fn covers_all(&self, x0: u32, y0: u32, x1: u32, y1: u32) -> bool {
+        // The smallest value is at the corner opposite the gradient.
+        (0..3).all(|k| {
+            let col = if self.a[k] > 0 { x0 } else { x1 };
+            let row = if self.b[k] > 0 { y0 } else { y1 };
+            self.biased_edge_at(k, col, row) >= 0
+        })
+    }
+
+    /// `E_k + bias_k` at the centre of pixel (`col`, `row`).
+    #[inline]
+    fn biased_edge_at(&self, k: usize, col: u32, row: u32) -> i64 {
+        let from = (k + 1) % 3;
+        let px = i64::from(col) * SUBPIXEL_ONE + SUBPIXEL_HALF;
+        let py = i64::from(row) * SUBPIXEL_ONE + SUBPIXEL_HALF;
+        self.a[k] * (px - self.x[from]) + self.b[k] * (py - self.y[from]) + self.bias[k]
     }
 }
