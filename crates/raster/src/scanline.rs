@@ -83,7 +83,7 @@ fn raster_triangle<
         return counts;
     }
     let depth_dx = tri.depth_dx as f32;
-    let edge_step = tri.a.map(|a| a * SUBPIXEL_ONE);
+    let edge_step = tri.a.map(|a| (a * SUBPIXEL_ONE) as f64);
 
     // Inside a tile the triangle covers entirely (common for large
     // triangles), every row's span is the whole tile row.
@@ -105,12 +105,13 @@ fn raster_triangle<
         let depth_first = (tri.depth_origin
             + tri.depth_dx * f64::from(first)
             + tri.depth_dy * f64::from(row)) as f32;
-        // Exact integer edge values, stepped per pixel: no drift, and exact
-        // weights at vertices that sit on pixel centres.
+        // Integer edge values held in f64 and stepped by integers: exact,
+        // so no drift along the span, and exact weights at vertices that
+        // sit on pixel centres.
         let mut edges = if N > 0 {
             tri.edge_values(first, row)
         } else {
-            [0; 3]
+            [0.0; 3]
         };
 
         for (k, (stored_depth, stored_color)) in
@@ -149,28 +150,27 @@ fn raster_triangle<
 
 /// The vertex weights at a pixel with edge values `edges`: screen-space
 /// barycentrics `λ_k = E_k / area`, or, in perspective mode,
-/// `μ_k = (λ_k / w_k) / Σ_j (λ_j / w_j)`. Computed in `f64` so that a
-/// weight of exactly 0 or 1 comes out exactly.
+/// `μ_k = (λ_k / w_k) / Σ_j (λ_j / w_j)`, where the area cancels. Computed in
+/// `f64` so that a weight of exactly 0 or 1 comes out exactly in `f32`.
 #[inline(always)]
-pub(crate) fn weights<const PERSPECTIVE: bool>(tri: &Triangle, edges: &[i64; 3]) -> [f32; 3] {
-    let lambda = edges.map(|e| e as f64 * tri.inv_area);
+pub(crate) fn weights<const PERSPECTIVE: bool>(tri: &Triangle, edges: &[f64; 3]) -> [f32; 3] {
     if PERSPECTIVE {
         let q = [
-            lambda[0] * tri.inv_w[0],
-            lambda[1] * tri.inv_w[1],
-            lambda[2] * tri.inv_w[2],
+            edges[0] * tri.inv_w[0],
+            edges[1] * tri.inv_w[1],
+            edges[2] * tri.inv_w[2],
         ];
         let inv_sum = 1.0 / (q[0] + q[1] + q[2]);
         q.map(|q| (q * inv_sum) as f32)
     } else {
-        lambda.map(|l| l as f32)
+        edges.map(|e| (e * tri.inv_area) as f32)
     }
 }
 
 #[inline(always)]
 fn interpolate<const N: usize, const PERSPECTIVE: bool>(
     tri: &Triangle,
-    edges: &[i64; 3],
+    edges: &[f64; 3],
     attrs: &[[f32; N]; 3],
 ) -> [f32; N] {
     let w = weights::<PERSPECTIVE>(tri, edges);

@@ -240,6 +240,27 @@ pub(crate) fn ceil_div(n: i64, d: i64) -> i64 {
     -(-n).div_euclid(d)
 }
 
+/// ⌊n / d⌋ for d > 0 and |n| < 2^53, exactly, at the cost of a
+/// floating-point division instead of a (several times slower) 64-bit
+/// integer one: this runs three times per row of every triangle.
+///
+/// Both operands convert to `f64` exactly and the quotient is correctly
+/// rounded, so its floor is off by at most one; the integer remainder
+/// tells which way, and the product `q·d` stays within a few `d` of `n`, so
+/// it cannot overflow.
+#[inline]
+pub(crate) fn floor_div(n: i64, d: i64) -> i64 {
+    let q = (n as f64 / d as f64).floor() as i64;
+    let r = n - q * d;
+    if r < 0 {
+        q - 1
+    } else if r >= d {
+        q + 1
+    } else {
+        q
+    }
+}
+
 impl Triangle {
     /// The pixel columns `[first, last]` of row `row` whose centres the
     /// triangle covers, intersected with `[x_lo, x_hi]`; `None` when empty.
@@ -261,9 +282,9 @@ impl Triangle {
             let step = self.a[k] * SUBPIXEL_ONE;
             match step.signum() {
                 // at_zero + step·i ≥ 0  ⇔  i ≥ ⌈−at_zero / step⌉
-                1 => first = first.max(ceil_div(-at_zero, step)),
+                1 => first = first.max(-floor_div(at_zero, step)),
                 // ⇔  i ≤ ⌊at_zero / −step⌋
-                -1 => last = last.min(at_zero.div_euclid(-step)),
+                -1 => last = last.min(floor_div(at_zero, -step)),
                 _ => {
                     if at_zero < 0 {
                         return None;
@@ -274,14 +295,16 @@ impl Triangle {
         (first <= last).then_some((first as u32, last as u32))
     }
 
-    /// The unbiased edge values at the centre of pixel (`col`, `row`).
+    /// The unbiased edge values at the centre of pixel (`col`, `row`), as
+    /// `f64`: they are integers below 2^51, so the conversion and any
+    /// stepping by whole multiples of `a_k` stay exact.
     #[inline]
-    pub fn edge_values(&self, col: u32, row: u32) -> [i64; 3] {
+    pub fn edge_values(&self, col: u32, row: u32) -> [f64; 3] {
         let px = i64::from(col) * SUBPIXEL_ONE + SUBPIXEL_HALF;
         let py = i64::from(row) * SUBPIXEL_ONE + SUBPIXEL_HALF;
         std::array::from_fn(|k| {
             let from = (k + 1) % 3;
-            self.a[k] * (px - self.x[from]) + self.b[k] * (py - self.y[from])
+            (self.a[k] * (px - self.x[from]) + self.b[k] * (py - self.y[from])) as f64
         })
     }
 
@@ -318,5 +341,46 @@ impl Triangle {
         let px = i64::from(col) * SUBPIXEL_ONE + SUBPIXEL_HALF;
         let py = i64::from(row) * SUBPIXEL_ONE + SUBPIXEL_HALF;
         self.a[k] * (px - self.x[from]) + self.b[k] * (py - self.y[from]) + self.bias[k]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn floor_div_matches_integer_division() {
+        let numerators = [
+            0i64,
+            1,
+            -1,
+            255,
+            256,
+            -256,
+            -257,
+            (1 << 51) - 1,
+            -(1 << 51) + 1,
+            (1 << 52) + 12345,
+            -(1 << 52) - 54321,
+            987_654_321_987,
+            -987_654_321_987,
+        ];
+        let denominators = [1i64, 2, 3, 255, 256, 257, 1 << 20, (1 << 33) - 1, 1 << 33];
+        for &n in &numerators {
+            for &d in &denominators {
+                assert_eq!(floor_div(n, d), n.div_euclid(d), "{n} / {d}");
+            }
+        }
+        // Numerators just around multiples of the denominator, where a
+        // rounded quotient is most likely to land on the wrong side.
+        for d in [3i64, 256 * 1021, (1 << 33) - 7] {
+            for m in [1i64, 1 << 10, 1 << 18] {
+                for delta in -2..=2 {
+                    let n = m * d + delta;
+                    assert_eq!(floor_div(n, d), n.div_euclid(d), "{n} / {d}");
+                    assert_eq!(floor_div(-n, d), (-n).div_euclid(d), "{} / {d}", -n);
+                }
+            }
+        }
     }
 }
