@@ -15,18 +15,23 @@
 mod bin;
 mod clip;
 mod depth;
+mod error;
 mod framebuffer;
+mod prepare;
 mod rasterizer;
 mod scanline;
 mod setup;
 mod shader;
 mod state;
+mod stats;
 mod triangulate;
 
 pub use clip::ClipVertex;
+pub use error::{DrawError, ThreadPoolError};
 pub use framebuffer::{Framebuffer, FramebufferError, MAX_FRAMEBUFFER_SIZE, TILE_SIZE};
-pub use rasterizer::{DrawError, DrawStats, Rasterizer, ThreadPoolError};
+pub use rasterizer::Rasterizer;
 pub use setup::SUBPIXEL_BITS;
 pub use shader::{Fragment, FragmentShader};
 pub use state::{CullMode, DepthTest, DrawState, Interpolation};
+pub use stats::DrawStats;
 pub use triangulate::{TriangulateError, triangulate_polygon_2d, triangulate_polygon_3d};

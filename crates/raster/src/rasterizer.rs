@@ -5,101 +5,16 @@ use std::any::Any;
 use rayon::prelude::*;
 
 use crate::bin::Bins;
-use crate::clip::{ClipPoint, ClipVertex, ClipVolume, MAX_CLIPPED_VERTICES};
+use crate::clip::ClipVertex;
 use crate::depth::{Always, DepthCompare, Greater, GreaterEqual, Less, LessEqual};
+use crate::error::{DrawError, ThreadPoolError};
 use crate::framebuffer::Framebuffer;
+use crate::prepare::SetupContext;
 use crate::scanline::{DrawInputs, TileCounts, raster_tile};
-use crate::setup::{ScreenVertex, Setup, Triangle, Viewport, setup_triangle};
+use crate::setup::Triangle;
 use crate::shader::FragmentShader;
-use crate::state::{CullMode, DepthTest, DrawState, Interpolation};
-
-/// What one draw call did, triangle by triangle and fragment by fragment.
-///
-/// Every submitted triangle is counted in exactly one of `rejected`,
-/// `outside`, `culled`, `empty` or `visible`; `clipped` counts those that
-/// went through the clipper (whatever became of them), and `rasterized`
-/// the pieces that reached traversal (a clipped triangle may become several).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct DrawStats {
-    /// Triangles in the draw call.
-    pub submitted: u64,
-    /// Triangles with a NaN or infinite clip-space coordinate: dropped.
-    pub rejected: u64,
-    /// Triangles entirely outside the clip volume.
-    pub outside: u64,
-    /// Triangles that crossed a clip plane and were clipped.
-    pub clipped: u64,
-    /// Triangles removed by back-face culling.
-    pub culled: u64,
-    /// Triangles with zero area after snapping, or covering no pixel centre.
-    pub empty: u64,
-    /// Triangles that reached traversal with at least one piece.
-    pub visible: u64,
-    /// Triangle pieces set up and traversed.
-    pub rasterized: u64,
-    /// Pixel centres covered, before the depth test.
-    pub fragments_covered: u64,
-    /// Fragments that passed the depth test and were shaded.
-    pub fragments_shaded: u64,
-}
-
-impl std::ops::AddAssign for DrawStats {
-    fn add_assign(&mut self, o: Self) {
-        self.submitted += o.submitted;
-        self.rejected += o.rejected;
-        self.outside += o.outside;
-        self.clipped += o.clipped;
-        self.culled += o.culled;
-        self.empty += o.empty;
-        self.visible += o.visible;
-        self.rasterized += o.rasterized;
-        self.fragments_covered += o.fragments_covered;
-        self.fragments_shaded += o.fragments_shaded;
-    }
-}
-
-/// Why a draw call was refused. Nothing is drawn when it is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum DrawError {
-    /// A triangle refers to a vertex that does not exist.
-    IndexOutOfRange {
-        /// Position of the triangle in the triangle list.
-        triangle: usize,
-        /// The offending vertex index.
-        index: u32,
-        /// How many vertices the draw call has.
-        vertex_count: usize,
-    },
-}
-
-impl std::fmt::Display for DrawError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match *self {
-            Self::IndexOutOfRange {
-                triangle,
-                index,
-                vertex_count,
-            } => write!(
-                f,
-                "triangle {triangle} uses vertex {index}, but there are only {vertex_count} vertices"
-            ),
-        }
-    }
-}
-
-impl std::error::Error for DrawError {}
-
-/// The thread pool could not be started.
-#[derive(Debug)]
-pub struct ThreadPoolError(rayon::ThreadPoolBuildError);
-
-impl std::fmt::Display for ThreadPoolError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "could not start the raster thread pool: {}", self.0)
-    }
-}
-
-impl std::error::Error for ThreadPoolError {}
+use crate::state::{DepthTest, DrawState, Interpolation};
+use crate::stats::DrawStats;
 
 /// Draws triangles into a [`Framebuffer`], tile-parallel.
 ///
@@ -313,101 +228,6 @@ fn validate_indices(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<(), D
         }
     }
     Ok(())
-}
-
-/// What setup needs to know about the target and the draw state.
-#[derive(Clone, Copy)]
-struct SetupContext {
-    volume: ClipVolume,
-    viewport: Viewport,
-    cull: CullMode,
-}
-
-impl SetupContext {
-    fn new(framebuffer: &Framebuffer, state: &DrawState) -> Self {
-        let (width, height) = (framebuffer.width(), framebuffer.height());
-        Self {
-            volume: ClipVolume::new(width, height),
-            viewport: Viewport { width, height },
-            cull: state.cull,
-        }
-    }
-
-    /// Clips, projects and sets up `triangles` (the first of which is
-    /// triangle `first_primitive` of the draw), appending to `out` and
-    /// `out_attrs` in order.
-    fn run<const N: usize>(
-        &self,
-        vertices: &[ClipVertex<N>],
-        triangles: &[[u32; 3]],
-        first_primitive: usize,
-        out: &mut Vec<Triangle>,
-        out_attrs: &mut Vec<[[f32; N]; 3]>,
-        stats: &mut DrawStats,
-    ) {
-        let Viewport { width, height } = self.viewport;
-        let mut polygon = [ClipPoint::<N>::ORIGIN; MAX_CLIPPED_VERTICES];
-        let mut projected = [None::<ScreenVertex>; MAX_CLIPPED_VERTICES];
-
-        for (offset, tri) in triangles.iter().enumerate() {
-            let primitive = (first_primitive + offset) as u32;
-            let corners = tri.map(|i| &vertices[i as usize]);
-            if !corners.iter().all(|v| v.pos_clip.is_finite()) {
-                stats.rejected += 1;
-                continue;
-            }
-            let points = corners.map(ClipPoint::from);
-            let codes = points.map(|p| self.volume.outcode(p.pos));
-            if codes[0] & codes[1] & codes[2] != 0 {
-                stats.outside += 1;
-                continue;
-            }
-            let crossed = codes[0] | codes[1] | codes[2];
-            let len = if crossed == 0 {
-                polygon[..3].copy_from_slice(&points);
-                3
-            } else {
-                stats.clipped += 1;
-                self.volume.clip_triangle(points, crossed, &mut polygon)
-            };
-            if len < 3 {
-                stats.outside += 1;
-                continue;
-            }
-            for (slot, point) in projected.iter_mut().zip(&polygon[..len]) {
-                *slot = self.viewport.project(point);
-            }
-            let before = out.len();
-            let mut culled = false;
-            // The clipped polygon is convex: a fan from its first vertex.
-            for i in 1..len - 1 {
-                let (Some(a), Some(b), Some(c)) = (projected[0], projected[i], projected[i + 1])
-                else {
-                    continue;
-                };
-                match setup_triangle([a, b, c], self.cull, width, height, primitive) {
-                    Setup::Ready(t) => {
-                        let mut vertex_attrs =
-                            [polygon[0].attrs, polygon[i].attrs, polygon[i + 1].attrs];
-                        if t.swapped {
-                            vertex_attrs.swap(1, 2);
-                        }
-                        out.push(t);
-                        out_attrs.push(vertex_attrs);
-                    }
-                    Setup::Culled => culled = true,
-                    Setup::Empty => {}
-                }
-            }
-            if out.len() > before {
-                stats.visible += 1;
-            } else if culled {
-                stats.culled += 1;
-            } else {
-                stats.empty += 1;
-            }
-        }
-    }
 }
 
 /// Rasterizes every tile, in parallel, with the inner loop specialised for
