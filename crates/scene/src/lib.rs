@@ -1,7 +1,32 @@
-//! The Umbra scene: hecs components for meshes, materials, lights, camera
-//! and transforms.
+//! The Umbra scene: plain hecs components for meshes, materials, lights,
+//! the camera and transforms.
 //!
-//! Step 2 fills this crate; for now it only states what it will own:
-//! `Transform`, `Mesh` (shared vertex and index data), `Material` (SPEC §5),
-//! `Shading`, `Camera`, and the light kinds of SPEC §4, each validated at
-//! construction.
+//! A scene is a [`hecs::World`]: an entity with a [`Transform`], a [`Mesh`]
+//! and a [`Material`] (and optionally [`Shading`] and [`ShadowFlags`]) is a
+//! visible object; an entity with an [`AmbientLight`], [`DirectionalLight`],
+//! [`PointLight`] or [`SpotLight`] is a light (SPEC §4). Constrained values
+//! are validated when they are built, and a [`FieldError`] names the field
+//! at fault; wrap it with the entity's [`Name`] to report it.
+#![warn(missing_docs)]
+
+mod camera;
+mod error;
+mod light;
+mod material;
+mod mesh;
+mod name;
+mod shading;
+pub mod shapes;
+mod transform;
+
+pub use camera::{Camera, Projection};
+pub use error::FieldError;
+pub use hecs;
+pub use light::{
+    AmbientLight, Attenuation, DirectionalLight, LightShadows, PointLight, SpotCone, SpotLight,
+};
+pub use material::{Material, MaterialParams};
+pub use mesh::{Aabb, Mesh, MeshData, MeshError};
+pub use name::Name;
+pub use shading::{Shading, ShadowFlags};
+pub use transform::Transform;

@@ -1,0 +1,283 @@
+//! Light sources (SPEC §4). Intensities are linear RGB.
+//!
+//! Positions, directions and intensities are plain fields, so systems can
+//! animate them; the constrained parameters (attenuation, spot cone) are
+//! their own validated types.
+
+use glam::Vec3;
+
+use crate::error::{FieldError, direction, finite, finite3, non_negative3};
+
+/// Light that reaches every point equally: I_a.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AmbientLight {
+    /// I_a.
+    pub intensity: Vec3,
+}
+
+impl AmbientLight {
+    /// An ambient light of intensity I_a (finite, non-negative).
+    pub fn new(intensity: Vec3) -> Result<Self, FieldError> {
+        Ok(Self {
+            intensity: non_negative3("intensity", intensity)?,
+        })
+    }
+}
+
+/// Whether, and how finely, a light casts shadows (SPEC §8; used by the
+/// shadow system).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LightShadows {
+    /// Whether this light casts shadows at all.
+    pub enabled: bool,
+    /// The light's radius in world units: 0 gives hard shadows, larger
+    /// values a wider penumbra.
+    pub radius: f32,
+}
+
+impl Default for LightShadows {
+    /// No shadows, a point-sized light.
+    fn default() -> Self {
+        Self {
+            enabled: false,
+            radius: 0.0,
+        }
+    }
+}
+
+impl LightShadows {
+    /// Shadows on or off, with a light radius (finite, ≥ 0).
+    pub fn new(enabled: bool, radius: f32) -> Result<Self, FieldError> {
+        if finite("radius", radius)? < 0.0 {
+            return Err(FieldError::new("radius", radius, "must be non-negative"));
+        }
+        Ok(Self { enabled, radius })
+    }
+}
+
+/// Light from infinitely far away, e.g. the sun: the same direction and
+/// intensity everywhere.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DirectionalLight {
+    /// L_g, the unit direction the light travels in.
+    pub direction: Vec3,
+    /// I_g.
+    pub intensity: Vec3,
+    /// Shadow settings.
+    pub shadows: LightShadows,
+}
+
+impl DirectionalLight {
+    /// A directional light travelling along `direction` (normalized here).
+    pub fn new(direction: Vec3, intensity: Vec3) -> Result<Self, FieldError> {
+        Ok(Self {
+            direction: self::direction("direction", direction)?,
+            intensity: non_negative3("intensity", intensity)?,
+            shadows: LightShadows::default(),
+        })
+    }
+}
+
+/// The distance fall-off `I(r) = I_0 / (C_1 + C_2 · r)` (SPEC §4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Attenuation {
+    c1: f32,
+    c2: f32,
+}
+
+impl Attenuation {
+    /// No fall-off: C_1 = 1, C_2 = 0.
+    pub const NONE: Self = Self { c1: 1.0, c2: 0.0 };
+
+    /// Attenuation with C_1 ≥ 1 (keeps the denominator away from zero) and
+    /// C_2 ≥ 0.
+    pub fn new(c1: f32, c2: f32) -> Result<Self, FieldError> {
+        if finite("C_1", c1)? < 1.0 {
+            return Err(FieldError::new("C_1", c1, "must be at least 1"));
+        }
+        if finite("C_2", c2)? < 0.0 {
+            return Err(FieldError::new("C_2", c2, "must be non-negative"));
+        }
+        Ok(Self { c1, c2 })
+    }
+
+    /// C_1.
+    pub fn c1(&self) -> f32 {
+        self.c1
+    }
+
+    /// C_2.
+    pub fn c2(&self) -> f32 {
+        self.c2
+    }
+
+    /// The factor `1 / (C_1 + C_2 · r)` at distance `r ≥ 0`.
+    pub fn factor(&self, r: f32) -> f32 {
+        1.0 / (self.c1 + self.c2 * r)
+    }
+}
+
+impl Default for Attenuation {
+    fn default() -> Self {
+        Self::NONE
+    }
+}
+
+/// A light at a point, shining equally in all directions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointLight {
+    /// P, in world space.
+    pub position: Vec3,
+    /// I_0.
+    pub intensity: Vec3,
+    /// C_1 and C_2.
+    pub attenuation: Attenuation,
+    /// Shadow settings.
+    pub shadows: LightShadows,
+}
+
+impl PointLight {
+    /// A point light at `position`.
+    pub fn new(
+        position: Vec3,
+        intensity: Vec3,
+        attenuation: Attenuation,
+    ) -> Result<Self, FieldError> {
+        Ok(Self {
+            position: finite3("position", position)?,
+            intensity: non_negative3("intensity", intensity)?,
+            attenuation,
+            shadows: LightShadows::default(),
+        })
+    }
+}
+
+/// A spot light's cone: half-angle α and concentration exponent c.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpotCone {
+    cutoff_deg: f32,
+    exponent: f32,
+    cos_cutoff: f32,
+}
+
+impl SpotCone {
+    /// A cone of half-angle `cutoff_deg` in (0°, 90°] and exponent ≥ 0.
+    pub fn new(cutoff_deg: f32, exponent: f32) -> Result<Self, FieldError> {
+        let cutoff = finite("cutoff_deg", cutoff_deg)?;
+        if !(cutoff > 0.0 && cutoff <= 90.0) {
+            return Err(FieldError::new(
+                "cutoff_deg",
+                cutoff_deg,
+                "must lie in (0°, 90°]",
+            ));
+        }
+        if finite("exponent", exponent)? < 0.0 {
+            return Err(FieldError::new(
+                "exponent",
+                exponent,
+                "must be non-negative",
+            ));
+        }
+        Ok(Self {
+            cutoff_deg,
+            exponent,
+            cos_cutoff: cutoff.to_radians().cos(),
+        })
+    }
+
+    /// α in degrees.
+    pub fn cutoff_deg(&self) -> f32 {
+        self.cutoff_deg
+    }
+
+    /// c.
+    pub fn exponent(&self) -> f32 {
+        self.exponent
+    }
+
+    /// cos α, precomputed: a point is in the cone when cos θ ≥ cos α.
+    pub fn cos_cutoff(&self) -> f32 {
+        self.cos_cutoff
+    }
+}
+
+/// A light at a point that shines into a cone around an axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpotLight {
+    /// P, in world space.
+    pub position: Vec3,
+    /// L, the unit axis of the cone.
+    pub direction: Vec3,
+    /// I_0.
+    pub intensity: Vec3,
+    /// C_1 and C_2.
+    pub attenuation: Attenuation,
+    /// α and c.
+    pub cone: SpotCone,
+    /// Shadow settings.
+    pub shadows: LightShadows,
+}
+
+impl SpotLight {
+    /// A spot light at `position` shining along `direction` (normalized here).
+    pub fn new(
+        position: Vec3,
+        direction: Vec3,
+        intensity: Vec3,
+        attenuation: Attenuation,
+        cone: SpotCone,
+    ) -> Result<Self, FieldError> {
+        Ok(Self {
+            position: finite3("position", position)?,
+            direction: self::direction("direction", direction)?,
+            intensity: non_negative3("intensity", intensity)?,
+            attenuation,
+            cone,
+            shadows: LightShadows::default(),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn out_of_range_parameters_name_their_field() {
+        let cases: [(Result<(), FieldError>, &str); 10] = [
+            (Attenuation::new(0.5, 0.0).map(drop), "C_1"),
+            (Attenuation::new(1.0, -0.1).map(drop), "C_2"),
+            (Attenuation::new(f32::NAN, 0.0).map(drop), "C_1"),
+            (SpotCone::new(0.0, 1.0).map(drop), "cutoff_deg"),
+            (SpotCone::new(90.5, 1.0).map(drop), "cutoff_deg"),
+            (SpotCone::new(30.0, -1.0).map(drop), "exponent"),
+            (
+                DirectionalLight::new(Vec3::ZERO, Vec3::ONE).map(drop),
+                "direction",
+            ),
+            (
+                AmbientLight::new(Vec3::new(-1.0, 0.0, 0.0)).map(drop),
+                "intensity",
+            ),
+            (
+                PointLight::new(Vec3::INFINITY, Vec3::ONE, Attenuation::NONE).map(drop),
+                "position",
+            ),
+            (LightShadows::new(true, -2.0).map(drop), "radius"),
+        ];
+        for (result, field) in cases {
+            assert_eq!(result.unwrap_err().field, field);
+        }
+    }
+
+    #[test]
+    fn the_edges_of_the_allowed_ranges_are_allowed() {
+        assert!(Attenuation::new(1.0, 0.0).is_ok());
+        assert!(SpotCone::new(90.0, 0.0).is_ok());
+        assert!(SpotCone::new(1e-3, 1e4).is_ok());
+        assert_eq!(
+            SpotCone::new(90.0, 0.0).unwrap().cos_cutoff(),
+            90f32.to_radians().cos()
+        );
+    }
+}

@@ -1,0 +1,251 @@
+//! Built-in shapes: procedurally generated meshes with exact normals.
+//!
+//! All are centred on the origin, front faces outward (counter-clockwise
+//! seen from outside), with texture coordinates.
+
+use std::f32::consts::{PI, TAU};
+
+use glam::{Vec2, Vec3};
+
+use crate::error::FieldError;
+use crate::mesh::MeshData;
+
+/// A UV sphere of `radius` with `segments` around the equator and
+/// `segments / 2` rings from pole to pole (`segments ≥ 3`).
+pub fn sphere(radius: f32, segments: u32) -> Result<MeshData, FieldError> {
+    positive("radius", radius)?;
+    at_least("segments", segments, 3)?;
+    let rings = (segments / 2).max(2);
+    let mut positions = Vec::new();
+    let mut normals = Vec::new();
+    let mut uvs = Vec::new();
+    for ring in 0..=rings {
+        let v = ring as f32 / rings as f32;
+        let theta = v * PI; // from the north pole
+        for seg in 0..=segments {
+            let u = seg as f32 / segments as f32;
+            let phi = u * TAU;
+            let n = Vec3::new(
+                theta.sin() * phi.cos(),
+                theta.cos(),
+                -theta.sin() * phi.sin(),
+            );
+            positions.push(n * radius);
+            normals.push(n);
+            uvs.push(Vec2::new(u, v));
+        }
+    }
+    let row = segments + 1;
+    let mut triangles = Vec::new();
+    for ring in 0..rings {
+        for seg in 0..segments {
+            let a = ring * row + seg;
+            let (b, c, d) = (a + row, a + row + 1, a + 1);
+            // Skip the zero-area triangles at the poles.
+            if ring != 0 {
+                triangles.push([a, b, d]);
+            }
+            if ring != rings - 1 {
+                triangles.push([d, b, c]);
+            }
+        }
+    }
+    Ok(mesh(positions, normals, uvs, triangles))
+}
+
+/// A square of side `size` in the XZ plane facing +Y, split into
+/// `subdivisions`×`subdivisions` cells (`≥ 1`).
+pub fn plane(size: f32, subdivisions: u32) -> Result<MeshData, FieldError> {
+    positive("size", size)?;
+    at_least("subdivisions", subdivisions, 1)?;
+    let n = subdivisions;
+    let mut positions = Vec::new();
+    let mut uvs = Vec::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            let (u, v) = (i as f32 / n as f32, j as f32 / n as f32);
+            positions.push(Vec3::new((u - 0.5) * size, 0.0, (v - 0.5) * size));
+            uvs.push(Vec2::new(u, v));
+        }
+    }
+    let normals = vec![Vec3::Y; positions.len()];
+    let mut triangles = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            let a = j * (n + 1) + i;
+            let (b, c, d) = (a + 1, a + n + 2, a + n + 1);
+            // Counter-clockwise seen from +Y.
+            triangles.push([a, d, c]);
+            triangles.push([a, c, b]);
+        }
+    }
+    Ok(mesh(positions, normals, uvs, triangles))
+}
+
+/// A cube of edge `size`, with flat faces (24 vertices).
+pub fn cube(size: f32) -> Result<MeshData, FieldError> {
+    positive("size", size)?;
+    let h = 0.5 * size;
+    let mut positions = Vec::new();
+    let mut normals = Vec::new();
+    let mut uvs = Vec::new();
+    let mut triangles = Vec::new();
+    for normal in [
+        Vec3::X,
+        Vec3::NEG_X,
+        Vec3::Y,
+        Vec3::NEG_Y,
+        Vec3::Z,
+        Vec3::NEG_Z,
+    ] {
+        // Two axes spanning the face, right-handed with the normal.
+        let up = if normal.y.abs() > 0.5 {
+            Vec3::Z
+        } else {
+            Vec3::Y
+        };
+        let right = up.cross(normal);
+        let base = positions.len() as u32;
+        for (s, t) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+            positions.push((normal + right * s + up * t) * h);
+            normals.push(normal);
+            uvs.push(Vec2::new(0.5 * (s + 1.0), 0.5 * (1.0 - t)));
+        }
+        triangles.push([base, base + 1, base + 2]);
+        triangles.push([base, base + 2, base + 3]);
+    }
+    Ok(mesh(positions, normals, uvs, triangles))
+}
+
+/// A torus around the Y axis: ring radius `major`, tube radius `minor`
+/// (`0 < minor < major`), `segments` around the ring and `sides` around the
+/// tube (both `≥ 3`).
+pub fn torus(major: f32, minor: f32, segments: u32, sides: u32) -> Result<MeshData, FieldError> {
+    positive("major_radius", major)?;
+    positive("minor_radius", minor)?;
+    if minor >= major {
+        return Err(FieldError::new(
+            "minor_radius",
+            minor,
+            "must be smaller than major_radius",
+        ));
+    }
+    at_least("segments", segments, 3)?;
+    at_least("sides", sides, 3)?;
+    let mut positions = Vec::new();
+    let mut normals = Vec::new();
+    let mut uvs = Vec::new();
+    for seg in 0..=segments {
+        let u = seg as f32 / segments as f32;
+        let phi = u * TAU;
+        let ring_dir = Vec3::new(phi.cos(), 0.0, -phi.sin());
+        for side in 0..=sides {
+            let v = side as f32 / sides as f32;
+            let theta = v * TAU;
+            let n = ring_dir * theta.cos() + Vec3::Y * theta.sin();
+            positions.push(ring_dir * major + n * minor);
+            normals.push(n);
+            uvs.push(Vec2::new(u, v));
+        }
+    }
+    let row = sides + 1;
+    let mut triangles = Vec::new();
+    for seg in 0..segments {
+        for side in 0..sides {
+            let a = seg * row + side;
+            let (b, c, d) = (a + row, a + row + 1, a + 1);
+            triangles.push([a, b, c]);
+            triangles.push([a, c, d]);
+        }
+    }
+    Ok(mesh(positions, normals, uvs, triangles))
+}
+
+fn mesh(
+    positions: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    uvs: Vec<Vec2>,
+    triangles: Vec<[u32; 3]>,
+) -> MeshData {
+    MeshData::new(positions, Some(normals), Some(uvs), triangles)
+        .expect("generated shapes have valid indices, finite positions and one normal per vertex")
+}
+
+fn positive(field: &'static str, value: f32) -> Result<(), FieldError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(FieldError::new(field, value, "must be positive and finite"))
+    }
+}
+
+fn at_least(field: &'static str, value: u32, min: u32) -> Result<(), FieldError> {
+    // Also an upper bound, so a typo cannot ask for billions of triangles.
+    const MAX: u32 = 4096;
+    if (min..=MAX).contains(&value) {
+        Ok(())
+    } else {
+        Err(FieldError::new(
+            field,
+            value,
+            "out of range (minimum for the shape, at most 4096)",
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every shape is closed or flat with outward normals: each face's
+    /// winding agrees with its vertex normals, and areas are as expected.
+    #[test]
+    fn shapes_wind_outward_and_have_the_right_area() {
+        let area = |m: &MeshData| -> f32 {
+            m.triangles()
+                .iter()
+                .map(|t| {
+                    let [a, b, c] = t.map(|i| m.positions()[i as usize]);
+                    0.5 * (b - a).cross(c - a).length()
+                })
+                .sum()
+        };
+        let cases: [(&str, MeshData, f32, f32); 4] = [
+            ("sphere", sphere(1.0, 64).unwrap(), 4.0 * PI, 0.01),
+            ("plane", plane(2.0, 3).unwrap(), 4.0, 1e-5),
+            ("cube", cube(2.0).unwrap(), 24.0, 1e-5),
+            (
+                "torus",
+                torus(2.0, 0.5, 64, 32).unwrap(),
+                4.0 * PI * PI * 2.0 * 0.5,
+                0.01,
+            ),
+        ];
+        for (name, mesh, expected_area, tolerance) in cases {
+            let a = area(&mesh);
+            assert!(
+                (a / expected_area - 1.0).abs() < tolerance,
+                "{name}: area {a} vs {expected_area}"
+            );
+            for (i, t) in mesh.triangles().iter().enumerate() {
+                let face = mesh.face_normal(i);
+                assert!(face != Vec3::ZERO, "{name}: triangle {i} is degenerate");
+                let vertex_normal: Vec3 = t.iter().map(|&v| mesh.normals()[v as usize]).sum();
+                assert!(
+                    face.dot(vertex_normal) > 0.0,
+                    "{name}: triangle {i} winds inward"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn bad_shape_parameters_name_the_field() {
+        assert_eq!(sphere(1.0, 2).unwrap_err().field, "segments");
+        assert_eq!(sphere(-1.0, 8).unwrap_err().field, "radius");
+        assert_eq!(plane(1.0, 0).unwrap_err().field, "subdivisions");
+        assert_eq!(cube(f32::NAN).unwrap_err().field, "size");
+        assert_eq!(torus(1.0, 1.0, 8, 8).unwrap_err().field, "minor_radius");
+        assert_eq!(sphere(1.0, 100_000).unwrap_err().field, "segments");
+    }
+}
