@@ -61,12 +61,12 @@ impl Camera {
                 }
             }
             Projection::Orthographic { height } => {
-                if !(finite("height", height)? > 0.0) {
+                if finite("height", height)? <= 0.0 {
                     return Err(FieldError::new("height", height, "must be positive"));
                 }
             }
         }
-        if !(finite("near", near)? > 0.0) {
+        if finite("near", near)? <= 0.0 {
             return Err(FieldError::new("near", near, "must be positive"));
         }
         let far_ok =
