@@ -30,18 +30,19 @@ impl Bins {
     /// Adds triangle `index` to every tile its bounding box overlaps, except
     /// tiles that one of its edges excludes entirely.
     pub fn insert(&mut self, index: u32, tri: &Triangle) {
-        let tx0 = tri.px_min[0] / TILE_SIZE;
-        let ty0 = tri.px_min[1] / TILE_SIZE;
-        let tx1 = tri.px_max[0] / TILE_SIZE;
-        let ty1 = tri.px_max[1] / TILE_SIZE;
+        let (px_min, px_max) = (tri.px_min(), tri.px_max());
+        let tx0 = px_min[0] / TILE_SIZE;
+        let ty0 = px_min[1] / TILE_SIZE;
+        let tx1 = px_max[0] / TILE_SIZE;
+        let ty1 = px_max[1] / TILE_SIZE;
         let single = tx0 == tx1 && ty0 == ty1;
         for ty in ty0..=ty1 {
             for tx in tx0..=tx1 {
                 // The tile's pixel rectangle, clipped to the triangle's box.
-                let x0 = (tx * TILE_SIZE).max(tri.px_min[0]);
-                let y0 = (ty * TILE_SIZE).max(tri.px_min[1]);
-                let x1 = (tx * TILE_SIZE + TILE_SIZE - 1).min(tri.px_max[0]);
-                let y1 = (ty * TILE_SIZE + TILE_SIZE - 1).min(tri.px_max[1]);
+                let x0 = (tx * TILE_SIZE).max(px_min[0]);
+                let y0 = (ty * TILE_SIZE).max(px_min[1]);
+                let x1 = (tx * TILE_SIZE + TILE_SIZE - 1).min(px_max[0]);
+                let y1 = (ty * TILE_SIZE + TILE_SIZE - 1).min(px_max[1]);
                 if single || tri.may_touch(x0, y0, x1, y1) {
                     self.lists[(ty * self.tiles_x + tx) as usize].push(index);
                 }

@@ -78,13 +78,13 @@ impl SetupContext {
                     continue;
                 };
                 match setup_triangle([a, b, c], self.cull, width, height, primitive) {
-                    Setup::Ready(t) => {
+                    Setup::Ready { triangle, swapped } => {
                         let mut vertex_attrs =
                             [polygon[0].attrs, polygon[i].attrs, polygon[i + 1].attrs];
-                        if t.swapped {
+                        if swapped {
                             vertex_attrs.swap(1, 2);
                         }
-                        out.push(t);
+                        out.push(triangle);
                         out_attrs.push(vertex_attrs);
                     }
                     Setup::Culled => culled = true,

@@ -75,15 +75,16 @@ fn raster_triangle<
     shader: &S,
 ) -> TileCounts {
     let mut counts = TileCounts::default();
-    let row_first = tri.px_min[1].max(tile.y0);
-    let row_last = tri.px_max[1].min(tile.y1 - 1);
-    let col_lo = tri.px_min[0].max(tile.x0);
-    let col_hi = tri.px_max[0].min(tile.x1 - 1);
+    let (px_min, px_max) = (tri.px_min(), tri.px_max());
+    let row_first = px_min[1].max(tile.y0);
+    let row_last = px_max[1].min(tile.y1 - 1);
+    let col_lo = px_min[0].max(tile.x0);
+    let col_hi = px_max[0].min(tile.x1 - 1);
     if row_first > row_last || col_lo > col_hi {
         return counts;
     }
     let depth_dx = tri.depth_dx as f32;
-    let edge_step = tri.a.map(|a| (a * SUBPIXEL_ONE) as f64);
+    let edge_step: [f64; 3] = std::array::from_fn(|k| (tri.a(k) * SUBPIXEL_ONE) as f64);
 
     // Inside a tile the triangle covers entirely (common for large
     // triangles), every row's span is the whole tile row.
@@ -156,9 +157,9 @@ fn raster_triangle<
 pub(crate) fn weights<const PERSPECTIVE: bool>(tri: &Triangle, edges: &[f64; 3]) -> [f32; 3] {
     if PERSPECTIVE {
         let q = [
-            edges[0] * tri.inv_w[0],
-            edges[1] * tri.inv_w[1],
-            edges[2] * tri.inv_w[2],
+            edges[0] * f64::from(tri.inv_w[0]),
+            edges[1] * f64::from(tri.inv_w[1]),
+            edges[2] * f64::from(tri.inv_w[2]),
         ];
         let inv_sum = 1.0 / (q[0] + q[1] + q[2]);
         q.map(|q| (q * inv_sum) as f32)

@@ -60,8 +60,8 @@ impl Viewport {
         }
         let scale = SUBPIXEL_ONE as f64;
         Some(ScreenVertex {
-            x: (x_px * scale).round() as i64,
-            y: (y_px * scale).round() as i64,
+            x: round_to_i64(x_px * scale),
+            y: round_to_i64(y_px * scale),
             depth,
             inv_w,
         })
@@ -77,16 +77,17 @@ impl Viewport {
 /// of vertex `k`.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Triangle {
-    /// Snapped vertex x, fixed point.
-    pub x: [i64; 3],
+    // Stored compactly (about 100 bytes, two cache lines): traversal reads
+    // triangles in bin order, and for small triangles that first touch is
+    // what a draw waits on. Every value is widened to i64/f64 before use.
+    /// Snapped vertex x, fixed point (|x| < 2^24).
+    x: [i32; 3],
     /// Snapped vertex y, fixed point.
-    pub y: [i64; 3],
-    /// ∂E_k/∂x per fixed-point unit.
-    pub a: [i64; 3],
+    y: [i32; 3],
+    /// ∂E_k/∂x per fixed-point unit (|a| < 2^25).
+    a: [i32; 3],
     /// ∂E_k/∂y per fixed-point unit.
-    pub b: [i64; 3],
-    /// 0 for top and left edges, −1 otherwise: `E_k + bias_k ≥ 0` is inside.
-    pub bias: [i64; 3],
+    b: [i32; 3],
     /// 1 / (twice the signed area), fixed-point units squared.
     pub inv_area: f64,
     /// Depth at the centre of pixel (0, 0)'s plane, and its per-pixel slopes.
@@ -98,24 +99,27 @@ pub(crate) struct Triangle {
     /// `1/w` per vertex, scaled so the largest is 1 (the perspective weights
     /// are invariant to a common factor; the scaling keeps them far from
     /// underflow and overflow).
-    pub inv_w: [f64; 3],
+    pub inv_w: [f32; 3],
     /// Bounding box of the covered pixel centres, inclusive, clamped to the
-    /// framebuffer.
-    pub px_min: [u32; 2],
+    /// framebuffer (whose sides are at most 8192).
+    px_min: [u16; 2],
     /// See `px_min`.
-    pub px_max: [u32; 2],
+    px_max: [u16; 2],
     /// Index of the source triangle in the draw call.
     pub primitive: u32,
-    /// Whether vertices 1 and 2 were swapped to make the area positive (the
-    /// attributes must be swapped the same way).
-    pub swapped: bool,
 }
 
 /// What setup made of a triangle.
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum Setup {
-    /// Ready to rasterize.
-    Ready(Triangle),
+    /// Ready to rasterize; `swapped` tells whether vertices 1 and 2 were
+    /// swapped to make the area positive (attributes must follow).
+    Ready {
+        /// The set-up triangle.
+        triangle: Triangle,
+        /// Whether vertices 1 and 2 traded places.
+        swapped: bool,
+    },
     /// Removed by back-face culling.
     Culled,
     /// Zero area after snapping, or it covers no pixel centre.
@@ -169,18 +173,10 @@ pub(crate) fn setup_triangle(
 
     let mut a = [0i64; 3];
     let mut b = [0i64; 3];
-    let mut bias = [0i64; 3];
     for k in 0..3 {
         let (from, to) = ((k + 1) % 3, (k + 2) % 3);
-        let dx = x[to] - x[from];
-        let dy = y[to] - y[from];
-        a[k] = -dy;
-        b[k] = dx;
-        // Top-left rule (SPEC §1, §3) for this winding on a y-down screen:
-        // a top edge is horizontal and runs to the right, a left edge runs up.
-        let top = dy == 0 && dx > 0;
-        let left = dy < 0;
-        bias[k] = if top || left { 0 } else { -1 };
+        a[k] = -(y[to] - y[from]);
+        b[k] = x[to] - x[from];
     }
 
     let inv_area = 1.0 / area as f64;
@@ -204,22 +200,27 @@ pub(crate) fn setup_triangle(
     let max_inv_w = v[0].inv_w.max(v[1].inv_w).max(v[2].inv_w);
     let inv_w = v.map(|p| p.inv_w / max_inv_w);
 
-    Setup::Ready(Triangle {
-        x,
-        y,
-        a,
-        b,
-        bias,
-        inv_area,
-        depth_origin,
-        depth_dx,
-        depth_dy,
-        inv_w,
-        px_min: px_min.map(|p| p as u32),
-        px_max: px_max.map(|p| p as u32),
-        primitive,
+    // In range by construction: clipping keeps |x|, |y| < 2^24 (clip.rs) and
+    // the box is clamped to the framebuffer.
+    let narrow = |v: i64| i32::try_from(v).expect("guard band keeps coordinates below 2^24");
+    let pixel = |v: i64| u16::try_from(v).expect("framebuffer sides are at most 8192");
+    Setup::Ready {
+        triangle: Triangle {
+            x: x.map(narrow),
+            y: y.map(narrow),
+            a: a.map(narrow),
+            b: b.map(narrow),
+            inv_area,
+            depth_origin,
+            depth_dx,
+            depth_dy,
+            inv_w: inv_w.map(|w| w as f32),
+            px_min: px_min.map(pixel),
+            px_max: px_max.map(pixel),
+            primitive,
+        },
         swapped,
-    })
+    }
 }
 
 /// The first pixel index whose centre lies at or after fixed coordinate `c`.
@@ -245,23 +246,84 @@ pub(crate) fn ceil_div(n: i64, d: i64) -> i64 {
 /// integer one: this runs three times per row of every triangle.
 ///
 /// Both operands convert to `f64` exactly and the quotient is correctly
-/// rounded, so its floor is off by at most one; the integer remainder
-/// tells which way, and the product `q·d` stays within a few `d` of `n`, so
-/// it cannot overflow.
+/// rounded; truncating it lands within two of the floor, and the integer
+/// remainder steps it the rest of the way. `q·d` stays within a few `d` of
+/// `n`, so it cannot overflow.
 #[inline]
 pub(crate) fn floor_div(n: i64, d: i64) -> i64 {
-    let q = (n as f64 / d as f64).floor() as i64;
-    let r = n - q * d;
-    if r < 0 {
-        q - 1
-    } else if r >= d {
-        q + 1
-    } else {
-        q
+    // `as` truncates in one instruction; `f64::floor` is a libm call on
+    // baseline x86-64.
+    let mut q = (n as f64 / d as f64) as i64;
+    let mut r = n - q * d;
+    while r < 0 {
+        q -= 1;
+        r += d;
     }
+    while r >= d {
+        q += 1;
+        r -= d;
+    }
+    q
+}
+
+/// `v` rounded to the nearest integer, halves upward, for |v| < 2^52
+/// (without a libm call, see [`floor_div`]).
+#[inline]
+fn round_to_i64(v: f64) -> i64 {
+    let shifted = v + 0.5;
+    let t = shifted as i64;
+    if (t as f64) > shifted { t - 1 } else { t }
 }
 
 impl Triangle {
+    /// Snapped x of vertex `k`, fixed point.
+    #[inline(always)]
+    fn x(&self, k: usize) -> i64 {
+        i64::from(self.x[k])
+    }
+
+    /// Snapped y of vertex `k`, fixed point.
+    #[inline(always)]
+    fn y(&self, k: usize) -> i64 {
+        i64::from(self.y[k])
+    }
+
+    /// ∂E_k/∂x per fixed-point unit.
+    #[inline(always)]
+    pub fn a(&self, k: usize) -> i64 {
+        i64::from(self.a[k])
+    }
+
+    /// ∂E_k/∂y per fixed-point unit.
+    #[inline(always)]
+    fn b(&self, k: usize) -> i64 {
+        i64::from(self.b[k])
+    }
+
+    /// The top-left rule (SPEC §1, §3) as a bias: 0 for a top or left edge,
+    /// −1 otherwise, so that `E_k + bias_k ≥ 0` means inside. With positive
+    /// area on the y-down screen, edge k runs along (b_k, −a_k): a top edge
+    /// is horizontal and runs right (a = 0, b > 0), a left edge runs up
+    /// (a > 0).
+    #[inline(always)]
+    fn bias(&self, k: usize) -> i64 {
+        let top = self.a[k] == 0 && self.b[k] > 0;
+        let left = self.a(k) > 0;
+        if top || left { 0 } else { -1 }
+    }
+
+    /// First covered column and row (inclusive bounding box corner).
+    #[inline(always)]
+    pub fn px_min(&self) -> [u32; 2] {
+        self.px_min.map(u32::from)
+    }
+
+    /// Last covered column and row (inclusive bounding box corner).
+    #[inline(always)]
+    pub fn px_max(&self) -> [u32; 2] {
+        self.px_max.map(u32::from)
+    }
+
     /// The pixel columns `[first, last]` of row `row` whose centres the
     /// triangle covers, intersected with `[x_lo, x_hi]`; `None` when empty.
     ///
@@ -276,10 +338,10 @@ impl Triangle {
         for k in 0..3 {
             let from = (k + 1) % 3;
             // Edge value (with bias) at the centre of pixel column 0.
-            let at_zero = self.a[k] * (SUBPIXEL_HALF - self.x[from])
-                + self.b[k] * (py - self.y[from])
-                + self.bias[k];
-            let step = self.a[k] * SUBPIXEL_ONE;
+            let at_zero = self.a(k) * (SUBPIXEL_HALF - self.x(from))
+                + self.b(k) * (py - self.y(from))
+                + self.bias(k);
+            let step = self.a(k) * SUBPIXEL_ONE;
             match step.signum() {
                 // at_zero + step·i ≥ 0  ⇔  i ≥ ⌈−at_zero / step⌉
                 1 => first = first.max(-floor_div(at_zero, step)),
@@ -304,7 +366,7 @@ impl Triangle {
         let py = i64::from(row) * SUBPIXEL_ONE + SUBPIXEL_HALF;
         std::array::from_fn(|k| {
             let from = (k + 1) % 3;
-            (self.a[k] * (px - self.x[from]) + self.b[k] * (py - self.y[from])) as f64
+            (self.a(k) * (px - self.x(from)) + self.b(k) * (py - self.y(from))) as f64
         })
     }
 
@@ -340,13 +402,30 @@ impl Triangle {
         let from = (k + 1) % 3;
         let px = i64::from(col) * SUBPIXEL_ONE + SUBPIXEL_HALF;
         let py = i64::from(row) * SUBPIXEL_ONE + SUBPIXEL_HALF;
-        self.a[k] * (px - self.x[from]) + self.b[k] * (py - self.y[from]) + self.bias[k]
+        self.a(k) * (px - self.x(from)) + self.b(k) * (py - self.y(from)) + self.bias(k)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rounding_sends_halves_up_and_matches_round_elsewhere() {
+        let cases = [
+            (0.0, 0),
+            (0.5, 1),
+            (-0.5, 0),
+            (1.49, 1),
+            (-1.5, -1),
+            (-1.51, -2),
+            (2.5, 3),
+            (1e9 + 0.25, 1_000_000_000),
+        ];
+        for (v, expected) in cases {
+            assert_eq!(round_to_i64(v), expected, "{v}");
+        }
+    }
 
     #[test]
     fn floor_div_matches_integer_division() {
