@@ -34,8 +34,11 @@
 //!   area/culling test, nothing is binned) and `near_clipped` (every other
 //!   triangle has one vertex at `z < 0`, in front of the near plane, and goes
 //!   through the clipper, which returns a quad, i.e. two pieces).
-//!   Throughput: submitted triangles. Note that clipping, setup and binning
-//!   run on the calling thread; only tile traversal runs on the pool.
+//!   `mesh_order` is the same number of tiny triangles as a real mesh would
+//!   submit them: a grid of 2×2-pixel cells in row order with shared
+//!   vertices, so consecutive triangles are neighbours on screen.
+//!   Throughput: submitted triangles. Clipping and setup run in parallel
+//!   chunks; binning runs on the calling thread.
 //! * `clear` — `Framebuffer::clear_color` and `clear_depth` of the 1280×720
 //!   framebuffer (single-threaded; the planes are padded to whole 64×64
 //!   tiles, 1280×768). Throughput: visible pixels.
@@ -235,6 +238,8 @@ enum Tiny {
     Culled,
     /// Every other triangle has one vertex in front of the near plane.
     NearClipped,
+    /// A grid mesh submitted in row order (screen-coherent, like a real mesh).
+    MeshOrder,
 }
 
 impl Tiny {
@@ -243,14 +248,45 @@ impl Tiny {
             Self::Visible => "visible",
             Self::Culled => "culled",
             Self::NearClipped => "near_clipped",
+            Self::MeshOrder => "mesh_order",
         }
     }
+}
+
+/// A grid of 2×2-pixel cells, two triangles each, [`TINY_TRIANGLES`] in all,
+/// in row order with shared vertices and counter-clockwise (front) winding.
+fn tiny_grid() -> Mesh<0> {
+    let cols = 500u32;
+    let rows = TINY_TRIANGLES as u32 / (2 * cols);
+    let mut mesh = Mesh {
+        vertices: Vec::new(),
+        triangles: Vec::with_capacity(TINY_TRIANGLES),
+    };
+    for j in 0..=rows {
+        for i in 0..=cols {
+            let (x, y) = (140.0 + 2.0 * i as f32 + 0.3, 110.0 + 2.0 * j as f32 + 0.3);
+            mesh.vertices.push(ClipVertex::new(screen(x, y, 0.5), []));
+        }
+    }
+    let id = |i: u32, j: u32| j * (cols + 1) + i;
+    for j in 0..rows {
+        for i in 0..cols {
+            // Counter-clockwise as seen on the y-down screen.
+            mesh.triangles.push([id(i, j), id(i, j + 1), id(i + 1, j)]);
+            mesh.triangles
+                .push([id(i + 1, j), id(i, j + 1), id(i + 1, j + 1)]);
+        }
+    }
+    mesh
 }
 
 /// [`TINY_TRIANGLES`] triangles of 1–2 pixels of area (two sides of length
 /// 1.5–2 px at 60°–120°), uniformly scattered over the screen at random
 /// depths, three vertices of their own each.
 fn tiny_scene(kind: Tiny) -> Mesh<0> {
+    if matches!(kind, Tiny::MeshOrder) {
+        return tiny_grid();
+    }
     // The same seed for every kind: the culled triangles are the visible ones
     // turned over, and the clipped ones the visible ones with a corner moved.
     let mut rng = Rng::new(0x7e57_1a7e);
@@ -430,7 +466,12 @@ fn setup_tiny(c: &mut Criterion) {
         .sample_size(20)
         .sampling_mode(SamplingMode::Auto);
     let shader = Flat(Vec4::ONE);
-    for kind in [Tiny::Visible, Tiny::Culled, Tiny::NearClipped] {
+    for kind in [
+        Tiny::Visible,
+        Tiny::Culled,
+        Tiny::NearClipped,
+        Tiny::MeshOrder,
+    ] {
         let mesh = tiny_scene(kind);
         group.draw(kind.name(), &mesh, &DrawState::default(), &shader, |s| {
             s.submitted

@@ -105,18 +105,21 @@ impl ClipVolume {
         }
     }
 
-    /// One bit per plane that `p` lies outside of.
+    /// One bit per plane that `p` lies outside of (bit `i` for plane `i` of
+    /// [`Self::distance`]). Straight-line code: this runs for every vertex
+    /// of every triangle.
     #[inline]
     pub fn outcode(&self, p: DVec4) -> u8 {
-        let mut code = 0;
-        for plane in 0..PLANE_COUNT {
-            // NaN is outside too: only a definite `d >= 0` is inside.
-            let inside = self.distance(plane, p) >= 0.0;
-            if !inside {
-                code |= 1 << plane;
-            }
-        }
-        code
+        // NaN is outside too: only a definite `d >= 0` is inside.
+        let outside = |d: f64| u8::from(d.partial_cmp(&0.0).is_none_or(|o| o.is_lt()));
+        let (gx, gy) = (self.guard_x * p.w, self.guard_y * p.w);
+        outside(p.w - W_MIN)
+            | outside(p.z) << 1
+            | outside(p.w - p.z) << 2
+            | outside(p.x + gx) << 3
+            | outside(gx - p.x) << 4
+            | outside(p.y + gy) << 5
+            | outside(gy - p.y) << 6
     }
 
     /// Clips the triangle `tri` against the planes in `planes` (a union of
@@ -259,6 +262,25 @@ mod tests {
                 assert!(volume.distance(plane, p.pos) >= -1e-9 * p.pos.abs().max_element());
             }
             assert!(p.pos.w >= W_MIN * 0.999);
+        }
+    }
+
+    #[test]
+    fn outcodes_agree_with_the_plane_distances() {
+        let volume = ClipVolume::new(64, 48);
+        let points = [
+            DVec4::new(0.0, 0.0, 0.5, 1.0),
+            DVec4::new(2000.0, -3.0, 0.5, 1.0),
+            DVec4::new(-2000.0, 5000.0, -0.1, 1.0),
+            DVec4::new(0.0, 0.0, 2.0, 1.0),
+            DVec4::new(1.0, 1.0, 0.0, 0.0),
+            DVec4::new(0.1, 0.1, 0.1, -1.0),
+        ];
+        for p in points {
+            let expected = (0..PLANE_COUNT).fold(0u8, |code, plane| {
+                code | (u8::from(volume.distance(plane, p) < 0.0) << plane)
+            });
+            assert_eq!(volume.outcode(p), expected, "{p}");
         }
     }
 
