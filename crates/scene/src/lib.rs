@@ -15,6 +15,7 @@ mod light;
 mod material;
 mod mesh;
 mod name;
+mod settings;
 mod shading;
 pub mod shapes;
 mod transform;
@@ -28,5 +29,6 @@ pub use light::{
 pub use material::{Material, MaterialParams};
 pub use mesh::{Aabb, Mesh, MeshData, MeshError};
 pub use name::Name;
+pub use settings::{Encoding, RenderSettings};
 pub use shading::{Shading, ShadowFlags};
 pub use transform::Transform;
