@@ -1,48 +1,185 @@
 //! Polygon triangulation (SPEC §2): fans for convex polygons, ear clipping for
 //! concave ones, and 3D faces triangulated in the plane of their Newell normal.
+//!
+//! # Pipeline
+//!
+//! 1. [`ring`]: reject non-finite input, merge repeated points, drop
+//!    zero-width spikes, scale by a power of two and mirror clockwise input,
+//!    giving a counter-clockwise working ring. All exact.
+//! 2. Classify every corner as convex, reflex or straight with an exact
+//!    orientation predicate ([`predicates`]). If every corner is strictly
+//!    convex and the boundary turns around once, fan from the first vertex.
+//! 3. Otherwise cut ears ([`ear_clip`]), finding the reflex vertices that
+//!    could lie inside an ear through a uniform grid ([`blocker_grid`]).
+//!    Each vertex is tested a bounded number of times and each test looks
+//!    only at the grid cells under the ear, so typical polygons take close
+//!    to linear time.
+//!
+//! # What the output guarantees
+//!
+//! * Triangles are index triples into the caller's points, each in the
+//!   polygon's winding: a clockwise polygon gives clockwise triangles, so
+//!   back-face culling of the triangles matches culling of the polygon.
+//! * No triangle is degenerate: every triangle has nonzero area of the
+//!   polygon's sign, decided exactly, not within a tolerance.
+//! * A simple polygon of n corners, after merging repeats, gives exactly
+//!   n − 2 triangles that tile it.
+//!
+//! # Collinear and repeated points
+//!
+//! * Repeated consecutive points (and a last point repeating the first) are
+//!   merged; the first of each run keeps its index.
+//! * A point in the middle of a straight run is **kept** as a corner of the
+//!   triangulation, never an ear tip of a zero-area triangle. So a polygon
+//!   with collinear runs still gives n − 2 triangles, all with area, and the
+//!   mesh has no T-junction at that point: a neighbouring face that shares
+//!   it shares the triangle edges ending there, which keeps the scanline
+//!   fill watertight (SPEC §3).
+//! * A zero-width spike (the boundary goes out along a line and comes back
+//!   along it) encloses nothing; its tip is dropped.
+//!
+//! # Self-intersecting and self-touching input
+//!
+//! Never a panic and never an endless loop, but no promise of a tiling
+//! either. The polygon's winding is the turn at its lowest-leftmost vertex
+//! (for a simple polygon exactly the sign of its area). When no ear is left
+//! before the end, a convex corner is cut anyway (of the next 64 convex
+//! corners, the one with the smallest triangle) and clipping goes on;
+//! triangles may then overlap or miss parts of the polygon. Parts that wind the other way cannot be covered by triangles of
+//! the polygon's winding and are left out, so such input may even give no
+//! triangles at all. Polygons that touch themselves only at a vertex (two
+//! lobes sharing a corner, a hole joined to the outside by a keyhole cut)
+//! are handled as simple ones.
+
+mod blocker_grid;
+mod ear_clip;
+mod error;
+mod plane;
+mod predicates;
+mod ring;
 
 use glam::{DVec2, Vec3};
 
-/// Why a polygon could not be triangulated.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum TriangulateError {
-    /// Fewer than three distinct points.
-    TooFewPoints {
-        /// How many distinct points the polygon has.
-        distinct: usize,
-    },
-    /// The polygon encloses no area (all points collinear).
-    ZeroArea,
-    /// A coordinate is NaN or infinite.
-    NonFinite {
-        /// Index of the first offending point.
-        index: usize,
-    },
-}
+pub use error::TriangulateError;
 
-impl std::fmt::Display for TriangulateError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::TooFewPoints { distinct } => {
-                write!(f, "polygon has {distinct} distinct points, needs at least 3")
-            }
-            Self::ZeroArea => write!(f, "polygon encloses no area"),
-            Self::NonFinite { index } => write!(f, "point {index} is not finite"),
-        }
-    }
-}
+use plane::NewellProjection;
+use ring::{Ring, Shape};
 
-impl std::error::Error for TriangulateError {}
-
-/// Triangulates a simple polygon in the plane; returns index triples into
-/// `points`, each with the polygon's winding.
+/// Triangulates a polygon in the plane (SPEC §2).
+///
+/// `points` is the boundary in order, clockwise or counter-clockwise; it may
+/// repeat its first point at the end, repeat points consecutively and contain
+/// collinear runs. Returns index triples into `points`, each wound like the
+/// polygon; a simple polygon of n distinct corners gives n − 2 triangles whose
+/// areas sum to its area. A strictly convex polygon is fanned from its first
+/// point; anything else is ear clipped.
+///
+/// * No triangle is degenerate, and every triangle's orientation is decided
+///   exactly (robust predicates), not within a tolerance.
+/// * Points in the middle of a straight run are kept as triangle corners (so
+///   the triangulation has no T-junction there, which keeps a mesh
+///   watertight); a polygon with collinear runs still gives n − 2
+///   triangles. Consecutive repeats are merged, keeping the first index of
+///   each run, and the tips of zero-width spikes are dropped.
+/// * Self-intersecting input never panics or hangs, but gives only some
+///   triangulation, not necessarily a tiling: the winding is taken at the
+///   lowest-leftmost vertex, and when no ear is left a convex corner is cut
+///   anyway. Parts that wind the other way are left out (possibly all of it,
+///   giving no triangles). Polygons touching themselves at a vertex (a
+///   keyhole cut to a hole) are tiled like simple ones.
+///
+/// # Errors
+///
+/// * [`TriangulateError::NonFinite`] if a coordinate is NaN or infinite;
+/// * [`TriangulateError::TooFewPoints`] if fewer than three distinct points
+///   remain after merging repeats;
+/// * [`TriangulateError::ZeroArea`] if the points are all collinear;
+/// * [`TriangulateError::TooManyPoints`] if there are more points than `u32`
+///   can index.
+///
+/// # Example
+///
+/// ```
+/// use glam::DVec2;
+/// use umbra_raster::triangulate_polygon_2d;
+///
+/// // An L-shape, clockwise.
+/// let l_shape = [
+///     DVec2::new(0.0, 0.0),
+///     DVec2::new(0.0, 2.0),
+///     DVec2::new(1.0, 2.0),
+///     DVec2::new(1.0, 1.0),
+///     DVec2::new(2.0, 1.0),
+///     DVec2::new(2.0, 0.0),
+/// ];
+/// let triangles = triangulate_polygon_2d(&l_shape)?;
+/// assert_eq!(triangles.len(), 4);
+/// # Ok::<(), umbra_raster::TriangulateError>(())
+/// ```
 pub fn triangulate_polygon_2d(points: &[DVec2]) -> Result<Vec<[u32; 3]>, TriangulateError> {
-    let _ = points;
-    Err(TriangulateError::ZeroArea)
+    check_count(points.len())?;
+    if let Some(index) = points.iter().position(|p| !p.is_finite()) {
+        return Err(TriangulateError::NonFinite { index });
+    }
+    let ring = Ring::new(points.len(), |i| points[i], None)?;
+    Ok(triangulate_ring(ring))
 }
 
-/// Triangulates a polygon in 3D in the plane of its Newell normal.
+/// Triangulates a polygon in 3D, such as an OBJ face with more than three
+/// corners, in the plane of its Newell normal (SPEC §2).
+///
+/// The face is projected along the axis where its Newell normal is largest
+/// and triangulated there as by [`triangulate_polygon_2d`]. Every output
+/// triangle's normal points the same way as the Newell normal, so the face
+/// keeps its front side. A non-planar face still gives a valid triangulation:
+/// one that tiles its projection (n − 2 triangles when that is simple).
+///
+/// # Errors
+///
+/// As for [`triangulate_polygon_2d`], plus [`TriangulateError::ZeroArea`] when
+/// the Newell normal is zero.
+///
+/// # Example
+///
+/// ```
+/// use glam::Vec3;
+/// use umbra_raster::triangulate_polygon_3d;
+///
+/// // A quad facing +x.
+/// let quad = [
+///     Vec3::new(1.0, 0.0, 0.0),
+///     Vec3::new(1.0, 1.0, 0.0),
+///     Vec3::new(1.0, 1.0, 1.0),
+///     Vec3::new(1.0, 0.0, 1.0),
+/// ];
+/// assert_eq!(triangulate_polygon_3d(&quad)?, vec![[0, 1, 2], [0, 2, 3]]);
+/// # Ok::<(), umbra_raster::TriangulateError>(())
+/// ```
 pub fn triangulate_polygon_3d(points: &[Vec3]) -> Result<Vec<[u32; 3]>, TriangulateError> {
-    let _ = points;
-    Err(TriangulateError::ZeroArea)
+    check_count(points.len())?;
+    let projection = NewellProjection::new(points)?;
+    let ring = Ring::new(
+        points.len(),
+        |i| projection.project(points[i]),
+        Some(projection.winding),
+    )?;
+    Ok(triangulate_ring(ring))
+}
+
+/// Indices are `u32`, so no more points than that can address.
+fn check_count(count: usize) -> Result<(), TriangulateError> {
+    if count > u32::MAX as usize {
+        return Err(TriangulateError::TooManyPoints { count });
+    }
+    Ok(())
+}
+
+/// Fans a strictly convex ring, ear clips anything else.
+fn triangulate_ring(mut ring: Ring) -> Vec<[u32; 3]> {
+    let mut triangles = Vec::with_capacity(ring.len - 2);
+    match ring.shape() {
+        Shape::StrictlyConvex => ring.fan(&mut triangles),
+        Shape::General => ear_clip::clip_ears(&mut ring, &mut triangles),
+    }
+    triangles
 }

@@ -1,0 +1,251 @@
+//! Ear clipping for concave polygons (SPEC §2).
+//!
+//! An ear is a convex corner `b` whose triangle `(a, b, c)` with its two
+//! neighbours contains no other vertex; cutting it off leaves a polygon with
+//! one corner fewer. Every simple polygon with more than three corners has
+//! an ear, so cutting n − 3 of them and keeping the last triangle gives n − 2
+//! triangles.
+//!
+//! Which vertices to test, and how often:
+//!
+//! * Only reflex vertices can block an ear (if any vertex lies in the
+//!   triangle, a reflex one does, see [`Corner::blocks_ears`]), and they are
+//!   found through [`BlockerGrid`], so one ear test looks only at nearby
+//!   blockers. Straight vertices need no index: the one way they can spoil
+//!   an ear (a collinear run along its whole diagonal) shows in the ring
+//!   next to the ear.
+//! * Cutting `b` changes only the triangles of its neighbours `a` and `c`; no
+//!   other vertex can gain or lose its ear. So every convex vertex is tested
+//!   once up front, and after each cut only the two neighbours are tested
+//!   again. That is O(n) ear tests in all, against earcut's walk around the
+//!   ring, which may retest the same failing vertices on every lap.
+//! * Candidates wait in a first-in, first-out queue. A vertex queued again
+//!   gets a new stamp and moves to the back, its older entry going stale. On
+//!   a convex stretch this cuts every other vertex per round, like a binary
+//!   reduction, instead of one long fan of ever-thinner triangles.
+//!
+//! All working memory (the ring, the grid, the queue) is allocated before the
+//! loop; the loop itself only pushes to the preallocated output.
+//!
+//! When no ear is left but more than three vertices are — which a simple
+//! polygon never produces, since every predicate is exact, but a
+//! self-intersecting or self-touching one can — the fallback cuts a convex
+//! corner regardless of what lies inside it (of the next few convex corners,
+//! the one with the smallest triangle), and clipping resumes. Each fallback
+//! cut removes a vertex, so the loop always ends. If no convex corner is left
+//! at all, what remains turns the other way (it has negative area for the
+//! polygon's winding) and is dropped: it cannot be covered by triangles of the
+//! polygon's winding.
+
+use glam::DVec2;
+
+use super::blocker_grid::BlockerGrid;
+use super::predicates::{ClosedTriangle, orient};
+use super::ring::{Corner, Ring};
+
+/// A queued ear candidate: current while `stamp` matches the vertex's stamp.
+#[derive(Clone, Copy)]
+struct Candidate {
+    vertex: u32,
+    stamp: u16,
+}
+
+/// First-in, first-out queue of ear candidates. Never reallocates: each
+/// vertex is queued once up front and only the two neighbours of a removed
+/// vertex are queued again, so it never holds more than three entries per
+/// vertex.
+struct CandidateQueue {
+    candidates: Vec<Candidate>,
+    head: usize,
+}
+
+impl CandidateQueue {
+    fn with_capacity(capacity: usize) -> Self {
+        Self {
+            candidates: Vec::with_capacity(capacity),
+            head: 0,
+        }
+    }
+
+    /// Queues `v` at the back, making any earlier entry for it stale.
+    fn push(&mut self, ring: &mut Ring, v: u32) {
+        let vertex = &mut ring.vertices[v as usize];
+        vertex.stamp = vertex.stamp.wrapping_add(1);
+        self.candidates.push(Candidate {
+            vertex: v,
+            stamp: vertex.stamp,
+        });
+    }
+
+    /// The next current candidate that is still a convex corner.
+    fn pop(&mut self, ring: &Ring) -> Option<u32> {
+        while let Some(&candidate) = self.candidates.get(self.head) {
+            self.head += 1;
+            let vertex = &ring.vertices[candidate.vertex as usize];
+            if vertex.stamp == candidate.stamp && vertex.corner == Corner::Convex {
+                return Some(candidate.vertex);
+            }
+        }
+        None
+    }
+}
+
+/// Triangulates `ring` (classified, counter-clockwise) by ear clipping,
+/// appending index triples into the caller's points to `triangles`.
+pub(crate) fn clip_ears(ring: &mut Ring, triangles: &mut Vec<[u32; 3]>) {
+    let mut grid = BlockerGrid::new(&mut ring.vertices);
+    let mut queue = CandidateQueue::with_capacity(3 * ring.len);
+    let mut v = ring.start;
+    loop {
+        if ring.vertices[v as usize].corner == Corner::Convex {
+            queue.push(ring, v);
+        }
+        v = ring.next(v);
+        if v == ring.start {
+            break;
+        }
+    }
+
+    // Where the fallback's search for a corner to force starts: where the
+    // last forced cut was, so repeated fallbacks sweep the ring instead of
+    // rescanning it.
+    let mut fallback_from = ring.start;
+    while ring.len > 3 {
+        let tip = match queue.pop(ring) {
+            Some(candidate) if is_ear(ring, &mut grid, candidate) => candidate,
+            Some(_) => continue,
+            None => match smallest_convex_corner_near(ring, fallback_from) {
+                Some(corner) => {
+                    fallback_from = ring.prev(corner);
+                    corner
+                }
+                None => return,
+            },
+        };
+        cut(ring, &mut grid, &mut queue, tip, triangles);
+    }
+
+    if ring.len == 3 {
+        let b = ring.start;
+        if ring.turn(b) > 0.0 {
+            let (a, c) = (ring.prev(b), ring.next(b));
+            triangles.push([a, b, c]);
+        }
+    }
+}
+
+/// Whether the convex corner `tip` is an ear: no reflex vertex lies in the
+/// closed triangle it forms with its neighbours `a` and `c`, and cutting it
+/// leaves no zero-width spike at `a` or `c`.
+///
+/// Points on the triangle's boundary block too: a vertex on the diagonal
+/// `a–c` would leave a zero-width sliver behind. A vertex at the same position
+/// as `a` or `c` (a polygon touching itself there, e.g. at a keyhole bridge)
+/// does not block: its own edges leave from that corner, and whatever they
+/// reach inside the triangle is tested in its own right.
+#[inline]
+fn is_ear(ring: &Ring, grid: &mut BlockerGrid, tip: u32) -> bool {
+    let vertices = &ring.vertices;
+    let here = &vertices[tip as usize];
+    let (a, c) = (here.prev, here.next);
+    let (before, after) = (&vertices[a as usize], &vertices[c as usize]);
+    let (pa, pb, pc) = (before.pos, here.pos, after.pos);
+    // A spike would be left when the vertex before `a` lies on the ray from
+    // `a` through `c` (or the one after `c` on the ray from `c` through `a`):
+    // the collinear run along the diagonal that no reflex vertex reveals.
+    if leaves_spike(vertices[before.prev as usize].pos, pa, pc)
+        || leaves_spike(vertices[after.next as usize].pos, pc, pa)
+    {
+        return false;
+    }
+    let triangle = ClosedTriangle::new(pa, pb, pc);
+    let blocked = grid.any_in_triangle([pa, pb, pc], |blocker| {
+        let p = blocker.pos;
+        // The neighbours themselves come first: a reflex neighbour sits on a
+        // corner of the triangle and is offered by every query.
+        blocker.vertex != a
+            && blocker.vertex != c
+            && p != pa
+            && p != pc
+            && triangle.contains(p)
+            && ring.vertices[blocker.vertex as usize].corner.blocks_ears()
+    });
+    !blocked
+}
+
+/// Whether `other` lies on the ray from `corner` through `toward`, so that
+/// `corner` would turn into a spike between them.
+#[inline]
+fn leaves_spike(other: DVec2, corner: DVec2, toward: DVec2) -> bool {
+    orient(other, corner, toward) == 0.0 && (other - corner).dot(toward - corner) > 0.0
+}
+
+/// Cuts off the ear at `tip`, emitting its triangle, and requeues the
+/// neighbours whose triangles changed.
+fn cut(
+    ring: &mut Ring,
+    grid: &mut BlockerGrid,
+    queue: &mut CandidateQueue,
+    tip: u32,
+    triangles: &mut Vec<[u32; 3]>,
+) {
+    let (a, c) = (ring.prev(tip), ring.next(tip));
+    triangles.push([a, tip, c]);
+    ring.unlink(tip);
+    // Vertices `settle` drops as degenerate keep their grid slots; the ear
+    // test skips them by their state. Rare, so not worth eager deletion.
+    let Some(settled) = ring.settle(a, c) else {
+        return;
+    };
+    for (neighbour, corner) in settled {
+        // Queue first, then store the corner: the stamp and the corner share
+        // a word, and reading the stamp right after a byte store into that
+        // word stalls store forwarding.
+        if corner == Corner::Convex {
+            queue.push(ring, neighbour);
+        }
+        let vertex = &mut ring.vertices[neighbour as usize];
+        if vertex.corner.blocks_ears() && !corner.blocks_ears() {
+            grid.remove(vertex.grid_slot);
+        }
+        // A neighbour that was convex and turns reflex (possible only for
+        // non-simple input) is not in the grid and will not block; that is
+        // part of "any triangulation" for such input.
+        vertex.corner = corner;
+    }
+}
+
+/// How many convex corners the fallback compares before forcing the one
+/// with the smallest triangle. Bounded, so that input that needs the
+/// fallback all the time (a random, heavily self-intersecting polygon) stays
+/// close to linear instead of rescanning the whole ring each time.
+const FALLBACK_CANDIDATES: usize = 64;
+
+/// Fallback when no ear is left: among the first [`FALLBACK_CANDIDATES`]
+/// convex corners from `from` on, the one with the smallest triangle (the
+/// cut that can do the least damage), or `None` when the ring has no convex
+/// corner at all.
+#[cold]
+fn smallest_convex_corner_near(ring: &Ring, from: u32) -> Option<u32> {
+    let start = if ring.vertices[from as usize].corner == Corner::Removed {
+        ring.start
+    } else {
+        from
+    };
+    let mut best: Option<(u32, f64)> = None;
+    let mut seen = 0;
+    let mut v = start;
+    loop {
+        if ring.vertices[v as usize].corner == Corner::Convex {
+            let area = ring.turn(v);
+            if best.is_none_or(|(_, best_area)| area < best_area) {
+                best = Some((v, area));
+            }
+            seen += 1;
+        }
+        v = ring.next(v);
+        if v == start || seen == FALLBACK_CANDIDATES {
+            return best.map(|(v, _)| v);
+        }
+    }
+}

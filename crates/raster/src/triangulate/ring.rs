@@ -1,0 +1,543 @@
+//! The working ring: the caller's points cleaned up into a counter-clockwise
+//! doubly linked ring that ear clipping cuts down (SPEC §2).
+//!
+//! Cleaning up means: consecutive repeats (and a last point repeating the
+//! first) are merged, zero-width spikes are removed, coordinates are scaled by
+//! a power of two, and a clockwise ring is mirrored so the rest of the code
+//! only ever sees counter-clockwise input. Mirroring and scaling by a power of
+//! two are exact, so every orientation the clipper computes has the same sign
+//! it has on the caller's points; the output refers to the caller's indices
+//! and so keeps the caller's winding.
+
+use glam::DVec2;
+
+use super::TriangulateError;
+use super::predicates::orient;
+
+/// Which way a polygon turns, seen with y up.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Winding {
+    /// Positive signed area.
+    CounterClockwise,
+    /// Negative signed area.
+    Clockwise,
+}
+
+impl Winding {
+    /// The winding a nonzero orientation value (or signed area) stands for.
+    pub(crate) fn of_sign(value: f64) -> Self {
+        if value > 0.0 {
+            Self::CounterClockwise
+        } else {
+            Self::Clockwise
+        }
+    }
+}
+
+/// What a ring vertex is at the moment, for the counter-clockwise ring.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Corner {
+    /// Interior angle below 180°: a candidate ear tip.
+    Convex,
+    /// Interior angle above 180°: may lie inside another vertex's ear.
+    Reflex,
+    /// Exactly 180°, inside a collinear run. Never an ear tip (its triangle
+    /// has no area), and it never needs to block one either; see
+    /// [`Corner::blocks_ears`].
+    Straight,
+    /// No longer in the ring: cut off as an ear tip, or dropped as a
+    /// zero-width spike.
+    Removed,
+}
+
+impl Corner {
+    /// Whether a vertex of this kind must be looked for inside candidate
+    /// ears. Only reflex corners: in a simple polygon, if the closed triangle
+    /// of a convex corner contains any other vertex, it contains a reflex one
+    /// (the contained vertex farthest from the diagonal turns away from it),
+    /// with one exception. A straight run lying along the whole diagonal, from
+    /// a neighbour of the ear, contains no reflex vertex; cutting that ear
+    /// would leave a zero-width spike, and the ear test rejects it by looking
+    /// at the ring around the ear instead.
+    pub(crate) fn blocks_ears(self) -> bool {
+        self == Self::Reflex
+    }
+}
+
+/// One vertex of the working ring; its index in [`Ring::vertices`] is its
+/// index in the caller's points. Kept to 32 bytes: ear clipping is bound by
+/// memory traffic over these.
+#[derive(Clone, Debug)]
+pub(crate) struct Vertex {
+    /// Position: scaled, and mirrored if the input was clockwise.
+    pub pos: DVec2,
+    /// Previous vertex in the ring.
+    pub prev: u32,
+    /// Next vertex in the ring.
+    pub next: u32,
+    /// The vertex's slot in the blocker grid, if it has one.
+    pub grid_slot: u32,
+    /// Bumped each time the vertex is queued as an ear candidate, so the
+    /// clipper can tell a current queue entry from a stale one. Wrapping
+    /// around is harmless: a stale entry taken for current only costs one
+    /// extra ear test.
+    pub stamp: u16,
+    /// What the vertex is now.
+    pub corner: Corner,
+}
+
+const _: () = assert!(std::mem::size_of::<Vertex>() == 32);
+
+/// Whether a classified ring can take the convex fast path.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Shape {
+    /// Every corner strictly convex and the boundary turns around once: a
+    /// fan from the first vertex triangulates it.
+    StrictlyConvex,
+    /// Anything else; ear clipping handles it.
+    General,
+}
+
+/// The counter-clockwise working ring.
+pub(crate) struct Ring {
+    /// One vertex per input point, in input order. Repeats and removed
+    /// vertices stay, marked [`Corner::Removed`] and unlinked, so a vertex's
+    /// index is always its input index.
+    pub vertices: Vec<Vertex>,
+    /// A vertex still in the ring, where walks start: the first surviving
+    /// input point.
+    pub start: u32,
+    /// How many vertices are still in the ring.
+    pub len: usize,
+}
+
+impl Ring {
+    /// Builds the ring from `count` finite points given by `point(i)`.
+    ///
+    /// `winding` is the winding to treat the polygon as having; `None` takes
+    /// it from the polygon itself (the turn at its lowest-leftmost vertex,
+    /// which for a simple polygon is the sign of its area, computed exactly).
+    pub(crate) fn new(
+        count: usize,
+        point: impl Fn(usize) -> DVec2,
+        winding: Option<Winding>,
+    ) -> Result<Self, TriangulateError> {
+        // Link the points into a ring, skipping consecutive repeats. Point 0
+        // is always kept, so the ring starts there.
+        let mut vertices: Vec<Vertex> = Vec::with_capacity(count);
+        let mut max_abs = 0.0f64;
+        let mut len = 0usize;
+        let mut last_kept = 0usize;
+        for i in 0..count {
+            let pos = point(i);
+            let repeat = i > 0 && vertices[last_kept].pos == pos;
+            vertices.push(Vertex {
+                pos,
+                prev: last_kept as u32,
+                next: 0,
+                grid_slot: u32::MAX,
+                stamp: 0,
+                corner: if repeat {
+                    Corner::Removed
+                } else {
+                    Corner::Convex
+                },
+            });
+            if repeat {
+                continue;
+            }
+            vertices[last_kept].next = i as u32;
+            last_kept = i;
+            len += 1;
+            // Plain comparisons: the points are finite, so no NaN handling.
+            let largest = if pos.x.abs() > pos.y.abs() {
+                pos.x.abs()
+            } else {
+                pos.y.abs()
+            };
+            if largest > max_abs {
+                max_abs = largest;
+            }
+        }
+        // After merging consecutive repeats, at most one trailing point can
+        // repeat the first.
+        if len > 1 && vertices[last_kept].pos == vertices[0].pos {
+            vertices[last_kept].corner = Corner::Removed;
+            last_kept = vertices[last_kept].prev as usize;
+            len -= 1;
+        }
+        if len < 3 {
+            return Err(TriangulateError::TooFewPoints { distinct: len });
+        }
+        vertices[last_kept].next = 0;
+        vertices[0].prev = last_kept as u32;
+        let scale = power_of_two_below_inverse(max_abs);
+        for vertex in &mut vertices {
+            vertex.pos *= scale;
+        }
+
+        let mut ring = Ring {
+            vertices,
+            start: 0,
+            len,
+        };
+        if !ring.remove_all_degenerate() {
+            return Err(TriangulateError::ZeroArea);
+        }
+
+        let winding = winding.unwrap_or_else(|| ring.winding_at_extreme_vertex());
+        if winding == Winding::Clockwise {
+            // Mirroring negates every orientation exactly, so convex and
+            // reflex trade places and nothing needs recomputing.
+            for vertex in &mut ring.vertices {
+                vertex.pos.y = -vertex.pos.y;
+                vertex.corner = match vertex.corner {
+                    Corner::Convex => Corner::Reflex,
+                    Corner::Reflex => Corner::Convex,
+                    other => other,
+                };
+            }
+        }
+        Ok(ring)
+    }
+
+    /// Position of vertex `v`.
+    #[inline]
+    pub(crate) fn pos(&self, v: u32) -> DVec2 {
+        self.vertices[v as usize].pos
+    }
+
+    /// Previous vertex of `v`.
+    #[inline]
+    pub(crate) fn prev(&self, v: u32) -> u32 {
+        self.vertices[v as usize].prev
+    }
+
+    /// Next vertex of `v`.
+    #[inline]
+    pub(crate) fn next(&self, v: u32) -> u32 {
+        self.vertices[v as usize].next
+    }
+
+    /// Twice the signed area of the triangle `v` forms with its neighbours:
+    /// positive at a convex corner, negative at a reflex one.
+    #[inline]
+    pub(crate) fn turn(&self, v: u32) -> f64 {
+        orient(self.pos(self.prev(v)), self.pos(v), self.pos(self.next(v)))
+    }
+
+    /// Says whether the fan fast path applies, from the corners that
+    /// [`Ring::new`] classified.
+    ///
+    /// Cheap, O(n): all corners strictly convex is not enough on its own (a
+    /// pentagram turns left at every corner), so the boundary must also turn
+    /// around exactly once. With every turn to the left, the edge direction
+    /// rotates monotonically, and the sign of its x component changes exactly
+    /// twice per full turn.
+    pub(crate) fn shape(&self) -> Shape {
+        let mut dx_sign_changes = 0;
+        let mut last_dx_sign = 0.0f64;
+        let mut first_dx_sign = 0.0f64;
+        let mut v = self.start;
+        loop {
+            let vertex = &self.vertices[v as usize];
+            if vertex.corner != Corner::Convex {
+                return Shape::General;
+            }
+            let dx = self.pos(vertex.next).x - vertex.pos.x;
+            if dx != 0.0 {
+                let sign = dx.signum();
+                if last_dx_sign != 0.0 && sign != last_dx_sign {
+                    dx_sign_changes += 1;
+                }
+                if first_dx_sign == 0.0 {
+                    first_dx_sign = sign;
+                }
+                last_dx_sign = sign;
+            }
+            v = vertex.next;
+            if v == self.start {
+                break;
+            }
+        }
+        // Close the cycle: the last edge direction against the first.
+        if last_dx_sign != first_dx_sign {
+            dx_sign_changes += 1;
+        }
+        if dx_sign_changes == 2 {
+            Shape::StrictlyConvex
+        } else {
+            Shape::General
+        }
+    }
+
+    /// Fans the ring from [`Ring::start`], the first distinct input point
+    /// (SPEC §2: convex polygons fan from the first vertex). Only valid for
+    /// [`Shape::StrictlyConvex`]; every triangle keeps the ring's winding.
+    pub(crate) fn fan(&self, triangles: &mut Vec<[u32; 3]>) {
+        let apex = self.start;
+        let mut v = self.next(apex);
+        while self.next(v) != apex {
+            let w = self.next(v);
+            triangles.push([apex, v, w]);
+            v = w;
+        }
+    }
+
+    /// Takes `v` out of the ring and returns its former neighbours.
+    #[inline]
+    pub(crate) fn unlink(&mut self, v: u32) -> (u32, u32) {
+        let (prev, next) = (self.prev(v), self.next(v));
+        self.vertices[prev as usize].next = next;
+        self.vertices[next as usize].prev = prev;
+        self.vertices[v as usize].corner = Corner::Removed;
+        self.len -= 1;
+        if self.start == v {
+            self.start = next;
+        }
+        (prev, next)
+    }
+
+    /// What `v` is, or `None` when it contributes nothing but trouble: it
+    /// repeats its predecessor (so, as in the input, the first of a run
+    /// survives), or it is the tip of a zero-width spike (its neighbours lie
+    /// on the same ray from it). Straight corners inside a collinear run are
+    /// kept.
+    #[inline]
+    fn examine(&self, v: u32) -> Option<Corner> {
+        let vertex = &self.vertices[v as usize];
+        let (prev, here, next) = (self.pos(vertex.prev), vertex.pos, self.pos(vertex.next));
+        let turn = orient(prev, here, next);
+        if turn != 0.0 {
+            // The common case; a repeated point would have made the turn zero.
+            return Some(corner_of_turn(turn));
+        }
+        if here == prev {
+            return None;
+        }
+        if here == next {
+            // The successor is the repeat that goes.
+            return Some(Corner::Straight);
+        }
+        // For collinear points the two products of the dot product have the
+        // same sign, so its rounded value has the exact sign.
+        if (prev - here).dot(next - here) >= 0.0 {
+            None
+        } else {
+            Some(Corner::Straight)
+        }
+    }
+
+    /// After a removal made `left` and `right` neighbours, removes whichever
+    /// of them (and then their new neighbours) became degenerate. Returns the
+    /// final pair of neighbours with what each now is (not yet recorded in
+    /// [`Vertex::corner`], so the caller can compare), or `None` when fewer
+    /// than three vertices remain. Removing degenerate vertices never changes
+    /// the enclosed area.
+    #[inline]
+    pub(crate) fn settle(&mut self, mut left: u32, mut right: u32) -> Option<[(u32, Corner); 2]> {
+        loop {
+            if self.len < 3 {
+                return None;
+            }
+            let Some(left_corner) = self.examine(left) else {
+                left = self.unlink(left).0;
+                continue;
+            };
+            let Some(right_corner) = self.examine(right) else {
+                right = self.unlink(right).1;
+                continue;
+            };
+            return Some([(left, left_corner), (right, right_corner)]);
+        }
+    }
+
+    /// Removes every degenerate vertex and classifies the rest; `false` when
+    /// the ring collapses below three vertices, i.e. the polygon has no area.
+    /// One pass suffices: a vertex found fine can only go bad when a
+    /// neighbour is removed, and `settle` rechecks those.
+    fn remove_all_degenerate(&mut self) -> bool {
+        for v in 0..self.vertices.len() as u32 {
+            if self.vertices[v as usize].corner == Corner::Removed {
+                continue;
+            }
+            if let Some(corner) = self.examine(v) {
+                self.vertices[v as usize].corner = corner;
+                continue;
+            }
+            let (left, right) = self.unlink(v);
+            let Some(settled) = self.settle(left, right) else {
+                return false;
+            };
+            for (neighbour, corner) in settled {
+                self.vertices[neighbour as usize].corner = corner;
+            }
+        }
+        self.len >= 3
+    }
+
+    /// The winding of the ring, read off at its lowest-leftmost vertex. That
+    /// vertex lies on the convex hull, so it is a convex corner of a simple
+    /// polygon, and once spikes are gone its turn cannot be zero.
+    fn winding_at_extreme_vertex(&self) -> Winding {
+        let mut extreme = self.start;
+        let mut v = self.next(self.start);
+        while v != self.start {
+            let (p, e) = (self.pos(v), self.pos(extreme));
+            if p.y < e.y || (p.y == e.y && p.x < e.x) {
+                extreme = v;
+            }
+            v = self.next(v);
+        }
+        Winding::of_sign(self.turn(extreme))
+    }
+}
+
+/// The corner a turn (twice the signed area at a vertex) stands for.
+#[inline]
+fn corner_of_turn(turn: f64) -> Corner {
+    if turn > 0.0 {
+        Corner::Convex
+    } else if turn < 0.0 {
+        Corner::Reflex
+    } else {
+        Corner::Straight
+    }
+}
+
+/// A power of two that brings `max_abs` into [1, 2) (below 4 at the very top
+/// of the exponent range). Multiplying by it is exact, and with every
+/// coordinate that small no orientation product can overflow.
+fn power_of_two_below_inverse(max_abs: f64) -> f64 {
+    let biased_exponent = ((max_abs.to_bits() >> 52) & 0x7ff) as i32;
+    let exponent = (biased_exponent - 1023).max(-1022);
+    let inverse_exponent = (-exponent).clamp(-1022, 1023);
+    f64::from_bits(((inverse_exponent + 1023) as u64) << 52)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ring_of(points: &[(f64, f64)]) -> Result<Ring, TriangulateError> {
+        Ring::new(points.len(), |i| DVec2::new(points[i].0, points[i].1), None)
+    }
+
+    /// The caller's indices of the ring, walking from the start.
+    fn walk(ring: &Ring) -> Vec<u32> {
+        let mut indices = vec![];
+        let mut v = ring.start;
+        loop {
+            indices.push(v);
+            v = ring.next(v);
+            if v == ring.start {
+                return indices;
+            }
+        }
+    }
+
+    /// A polygon as coordinate pairs.
+    type Coords<'a> = &'a [(f64, f64)];
+
+    #[test]
+    fn cleanup_table() {
+        // (input, expected surviving input indices in ring order)
+        let square = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)];
+        let cases: &[(Coords, &[u32])] = &[
+            (&square, &[0, 1, 2, 3]),
+            // closing repeat
+            (
+                &[(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0), (0.0, 0.0)],
+                &[0, 1, 2, 3],
+            ),
+            // consecutive repeats keep the first of each run
+            (
+                &[
+                    (0.0, 0.0),
+                    (0.0, 0.0),
+                    (1.0, 0.0),
+                    (1.0, 1.0),
+                    (1.0, 1.0),
+                    (0.0, 1.0),
+                ],
+                &[0, 2, 3, 5],
+            ),
+            // a collinear point on an edge is kept
+            (
+                &[(0.0, 0.0), (0.5, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)],
+                &[0, 1, 2, 3, 4],
+            ),
+            // a zero-width spike sticking out of an edge is removed
+            (
+                &[
+                    (0.0, 0.0),
+                    (1.0, 0.0),
+                    (2.0, 0.0),
+                    (1.0, 0.0),
+                    (1.0, 1.0),
+                    (0.0, 1.0),
+                ],
+                &[0, 1, 4, 5],
+            ),
+        ];
+        for (input, expected) in cases {
+            let ring = ring_of(input).expect("valid polygon");
+            assert_eq!(walk(&ring), *expected, "{input:?}");
+        }
+    }
+
+    #[test]
+    fn degenerate_inputs_are_rejected() {
+        let cases: &[(Coords, TriangulateError)] = &[
+            (&[], TriangulateError::TooFewPoints { distinct: 0 }),
+            (
+                &[(1.0, 1.0); 5],
+                TriangulateError::TooFewPoints { distinct: 1 },
+            ),
+            (
+                &[(0.0, 0.0), (1.0, 0.0), (0.0, 0.0)],
+                TriangulateError::TooFewPoints { distinct: 2 },
+            ),
+            (
+                &[(0.0, 0.0), (1.0, 1.0), (3.0, 3.0)],
+                TriangulateError::ZeroArea,
+            ),
+            (
+                &[(0.0, 0.0), (1.0, 0.0), (0.0, 0.0), (1.0, 0.0)],
+                TriangulateError::ZeroArea,
+            ),
+        ];
+        for (input, expected) in cases {
+            assert_eq!(ring_of(input).err(), Some(expected.clone()), "{input:?}");
+        }
+    }
+
+    #[test]
+    fn clockwise_rings_are_mirrored_to_counter_clockwise() {
+        let clockwise = [(0.0, 0.0), (0.0, 1.0), (1.0, 1.0), (1.0, 0.0)];
+        let ring = ring_of(&clockwise).expect("valid polygon");
+        assert_eq!(ring.shape(), Shape::StrictlyConvex);
+        assert!((0..4).all(|v| ring.turn(v) > 0.0));
+    }
+
+    #[test]
+    fn a_pentagram_is_not_convex() {
+        let pentagram: Vec<(f64, f64)> = (0..5)
+            .map(|k| {
+                let angle = std::f64::consts::TAU * (2 * k) as f64 / 5.0;
+                (angle.cos(), angle.sin())
+            })
+            .collect();
+        let ring = ring_of(&pentagram).expect("valid polygon");
+        assert_eq!(ring.shape(), Shape::General);
+    }
+
+    #[test]
+    fn scale_is_an_exact_power_of_two() {
+        for max_abs in [0.0, 5e-324, 1e-300, 0.75, 1.0, 3.0, 1e300, f64::MAX] {
+            let scale = power_of_two_below_inverse(max_abs);
+            assert_eq!(scale.to_bits() & ((1 << 52) - 1), 0, "{max_abs}");
+            assert!(max_abs * scale < 4.0, "{max_abs}");
+        }
+    }
+}
