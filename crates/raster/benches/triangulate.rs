@@ -1,8 +1,10 @@
 //! Triangulation benchmark (SPEC §2): ours against the `earcut` crate.
 //!
-//! earcut gets its best case: one reused `Earcut` instance and output
+//! `earcut` gets its best case: one reused `Earcut` instance and output
 //! buffer, and input already in its `[f64; 2]` layout. Ours allocates its
-//! working memory and output on every call, as the public API does.
+//! working memory and output on every call, as the public API does;
+//! `earcut fresh` does the same for earcut (a new instance and output per
+//! call), the like-for-like comparison.
 //!
 //! Run: `cargo bench -p umbra-raster --bench triangulate`.
 
@@ -98,6 +100,13 @@ fn bench_triangulation(c: &mut Criterion) {
             b.iter(|| {
                 earcut.earcut_slice(black_box(&flat), &[], &mut indices);
                 indices.len()
+            })
+        });
+        group.bench_function("earcut fresh", |b| {
+            b.iter(|| {
+                let mut indices: Vec<u32> = Vec::new();
+                earcut::Earcut::new().earcut_slice(black_box(&flat), &[], &mut indices);
+                indices
             })
         });
         group.finish();

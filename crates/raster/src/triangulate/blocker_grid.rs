@@ -7,17 +7,17 @@
 //!
 //! * Cells are stored row-major in one flat array (a counting sort), so the
 //!   cells of one row that a triangle covers are one contiguous slice.
-//! * Each row's slice is cut to the triangle's own extent within that row,
-//!   not its bounding box: the ears of a random star polygon are long thin
-//!   slivers in every direction, whose bounding boxes are mostly empty space
-//!   full of other blockers.
+//! * For an ear taller than a few rows, each row's slice is cut to the
+//!   triangle's own extent within that row, not its bounding box: the ears
+//!   of a random star polygon are long thin slivers in every direction, whose
+//!   bounding boxes are mostly empty space full of other blockers.
 //! * A vertex that stops blocking (it turned convex or straight) is deleted
 //!   at once, by a skip pointer over its slot. Without that, a fan of long
 //!   thin ears along a run of former blockers rescans every dead one, which
 //!   is quadratic.
 //!
-//! The grid never needs an insertion: while ears are cut, a corner's angle
-//! only shrinks, so no corner turns reflex.
+//! The grid never needs an insertion: while ears are cut from a simple
+//! polygon, a corner's angle only shrinks, so no corner turns reflex.
 
 use glam::DVec2;
 
@@ -73,15 +73,15 @@ pub(crate) struct BlockerGrid {
 
 impl BlockerGrid {
     /// Indexes every vertex whose corner can block an ear, recording each
-    /// one's slot in [`Vertex::grid_slot`].
-    pub(crate) fn new(vertices: &mut [Vertex]) -> Self {
+    /// one's slot in [`Vertex::grid_slot`] (the others keep theirs, which
+    /// must be [`NO_SLOT`]). `coordinate_bound` bounds every coordinate's
+    /// magnitude.
+    pub(crate) fn new(vertices: &mut [Vertex], coordinate_bound: f64) -> Self {
         let mut count = 0usize;
         let mut min = DVec2::splat(f64::INFINITY);
         let mut max = DVec2::splat(f64::NEG_INFINITY);
-        let mut coordinate_bound = 0.0f64;
         for vertex in vertices.iter() {
             let pos = vertex.pos;
-            coordinate_bound = max3(coordinate_bound, pos.x.abs(), pos.y.abs());
             if vertex.corner.blocks_ears() {
                 count += 1;
                 min = DVec2::new(min2(min.x, pos.x), min2(min.y, pos.y));
@@ -143,7 +143,6 @@ impl BlockerGrid {
         grid.blockers.resize(count, placeholder);
         for (index, vertex) in vertices.iter_mut().enumerate() {
             if !vertex.corner.blocks_ears() {
-                vertex.grid_slot = NO_SLOT;
                 continue;
             }
             let cell = grid.cell_index(vertex.pos);
@@ -480,7 +479,7 @@ mod tests {
             ],
         ];
         for vertices in &mut layouts {
-            let mut grid = BlockerGrid::new(vertices);
+            let mut grid = BlockerGrid::new(vertices, 100.0);
             for round in 0..2 {
                 for triangle in triangles {
                     let mut offered = vec![];

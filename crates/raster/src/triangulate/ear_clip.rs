@@ -37,11 +37,9 @@
 //! polygon's winding) and is dropped: it cannot be covered by triangles of the
 //! polygon's winding.
 
-use glam::DVec2;
-
 use super::blocker_grid::BlockerGrid;
 use super::predicates::{ClosedTriangle, orient};
-use super::ring::{Corner, Ring};
+use super::ring::{Corner, Ring, corner_of_turn};
 
 /// A queued ear candidate: current while `stamp` matches the vertex's stamp.
 #[derive(Clone, Copy)]
@@ -93,16 +91,13 @@ impl CandidateQueue {
 /// Triangulates `ring` (classified, counter-clockwise) by ear clipping,
 /// appending index triples into the caller's points to `triangles`.
 pub(crate) fn clip_ears(ring: &mut Ring, triangles: &mut Vec<[u32; 3]>) {
-    let mut grid = BlockerGrid::new(&mut ring.vertices);
+    let mut grid = BlockerGrid::new(&mut ring.vertices, ring.coordinate_bound);
     let mut queue = CandidateQueue::with_capacity(3 * ring.len);
-    let mut v = ring.start;
-    loop {
+    // The ring runs in index order, so this queues the convex corners in
+    // ring order.
+    for v in 0..ring.vertices.len() as u32 {
         if ring.vertices[v as usize].corner == Corner::Convex {
             queue.push(ring, v);
-        }
-        v = ring.next(v);
-        if v == ring.start {
-            break;
         }
     }
 
@@ -111,18 +106,20 @@ pub(crate) fn clip_ears(ring: &mut Ring, triangles: &mut Vec<[u32; 3]>) {
     // rescanning it.
     let mut fallback_from = ring.start;
     while ring.len > 3 {
-        let tip = match queue.pop(ring) {
-            Some(candidate) if is_ear(ring, &mut grid, candidate) => candidate,
-            Some(_) => continue,
+        let (tip, turns_after) = match queue.pop(ring) {
+            Some(candidate) => match ear_turns(ring, &mut grid, candidate) {
+                Some(turns) => (candidate, Some(turns)),
+                None => continue,
+            },
             None => match smallest_convex_corner_near(ring, fallback_from) {
                 Some(corner) => {
                     fallback_from = ring.prev(corner);
-                    corner
+                    (corner, None)
                 }
                 None => return,
             },
         };
-        cut(ring, &mut grid, &mut queue, tip, triangles);
+        cut(ring, &mut grid, &mut queue, tip, turns_after, triangles);
     }
 
     if ring.len == 3 {
@@ -136,7 +133,9 @@ pub(crate) fn clip_ears(ring: &mut Ring, triangles: &mut Vec<[u32; 3]>) {
 
 /// Whether the convex corner `tip` is an ear: no reflex vertex lies in the
 /// closed triangle it forms with its neighbours `a` and `c`, and cutting it
-/// leaves no zero-width spike at `a` or `c`.
+/// leaves no zero-width spike at `a` or `c`. If so, returns the turns `a` and
+/// `c` will have after the cut (the spike test needs them, and so does the
+/// cut).
 ///
 /// Points on the triangle's boundary block too: a vertex on the diagonal
 /// `a–c` would leave a zero-width sliver behind. A vertex at the same position
@@ -144,7 +143,7 @@ pub(crate) fn clip_ears(ring: &mut Ring, triangles: &mut Vec<[u32; 3]>) {
 /// does not block: its own edges leave from that corner, and whatever they
 /// reach inside the triangle is tested in its own right.
 #[inline]
-fn is_ear(ring: &Ring, grid: &mut BlockerGrid, tip: u32) -> bool {
+fn ear_turns(ring: &Ring, grid: &mut BlockerGrid, tip: u32) -> Option<[f64; 2]> {
     let vertices = &ring.vertices;
     let here = &vertices[tip as usize];
     let (a, c) = (here.prev, here.next);
@@ -153,12 +152,20 @@ fn is_ear(ring: &Ring, grid: &mut BlockerGrid, tip: u32) -> bool {
     // A spike would be left when the vertex before `a` lies on the ray from
     // `a` through `c` (or the one after `c` on the ray from `c` through `a`):
     // the collinear run along the diagonal that no reflex vertex reveals.
-    if leaves_spike(vertices[before.prev as usize].pos, pa, pc)
-        || leaves_spike(vertices[after.next as usize].pos, pc, pa)
+    let (before_a, after_c) = (
+        vertices[before.prev as usize].pos,
+        vertices[after.next as usize].pos,
+    );
+    let turn_a = orient(before_a, pa, pc);
+    let turn_c = orient(pa, pc, after_c);
+    if (turn_a == 0.0 && (before_a - pa).dot(pc - pa) > 0.0)
+        || (turn_c == 0.0 && (after_c - pc).dot(pa - pc) > 0.0)
     {
-        return false;
+        return None;
     }
-    let triangle = ClosedTriangle::new(pa, pb, pc);
+    // Set up on the first candidate that needs it: most queries offer none
+    // but the reflex neighbours.
+    let mut triangle: Option<ClosedTriangle> = None;
     let blocked = grid.any_in_triangle([pa, pb, pc], |blocker| {
         let p = blocker.pos;
         // The neighbours themselves come first: a reflex neighbour sits on a
@@ -167,35 +174,43 @@ fn is_ear(ring: &Ring, grid: &mut BlockerGrid, tip: u32) -> bool {
             && blocker.vertex != c
             && p != pa
             && p != pc
-            && triangle.contains(p)
+            && triangle
+                .get_or_insert_with(|| ClosedTriangle::new(pa, pb, pc))
+                .contains(p)
             && ring.vertices[blocker.vertex as usize].corner.blocks_ears()
     });
-    !blocked
-}
-
-/// Whether `other` lies on the ray from `corner` through `toward`, so that
-/// `corner` would turn into a spike between them.
-#[inline]
-fn leaves_spike(other: DVec2, corner: DVec2, toward: DVec2) -> bool {
-    orient(other, corner, toward) == 0.0 && (other - corner).dot(toward - corner) > 0.0
+    if blocked {
+        None
+    } else {
+        Some([turn_a, turn_c])
+    }
 }
 
 /// Cuts off the ear at `tip`, emitting its triangle, and requeues the
-/// neighbours whose triangles changed.
+/// neighbours whose triangles changed. `turns_after` are the neighbours'
+/// turns after the cut, when [`ear_turns`] already computed them.
 fn cut(
     ring: &mut Ring,
     grid: &mut BlockerGrid,
     queue: &mut CandidateQueue,
     tip: u32,
+    turns_after: Option<[f64; 2]>,
     triangles: &mut Vec<[u32; 3]>,
 ) {
-    let (a, c) = (ring.prev(tip), ring.next(tip));
+    let (a, c) = ring.unlink(tip);
     triangles.push([a, tip, c]);
-    ring.unlink(tip);
-    // Vertices `settle` drops as degenerate keep their grid slots; the ear
-    // test skips them by their state. Rare, so not worth eager deletion.
-    let Some(settled) = ring.settle(a, c) else {
-        return;
+    let settled = match turns_after {
+        // A nonzero turn cannot be a repeat or a spike: no settling needed.
+        Some([turn_a, turn_c]) if turn_a != 0.0 && turn_c != 0.0 => {
+            [(a, corner_of_turn(turn_a)), (c, corner_of_turn(turn_c))]
+        }
+        // Vertices `settle` drops as degenerate keep their grid slots; the
+        // ear test skips them by their state. Rare, so not worth eager
+        // deletion.
+        _ => match ring.settle(a, c) {
+            Some(settled) => settled,
+            None => return,
+        },
     };
     for (neighbour, corner) in settled {
         // Queue first, then store the corner: the stamp and the corner share
@@ -247,5 +262,76 @@ fn smallest_convex_corner_near(ring: &Ring, from: u32) -> Option<u32> {
         if v == start || seen == FALLBACK_CANDIDATES {
             return best.map(|(v, _)| v);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::DVec2;
+
+    use super::*;
+    use crate::triangulate::ring::Shape;
+
+    fn clip(points: &[(f64, f64)]) -> Vec<[u32; 3]> {
+        let mut ring = Ring::new(points.len(), |i| DVec2::new(points[i].0, points[i].1), None)
+            .expect("valid polygon");
+        assert_eq!(ring.shape(), Shape::General);
+        let mut triangles = vec![];
+        clip_ears(&mut ring, &mut triangles);
+        triangles
+    }
+
+    /// A triangle with collinear points along one side: the only cut that
+    /// keeps them as corners is a fan from the opposite tip; cutting a tip
+    /// whose diagonal is that side would leave a spike, and is refused.
+    #[test]
+    fn collinear_side_is_fanned_not_spiked() {
+        let triangles = clip(&[
+            (0.0, 0.0),
+            (1.0, 0.0),
+            (2.0, 0.0),
+            (3.0, 0.0),
+            (4.0, 0.0),
+            (2.0, 3.0),
+        ]);
+        assert_eq!(triangles.len(), 4);
+        assert!(triangles.iter().all(|t| t.contains(&5)), "{triangles:?}");
+    }
+
+    /// A convex stretch is cut every other vertex per round, not as one fan
+    /// from a single corner: no vertex ends up in most of the triangles.
+    #[test]
+    fn convex_stretches_are_not_fanned() {
+        let mut points: Vec<(f64, f64)> = (0..64)
+            .map(|k| {
+                let angle = std::f64::consts::PI * k as f64 / 63.0;
+                (angle.cos(), angle.sin())
+            })
+            .collect();
+        // One reflex notch keeps the polygon off the convex fast path.
+        points.push((0.0, 0.5));
+        let triangles = clip(&points);
+        assert_eq!(triangles.len(), points.len() - 2);
+        let most_shared = (0..points.len() as u32)
+            .map(|v| triangles.iter().filter(|t| t.contains(&v)).count())
+            .max()
+            .expect("vertices");
+        assert!(most_shared < 16, "a vertex is in {most_shared} triangles");
+    }
+
+    /// With no ear left (a self-intersecting ring), the fallback still cuts
+    /// until three vertices remain, or stops when nothing convex is left.
+    #[test]
+    fn fallback_terminates_on_self_intersecting_rings() {
+        let figure_eight = [
+            (0.0, 0.0),
+            (2.0, 2.0),
+            (4.0, 0.0),
+            (4.0, 2.0),
+            (2.0, 0.0),
+            (0.0, 2.0),
+        ];
+        let triangles = clip(&figure_eight);
+        assert!(triangles.len() <= figure_eight.len() - 2);
     }
 }

@@ -118,9 +118,6 @@ use ring::{Ring, Shape};
 /// ```
 pub fn triangulate_polygon_2d(points: &[DVec2]) -> Result<Vec<[u32; 3]>, TriangulateError> {
     check_count(points.len())?;
-    if let Some(index) = points.iter().position(|p| !p.is_finite()) {
-        return Err(TriangulateError::NonFinite { index });
-    }
     let ring = Ring::new(points.len(), |i| points[i], None)?;
     Ok(triangulate_ring(ring))
 }

@@ -9,10 +9,10 @@
 //! only when the bound cannot vouch for the sign is it recomputed exactly with
 //! floating-point expansions. The exact path is rare and allocation-free.
 //!
-//! Exactness assumes no product overflows or underflows; `ring` scales the
-//! input by a power of two (exact) so that every coordinate is below 4 in
-//! magnitude, which rules out overflow. Underflow needs points closer than
-//! about 1e-150 times the polygon's size, far below anything meaningful.
+//! Exactness assumes no product overflows or underflows; `ring` scales
+//! input with extreme coordinates by a power of two (exact), which rules out
+//! overflow. Underflow needs coordinate differences below about 1e-154,
+//! beside coordinates of 1e-121 or more: far below anything meaningful.
 
 use glam::DVec2;
 

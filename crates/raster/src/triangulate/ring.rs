@@ -109,10 +109,13 @@ pub(crate) struct Ring {
     pub start: u32,
     /// How many vertices are still in the ring.
     pub len: usize,
+    /// The largest magnitude of any coordinate (after scaling), for bounding
+    /// rounding errors.
+    pub coordinate_bound: f64,
 }
 
 impl Ring {
-    /// Builds the ring from `count` finite points given by `point(i)`.
+    /// Builds the ring from `count` points given by `point(i)`.
     ///
     /// `winding` is the winding to treat the polygon as having; `None` takes
     /// it from the polygon itself (the turn at its lowest-leftmost vertex,
@@ -123,18 +126,24 @@ impl Ring {
         winding: Option<Winding>,
     ) -> Result<Self, TriangulateError> {
         // Link the points into a ring, skipping consecutive repeats. Point 0
-        // is always kept, so the ring starts there.
+        // is always kept, so the ring starts there. Each vertex is pushed
+        // linked to its successor in input order; only a repeat (rare) has to
+        // move the previous kept vertex's link further on.
         let mut vertices: Vec<Vertex> = Vec::with_capacity(count);
         let mut max_abs = 0.0f64;
         let mut len = 0usize;
         let mut last_kept = 0usize;
+        let mut last_pos = DVec2::NAN;
         for i in 0..count {
             let pos = point(i);
-            let repeat = i > 0 && vertices[last_kept].pos == pos;
+            if !pos.is_finite() {
+                return Err(TriangulateError::NonFinite { index: i });
+            }
+            let repeat = pos == last_pos;
             vertices.push(Vertex {
                 pos,
                 prev: last_kept as u32,
-                next: 0,
+                next: (i + 1) as u32,
                 grid_slot: u32::MAX,
                 stamp: 0,
                 corner: if repeat {
@@ -144,10 +153,11 @@ impl Ring {
                 },
             });
             if repeat {
+                vertices[last_kept].next = (i + 1) as u32;
                 continue;
             }
-            vertices[last_kept].next = i as u32;
             last_kept = i;
+            last_pos = pos;
             len += 1;
             // Plain comparisons: the points are finite, so no NaN handling.
             let largest = if pos.x.abs() > pos.y.abs() {
@@ -171,21 +181,27 @@ impl Ring {
         }
         vertices[last_kept].next = 0;
         vertices[0].prev = last_kept as u32;
-        let scale = power_of_two_below_inverse(max_abs);
-        for vertex in &mut vertices {
-            vertex.pos *= scale;
+        let scale = safe_scale(max_abs);
+        if scale != 1.0 {
+            for vertex in &mut vertices {
+                vertex.pos *= scale;
+            }
         }
 
         let mut ring = Ring {
             vertices,
             start: 0,
             len,
+            coordinate_bound: max_abs * scale,
         };
-        if !ring.remove_all_degenerate() {
+        let Some(lowest_leftmost) = ring.remove_all_degenerate() else {
             return Err(TriangulateError::ZeroArea);
-        }
+        };
 
-        let winding = winding.unwrap_or_else(|| ring.winding_at_extreme_vertex());
+        // The turn at the lowest-leftmost vertex: that vertex lies on the
+        // convex hull, so it is a convex corner of a simple polygon, and once
+        // spikes are gone its turn cannot be zero.
+        let winding = winding.unwrap_or_else(|| Winding::of_sign(ring.turn(lowest_leftmost)));
         if winding == Winding::Clockwise {
             // Mirroring negates every orientation exactly, so convex and
             // reflex trade places and nothing needs recomputing.
@@ -352,50 +368,55 @@ impl Ring {
         }
     }
 
-    /// Removes every degenerate vertex and classifies the rest; `false` when
-    /// the ring collapses below three vertices, i.e. the polygon has no area.
-    /// One pass suffices: a vertex found fine can only go bad when a
-    /// neighbour is removed, and `settle` rechecks those.
-    fn remove_all_degenerate(&mut self) -> bool {
+    /// Removes every degenerate vertex and classifies the rest. Returns the
+    /// lowest-leftmost vertex, or `None` when the ring collapses below three
+    /// vertices, i.e. the polygon has no area. One pass suffices: a vertex
+    /// found fine can only go bad when a neighbour is removed, and `settle`
+    /// rechecks those.
+    fn remove_all_degenerate(&mut self) -> Option<u32> {
+        let mut lowest_leftmost = self.start;
         for v in 0..self.vertices.len() as u32 {
             if self.vertices[v as usize].corner == Corner::Removed {
                 continue;
             }
             if let Some(corner) = self.examine(v) {
-                self.vertices[v as usize].corner = corner;
+                let vertex = &mut self.vertices[v as usize];
+                vertex.corner = corner;
+                let lowest = self.vertices[lowest_leftmost as usize].pos;
+                let pos = self.vertices[v as usize].pos;
+                if pos.y < lowest.y || (pos.y == lowest.y && pos.x < lowest.x) {
+                    lowest_leftmost = v;
+                }
                 continue;
             }
             let (left, right) = self.unlink(v);
-            let Some(settled) = self.settle(left, right) else {
-                return false;
-            };
+            let settled = self.settle(left, right)?;
             for (neighbour, corner) in settled {
                 self.vertices[neighbour as usize].corner = corner;
             }
         }
-        self.len >= 3
-    }
-
-    /// The winding of the ring, read off at its lowest-leftmost vertex. That
-    /// vertex lies on the convex hull, so it is a convex corner of a simple
-    /// polygon, and once spikes are gone its turn cannot be zero.
-    fn winding_at_extreme_vertex(&self) -> Winding {
-        let mut extreme = self.start;
-        let mut v = self.next(self.start);
-        while v != self.start {
-            let (p, e) = (self.pos(v), self.pos(extreme));
-            if p.y < e.y || (p.y == e.y && p.x < e.x) {
-                extreme = v;
-            }
-            v = self.next(v);
+        if self.len < 3 {
+            return None;
         }
-        Winding::of_sign(self.turn(extreme))
+        // Rarely, the candidate was dropped later as degenerate: search again.
+        if self.vertices[lowest_leftmost as usize].corner == Corner::Removed {
+            lowest_leftmost = self.start;
+            let mut v = self.next(self.start);
+            while v != self.start {
+                let (pos, lowest) = (self.pos(v), self.pos(lowest_leftmost));
+                if pos.y < lowest.y || (pos.y == lowest.y && pos.x < lowest.x) {
+                    lowest_leftmost = v;
+                }
+                v = self.next(v);
+            }
+        }
+        Some(lowest_leftmost)
     }
 }
 
 /// The corner a turn (twice the signed area at a vertex) stands for.
 #[inline]
-fn corner_of_turn(turn: f64) -> Corner {
+pub(crate) fn corner_of_turn(turn: f64) -> Corner {
     if turn > 0.0 {
         Corner::Convex
     } else if turn < 0.0 {
@@ -405,10 +426,18 @@ fn corner_of_turn(turn: f64) -> Corner {
     }
 }
 
-/// A power of two that brings `max_abs` into [1, 2) (below 4 at the very top
-/// of the exponent range). Multiplying by it is exact, and with every
-/// coordinate that small no orientation product can overflow.
-fn power_of_two_below_inverse(max_abs: f64) -> f64 {
+/// A power of two to scale the coordinates by, so that no orientation
+/// product can overflow and none of a meaningful size underflows: 1 while
+/// the largest magnitude `max_abs` lies in [2⁻⁴⁰⁰, 2⁴⁰⁰] (then every product
+/// of coordinate differences lies far inside the exponent range), otherwise
+/// one that brings `max_abs` into [1, 2) (below 4 at the very top of the
+/// exponent range). Multiplying by a power of two is exact.
+fn safe_scale(max_abs: f64) -> f64 {
+    const SAFE_LOW: f64 = f64::from_bits((1023 - 400) << 52);
+    const SAFE_HIGH: f64 = f64::from_bits((1023 + 400) << 52);
+    if (SAFE_LOW..=SAFE_HIGH).contains(&max_abs) {
+        return 1.0;
+    }
     let biased_exponent = ((max_abs.to_bits() >> 52) & 0x7ff) as i32;
     let exponent = (biased_exponent - 1023).max(-1022);
     let inverse_exponent = (-exponent).clamp(-1022, 1023);
@@ -534,10 +563,24 @@ mod tests {
 
     #[test]
     fn scale_is_an_exact_power_of_two() {
-        for max_abs in [0.0, 5e-324, 1e-300, 0.75, 1.0, 3.0, 1e300, f64::MAX] {
-            let scale = power_of_two_below_inverse(max_abs);
+        for max_abs in [
+            0.0,
+            5e-324,
+            1e-300,
+            1e-125,
+            0.75,
+            1.0,
+            3.0,
+            1e125,
+            1e300,
+            f64::MAX,
+        ] {
+            let scale = safe_scale(max_abs);
             assert_eq!(scale.to_bits() & ((1 << 52) - 1), 0, "{max_abs}");
-            assert!(max_abs * scale < 4.0, "{max_abs}");
+            assert!(max_abs * scale <= 2f64.powi(400), "{max_abs}");
+        }
+        for max_abs in [1e-125, 1e125, 1e300, f64::MAX] {
+            assert!(max_abs * safe_scale(max_abs) < 4.0, "{max_abs}");
         }
     }
 }
