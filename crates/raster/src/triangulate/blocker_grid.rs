@@ -401,6 +401,7 @@ mod tests {
             stamp: 0,
             grid_slot: NO_SLOT,
             corner,
+            refused_for_spike: false,
         }
     }
 

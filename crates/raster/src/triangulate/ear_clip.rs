@@ -89,8 +89,9 @@ impl CandidateQueue {
 }
 
 /// Triangulates `ring` (classified, counter-clockwise) by ear clipping,
-/// appending index triples into the caller's points to `triangles`.
-pub(crate) fn clip_ears(ring: &mut Ring, triangles: &mut Vec<[u32; 3]>) {
+/// appending index triples into the caller's points to `triangles`. Returns
+/// how many cuts the fallback had to force: none for a simple polygon.
+pub(crate) fn clip_ears(ring: &mut Ring, triangles: &mut Vec<[u32; 3]>) -> usize {
     let mut grid = BlockerGrid::new(&mut ring.vertices, ring.coordinate_bound);
     let mut queue = CandidateQueue::with_capacity(3 * ring.len);
     // The ring runs in index order, so this queues the convex corners in
@@ -105,18 +106,27 @@ pub(crate) fn clip_ears(ring: &mut Ring, triangles: &mut Vec<[u32; 3]>) {
     // last forced cut was, so repeated fallbacks sweep the ring instead of
     // rescanning it.
     let mut fallback_from = ring.start;
+    let mut forced_cuts = 0;
     while ring.len > 3 {
         let (tip, turns_after) = match queue.pop(ring) {
             Some(candidate) => match ear_turns(ring, &mut grid, candidate) {
-                Some(turns) => (candidate, Some(turns)),
-                None => continue,
+                EarTest::Ear(turns) => (candidate, Some(turns)),
+                EarTest::Blocked => {
+                    ring.vertices[candidate as usize].refused_for_spike = false;
+                    continue;
+                }
+                EarTest::LeavesSpike => {
+                    ring.vertices[candidate as usize].refused_for_spike = true;
+                    continue;
+                }
             },
             None => match smallest_convex_corner_near(ring, fallback_from) {
                 Some(corner) => {
                     fallback_from = ring.prev(corner);
+                    forced_cuts += 1;
                     (corner, None)
                 }
-                None => return,
+                None => return forced_cuts,
             },
         };
         cut(ring, &mut grid, &mut queue, tip, turns_after, triangles);
@@ -129,13 +139,14 @@ pub(crate) fn clip_ears(ring: &mut Ring, triangles: &mut Vec<[u32; 3]>) {
             triangles.push([a, b, c]);
         }
     }
+    forced_cuts
 }
 
 /// Whether the convex corner `tip` is an ear: no reflex vertex lies in the
 /// closed triangle it forms with its neighbours `a` and `c`, and cutting it
-/// leaves no zero-width spike at `a` or `c`. If so, returns the turns `a` and
-/// `c` will have after the cut (the spike test needs them, and so does the
-/// cut).
+/// leaves no zero-width spike at `a` or `c`. An ear comes with the turns `a`
+/// and `c` will have after the cut (the spike test needs them, and so does
+/// the cut).
 ///
 /// Points on the triangle's boundary block too: a vertex on the diagonal
 /// `a–c` would leave a zero-width sliver behind. A vertex at the same position
@@ -143,7 +154,7 @@ pub(crate) fn clip_ears(ring: &mut Ring, triangles: &mut Vec<[u32; 3]>) {
 /// does not block: its own edges leave from that corner, and whatever they
 /// reach inside the triangle is tested in its own right.
 #[inline]
-fn ear_turns(ring: &Ring, grid: &mut BlockerGrid, tip: u32) -> Option<[f64; 2]> {
+fn ear_turns(ring: &Ring, grid: &mut BlockerGrid, tip: u32) -> EarTest {
     let vertices = &ring.vertices;
     let here = &vertices[tip as usize];
     let (a, c) = (here.prev, here.next);
@@ -161,7 +172,7 @@ fn ear_turns(ring: &Ring, grid: &mut BlockerGrid, tip: u32) -> Option<[f64; 2]> 
     if (turn_a == 0.0 && (before_a - pa).dot(pc - pa) > 0.0)
         || (turn_c == 0.0 && (after_c - pc).dot(pa - pc) > 0.0)
     {
-        return None;
+        return EarTest::LeavesSpike;
     }
     // Set up on the first candidate that needs it: most queries offer none
     // but the reflex neighbours.
@@ -180,10 +191,20 @@ fn ear_turns(ring: &Ring, grid: &mut BlockerGrid, tip: u32) -> Option<[f64; 2]> 
             && ring.vertices[blocker.vertex as usize].corner.blocks_ears()
     });
     if blocked {
-        None
+        EarTest::Blocked
     } else {
-        Some([turn_a, turn_c])
+        EarTest::Ear([turn_a, turn_c])
     }
+}
+
+/// The outcome of an ear test.
+enum EarTest {
+    /// An ear; the turns its two neighbours will have once it is cut.
+    Ear([f64; 2]),
+    /// A reflex vertex lies in the triangle.
+    Blocked,
+    /// Cutting it would leave a zero-width spike next to it.
+    LeavesSpike,
 }
 
 /// Cuts off the ear at `tip`, emitting its triangle, and requeues the
@@ -212,6 +233,18 @@ fn cut(
             None => return,
         },
     };
+    // The vertices beyond the new neighbours see a new vertex two steps
+    // away, which can lift a spike refusal.
+    let [(a, _), (c, _)] = settled;
+    for beyond in [ring.prev(a), ring.next(c)] {
+        let vertex = &mut ring.vertices[beyond as usize];
+        if vertex.refused_for_spike {
+            vertex.refused_for_spike = false;
+            if vertex.corner == Corner::Convex {
+                queue.push(ring, beyond);
+            }
+        }
+    }
     for (neighbour, corner) in settled {
         // Queue first, then store the corner: the stamp and the corner share
         // a word, and reading the stamp right after a byte store into that
@@ -272,13 +305,82 @@ mod tests {
     use super::*;
     use crate::triangulate::ring::Shape;
 
-    fn clip(points: &[(f64, f64)]) -> Vec<[u32; 3]> {
+    /// Clips a polygon, returning its triangles and the number of forced
+    /// cuts.
+    fn clip_counting(points: &[(f64, f64)]) -> (Vec<[u32; 3]>, usize) {
         let mut ring = Ring::new(points.len(), |i| DVec2::new(points[i].0, points[i].1), None)
             .expect("valid polygon");
         assert_eq!(ring.shape(), Shape::General);
         let mut triangles = vec![];
-        clip_ears(&mut ring, &mut triangles);
-        triangles
+        let forced = clip_ears(&mut ring, &mut triangles);
+        (triangles, forced)
+    }
+
+    fn clip(points: &[(f64, f64)]) -> Vec<[u32; 3]> {
+        clip_counting(points).0
+    }
+
+    /// Every unit step of a rectilinear outline as a vertex: collinear runs
+    /// everywhere. `steps` are (dx, dy, length) moves.
+    fn unit_steps(steps: &[(f64, f64, usize)]) -> Vec<(f64, f64)> {
+        let mut at = (0.0, 0.0);
+        let mut points = vec![];
+        for &(dx, dy, length) in steps {
+            for _ in 0..length {
+                points.push(at);
+                at = (at.0 + dx, at.1 + dy);
+            }
+        }
+        points
+    }
+
+    /// Simple polygons never need the fallback, in particular not those
+    /// full of collinear runs, where cuts are refused for leaving spikes.
+    #[test]
+    fn simple_polygons_never_force_a_cut() {
+        let mut comb = vec![(1.0, 0.0, 12), (0.0, 1.0, 6)];
+        for _ in 0..4 {
+            comb.extend([
+                (-1.0, 0.0, 1),
+                (0.0, -1.0, 4),
+                (-1.0, 0.0, 1),
+                (0.0, 1.0, 4),
+            ]);
+        }
+        comb.extend([(-1.0, 0.0, 4), (0.0, -1.0, 6)]);
+        let stairs = [
+            (1.0, 0.0, 8),
+            (0.0, 1.0, 2),
+            (-2.0, 0.0, 1),
+            (0.0, 1.0, 2),
+            (-2.0, 0.0, 1),
+            (0.0, 1.0, 2),
+            (-2.0, 0.0, 1),
+            (0.0, 1.0, 2),
+            (-2.0, 0.0, 1),
+            (0.0, -8.0, 1),
+        ];
+        let u_turns = [
+            (1.0, 0.0, 9),
+            (0.0, 1.0, 9),
+            (-1.0, 0.0, 3),
+            (0.0, -1.0, 6),
+            (-1.0, 0.0, 3),
+            (0.0, 1.0, 6),
+            (-1.0, 0.0, 3),
+            (0.0, -1.0, 9),
+        ];
+        for steps in [comb.as_slice(), &stairs, &u_turns] {
+            for reversed in [false, true] {
+                let mut points = unit_steps(steps);
+                if reversed {
+                    points.reverse();
+                }
+                let (triangles, forced) = clip_counting(&points);
+                assert_eq!(forced, 0, "{points:?}");
+                assert_eq!(triangles.len(), points.len() - 2, "{points:?}");
+            }
+        }
     }
 
     /// A triangle with collinear points along one side: the only cut that
@@ -317,6 +419,43 @@ mod tests {
             .max()
             .expect("vertices");
         assert!(most_shared < 16, "a vertex is in {most_shared} triangles");
+    }
+
+    /// An ear refused because cutting it would leave a spike (the vertex
+    /// before its neighbour lies on its diagonal) becomes an ear once that
+    /// vertex is cut; it must be tested again although its own neighbours
+    /// did not change.
+    #[test]
+    fn spike_refusals_are_lifted() {
+        let shapes: [&[(f64, f64)]; 2] = [
+            &[
+                (1.0, 0.0),
+                (0.0, 0.0),
+                (2.0, 2.0),
+                (4.0, 0.0),
+                (4.0, -2.0),
+                (1.0, -2.0),
+            ],
+            &[
+                (3.0, 0.0),
+                (0.0, 0.0),
+                (2.0, 2.0),
+                (4.0, 0.0),
+                (4.0, -2.0),
+                (3.0, -1.0),
+                (1.0, -2.0),
+            ],
+        ];
+        for shape in shapes {
+            for reversed in [false, true] {
+                let mut points = shape.to_vec();
+                if reversed {
+                    points.reverse();
+                }
+                let triangles = clip(&points);
+                assert_eq!(triangles.len(), points.len() - 2, "{points:?}");
+            }
+        }
     }
 
     /// With no ear left (a self-intersecting ring), the fallback still cuts

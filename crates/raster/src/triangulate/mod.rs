@@ -49,7 +49,7 @@
 //! the polygon's winding and are left out, so such input may even give no
 //! triangles at all. Polygons that touch themselves only at a vertex (two
 //! lobes sharing a corner, a hole joined to the outside by a keyhole cut)
-//! are handled as simple ones.
+//! come out tiled in the tests (the touching point may need one forced cut).
 
 mod blocker_grid;
 mod ear_clip;
@@ -86,7 +86,7 @@ use ring::{Ring, Shape};
 ///   lowest-leftmost vertex, and when no ear is left a convex corner is cut
 ///   anyway. Parts that wind the other way are left out (possibly all of it,
 ///   giving no triangles). Polygons touching themselves at a vertex (a
-///   keyhole cut to a hole) are tiled like simple ones.
+///   keyhole cut to a hole, two lobes sharing a corner) come out tiled.
 ///
 /// # Errors
 ///
@@ -176,7 +176,9 @@ fn triangulate_ring(mut ring: Ring) -> Vec<[u32; 3]> {
     let mut triangles = Vec::with_capacity(ring.len - 2);
     match ring.shape() {
         Shape::StrictlyConvex => ring.fan(&mut triangles),
-        Shape::General => ear_clip::clip_ears(&mut ring, &mut triangles),
+        Shape::General => {
+            ear_clip::clip_ears(&mut ring, &mut triangles);
+        }
     }
     triangles
 }

@@ -84,6 +84,11 @@ pub(crate) struct Vertex {
     pub stamp: u16,
     /// What the vertex is now.
     pub corner: Corner,
+    /// Set when the vertex's last ear test failed only because cutting it
+    /// would leave a spike. That depends on the vertices two steps away, so
+    /// unlike every other reason it can go away without the vertex's own
+    /// neighbours changing; the clipper then queues it again.
+    pub refused_for_spike: bool,
 }
 
 const _: () = assert!(std::mem::size_of::<Vertex>() == 32);
@@ -146,6 +151,7 @@ impl Ring {
                 next: (i + 1) as u32,
                 grid_slot: u32::MAX,
                 stamp: 0,
+                refused_for_spike: false,
                 corner: if repeat {
                     Corner::Removed
                 } else {
