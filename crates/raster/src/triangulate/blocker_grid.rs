@@ -44,6 +44,32 @@ pub(crate) struct Blocker {
     pub vertex: u32,
 }
 
+/// The grid's arrays, kept between triangulations to be reused.
+#[derive(Default)]
+pub(crate) struct GridBuffers {
+    cell_starts: Vec<u32>,
+    blockers: Vec<Blocker>,
+    next_live: Vec<u32>,
+}
+
+impl GridBuffers {
+    /// No arrays yet.
+    pub(crate) const fn new() -> Self {
+        Self {
+            cell_starts: Vec::new(),
+            blockers: Vec::new(),
+            next_live: Vec::new(),
+        }
+    }
+
+    /// The bytes the arrays hold on to.
+    pub(crate) fn retained_bytes(&self) -> usize {
+        self.cell_starts.capacity() * 4
+            + self.blockers.capacity() * std::mem::size_of::<Blocker>()
+            + self.next_live.capacity() * 4
+    }
+}
+
 /// Reflex vertices, bucketed by position.
 pub(crate) struct BlockerGrid {
     /// Lower corner of the indexed vertices' bounding box.
@@ -75,8 +101,12 @@ impl BlockerGrid {
     /// Indexes every vertex whose corner can block an ear, recording each
     /// one's slot in [`Vertex::grid_slot`] (the others keep theirs, which
     /// must be [`NO_SLOT`]). `coordinate_bound` bounds every coordinate's
-    /// magnitude.
-    pub(crate) fn new(vertices: &mut [Vertex], coordinate_bound: f64) -> Self {
+    /// magnitude. The grid's arrays reuse `buffers`.
+    pub(crate) fn new(
+        vertices: &mut [Vertex],
+        coordinate_bound: f64,
+        buffers: GridBuffers,
+    ) -> Self {
         let mut count = 0usize;
         let mut min = DVec2::splat(f64::INFINITY);
         let mut max = DVec2::splat(f64::NEG_INFINITY);
@@ -120,10 +150,15 @@ impl BlockerGrid {
             last_row: (rows - 1) as f64,
             // Every rounding error involved is a few ulps of a coordinate.
             margin: 64.0 * f64::EPSILON * coordinate_bound,
-            cell_starts: vec![0; columns * rows + 1],
-            blockers: Vec::with_capacity(count),
-            next_live: (0..=count as u32).collect(),
+            cell_starts: buffers.cell_starts,
+            blockers: buffers.blockers,
+            next_live: buffers.next_live,
         };
+        grid.cell_starts.clear();
+        grid.cell_starts.resize(columns * rows + 1, 0);
+        grid.blockers.clear();
+        grid.next_live.clear();
+        grid.next_live.extend(0..=count as u32);
 
         // Counting sort. Count each cell's entries one slot ahead, so the
         // prefix sums leave `cell_starts[c]` at the start of cell `c`; placing
@@ -157,6 +192,15 @@ impl BlockerGrid {
         grid.cell_starts.copy_within(..columns * rows, 1);
         grid.cell_starts[0] = 0;
         grid
+    }
+
+    /// Hands the arrays back for reuse.
+    pub(crate) fn into_buffers(self) -> GridBuffers {
+        GridBuffers {
+            cell_starts: self.cell_starts,
+            blockers: self.blockers,
+            next_live: self.next_live,
+        }
     }
 
     /// Deletes the blocker in `slot` (a vertex that no longer blocks ears).
@@ -480,7 +524,7 @@ mod tests {
             ],
         ];
         for vertices in &mut layouts {
-            let mut grid = BlockerGrid::new(vertices, 100.0);
+            let mut grid = BlockerGrid::new(vertices, 100.0, GridBuffers::default());
             for round in 0..2 {
                 for triangle in triangles {
                     let mut offered = vec![];

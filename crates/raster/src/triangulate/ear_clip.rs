@@ -37,30 +37,33 @@
 //! polygon's winding) and is dropped: it cannot be covered by triangles of the
 //! polygon's winding.
 
-use super::blocker_grid::BlockerGrid;
+use super::blocker_grid::{BlockerGrid, GridBuffers};
 use super::predicates::{ClosedTriangle, orient};
 use super::ring::{Corner, Ring, corner_of_turn};
 
 /// A queued ear candidate: current while `stamp` matches the vertex's stamp.
 #[derive(Clone, Copy)]
-struct Candidate {
+pub(crate) struct Candidate {
     vertex: u32,
     stamp: u16,
 }
 
 /// First-in, first-out queue of ear candidates. Never reallocates: each
 /// vertex is queued once up front and only the two neighbours of a removed
-/// vertex are queued again, so it never holds more than three entries per
-/// vertex.
+/// vertex (and the two beyond them, after a spike refusal) are queued again,
+/// so it never holds more than five entries per vertex.
 struct CandidateQueue {
     candidates: Vec<Candidate>,
     head: usize,
 }
 
 impl CandidateQueue {
-    fn with_capacity(capacity: usize) -> Self {
+    /// An empty queue for a ring of `len` vertices, reusing `buffer`.
+    fn new(mut buffer: Vec<Candidate>, len: usize) -> Self {
+        buffer.clear();
+        buffer.reserve(5 * len);
         Self {
-            candidates: Vec::with_capacity(capacity),
+            candidates: buffer,
             head: 0,
         }
     }
@@ -88,12 +91,54 @@ impl CandidateQueue {
     }
 }
 
+/// The clipper's working arrays, kept between triangulations to be reused.
+#[derive(Default)]
+pub(crate) struct ClipBuffers {
+    pub grid: GridBuffers,
+    pub queue: Vec<Candidate>,
+}
+
+impl ClipBuffers {
+    /// No arrays yet.
+    pub(crate) const fn new() -> Self {
+        Self {
+            grid: GridBuffers::new(),
+            queue: Vec::new(),
+        }
+    }
+
+    /// The bytes the arrays hold on to.
+    pub(crate) fn retained_bytes(&self) -> usize {
+        self.grid.retained_bytes() + self.queue.capacity() * std::mem::size_of::<Candidate>()
+    }
+}
+
 /// Triangulates `ring` (classified, counter-clockwise) by ear clipping,
 /// appending index triples into the caller's points to `triangles`. Returns
 /// how many cuts the fallback had to force: none for a simple polygon.
-pub(crate) fn clip_ears(ring: &mut Ring, triangles: &mut Vec<[u32; 3]>) -> usize {
-    let mut grid = BlockerGrid::new(&mut ring.vertices, ring.coordinate_bound);
-    let mut queue = CandidateQueue::with_capacity(3 * ring.len);
+///
+/// The grid and the queue live in `buffers`, which are reused.
+pub(crate) fn clip_ears(
+    ring: &mut Ring,
+    triangles: &mut Vec<[u32; 3]>,
+    buffers: &mut ClipBuffers,
+) -> usize {
+    let grid_buffers = std::mem::take(&mut buffers.grid);
+    let mut grid = BlockerGrid::new(&mut ring.vertices, ring.coordinate_bound, grid_buffers);
+    let mut queue = CandidateQueue::new(std::mem::take(&mut buffers.queue), ring.len);
+    let forced_cuts = clip_queued(ring, triangles, &mut grid, &mut queue);
+    buffers.grid = grid.into_buffers();
+    buffers.queue = queue.candidates;
+    forced_cuts
+}
+
+/// The clipping loop proper, for [`clip_ears`].
+fn clip_queued(
+    ring: &mut Ring,
+    triangles: &mut Vec<[u32; 3]>,
+    grid: &mut BlockerGrid,
+    queue: &mut CandidateQueue,
+) -> usize {
     // The ring runs in index order, so this queues the convex corners in
     // ring order.
     for v in 0..ring.vertices.len() as u32 {
@@ -109,7 +154,7 @@ pub(crate) fn clip_ears(ring: &mut Ring, triangles: &mut Vec<[u32; 3]>) -> usize
     let mut forced_cuts = 0;
     while ring.len > 3 {
         let (tip, turns_after) = match queue.pop(ring) {
-            Some(candidate) => match ear_turns(ring, &mut grid, candidate) {
+            Some(candidate) => match ear_turns(ring, grid, candidate) {
                 EarTest::Ear(turns) => (candidate, Some(turns)),
                 EarTest::Blocked => {
                     ring.vertices[candidate as usize].refused_for_spike = false;
@@ -129,7 +174,7 @@ pub(crate) fn clip_ears(ring: &mut Ring, triangles: &mut Vec<[u32; 3]>) -> usize
                 None => return forced_cuts,
             },
         };
-        cut(ring, &mut grid, &mut queue, tip, turns_after, triangles);
+        cut(ring, grid, queue, tip, turns_after, triangles);
     }
 
     if ring.len == 3 {
@@ -308,11 +353,16 @@ mod tests {
     /// Clips a polygon, returning its triangles and the number of forced
     /// cuts.
     fn clip_counting(points: &[(f64, f64)]) -> (Vec<[u32; 3]>, usize) {
-        let mut ring = Ring::new(points.len(), |i| DVec2::new(points[i].0, points[i].1), None)
-            .expect("valid polygon");
+        let mut ring = Ring::new(
+            points.len(),
+            |i| DVec2::new(points[i].0, points[i].1),
+            None,
+            &mut Vec::new(),
+        )
+        .expect("valid polygon");
         assert_eq!(ring.shape(), Shape::General);
         let mut triangles = vec![];
-        let forced = clip_ears(&mut ring, &mut triangles);
+        let forced = clip_ears(&mut ring, &mut triangles, &mut ClipBuffers::default());
         (triangles, forced)
     }
 

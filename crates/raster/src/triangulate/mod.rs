@@ -4,8 +4,9 @@
 //! # Pipeline
 //!
 //! 1. [`ring`]: reject non-finite input, merge repeated points, drop
-//!    zero-width spikes, scale by a power of two and mirror clockwise input,
-//!    giving a counter-clockwise working ring. All exact.
+//!    zero-width spikes, scale extreme coordinates by a power of two and
+//!    mirror clockwise input, giving a counter-clockwise working ring. All
+//!    exact.
 //! 2. Classify every corner as convex, reflex or straight with an exact
 //!    orientation predicate ([`predicates`]). If every corner is strictly
 //!    convex and the boundary turns around once, fan from the first vertex.
@@ -14,6 +15,10 @@
 //!    Each vertex is tested a bounded number of times and each test looks
 //!    only at the grid cells under the ear, so typical polygons take close
 //!    to linear time.
+//!
+//! The working arrays are kept per thread between calls ([`workspace`]), so
+//! the hot loop and, in steady state, the whole call allocate nothing but
+//! the returned triangles.
 //!
 //! # What the output guarantees
 //!
@@ -57,6 +62,7 @@ mod error;
 mod plane;
 mod predicates;
 mod ring;
+mod workspace;
 
 use glam::{DVec2, Vec3};
 
@@ -64,6 +70,7 @@ pub use error::TriangulateError;
 
 use plane::NewellProjection;
 use ring::{Ring, Shape};
+use workspace::{Workspace, with_workspace};
 
 /// Triangulates a polygon in the plane (SPEC §2).
 ///
@@ -87,6 +94,10 @@ use ring::{Ring, Shape};
 ///   anyway. Parts that wind the other way are left out (possibly all of it,
 ///   giving no triangles). Polygons touching themselves at a vertex (a
 ///   keyhole cut to a hole, two lobes sharing a corner) come out tiled.
+///
+/// Working memory is kept per thread and reused by the next call (up to
+/// 16 MiB; more is freed after the call), so repeated calls allocate only
+/// the returned triangles.
 ///
 /// # Errors
 ///
@@ -118,8 +129,10 @@ use ring::{Ring, Shape};
 /// ```
 pub fn triangulate_polygon_2d(points: &[DVec2]) -> Result<Vec<[u32; 3]>, TriangulateError> {
     check_count(points.len())?;
-    let ring = Ring::new(points.len(), |i| points[i], None)?;
-    Ok(triangulate_ring(ring))
+    with_workspace(|workspace| {
+        let ring = Ring::new(points.len(), |i| points[i], None, &mut workspace.vertices)?;
+        Ok(triangulate_ring(ring, workspace))
+    })
 }
 
 /// Triangulates a polygon in 3D, such as an OBJ face with more than three
@@ -155,12 +168,15 @@ pub fn triangulate_polygon_2d(points: &[DVec2]) -> Result<Vec<[u32; 3]>, Triangu
 pub fn triangulate_polygon_3d(points: &[Vec3]) -> Result<Vec<[u32; 3]>, TriangulateError> {
     check_count(points.len())?;
     let projection = NewellProjection::new(points)?;
-    let ring = Ring::new(
-        points.len(),
-        |i| projection.project(points[i]),
-        Some(projection.winding),
-    )?;
-    Ok(triangulate_ring(ring))
+    with_workspace(|workspace| {
+        let ring = Ring::new(
+            points.len(),
+            |i| projection.project(points[i]),
+            Some(projection.winding),
+            &mut workspace.vertices,
+        )?;
+        Ok(triangulate_ring(ring, workspace))
+    })
 }
 
 /// Indices are `u32`, so no more points than that can address.
@@ -171,14 +187,16 @@ fn check_count(count: usize) -> Result<(), TriangulateError> {
     Ok(())
 }
 
-/// Fans a strictly convex ring, ear clips anything else.
-fn triangulate_ring(mut ring: Ring) -> Vec<[u32; 3]> {
+/// Fans a strictly convex ring, ear clips anything else; gives the ring's
+/// storage back to `workspace`.
+fn triangulate_ring(mut ring: Ring, workspace: &mut Workspace) -> Vec<[u32; 3]> {
     let mut triangles = Vec::with_capacity(ring.len - 2);
     match ring.shape() {
         Shape::StrictlyConvex => ring.fan(&mut triangles),
         Shape::General => {
-            ear_clip::clip_ears(&mut ring, &mut triangles);
+            ear_clip::clip_ears(&mut ring, &mut triangles, &mut workspace.clip);
         }
     }
+    workspace.vertices = ring.into_storage();
     triangles
 }

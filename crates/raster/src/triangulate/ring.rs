@@ -125,16 +125,23 @@ impl Ring {
     /// `winding` is the winding to treat the polygon as having; `None` takes
     /// it from the polygon itself (the turn at its lowest-leftmost vertex,
     /// which for a simple polygon is the sign of its area, computed exactly).
+    ///
+    /// The vertices are built in `storage`, whose allocation the ring takes
+    /// over; [`Ring::into_storage`] hands it back. On an error it stays in
+    /// `storage`.
     pub(crate) fn new(
         count: usize,
         point: impl Fn(usize) -> DVec2,
         winding: Option<Winding>,
+        storage: &mut Vec<Vertex>,
     ) -> Result<Self, TriangulateError> {
         // Link the points into a ring, skipping consecutive repeats. Point 0
         // is always kept, so the ring starts there. Each vertex is pushed
         // linked to its successor in input order; only a repeat (rare) has to
         // move the previous kept vertex's link further on.
-        let mut vertices: Vec<Vertex> = Vec::with_capacity(count);
+        let vertices = storage;
+        vertices.clear();
+        vertices.reserve(count);
         let mut max_abs = 0.0f64;
         let mut len = 0usize;
         let mut last_kept = 0usize;
@@ -189,18 +196,19 @@ impl Ring {
         vertices[0].prev = last_kept as u32;
         let scale = safe_scale(max_abs);
         if scale != 1.0 {
-            for vertex in &mut vertices {
+            for vertex in vertices.iter_mut() {
                 vertex.pos *= scale;
             }
         }
 
         let mut ring = Ring {
-            vertices,
+            vertices: std::mem::take(vertices),
             start: 0,
             len,
             coordinate_bound: max_abs * scale,
         };
         let Some(lowest_leftmost) = ring.remove_all_degenerate() else {
+            *vertices = ring.into_storage();
             return Err(TriangulateError::ZeroArea);
         };
 
@@ -221,6 +229,11 @@ impl Ring {
             }
         }
         Ok(ring)
+    }
+
+    /// Hands the vertex array back for reuse.
+    pub(crate) fn into_storage(self) -> Vec<Vertex> {
+        self.vertices
     }
 
     /// Position of vertex `v`.
@@ -455,7 +468,12 @@ mod tests {
     use super::*;
 
     fn ring_of(points: &[(f64, f64)]) -> Result<Ring, TriangulateError> {
-        Ring::new(points.len(), |i| DVec2::new(points[i].0, points[i].1), None)
+        Ring::new(
+            points.len(),
+            |i| DVec2::new(points[i].0, points[i].1),
+            None,
+            &mut Vec::new(),
+        )
     }
 
     /// The caller's indices of the ring, walking from the start.
