@@ -14,18 +14,22 @@
 //!   blockers. Straight vertices need no index: the one way they can spoil
 //!   an ear (a collinear run along its whole diagonal) shows in the ring
 //!   next to the ear.
-//! * Cutting `b` changes only the triangles of its neighbours `a` and `c`; no
-//!   other vertex can gain or lose its ear. So every convex vertex is tested
-//!   once up front, and after each cut only the two neighbours are tested
-//!   again. That is O(n) ear tests in all, against earcut's walk around the
-//!   ring, which may retest the same failing vertices on every lap.
+//! * Cutting `b` changes only the triangles of its neighbours `a` and `c`,
+//!   and a refused ear stays refused while its triangle stands (a blocker
+//!   turning convex leaves another reflex vertex inside). So every convex
+//!   vertex is tested once up front, and after each cut only the two
+//!   neighbours are tested again, plus, rarely, the two beyond them: a
+//!   refusal for leaving a spike depends on the vertices two steps away.
+//!   That is O(n) ear tests in all, against earcut's walk around the ring,
+//!   which may retest the same failing vertices on every lap.
 //! * Candidates wait in a first-in, first-out queue. A vertex queued again
 //!   gets a new stamp and moves to the back, its older entry going stale. On
 //!   a convex stretch this cuts every other vertex per round, like a binary
 //!   reduction, instead of one long fan of ever-thinner triangles.
 //!
-//! All working memory (the ring, the grid, the queue) is allocated before the
-//! loop; the loop itself only pushes to the preallocated output.
+//! All working memory (the ring, the grid, the queue) is sized before the
+//! loop, and reused from call to call; the loop itself only pushes to the
+//! preallocated output.
 //!
 //! When no ear is left but more than three vertices are — which a simple
 //! polygon never produces, since every predicate is exact, but a
@@ -154,7 +158,7 @@ fn clip_queued(
     let mut forced_cuts = 0;
     while ring.len > 3 {
         let (tip, turns_after) = match queue.pop(ring) {
-            Some(candidate) => match ear_turns(ring, grid, candidate) {
+            Some(candidate) => match test_ear(ring, grid, candidate) {
                 EarTest::Ear(turns) => (candidate, Some(turns)),
                 EarTest::Blocked => {
                     ring.vertices[candidate as usize].refused_for_spike = false;
@@ -199,7 +203,7 @@ fn clip_queued(
 /// does not block: its own edges leave from that corner, and whatever they
 /// reach inside the triangle is tested in its own right.
 #[inline]
-fn ear_turns(ring: &Ring, grid: &mut BlockerGrid, tip: u32) -> EarTest {
+fn test_ear(ring: &Ring, grid: &mut BlockerGrid, tip: u32) -> EarTest {
     let vertices = &ring.vertices;
     let here = &vertices[tip as usize];
     let (a, c) = (here.prev, here.next);
@@ -254,7 +258,7 @@ enum EarTest {
 
 /// Cuts off the ear at `tip`, emitting its triangle, and requeues the
 /// neighbours whose triangles changed. `turns_after` are the neighbours'
-/// turns after the cut, when [`ear_turns`] already computed them.
+/// turns after the cut, when [`test_ear`] already computed them.
 fn cut(
     ring: &mut Ring,
     grid: &mut BlockerGrid,
