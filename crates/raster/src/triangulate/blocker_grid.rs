@@ -132,13 +132,15 @@ impl BlockerGrid {
         let cell_size = square_cell
             .max(extent.x / target_cells)
             .max(extent.y / target_cells);
-        let inverse_cell_size = if cell_size > 0.0 {
+        // A cell too small to invert (blockers within 1e-308 of each other)
+        // gets a single cell: correct, merely slower.
+        let inverse_cell_size = if cell_size > 0.0 && (1.0 / cell_size).is_finite() {
             1.0 / cell_size
         } else {
             0.0
         };
-        let columns = (extent.x * inverse_cell_size) as usize + 1;
-        let rows = (extent.y * inverse_cell_size) as usize + 1;
+        let columns = min2(extent.x * inverse_cell_size, target_cells) as usize + 1;
+        let rows = min2(extent.y * inverse_cell_size, target_cells) as usize + 1;
 
         let mut grid = Self {
             min,
@@ -484,6 +486,10 @@ mod tests {
                 .map(|i| vertex(0.5 * i as f64, 3.0, Corner::Reflex))
                 .collect(),
             vec![vertex(2.0, 2.0, Corner::Reflex); 3],
+            vec![
+                vertex(1e-310, 0.0, Corner::Reflex),
+                vertex(2e-310, 1e-311, Corner::Reflex),
+            ],
             vec![vertex(2.0, 2.0, Corner::Convex)],
         ];
         let triangles = [
