@@ -7,17 +7,17 @@
 //!
 //! * Cells are stored row-major in one flat array (a counting sort), so the
 //!   cells of one row that a triangle covers are one contiguous slice.
-//! * Each row's slice is cut to the triangle's own extent within that row,
-//!   not its bounding box: the ears of a random star polygon are long thin
-//!   slivers in every direction, whose bounding boxes are mostly empty space
-//!   full of other blockers.
+//! * For an ear taller than a few rows, each row's slice is cut to the
+//!   triangle's own extent within that row, not its bounding box: the ears
+//!   of a random star polygon are long thin slivers in every direction, whose
+//!   bounding boxes are mostly empty space full of other blockers.
 //! * A vertex that stops blocking (it turned convex or straight) is deleted
 //!   at once, by a skip pointer over its slot. Without that, a fan of long
 //!   thin ears along a run of former blockers rescans every dead one, which
 //!   is quadratic.
 //!
-//! The grid never needs an insertion: while ears are cut, a corner's angle
-//! only shrinks, so no corner turns reflex.
+//! The grid never needs an insertion: while ears are cut from a simple
+//! polygon, a corner's angle only shrinks, so no corner turns reflex.
 
 use glam::DVec2;
 
@@ -42,6 +42,32 @@ pub(crate) struct Blocker {
     pub pos: DVec2,
     /// The vertex, as an index into `Ring::vertices`.
     pub vertex: u32,
+}
+
+/// The grid's arrays, kept between triangulations to be reused.
+#[derive(Default)]
+pub(crate) struct GridBuffers {
+    cell_starts: Vec<u32>,
+    blockers: Vec<Blocker>,
+    next_live: Vec<u32>,
+}
+
+impl GridBuffers {
+    /// No arrays yet.
+    pub(crate) const fn new() -> Self {
+        Self {
+            cell_starts: Vec::new(),
+            blockers: Vec::new(),
+            next_live: Vec::new(),
+        }
+    }
+
+    /// The bytes the arrays hold on to.
+    pub(crate) fn retained_bytes(&self) -> usize {
+        self.cell_starts.capacity() * 4
+            + self.blockers.capacity() * std::mem::size_of::<Blocker>()
+            + self.next_live.capacity() * 4
+    }
 }
 
 /// Reflex vertices, bucketed by position.
@@ -73,15 +99,19 @@ pub(crate) struct BlockerGrid {
 
 impl BlockerGrid {
     /// Indexes every vertex whose corner can block an ear, recording each
-    /// one's slot in [`Vertex::grid_slot`].
-    pub(crate) fn new(vertices: &mut [Vertex]) -> Self {
+    /// one's slot in [`Vertex::grid_slot`] (the others keep theirs, which
+    /// must be [`NO_SLOT`]). `coordinate_bound` bounds every coordinate's
+    /// magnitude. The grid's arrays reuse `buffers`.
+    pub(crate) fn new(
+        vertices: &mut [Vertex],
+        coordinate_bound: f64,
+        buffers: GridBuffers,
+    ) -> Self {
         let mut count = 0usize;
         let mut min = DVec2::splat(f64::INFINITY);
         let mut max = DVec2::splat(f64::NEG_INFINITY);
-        let mut coordinate_bound = 0.0f64;
         for vertex in vertices.iter() {
             let pos = vertex.pos;
-            coordinate_bound = max3(coordinate_bound, pos.x.abs(), pos.y.abs());
             if vertex.corner.blocks_ears() {
                 count += 1;
                 min = DVec2::new(min2(min.x, pos.x), min2(min.y, pos.y));
@@ -102,13 +132,15 @@ impl BlockerGrid {
         let cell_size = square_cell
             .max(extent.x / target_cells)
             .max(extent.y / target_cells);
-        let inverse_cell_size = if cell_size > 0.0 {
+        // A cell too small to invert (blockers within 1e-308 of each other)
+        // gets a single cell: correct, merely slower.
+        let inverse_cell_size = if cell_size > 0.0 && (1.0 / cell_size).is_finite() {
             1.0 / cell_size
         } else {
             0.0
         };
-        let columns = (extent.x * inverse_cell_size) as usize + 1;
-        let rows = (extent.y * inverse_cell_size) as usize + 1;
+        let columns = min2(extent.x * inverse_cell_size, target_cells) as usize + 1;
+        let rows = min2(extent.y * inverse_cell_size, target_cells) as usize + 1;
 
         let mut grid = Self {
             min,
@@ -120,10 +152,15 @@ impl BlockerGrid {
             last_row: (rows - 1) as f64,
             // Every rounding error involved is a few ulps of a coordinate.
             margin: 64.0 * f64::EPSILON * coordinate_bound,
-            cell_starts: vec![0; columns * rows + 1],
-            blockers: Vec::with_capacity(count),
-            next_live: (0..=count as u32).collect(),
+            cell_starts: buffers.cell_starts,
+            blockers: buffers.blockers,
+            next_live: buffers.next_live,
         };
+        grid.cell_starts.clear();
+        grid.cell_starts.resize(columns * rows + 1, 0);
+        grid.blockers.clear();
+        grid.next_live.clear();
+        grid.next_live.extend(0..=count as u32);
 
         // Counting sort. Count each cell's entries one slot ahead, so the
         // prefix sums leave `cell_starts[c]` at the start of cell `c`; placing
@@ -143,7 +180,6 @@ impl BlockerGrid {
         grid.blockers.resize(count, placeholder);
         for (index, vertex) in vertices.iter_mut().enumerate() {
             if !vertex.corner.blocks_ears() {
-                vertex.grid_slot = NO_SLOT;
                 continue;
             }
             let cell = grid.cell_index(vertex.pos);
@@ -158,6 +194,15 @@ impl BlockerGrid {
         grid.cell_starts.copy_within(..columns * rows, 1);
         grid.cell_starts[0] = 0;
         grid
+    }
+
+    /// Hands the arrays back for reuse.
+    pub(crate) fn into_buffers(self) -> GridBuffers {
+        GridBuffers {
+            cell_starts: self.cell_starts,
+            blockers: self.blockers,
+            next_live: self.next_live,
+        }
     }
 
     /// Deletes the blocker in `slot` (a vertex that no longer blocks ears).
@@ -402,6 +447,7 @@ mod tests {
             stamp: 0,
             grid_slot: NO_SLOT,
             corner,
+            refused_for_spike: false,
         }
     }
 
@@ -440,6 +486,10 @@ mod tests {
                 .map(|i| vertex(0.5 * i as f64, 3.0, Corner::Reflex))
                 .collect(),
             vec![vertex(2.0, 2.0, Corner::Reflex); 3],
+            vec![
+                vertex(1e-310, 0.0, Corner::Reflex),
+                vertex(2e-310, 1e-311, Corner::Reflex),
+            ],
             vec![vertex(2.0, 2.0, Corner::Convex)],
         ];
         let triangles = [
@@ -480,7 +530,7 @@ mod tests {
             ],
         ];
         for vertices in &mut layouts {
-            let mut grid = BlockerGrid::new(vertices);
+            let mut grid = BlockerGrid::new(vertices, 100.0, GridBuffers::default());
             for round in 0..2 {
                 for triangle in triangles {
                     let mut offered = vec![];
