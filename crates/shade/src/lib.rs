@@ -1,4 +1,52 @@
-//! Umbra's shading systems: the illumination model of SPEC §6, flat, Gouraud
-//! and Phong shading (SPEC §7), the frame renderer and its planner.
+//! Umbra's shading: the illumination model of SPEC §6, flat, Gouraud and
+//! Phong shading (SPEC §7) and the frame renderer.
 //!
-//! Step 2 fills this crate.
+//! ```text
+//! hecs World ──gather──► LightSet (flat arrays, once per frame)
+//!     │
+//!     └─ (Transform, Mesh, Material[, Shading]) ──vertex stage──► world + clip space
+//!                                                     │
+//!                         Rasterizer::draw ◄──────────┘  with Flat/Gouraud/PhongShader
+//!                                │
+//!                          Framebuffer (linear f32) ──encode──► 8-bit sRGB or linear
+//! ```
+//!
+//! - [`illumination`](illuminate) evaluates SPEC §6 at one point, in world
+//!   space, from a [`LightSet`] gathered once per frame.
+//! - The [`shaders`](FlatShader) are raster-core fragment shaders; flat and
+//!   Gouraud light the vertices before the draw, Phong lights every pixel.
+//! - [`Renderer`] draws a whole frame and reports [`FrameStats`];
+//!   [`RenderOptions`] override shading, pick the interpolation and a
+//!   debug [`View`].
+//! - [`encode_rgba8`] and friends write the framebuffer out (SPEC §6's
+//!   clamp happens there).
+//!
+//! Invariants: lighting is computed in world coordinates only; no NaN or
+//! infinity reaches a pixel (every shader's output goes through
+//! [`finite_rgb`]); the per-fragment code neither allocates nor queries the
+//! ECS; the image is bit-identical for any thread count.
+#![warn(missing_docs)]
+
+mod encode;
+mod illumination;
+mod light_set;
+mod options;
+mod renderer;
+mod shaders;
+mod stats;
+mod world_mesh;
+
+pub use encode::{encode_channel, encode_rgb8, encode_rgb8_into, encode_rgba8, encode_rgba8_into};
+pub use illumination::{
+    Eye, MaterialTerms, SurfacePoint, ambient_term, count_contributing_lights, diffuse_term,
+    finite_rgb, illuminate, specular_term,
+};
+pub use light_set::{LightSet, MIN_LIGHT_DISTANCE, point_intensity, spot_factor};
+pub use options::{RenderOptions, View};
+pub use renderer::{Renderer, render};
+pub use shaders::{
+    DepthShader, FlatShader, GOURAUD_ATTRS, GouraudShader, LightCountShader, NormalShader,
+    OverdrawShader, PHONG_ATTRS, PhongShader, ShadowMaskShader, flat_triangle_colors,
+    gouraud_attrs, light_vertices, phong_attrs,
+};
+pub use stats::{FrameStats, PassStats, TriangleStats};

@@ -1,0 +1,133 @@
+//! The debug views' shaders: depth, normals, overdraw, light count and
+//! shadow mask. None of them lights anything except the light count, which
+//! only counts.
+
+use glam::{Vec3, Vec4};
+use umbra_raster::{Fragment, FragmentShader};
+
+use super::phong::{PHONG_ATTRS, phong_surface};
+use super::{face_normal, renormalized};
+use crate::illumination::{Eye, MaterialTerms, count_contributing_lights, opaque};
+use crate::light_set::LightSet;
+
+/// Grey = the stored depth `z_clip / w_clip`. Umbra's depth is reversed-Z,
+/// so near surfaces are bright (the near plane is 1) and far ones dark
+/// (with an infinite far plane, depth is `near / distance`).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct DepthShader;
+
+impl FragmentShader<0> for DepthShader {
+    #[inline(always)]
+    fn shade(&self, fragment: &Fragment<0>) -> Vec4 {
+        opaque(Vec3::splat(fragment.depth))
+    }
+}
+
+/// The interpolated, renormalized world normal `n` as the colour
+/// `0.5 + 0.5 n`; the face normal where the interpolated one cancels out.
+/// Attributes: `normal_world` (x, y, z).
+#[derive(Debug, Clone, Copy)]
+pub struct NormalShader<'a> {
+    face_normals: &'a [Vec3],
+}
+
+impl<'a> NormalShader<'a> {
+    /// A shader for a draw whose triangle `i` has world face normal
+    /// `face_normals[i]`.
+    pub fn new(face_normals: &'a [Vec3]) -> Self {
+        Self { face_normals }
+    }
+}
+
+impl FragmentShader<3> for NormalShader<'_> {
+    #[inline(always)]
+    fn shade(&self, fragment: &Fragment<3>) -> Vec4 {
+        let normal = renormalized(Vec3::from_array(fragment.attrs), || {
+            face_normal(self.face_normals, fragment.primitive)
+        });
+        opaque(0.5 + 0.5 * normal)
+    }
+}
+
+/// Counts the fragments the rasterizer produces per pixel: every fragment
+/// adds 1/255 to the grey value, saturating at 1 (255 fragments or more).
+///
+/// Meant for a draw without depth test into a framebuffer cleared to
+/// black, and for linear encoding, where the byte is the count. The count
+/// is recovered exactly from the stored value (`k/255` rounds back to `k`),
+/// so no error accumulates.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct OverdrawShader;
+
+impl FragmentShader<0> for OverdrawShader {
+    #[inline(always)]
+    fn shade(&self, _: &Fragment<0>) -> Vec4 {
+        Vec4::new(1.0, 1.0, 1.0, 1.0) / 255.0
+    }
+
+    #[inline(always)]
+    fn blend(&self, dst: Vec4, _src: Vec4) -> Vec4 {
+        let count = (dst.x * 255.0).round() + 1.0;
+        let grey = count.clamp(0.0, 255.0) / 255.0;
+        Vec4::new(grey, grey, grey, 1.0)
+    }
+}
+
+/// Grey = `n / total`: n the number of non-ambient lights whose diffuse or
+/// specular term at the fragment is non-zero, total the number of
+/// non-ambient lights in the frame (0 when there are none). Attributes as
+/// [`PhongShader`](super::PhongShader)'s.
+#[derive(Debug, Clone, Copy)]
+pub struct LightCountShader<'a> {
+    lights: &'a LightSet,
+    material: MaterialTerms,
+    eye: Eye,
+    face_normals: &'a [Vec3],
+}
+
+impl<'a> LightCountShader<'a> {
+    /// A shader counting the lights of `lights` that reach `material`, seen
+    /// from `eye`; `face_normals[i]` is the face normal of triangle `i`.
+    pub fn new(
+        lights: &'a LightSet,
+        material: MaterialTerms,
+        eye: Eye,
+        face_normals: &'a [Vec3],
+    ) -> Self {
+        Self {
+            lights,
+            material,
+            eye,
+            face_normals,
+        }
+    }
+}
+
+impl FragmentShader<PHONG_ATTRS> for LightCountShader<'_> {
+    #[inline]
+    fn shade(&self, fragment: &Fragment<PHONG_ATTRS>) -> Vec4 {
+        let total = self.lights.len();
+        if total == 0 {
+            return Vec4::new(0.0, 0.0, 0.0, 1.0);
+        }
+        let point = phong_surface(&fragment.attrs, || {
+            face_normal(self.face_normals, fragment.primitive)
+        });
+        let count = count_contributing_lights(&point, &self.eye, &self.material, self.lights);
+        opaque(Vec3::splat(count as f32 / total as f32))
+    }
+}
+
+/// The visibility of the shadowed lights: 1 (white) = lit, 0 = in shadow.
+///
+/// There are no shadows yet, so every covered pixel is lit; the shadow
+/// system (step 3) fills this in.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ShadowMaskShader;
+
+impl FragmentShader<0> for ShadowMaskShader {
+    #[inline(always)]
+    fn shade(&self, _: &Fragment<0>) -> Vec4 {
+        Vec4::ONE
+    }
+}
