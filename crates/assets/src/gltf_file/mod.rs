@@ -1,0 +1,654 @@
+//! glTF 2.0 models: `.gltf` (JSON, with external or `data:` URI buffers) and
+//! `.glb` (binary), through the gltf crate's document model.
+//!
+//! The file is parsed and validated by the gltf crate; the GLB container,
+//! the buffers and every accessor are read here, with all offsets and
+//! counts checked, so that path rules apply to external URIs and a
+//! malformed file is an error rather than a panic. The default scene (or the
+//! first) is walked from its root nodes, composing node matrices; each
+//! triangle primitive of a node's mesh becomes a [`Part`] with the node's
+//! world matrix (strips and fans are converted, points and lines skipped
+//! with a warning). Meshes and materials used by several nodes are built
+//! once and shared. Materials are mapped as described in [`material`];
+//! `KHR_lights_punctual` lights and cameras as in [`lights`]. Textures,
+//! skins, morph targets and animations are ignored, with a warning.
+
+mod accessor;
+mod glb;
+pub(crate) mod lights;
+pub(crate) mod material;
+mod uri;
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use glam::{Mat4, Vec2, Vec3};
+use gltf::mesh::Mode;
+use umbra_scene::{Aabb, Material, Mesh, MeshData};
+
+use crate::LoadOptions;
+use crate::error::{AssetError, Location, PathRefusal};
+use crate::model::{Model, ModelLight, Part};
+use crate::paths::{self, Reference};
+
+/// Loads a `.gltf` or `.glb` file.
+pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetError> {
+    let data = std::fs::read(file).map_err(|error| AssetError::Io {
+        file: file.to_owned(),
+        action: "read",
+        error,
+    })?;
+    let syntax = |at: Option<Location>, message: String| AssetError::Syntax {
+        file: file.to_owned(),
+        at,
+        message,
+    };
+    let is_binary = glb::is_glb(&data)
+        || file
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("glb"));
+    let (json, bin) = if is_binary {
+        let container = glb::parse(&data).map_err(|m| syntax(None, m))?;
+        (container.json, container.bin)
+    } else {
+        (&data[..], None)
+    };
+    if json.iter().all(u8::is_ascii_whitespace) {
+        return Err(syntax(
+            None,
+            if is_binary {
+                "the JSON chunk is empty".into()
+            } else {
+                "empty file: not a glTF document".into()
+            },
+        ));
+    }
+    let root = gltf::json::Root::from_slice(json).map_err(|e| {
+        let message = strip_position(&e.to_string());
+        let at = Location {
+            line: crate::error::saturate(e.line()),
+            column: Some(crate::error::saturate(e.column())),
+        };
+        if is_binary {
+            syntax(
+                None,
+                format!(
+                    "invalid JSON chunk at line {}, column {}: {message}",
+                    at.line,
+                    e.column()
+                ),
+            )
+        } else {
+            syntax(Some(at), format!("invalid glTF JSON: {message}"))
+        }
+    })?;
+    let document = gltf::Document::from_json(root).map_err(|e| match e {
+        gltf::Error::Validation(problems) => {
+            let more = match problems.len() {
+                0 | 1 => String::new(),
+                n => format!(
+                    " (and {} more problem{})",
+                    n - 1,
+                    if n == 2 { "" } else { "s" }
+                ),
+            };
+            let first = problems
+                .first()
+                .map(|(path, error)| format!("{path}: {}", describe(error)))
+                .unwrap_or_default();
+            syntax(None, format!("invalid glTF: {first}{more}"))
+        }
+        other => syntax(None, format!("invalid glTF: {other}")),
+    })?;
+    let mut loader = Loader {
+        file,
+        document: &document,
+        buffers: Vec::new(),
+        meshes: HashMap::new(),
+        materials: HashMap::new(),
+        warnings: Vec::new(),
+        textures: false,
+        skipped_primitives: 0,
+    };
+    loader.buffers = load_buffers(file, &document, bin, options)?;
+    check_image_uris(file, &document, options)?;
+    loader.walk()
+}
+
+/// serde_json's messages end in " at line L column C"; the location is
+/// reported separately.
+fn strip_position(message: &str) -> String {
+    match message.rfind(" at line ") {
+        Some(i) => message[..i].to_owned(),
+        None => message.to_owned(),
+    }
+}
+
+/// A readable validation problem.
+fn describe(error: &gltf::json::validation::Error) -> &'static str {
+    use gltf::json::validation::Error;
+    match error {
+        Error::IndexOutOfBounds => {
+            "index out of range (it refers to something that does not exist)"
+        }
+        Error::Invalid => "invalid value",
+        Error::Missing => "missing required value",
+        Error::Oversize => "size or offset too large",
+        Error::Unsupported => "required extension not supported",
+    }
+}
+
+/// The bytes of every buffer, with the path rules applied to external ones.
+fn load_buffers(
+    file: &Path,
+    document: &gltf::Document,
+    bin: Option<&[u8]>,
+    options: &LoadOptions,
+) -> Result<Vec<Vec<u8>>, AssetError> {
+    let entity_error = |index: usize, message: String| AssetError::Entity {
+        file: file.to_owned(),
+        at: None,
+        entity: format!("buffer {index}"),
+        message,
+    };
+    let mut buffers = Vec::new();
+    for buffer in document.buffers() {
+        let index = buffer.index();
+        let bytes = match buffer.source() {
+            gltf::buffer::Source::Bin => bin
+                .ok_or_else(|| {
+                    entity_error(
+                        index,
+                        "refers to the GLB's BIN chunk, but the file has none".into(),
+                    )
+                })?
+                .to_vec(),
+            gltf::buffer::Source::Uri(uri) => match uri::decode_data_uri(uri) {
+                Some(decoded) => decoded.map_err(|m| entity_error(index, m))?,
+                None => {
+                    let path = external_path(file, uri, options)?;
+                    std::fs::read(&path).map_err(|error| AssetError::Io {
+                        file: path,
+                        action: "read",
+                        error,
+                    })?
+                }
+            },
+        };
+        if bytes.len() < buffer.length() {
+            return Err(entity_error(
+                index,
+                format!(
+                    "holds {} bytes, but the file declares byteLength {}",
+                    bytes.len(),
+                    buffer.length()
+                ),
+            ));
+        }
+        buffers.push(bytes);
+    }
+    Ok(buffers)
+}
+
+/// Resolves an external (non-`data:`) URI under the path rules.
+fn external_path(
+    file: &Path,
+    uri: &str,
+    options: &LoadOptions,
+) -> Result<std::path::PathBuf, AssetError> {
+    if let Some(scheme) = uri::scheme(uri) {
+        return Err(AssetError::PathRefused {
+            file: file.to_owned(),
+            at: None,
+            reference: uri.to_owned(),
+            reason: PathRefusal::Scheme(scheme.to_owned()),
+        });
+    }
+    let decoded = uri::percent_decode(uri).map_err(|m| AssetError::Syntax {
+        file: file.to_owned(),
+        at: None,
+        message: format!("bad URI \"{uri}\": {m}"),
+    })?;
+    Reference {
+        file,
+        base_dir: paths::folder_of(file),
+        at: None,
+    }
+    .resolve(&decoded, options)
+}
+
+/// Images are not read (Umbra has no textures), but their URIs obey the
+/// same rules as buffers', so a file cannot point outside its folder.
+fn check_image_uris(
+    file: &Path,
+    document: &gltf::Document,
+    options: &LoadOptions,
+) -> Result<(), AssetError> {
+    if options.allow_outside_paths {
+        return Ok(());
+    }
+    for image in document.images() {
+        if let gltf::image::Source::Uri { uri, .. } = image.source() {
+            if uri.starts_with("data:") {
+                continue;
+            }
+            let refusal = match uri::scheme(uri) {
+                Some(scheme) => Some(PathRefusal::Scheme(scheme.to_owned())),
+                None => {
+                    paths::refusal(&uri::percent_decode(uri).unwrap_or_else(|_| uri.to_owned()))
+                }
+            };
+            if let Some(reason) = refusal {
+                return Err(AssetError::PathRefused {
+                    file: file.to_owned(),
+                    at: None,
+                    reference: uri.to_owned(),
+                    reason,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A node reached in the walk, with its world matrix.
+struct Placed<'a> {
+    node: gltf::Node<'a>,
+    world: Mat4,
+}
+
+/// State of one file's conversion.
+struct Loader<'a> {
+    file: &'a Path,
+    document: &'a gltf::Document,
+    buffers: Vec<Vec<u8>>,
+    /// Built meshes by (mesh, primitive) index; `None` for skipped ones.
+    meshes: HashMap<(usize, usize), Option<Mesh>>,
+    materials: HashMap<Option<usize>, Material>,
+    warnings: Vec<String>,
+    textures: bool,
+    skipped_primitives: usize,
+}
+
+impl<'a> Loader<'a> {
+    fn node_label(node: &gltf::Node<'_>) -> String {
+        match node.name() {
+            Some(name) if !name.is_empty() => format!("node \"{name}\""),
+            _ => format!("node {}", node.index()),
+        }
+    }
+
+    fn entity_error(&self, entity: String, message: String) -> AssetError {
+        AssetError::Entity {
+            file: self.file.to_owned(),
+            at: None,
+            entity,
+            message,
+        }
+    }
+
+    /// The nodes of the default scene (or the first), each with its world
+    /// matrix, parents before children.
+    fn placed_nodes(&mut self) -> Result<Vec<Placed<'a>>, AssetError> {
+        let document = self.document;
+        let roots: Vec<gltf::Node<'a>> = match document
+            .default_scene()
+            .or_else(|| document.scenes().next())
+        {
+            Some(scene) => scene.nodes().collect(),
+            None => {
+                // No scene: show every node that is nobody's child.
+                let children: std::collections::HashSet<usize> = document
+                    .nodes()
+                    .flat_map(|n| n.children().map(|c| c.index()))
+                    .collect();
+                if document.nodes().len() > 0 {
+                    self.warnings.push(format!(
+                        "{}: the file defines no scene; showing all root nodes",
+                        self.file.display()
+                    ));
+                }
+                document
+                    .nodes()
+                    .filter(|n| !children.contains(&n.index()))
+                    .collect()
+            }
+        };
+        let mut placed = Vec::new();
+        let mut visited = vec![false; document.nodes().len()];
+        let mut stack: Vec<(gltf::Node<'a>, Mat4)> = roots
+            .into_iter()
+            .rev()
+            .map(|n| (n, Mat4::IDENTITY))
+            .collect();
+        while let Some((node, parent)) = stack.pop() {
+            let seen = visited.get_mut(node.index()).ok_or_else(|| {
+                self.entity_error(Self::node_label(&node), "index out of range".into())
+            })?;
+            if *seen {
+                return Err(self.entity_error(
+                    Self::node_label(&node),
+                    "is reached twice from the scene (a cycle, or a node with two parents)".into(),
+                ));
+            }
+            *seen = true;
+            let local = Mat4::from_cols_array_2d(&node.transform().matrix());
+            if !local.is_finite() {
+                return Err(
+                    self.entity_error(Self::node_label(&node), "has a non-finite transform".into())
+                );
+            }
+            let world = parent * local;
+            let children: Vec<_> = node.children().collect();
+            for child in children.into_iter().rev() {
+                stack.push((child, world));
+            }
+            placed.push(Placed { node, world });
+        }
+        Ok(placed)
+    }
+
+    /// The material of a primitive, mapped once per glTF material.
+    fn material(&mut self, material: gltf::Material<'_>) -> Material {
+        *self.materials.entry(material.index()).or_insert_with(|| {
+            self.textures |= material::has_textures(&material);
+            material::map(&material)
+        })
+    }
+
+    /// The mesh of one primitive, built once; `None` if it is skipped.
+    fn primitive_mesh(
+        &mut self,
+        mesh: &gltf::Mesh<'_>,
+        primitive: &gltf::Primitive<'_>,
+    ) -> Result<Option<Mesh>, AssetError> {
+        let key = (mesh.index(), primitive.index());
+        if let Some(built) = self.meshes.get(&key) {
+            return Ok(built.clone());
+        }
+        let label = match mesh.name() {
+            Some(name) if !name.is_empty() => {
+                format!("mesh \"{name}\" primitive {}", primitive.index())
+            }
+            _ => format!("mesh {} primitive {}", mesh.index(), primitive.index()),
+        };
+        let built = self.build_primitive(primitive, &label)?;
+        self.meshes.insert(key, built.clone());
+        Ok(built)
+    }
+
+    fn build_primitive(
+        &mut self,
+        primitive: &gltf::Primitive<'_>,
+        label: &str,
+    ) -> Result<Option<Mesh>, AssetError> {
+        let fail = |message: String| AssetError::Entity {
+            file: self.file.to_owned(),
+            at: None,
+            entity: label.to_owned(),
+            message,
+        };
+        let mode = primitive.mode();
+        if !matches!(
+            mode,
+            Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
+        ) {
+            self.skipped_primitives += 1;
+            return Ok(None);
+        }
+        let positions_accessor = primitive
+            .get(&gltf::Semantic::Positions)
+            .ok_or_else(|| fail("has no POSITION attribute".into()))?;
+        let positions: Vec<Vec3> =
+            accessor::read(&positions_accessor, &self.buffers, 3, "POSITION")
+                .map_err(fail)?
+                .chunks_exact(3)
+                .map(|p| Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32))
+                .collect();
+        let normals = match primitive.get(&gltf::Semantic::Normals) {
+            Some(a) => Some(
+                accessor::read(&a, &self.buffers, 3, "NORMAL")
+                    .map_err(fail)?
+                    .chunks_exact(3)
+                    .map(|n| Vec3::new(n[0] as f32, n[1] as f32, n[2] as f32))
+                    .collect::<Vec<_>>(),
+            ),
+            None => None,
+        };
+        let uvs = match primitive.get(&gltf::Semantic::TexCoords(0)) {
+            Some(a) => Some(
+                accessor::read(&a, &self.buffers, 2, "TEXCOORD_0")
+                    .map_err(fail)?
+                    .chunks_exact(2)
+                    .map(|t| Vec2::new(t[0] as f32, t[1] as f32))
+                    .collect::<Vec<_>>(),
+            ),
+            None => None,
+        };
+        let indices: Vec<u32> = match primitive.indices() {
+            Some(a) => accessor::read_indices(&a, &self.buffers, "indices").map_err(fail)?,
+            None => (0..positions.len() as u32).collect(),
+        };
+        let triangles = triangles(mode, &indices).map_err(fail)?;
+        let data = MeshData::new(positions, normals, uvs, triangles).map_err(|error| {
+            AssetError::Mesh {
+                file: self.file.to_owned(),
+                mesh: label.to_owned(),
+                error,
+            }
+        })?;
+        if data.repaired_normals() > 0 {
+            self.warnings.push(format!(
+                "{}: {label}: {} normal(s) were zero or not finite and were recomputed",
+                self.file.display(),
+                data.repaired_normals()
+            ));
+        }
+        Ok(Some(Mesh::new(data)))
+    }
+
+    /// Converts the whole file.
+    fn walk(mut self) -> Result<Model, AssetError> {
+        let file = self.file;
+        let document = self.document;
+        let placed: Vec<(gltf::Node<'a>, Mat4)> = self
+            .placed_nodes()?
+            .into_iter()
+            .map(|p| (p.node, p.world))
+            .collect();
+        let mut parts = Vec::new();
+        for (node, world) in &placed {
+            let Some(mesh) = node.mesh() else { continue };
+            let node_name = match node.name() {
+                Some(name) if !name.is_empty() => name.to_owned(),
+                _ => mesh
+                    .name()
+                    .filter(|n| !n.is_empty())
+                    .map_or_else(|| format!("node[{}]", node.index()), str::to_owned),
+            };
+            let primitive_count = mesh.primitives().len();
+            for primitive in mesh.primitives() {
+                let Some(built) = self.primitive_mesh(&mesh, &primitive)? else {
+                    continue;
+                };
+                let material = self.material(primitive.material());
+                let name = if primitive_count == 1 {
+                    node_name.clone()
+                } else {
+                    format!("{node_name}/{}", primitive.index())
+                };
+                let (mesh, local) = if world.determinant() < 0.0 {
+                    // Mirrored: bake, so the winding (and the Transform) stays positive.
+                    let baked =
+                        crate::model::bake(&built, *world).map_err(|error| AssetError::Mesh {
+                            file: file.to_owned(),
+                            mesh: name.clone(),
+                            error,
+                        })?;
+                    (Mesh::new(baked), Mat4::IDENTITY)
+                } else {
+                    (built, *world)
+                };
+                parts.push(Part {
+                    name,
+                    mesh,
+                    material,
+                    local,
+                });
+            }
+        }
+        crate::obj::make_names_unique(&mut parts);
+
+        let bounds = Aabb::around(parts.iter().flat_map(|p| {
+            p.mesh
+                .bounds()
+                .map(|b| b.corners().map(|c| p.local.transform_point3(c)))
+                .into_iter()
+                .flatten()
+        }));
+        let (centre, radius) = bounds.map_or((Vec3::ZERO, 1.0), |b| (b.center(), b.radius()));
+
+        let mut lights = Vec::new();
+        let mut camera = None;
+        let mut cameras = 0;
+        for (node, world) in &placed {
+            let label = Self::node_label(node);
+            if let Some(light) = node.light() {
+                let component =
+                    lights::map_light(&light, *world, centre, radius).map_err(|error| {
+                        AssetError::Invalid {
+                            file: file.to_owned(),
+                            at: None,
+                            entity: format!("{label} light"),
+                            error,
+                        }
+                    })?;
+                let name = node
+                    .name()
+                    .or(light.name())
+                    .filter(|n| !n.is_empty())
+                    .map_or_else(|| format!("light[{}]", light.index()), str::to_owned);
+                lights.push(ModelLight {
+                    name,
+                    light: component,
+                });
+            }
+            if let Some(gltf_camera) = node.camera() {
+                cameras += 1;
+                if camera.is_none() {
+                    let mapped =
+                        lights::map_camera(&gltf_camera, *world, centre).map_err(|error| {
+                            AssetError::Invalid {
+                                file: file.to_owned(),
+                                at: None,
+                                entity: format!("{label} camera"),
+                                error,
+                            }
+                        })?;
+                    camera = Some((label, mapped));
+                }
+            }
+        }
+        if cameras > 1 {
+            if let Some((label, _)) = &camera {
+                self.warnings.push(format!(
+                    "{}: {cameras} cameras in the scene; using the first, on {label}",
+                    file.display()
+                ));
+            }
+        }
+        if parts.is_empty() {
+            return Err(AssetError::Syntax {
+                file: file.to_owned(),
+                at: None,
+                message: "no triangles: the scene has no mesh with a triangle primitive".into(),
+            });
+        }
+        if self.skipped_primitives > 0 {
+            self.warnings.push(format!(
+                "{}: skipped {} primitive(s) of points or lines: only triangles are drawn",
+                file.display(),
+                self.skipped_primitives
+            ));
+        }
+        if self.textures {
+            self.warnings.push(format!(
+                "{}: textures are ignored (Umbra shades with material factors only)",
+                file.display()
+            ));
+        }
+        if document.skins().len() > 0
+            || document.animations().len() > 0
+            || document.meshes().any(|m| m.weights().is_some())
+        {
+            self.warnings.push(format!(
+                "{}: animations, skins and morph targets are ignored; meshes are shown in their rest pose",
+                file.display()
+            ));
+        }
+        Ok(Model {
+            parts,
+            lights,
+            camera,
+            warnings: self.warnings,
+        })
+    }
+}
+
+/// Triangles from an index list in the given mode (triangle lists, strips
+/// and fans), front faces counter-clockwise.
+fn triangles(mode: Mode, indices: &[u32]) -> Result<Vec<[u32; 3]>, String> {
+    match mode {
+        Mode::Triangles => {
+            if indices.len() % 3 != 0 {
+                return Err(format!(
+                    "{} indices do not form whole triangles (a multiple of 3)",
+                    indices.len()
+                ));
+            }
+            Ok(indices
+                .chunks_exact(3)
+                .map(|t| [t[0], t[1], t[2]])
+                .collect())
+        }
+        Mode::TriangleStrip => Ok(indices
+            .windows(3)
+            .enumerate()
+            .map(|(i, w)| {
+                if i % 2 == 0 {
+                    [w[0], w[1], w[2]]
+                } else {
+                    [w[1], w[0], w[2]]
+                }
+            })
+            .collect()),
+        Mode::TriangleFan => Ok(match indices.split_first() {
+            Some((&first, rest)) => rest.windows(2).map(|w| [first, w[0], w[1]]).collect(),
+            None => Vec::new(),
+        }),
+        _ => Ok(Vec::new()),
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    #[test]
+    fn strips_and_fans_become_counter_clockwise_triangles() {
+        assert_eq!(
+            triangles(Mode::TriangleStrip, &[0, 1, 2, 3]).unwrap(),
+            [[0, 1, 2], [2, 1, 3]]
+        );
+        assert_eq!(
+            triangles(Mode::TriangleFan, &[0, 1, 2, 3]).unwrap(),
+            [[0, 1, 2], [0, 2, 3]]
+        );
+        assert!(
+            triangles(Mode::Triangles, &[0, 1, 2, 3])
+                .unwrap_err()
+                .contains("4 indices")
+        );
+        assert!(triangles(Mode::TriangleFan, &[]).unwrap().is_empty());
+    }
+}

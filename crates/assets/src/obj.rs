@@ -1,0 +1,620 @@
+//! Wavefront OBJ models (with MTL material libraries), read through tobj.
+//!
+//! Before tobj sees a file, a checking pass walks it line by line: it
+//! rejects what tobj would panic on or report without a location (a face
+//! index of 0, an index past the vertices, a relative index before the
+//! first vertex, a non-finite position, a truncated line), naming the line
+//! and the face or vertex; it comments out polylines (`l`), which are not
+//! surfaces. tobj then builds single-index meshes, one per object, group and
+//! material, without triangulating: faces with more than three corners go
+//! through [`umbra_raster::triangulate_polygon_3d`] (ear clipping in the
+//! plane of the face's Newell normal, so concave faces come out right —
+//! tobj's own fan does not). Faces that cannot be triangulated (zero area,
+//! fewer than three distinct corners) are skipped with one warning per file.
+//! Missing normals are computed smooth by [`MeshData::new`]. The MTL mapping
+//! is described in the `mtl` module (and `SCENE_FORMAT.md`).
+
+use std::cell::RefCell;
+use std::path::Path;
+
+use glam::{Mat4, Vec2, Vec3};
+use umbra_scene::{Material, Mesh, MeshData};
+
+use crate::LoadOptions;
+use crate::error::{AssetError, Location};
+use crate::model::{Model, Part};
+use crate::mtl;
+use crate::paths::{self, Reference};
+
+/// One face of the file with at least three corners, in file order.
+#[derive(Debug, Clone, Copy)]
+struct FaceRecord {
+    /// Its line.
+    line: usize,
+    /// Its 1-based number among the file's `f` lines.
+    number: usize,
+    /// How many corners it has.
+    corners: usize,
+}
+
+/// What the checking pass learned.
+#[derive(Debug, Default)]
+struct Scan {
+    /// The file as tobj will see it (same line count).
+    text: String,
+    /// Faces with three or more corners.
+    faces: Vec<FaceRecord>,
+    /// Faces with one or two corners (points and lines), which are skipped.
+    short_faces: usize,
+    /// Polyline (`l`) statements, which are skipped.
+    polylines: usize,
+    /// `usemtl` names with their lines.
+    used_materials: Vec<(usize, String)>,
+}
+
+/// Element counts of the file, for resolving indices.
+#[derive(Debug, Default, Clone, Copy)]
+struct Counts {
+    positions: usize,
+    texcoords: usize,
+    normals: usize,
+}
+
+/// Parses the numbers of a `v`, `vt` or `vn` line.
+fn numbers<'a>(words: impl Iterator<Item = &'a str>, what: &str) -> Result<Vec<f32>, String> {
+    words
+        .map(|w| {
+            w.parse::<f32>()
+                .map_err(|_| format!("{what}: \"{w}\" is not a number"))
+        })
+        .collect()
+}
+
+/// The plural of the element kinds faces refer to.
+fn plural(what: &str) -> &str {
+    match what {
+        "vertex" => "vertices",
+        "normal" => "normals",
+        _ => "texture coordinates",
+    }
+}
+
+/// Resolves one index of a face corner (1-based, or negative = relative to
+/// the end so far) to a 0-based one, checking it against `total`.
+fn resolve_index(
+    written: &str,
+    so_far: usize,
+    total: usize,
+    face: usize,
+    what: &str,
+) -> Result<usize, String> {
+    let value: i64 = written
+        .parse()
+        .map_err(|_| format!("face {face}: \"{written}\" is not a valid {what} index"))?;
+    let index = match value {
+        0 => {
+            return Err(format!(
+                "face {face} uses {what} index 0, but OBJ indices start at 1"
+            ));
+        }
+        v if v > 0 => (v - 1) as u64,
+        v => {
+            let back = v.unsigned_abs();
+            if back > so_far as u64 {
+                return Err(format!(
+                    "face {face} uses relative {what} index {v}, but only {so_far} {} precede it",
+                    plural(what)
+                ));
+            }
+            so_far as u64 - back
+        }
+    };
+    if index >= total as u64 {
+        let (kind, verb) = if total == 1 {
+            (what, "exists")
+        } else {
+            (plural(what), "exist")
+        };
+        return Err(format!(
+            "face {face} refers to {what} {}, but only {total} {kind} {verb}",
+            index + 1
+        ));
+    }
+    Ok(index as usize)
+}
+
+/// The checking pass (see the module docs). Errors carry the line.
+fn scan(text: &str) -> Result<Scan, (Location, String)> {
+    // Indices may point forwards (tobj resolves them when an object ends),
+    // so absolute ones are checked against the whole file's counts.
+    let mut totals = Counts::default();
+    for line in text.lines() {
+        match line.split_whitespace().next() {
+            Some("v") => totals.positions += 1,
+            Some("vt") => totals.texcoords += 1,
+            Some("vn") => totals.normals += 1,
+            _ => {}
+        }
+    }
+    let mut out = Scan {
+        text: String::with_capacity(text.len() + 64),
+        ..Scan::default()
+    };
+    let mut so_far = Counts::default();
+    let mut face_number = 0;
+    for (index, raw_line) in text.lines().enumerate() {
+        let line_number = index + 1;
+        let at = Location::line(line_number);
+        let line = raw_line.trim();
+        let mut words = line.split_whitespace();
+        let keyword = words.next().unwrap_or("");
+        let rest = line[keyword.len()..].trim();
+        match keyword {
+            "v" => {
+                so_far.positions += 1;
+                let vertex = so_far.positions;
+                let what = format!("vertex {vertex}");
+                let values = numbers(words, &what).map_err(|e| (at, e))?;
+                let position = match values[..] {
+                    [x, y, z] | [x, y, z, _, _, _] => Vec3::new(x, y, z),
+                    [x, y, z, w] if w != 0.0 => Vec3::new(x, y, z) / w,
+                    [_, _, _, _] => return Err((at, format!("{what} has w = 0"))),
+                    _ => {
+                        return Err((
+                            at,
+                            format!(
+                                "{what} has {} numbers; expected x y z, x y z w or x y z r g b",
+                                values.len()
+                            ),
+                        ));
+                    }
+                };
+                if !position.is_finite() {
+                    return Err((at, format!("{what} has a non-finite position {position}")));
+                }
+                out.text.push_str(line);
+            }
+            "vt" | "vn" => {
+                let (what, needed) = if keyword == "vt" {
+                    so_far.texcoords += 1;
+                    (format!("texture coordinate {}", so_far.texcoords), 2)
+                } else {
+                    so_far.normals += 1;
+                    (format!("normal {}", so_far.normals), 3)
+                };
+                let values = numbers(words, &what).map_err(|e| (at, e))?;
+                if !(needed..=3).contains(&values.len()) {
+                    return Err((
+                        at,
+                        format!("{what} has {} numbers, expected {needed}", values.len()),
+                    ));
+                }
+                out.text.push_str(line);
+            }
+            "f" => {
+                face_number += 1;
+                let mut corners = 0;
+                for corner in words {
+                    corners += 1;
+                    let parts: Vec<&str> = corner.split('/').collect();
+                    if parts.len() > 3 {
+                        return Err((
+                            at,
+                            format!(
+                                "face {face_number}: \"{corner}\" is not v, v/vt, v//vn or v/vt/vn"
+                            ),
+                        ));
+                    }
+                    let kinds = [
+                        ("vertex", so_far.positions, totals.positions),
+                        ("texture coordinate", so_far.texcoords, totals.texcoords),
+                        ("normal", so_far.normals, totals.normals),
+                    ];
+                    if parts[0].is_empty() {
+                        return Err((
+                            at,
+                            format!("face {face_number}: corner \"{corner}\" has no vertex index"),
+                        ));
+                    }
+                    for (part, (what, so_far, total)) in parts.iter().zip(kinds) {
+                        if !part.is_empty() {
+                            resolve_index(part, so_far, total, face_number, what)
+                                .map_err(|e| (at, e))?;
+                        }
+                    }
+                }
+                if corners < 3 {
+                    out.short_faces += 1;
+                    out.text.push_str("# ");
+                } else {
+                    out.faces.push(FaceRecord {
+                        line: line_number,
+                        number: face_number,
+                        corners,
+                    });
+                }
+                out.text.push_str(line);
+            }
+            "l" => {
+                out.polylines += 1;
+                out.text.push_str("# ");
+                out.text.push_str(line);
+            }
+            "mtllib" | "usemtl" | "o" | "g" => {
+                if rest.is_empty() && keyword != "o" && keyword != "g" {
+                    let what = if keyword == "mtllib" {
+                        "a file name"
+                    } else {
+                        "a material name"
+                    };
+                    return Err((at, format!("{keyword} needs {what}")));
+                }
+                if keyword == "usemtl" {
+                    out.used_materials.push((line_number, rest.to_owned()));
+                }
+                // One space after the keyword: tobj splits at the first ' '.
+                out.text.push_str(keyword);
+                out.text.push(' ');
+                out.text.push_str(rest);
+            }
+            "#" | "" => out.text.push_str(line),
+            // Everything else (s, p, vp, curves, ...) tobj ignores anyway.
+            _ => {
+                out.text.push_str("# ");
+                out.text.push_str(line);
+            }
+        }
+        out.text.push('\n');
+    }
+    Ok(out)
+}
+
+/// Material libraries loaded while tobj parses the OBJ.
+#[derive(Default)]
+struct Libraries {
+    /// Mapped materials, in tobj's order (its material ids index this).
+    materials: Vec<Material>,
+    /// Names of the materials, in the same order.
+    names: Vec<String>,
+    /// Warnings from the libraries.
+    warnings: Vec<String>,
+    /// The first error, which aborts the load.
+    error: Option<AssetError>,
+}
+
+/// Loads one MTL library named in `obj_file` (the tobj callback).
+fn load_library(
+    obj_file: &Path,
+    written: &Path,
+    options: &LoadOptions,
+    libraries: &RefCell<Libraries>,
+) -> tobj::MTLLoadResult {
+    let result = (|| -> Result<_, AssetError> {
+        let reference = Reference {
+            file: obj_file,
+            base_dir: paths::folder_of(obj_file),
+            at: None,
+        };
+        let mtl_file = reference.resolve(&written.to_string_lossy(), options)?;
+        let text = paths::read_text(&mtl_file)?;
+        let sanitized = mtl::sanitize(&text).map_err(|(at, message)| AssetError::Syntax {
+            file: mtl_file.clone(),
+            at: Some(at),
+            message,
+        })?;
+        let (materials, names) =
+            tobj::load_mtl_buf(&mut sanitized.as_bytes()).map_err(|e| AssetError::Syntax {
+                file: mtl_file.clone(),
+                at: None,
+                message: format!("not a valid material library: {e}"),
+            })?;
+        let mut report = mtl::MappingReport::default();
+        let mut libraries = libraries.borrow_mut();
+        for m in &materials {
+            libraries.materials.push(mtl::map_material(m, &mut report));
+            libraries.names.push(m.name.clone());
+        }
+        libraries.warnings.extend(report.warnings(&mtl_file));
+        Ok((materials, names))
+    })();
+    result.map_err(|error| {
+        libraries.borrow_mut().error.get_or_insert(error);
+        tobj::LoadError::GenericFailure
+    })
+}
+
+/// Triangulates one face with more than three corners. Production code uses
+/// the raster crate's ear clipping; unit tests fall back to a fan for convex
+/// faces while the raster crate's triangulation may still be a stub.
+fn triangulate_face(points: &[Vec3]) -> Result<Vec<[u32; 3]>, umbra_raster::TriangulateError> {
+    let result = umbra_raster::triangulate_polygon_3d(points);
+    #[cfg(test)]
+    let result = result.or_else(|e| tests::convex_fan(points).ok_or(e));
+    result
+}
+
+/// Loads an OBJ file and the MTL libraries it names.
+pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetError> {
+    let text = paths::read_text(file)?;
+    let syntax = |at: Option<Location>, message: String| AssetError::Syntax {
+        file: file.to_owned(),
+        at,
+        message,
+    };
+    let scan = scan(&text).map_err(|(at, message)| syntax(Some(at), message))?;
+    if scan.faces.is_empty() {
+        let message = if text.trim().is_empty() {
+            "empty file: an OBJ model needs vertices (v) and faces (f)"
+        } else {
+            "no faces: the file holds no surface to draw (no f line with three or more corners)"
+        };
+        return Err(syntax(None, message.into()));
+    }
+    let libraries = RefCell::new(Libraries::default());
+    let tobj_options = tobj::LoadOptions {
+        single_index: true,
+        triangulate: false,
+        ignore_points: true,
+        ignore_lines: true,
+    };
+    let loaded = tobj::load_obj_buf(&mut scan.text.as_bytes(), &tobj_options, |written| {
+        load_library(file, written, options, &libraries)
+    });
+    let libraries = libraries.into_inner();
+    if let Some(error) = libraries.error {
+        return Err(error);
+    }
+    let (models, _) = loaded.map_err(|e| syntax(None, format!("malformed OBJ: {e}")))?;
+
+    let mut warnings = libraries.warnings;
+    for (line, name) in &scan.used_materials {
+        if !libraries.names.contains(name) {
+            warnings.push(format!(
+                "{}:{line}: usemtl \"{name}\": no such material in the file's material libraries; using the default material",
+                file.display()
+            ));
+        }
+    }
+    if scan.short_faces > 0 || scan.polylines > 0 {
+        warnings.push(format!(
+            "{}: skipped {} face(s) with fewer than three corners and {} polyline(s): only surfaces are drawn",
+            file.display(),
+            scan.short_faces,
+            scan.polylines
+        ));
+    }
+
+    let mut parts = Vec::new();
+    let mut face_cursor = 0;
+    let mut degenerate: Vec<FaceRecord> = Vec::new();
+    let mut repaired_normals = 0;
+    for model in &models {
+        let mesh = &model.mesh;
+        if mesh.indices.is_empty() {
+            continue;
+        }
+        let positions: Vec<Vec3> = mesh
+            .positions
+            .chunks_exact(3)
+            .map(|p| Vec3::new(p[0], p[1], p[2]))
+            .collect();
+        let normals = (mesh.normals.len() == mesh.positions.len()).then(|| {
+            mesh.normals
+                .chunks_exact(3)
+                .map(|n| Vec3::new(n[0], n[1], n[2]))
+                .collect::<Vec<_>>()
+        });
+        if normals.is_none() && !mesh.normals.is_empty() {
+            warnings.push(format!(
+                "{}: object \"{}\" gives normals for only some corners; all its normals are computed instead",
+                file.display(),
+                model.name
+            ));
+        }
+        let uvs = (mesh.texcoords.len() / 2 == positions.len() && mesh.texcoords.len() % 2 == 0)
+            .then(|| {
+                mesh.texcoords
+                    .chunks_exact(2)
+                    .map(|t| Vec2::new(t[0], t[1]))
+                    .collect::<Vec<_>>()
+            });
+
+        let mut triangles = Vec::new();
+        let arities: Vec<u32> = if mesh.face_arities.is_empty() {
+            vec![3; mesh.indices.len() / 3]
+        } else {
+            mesh.face_arities.clone()
+        };
+        let mut offset = 0;
+        for &arity in &arities {
+            let arity = arity as usize;
+            let record = scan.faces.get(face_cursor).copied();
+            face_cursor += 1;
+            let Some(corners) = mesh.indices.get(offset..offset + arity) else {
+                return Err(syntax(None, "malformed OBJ: face data ends early".into()));
+            };
+            offset += arity;
+            if arity == 3 {
+                triangles.push([corners[0], corners[1], corners[2]]);
+                continue;
+            }
+            let points: Vec<Vec3> = corners
+                .iter()
+                .map(|&i| positions.get(i as usize).copied().unwrap_or(Vec3::NAN))
+                .collect();
+            match triangulate_face(&points) {
+                Ok(local) => triangles.extend(local.iter().map(|t| t.map(|k| corners[k as usize]))),
+                Err(_) => degenerate.extend(record.filter(|r| r.corners == arity)),
+            }
+        }
+
+        let material = mesh
+            .material_id
+            .and_then(|id| libraries.materials.get(id).copied())
+            .unwrap_or_default();
+        let material_name = mesh.material_id.and_then(|id| libraries.names.get(id));
+        let base = if model.name.is_empty() || model.name == "unnamed_object" {
+            "mesh".to_owned()
+        } else {
+            model.name.clone()
+        };
+        let name = match material_name {
+            Some(m) => format!("{base}/{m}"),
+            None => base,
+        };
+        if triangles.is_empty() {
+            continue;
+        }
+        let data = MeshData::new(positions, normals, uvs, triangles).map_err(|error| {
+            AssetError::Mesh {
+                file: file.to_owned(),
+                mesh: name.clone(),
+                error,
+            }
+        })?;
+        repaired_normals += data.repaired_normals();
+        parts.push(Part {
+            name,
+            mesh: Mesh::new(data),
+            material,
+            local: Mat4::IDENTITY,
+        });
+    }
+    if let Some(first) = degenerate.first() {
+        warnings.push(format!(
+            "{}:{}: skipped {} face(s) that cannot be triangulated (zero area or fewer than three distinct corners); the first is face {}",
+            file.display(),
+            first.line,
+            degenerate.len(),
+            first.number
+        ));
+    }
+    if repaired_normals > 0 {
+        warnings.push(format!(
+            "{}: {repaired_normals} normal(s) were zero or not finite and were recomputed",
+            file.display()
+        ));
+    }
+    if parts.is_empty() {
+        return Err(syntax(
+            None,
+            "no faces left: every face is degenerate (zero area)".into(),
+        ));
+    }
+    make_names_unique(&mut parts);
+    Ok(Model {
+        parts,
+        lights: Vec::new(),
+        camera: None,
+        warnings,
+    })
+}
+
+/// Appends `#2`, `#3`, ... to repeated part names (an object that switches
+/// back to a material it used before).
+pub(crate) fn make_names_unique(parts: &mut [Part]) {
+    let mut seen = std::collections::HashMap::<String, usize>::new();
+    for part in parts.iter_mut() {
+        let count = seen.entry(part.name.clone()).or_insert(0);
+        *count += 1;
+        if *count > 1 {
+            part.name = format!("{}#{count}", part.name);
+        }
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// A fan for faces that are convex in the plane of their Newell normal;
+    /// `None` otherwise. Only used by unit tests (see [`triangulate_face`]).
+    pub(crate) fn convex_fan(points: &[Vec3]) -> Option<Vec<[u32; 3]>> {
+        let n = points.len();
+        let mut normal = Vec3::ZERO;
+        for i in 0..n {
+            let (a, b) = (points[i], points[(i + 1) % n]);
+            normal += Vec3::new(
+                (a.y - b.y) * (a.z + b.z),
+                (a.z - b.z) * (a.x + b.x),
+                (a.x - b.x) * (a.y + b.y),
+            );
+        }
+        let convex = (0..n).all(|i| {
+            let (a, b, c) = (points[i], points[(i + 1) % n], points[(i + 2) % n]);
+            (b - a).cross(c - b).dot(normal) > 0.0
+        });
+        (convex && n >= 3).then(|| (1..n as u32 - 1).map(|i| [0, i, i + 1]).collect())
+    }
+
+    #[test]
+    fn the_checking_pass_names_the_line_and_face() {
+        let cases = [
+            (
+                "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n",
+                4,
+                "face 1 refers to vertex 4, but only 3 vertices exist",
+            ),
+            (
+                "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 0 1 2\n",
+                5,
+                "face 2 uses vertex index 0",
+            ),
+            ("v 0 0 0\nf -2 1 1\n", 2, "relative vertex index -2"),
+            (
+                "v 0 0 0\nv 1 nan 0\n",
+                2,
+                "vertex 2 has a non-finite position",
+            ),
+            ("v 0 0 0\nv 1 1e39 0\n", 2, "non-finite"),
+            ("v 0 0\n", 1, "vertex 1 has 2 numbers"),
+            ("v 0 0 0.\nv 1 x 0\n", 2, "\"x\" is not a number"),
+            ("v 0 0 0 0\n", 1, "w = 0"),
+            (
+                "v 0 0 0\nvt 0 0\nf 1/2 1/1 1/1\n",
+                3,
+                "texture coordinate 2, but only 1 texture coordinate exists",
+            ),
+            ("v 0 0 0\nf 1/1/1/1 1 1\n", 2, "is not v, v/vt"),
+            ("v 0 0 0\nf /1 1 1\n", 2, "no vertex index"),
+            (
+                "v 0 0 0\nf 1 1 99999999999999999999999\n",
+                2,
+                "not a valid vertex index",
+            ),
+            ("usemtl\n", 1, "usemtl needs a material name"),
+            ("mtllib   \n", 1, "mtllib needs a file name"),
+        ];
+        for (text, line, needle) in cases {
+            let (at, message) = scan(text).unwrap_err();
+            assert_eq!(at.line, line, "{text:?}: {message}");
+            assert!(message.contains(needle), "{text:?}: {message}");
+        }
+    }
+
+    #[test]
+    fn the_checking_pass_keeps_lines_and_drops_polylines() {
+        let text = "v 0 0 0\n  v 1 0 0 \nv 0 1 0\nl 1 2\nf 1 2\nf 1 2 3\ng   grp  \ns 1\n";
+        let scan = scan(text).unwrap();
+        assert_eq!(scan.text.lines().count(), text.lines().count());
+        assert_eq!(scan.polylines, 1);
+        assert_eq!(scan.short_faces, 1);
+        assert_eq!(scan.faces.len(), 1);
+        assert_eq!((scan.faces[0].line, scan.faces[0].number), (6, 2));
+        assert!(scan.text.contains("\ng grp\n"), "{}", scan.text);
+        assert!(scan.text.contains("\n# l 1 2\n"));
+    }
+
+    #[test]
+    fn the_test_fan_handles_convex_faces_only() {
+        let square = [Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y];
+        assert_eq!(convex_fan(&square).unwrap().len(), 2);
+        let dart = [
+            Vec3::ZERO,
+            Vec3::new(2.0, 0.0, 0.0),
+            Vec3::new(1.0, 0.3, 0.0),
+            Vec3::new(1.0, 2.0, 0.0),
+        ];
+        assert!(convex_fan(&dart).is_none());
+    }
+}

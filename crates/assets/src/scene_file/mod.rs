@@ -1,0 +1,724 @@
+//! TOML scene files: render settings, a camera, lights and objects (see
+//! `SCENE_FORMAT.md` for every key and default).
+//!
+//! Parsing is serde's; every value keeps its span, so errors found while
+//! building the world — a value out of range, a key that does not belong to
+//! a light's kind, a missing model file — name the line and column of the
+//! key, the entity (`object[2]`, `light[0]`) and the field.
+
+mod messages;
+mod schema;
+
+use std::collections::HashMap;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
+
+use glam::Vec3;
+use hecs::World;
+use umbra_scene::{
+    AmbientLight, Attenuation, Camera, DirectionalLight, Encoding, FieldError, LightShadows,
+    Material, Mesh, Name, PointLight, Projection, RenderSettings, Shading, ShadowFlags, SpotCone,
+    SpotLight, Transform, shapes,
+};
+
+use crate::error::{AssetError, Location};
+use crate::model::{self, Model, Part};
+use crate::paths::{self, Reference};
+use crate::{LoadOptions, LoadedScene, framing};
+use schema::*;
+
+/// The most segments, sides or subdivisions a built-in shape may ask for.
+pub(crate) const MAX_SHAPE_DETAIL: u32 = 1024;
+
+/// Default ambient intensity when `[ambient]` has no `intensity`.
+const DEFAULT_AMBIENT: f32 = 0.1;
+/// Default spot exponent c.
+const DEFAULT_SPOT_EXPONENT: f32 = 1.0;
+/// Default near plane.
+const DEFAULT_NEAR: f32 = 0.1;
+/// Default far plane of an orthographic camera (a perspective one's is
+/// infinite).
+const DEFAULT_ORTHOGRAPHIC_FAR: f32 = 100.0;
+/// Default vertical field of view.
+const DEFAULT_FOV_Y_DEG: f32 = 50.0;
+
+/// Loads a scene file.
+pub(crate) fn load_file(file: &Path, options: &LoadOptions) -> Result<LoadedScene, AssetError> {
+    let text = paths::read_text(file)?;
+    build(&text, file, paths::folder_of(file), options)
+}
+
+/// Builds a scene from TOML text; `file` names it in messages, `base_dir`
+/// is where its paths resolve.
+pub(crate) fn build(
+    text: &str,
+    file: &Path,
+    base_dir: &Path,
+    options: &LoadOptions,
+) -> Result<LoadedScene, AssetError> {
+    let doc: SceneDoc = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
+    let mut builder = Builder {
+        text,
+        file,
+        base_dir,
+        options,
+        models: HashMap::new(),
+        warnings: Vec::new(),
+        world: World::new(),
+    };
+    let settings = builder.settings(doc.render.as_ref())?;
+    if doc.object.is_empty() {
+        return Err(AssetError::Syntax {
+            file: file.to_owned(),
+            at: None,
+            message:
+                "the scene has no [[object]]: nothing to render (add an [[object]] with a mesh)"
+                    .into(),
+        });
+    }
+    for (index, object) in doc.object.iter().enumerate() {
+        builder.object(index, object)?;
+    }
+    if let Some(ambient) = &doc.ambient {
+        builder.ambient(ambient)?;
+    }
+    for (index, light) in doc.light.iter().enumerate() {
+        builder.light(index, light)?;
+    }
+    let bounds = framing::world_bounds(&builder.world);
+    let camera = match &doc.camera {
+        Some(camera) => builder.camera(camera)?,
+        None => framing::framing_camera(
+            &bounds.unwrap_or(umbra_scene::Aabb {
+                min: Vec3::splat(-1.0),
+                max: Vec3::splat(1.0),
+            }),
+            settings.aspect(),
+        ),
+    };
+    if doc.ambient.is_none() && doc.light.is_empty() {
+        if let Some(bounds) = bounds {
+            framing::spawn_default_rig(&mut builder.world, &bounds);
+        }
+        builder.warnings.push(format!(
+            "{}: no [ambient] and no [[light]]: using the default light rig",
+            file.display()
+        ));
+    }
+    Ok(LoadedScene {
+        world: builder.world,
+        camera,
+        settings,
+        warnings: builder.warnings,
+        source: file.to_owned(),
+    })
+}
+
+/// A toml parse or type error as an [`AssetError`] with line, column and key.
+fn toml_error(text: &str, file: &Path, error: &toml::de::Error) -> AssetError {
+    let span = error.span();
+    let at = span.clone().map(|s| Location::from_offset(text, s.start));
+    let spanned = span.clone().and_then(|s| text.get(s)).unwrap_or("");
+    let key = span.and_then(|s| messages::key_before(text, s.start));
+    AssetError::Syntax {
+        file: file.to_owned(),
+        at,
+        message: messages::rewrite(error.message().trim(), spanned, key.as_deref()),
+    }
+}
+
+/// The value of an optional spanned key.
+fn value<T: Copy>(key: &Option<S<T>>) -> Option<T> {
+    key.as_ref().map(|k| *k.get_ref())
+}
+
+/// State of one scene file's conversion.
+struct Builder<'a> {
+    text: &'a str,
+    file: &'a Path,
+    base_dir: &'a Path,
+    options: &'a LoadOptions,
+    /// Model files by canonical path: each is loaded once.
+    models: HashMap<PathBuf, Rc<Model>>,
+    warnings: Vec<String>,
+    world: World,
+}
+
+impl Builder<'_> {
+    fn at(&self, span: Range<usize>) -> Option<Location> {
+        Some(Location::from_offset(self.text, span.start))
+    }
+
+    fn invalid(
+        &self,
+        span: Range<usize>,
+        entity: impl Into<String>,
+        error: FieldError,
+    ) -> AssetError {
+        AssetError::Invalid {
+            file: self.file.to_owned(),
+            at: self.at(span),
+            entity: entity.into(),
+            error,
+        }
+    }
+
+    fn entity_error(
+        &self,
+        span: Range<usize>,
+        entity: impl Into<String>,
+        message: impl Into<String>,
+    ) -> AssetError {
+        AssetError::Entity {
+            file: self.file.to_owned(),
+            at: self.at(span),
+            entity: entity.into(),
+            message: message.into(),
+        }
+    }
+
+    fn settings(&self, render: Option<&S<RenderDef>>) -> Result<RenderSettings, AssetError> {
+        let defaults = RenderSettings::default();
+        let Some(render) = render else {
+            return Ok(defaults);
+        };
+        let def = render.get_ref();
+        let encoding = match value(&def.encoding) {
+            None => defaults.encoding,
+            Some(EncodingDef::Srgb) => Encoding::Srgb,
+            Some(EncodingDef::Linear) => Encoding::Linear,
+        };
+        RenderSettings::new(
+            value(&def.width).unwrap_or(defaults.width),
+            value(&def.height).unwrap_or(defaults.height),
+            value(&def.background).map_or(defaults.background, |c| c.0),
+            encoding,
+        )
+        .map_err(|e| {
+            let span = match e.field {
+                "width" => def.width.as_ref().map(S::span),
+                "height" => def.height.as_ref().map(S::span),
+                _ => def.background.as_ref().map(S::span),
+            };
+            self.invalid(span.unwrap_or(render.span()), "render", e)
+        })
+    }
+
+    /// Loads (or reuses) the model file an object names.
+    fn model_file(
+        &mut self,
+        index: usize,
+        written: &str,
+        span: Range<usize>,
+    ) -> Result<Rc<Model>, AssetError> {
+        let entity = format!("object[{index}].mesh");
+        let reference = Reference {
+            file: self.file,
+            base_dir: self.base_dir,
+            at: self.at(span.clone()),
+        };
+        let path = reference.resolve(written, self.options)?;
+        let key = path.canonicalize().unwrap_or_else(|_| path.clone());
+        if let Some(model) = self.models.get(&key) {
+            return Ok(model.clone());
+        }
+        let is_scene = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
+        if is_scene {
+            return Err(self.entity_error(
+                span,
+                entity,
+                format!(
+                    "\"{written}\" is a scene file; a mesh must be an .obj, .gltf or .glb model"
+                ),
+            ));
+        }
+        let model = crate::load::load_model(&path, self.options).map_err(|inner| {
+            AssetError::Referenced {
+                file: self.file.to_owned(),
+                at: self.at(span.clone()),
+                entity: entity.clone(),
+                inner: Box::new(inner),
+            }
+        })?;
+        self.warnings.extend(model.warnings.iter().cloned());
+        if !model.lights.is_empty() || model.camera.is_some() {
+            self.warnings.push(format!(
+                "{}{}: {entity}: \"{written}\" brings {} light(s){}, which a scene file does not use: declare lights in [[light]] and the view in [camera]",
+                self.file.display(),
+                crate::error::At(self.at(span)),
+                model.lights.len(),
+                if model.camera.is_some() { " and a camera" } else { "" },
+            ));
+        }
+        let model = Rc::new(model);
+        self.models.insert(key, model.clone());
+        Ok(model)
+    }
+
+    /// A built-in shape as a one-part model.
+    fn shape(&self, index: usize, def: &ShapeDef, span: Range<usize>) -> Result<Model, AssetError> {
+        let kind = *def.shape.get_ref();
+        let entity = format!("object[{index}].mesh");
+        let allowed: &[&str] = match kind {
+            ShapeKind::Sphere => &["radius", "segments"],
+            ShapeKind::Plane => &["size", "subdivisions"],
+            ShapeKind::Cube => &["size"],
+            ShapeKind::Torus => &["major_radius", "minor_radius", "segments", "sides"],
+        };
+        let given: [(&str, Option<Range<usize>>); 7] = [
+            ("radius", def.radius.as_ref().map(S::span)),
+            ("segments", def.segments.as_ref().map(S::span)),
+            ("size", def.size.as_ref().map(S::span)),
+            ("subdivisions", def.subdivisions.as_ref().map(S::span)),
+            ("major_radius", def.major_radius.as_ref().map(S::span)),
+            ("minor_radius", def.minor_radius.as_ref().map(S::span)),
+            ("sides", def.sides.as_ref().map(S::span)),
+        ];
+        for (key, key_span) in &given {
+            if let Some(key_span) = key_span {
+                if !allowed.contains(key) {
+                    return Err(self.entity_error(
+                        key_span.clone(),
+                        format!("{entity}.{key}"),
+                        format!(
+                            "not a parameter of a {} (it takes: {})",
+                            kind.name(),
+                            allowed.join(", ")
+                        ),
+                    ));
+                }
+            }
+        }
+        for (key, detail) in [
+            ("segments", &def.segments),
+            ("subdivisions", &def.subdivisions),
+            ("sides", &def.sides),
+        ] {
+            if let Some(detail) = detail {
+                if *detail.get_ref() > MAX_SHAPE_DETAIL {
+                    return Err(self.invalid(
+                        detail.span(),
+                        entity.clone(),
+                        FieldError {
+                            field: key,
+                            value: detail.get_ref().to_string(),
+                            rule: "must be at most 1024",
+                        },
+                    ));
+                }
+            }
+        }
+        let data = match kind {
+            ShapeKind::Sphere => shapes::sphere(
+                value(&def.radius).unwrap_or(1.0),
+                value(&def.segments).unwrap_or(32),
+            ),
+            ShapeKind::Plane => shapes::plane(
+                value(&def.size).unwrap_or(1.0),
+                value(&def.subdivisions).unwrap_or(1),
+            ),
+            ShapeKind::Cube => shapes::cube(value(&def.size).unwrap_or(1.0)),
+            ShapeKind::Torus => shapes::torus(
+                value(&def.major_radius).unwrap_or(1.0),
+                value(&def.minor_radius).unwrap_or(0.25),
+                value(&def.segments).unwrap_or(48),
+                value(&def.sides).unwrap_or(24),
+            ),
+        }
+        .map_err(|e| {
+            let key_span = given
+                .iter()
+                .find(|(key, _)| *key == e.field)
+                .and_then(|(_, s)| s.clone());
+            self.invalid(key_span.unwrap_or(span.clone()), entity.clone(), e)
+        })?;
+        Ok(Model {
+            parts: vec![Part {
+                name: kind.name().to_owned(),
+                mesh: Mesh::new(data),
+                material: Material::default(),
+                local: glam::Mat4::IDENTITY,
+            }],
+            lights: Vec::new(),
+            camera: None,
+            warnings: Vec::new(),
+        })
+    }
+
+    fn transform(&self, index: usize, def: &ObjectDef) -> Result<Transform, AssetError> {
+        let entity = format!("object[{index}]");
+        let check = |key: &'static str,
+                     v: Option<(Vec3, Range<usize>)>,
+                     non_zero: bool|
+         -> Result<Option<Vec3>, AssetError> {
+            let Some((v, span)) = v else { return Ok(None) };
+            let rule = if !v.is_finite() {
+                Some("must be finite")
+            } else if non_zero && (v.x == 0.0 || v.y == 0.0 || v.z == 0.0) {
+                Some("must not be zero in any axis (that would flatten the mesh)")
+            } else {
+                None
+            };
+            match rule {
+                Some(rule) => Err(self.invalid(
+                    span,
+                    entity.clone(),
+                    FieldError {
+                        field: key,
+                        value: format!("[{}, {}, {}]", v.x, v.y, v.z),
+                        rule,
+                    },
+                )),
+                None => Ok(Some(v)),
+            }
+        };
+        let translation = check(
+            "translation",
+            def.translation.as_ref().map(|t| (t.get_ref().0, t.span())),
+            false,
+        )?;
+        let rotation = check(
+            "rotation_deg",
+            def.rotation_deg.as_ref().map(|r| (r.get_ref().0, r.span())),
+            false,
+        )?;
+        let scale = check(
+            "scale",
+            def.scale.as_ref().map(|s| (s.get_ref().0, s.span())),
+            true,
+        )?;
+        Ok(
+            Transform::from_translation(translation.unwrap_or(Vec3::ZERO))
+                .with_rotation_deg(rotation.unwrap_or(Vec3::ZERO))
+                .with_scale(scale.unwrap_or(Vec3::ONE)),
+        )
+    }
+
+    fn material(
+        &self,
+        index: usize,
+        base: Material,
+        def: &S<MaterialDef>,
+    ) -> Result<Material, AssetError> {
+        let m = def.get_ref();
+        let mut p = base.params();
+        if let Some(ka) = value(&m.ka) {
+            p.ka = ka;
+        }
+        if let Some(kd) = value(&m.kd) {
+            p.kd = kd;
+        }
+        if let Some(ks) = value(&m.ks) {
+            p.ks = ks;
+        }
+        if let Some(diffuse) = value(&m.diffuse) {
+            p.diffuse = diffuse.0;
+        }
+        if let Some(specular) = value(&m.specular) {
+            p.specular = specular.0;
+        }
+        if let Some(shininess) = value(&m.shininess) {
+            p.shininess = shininess;
+        }
+        Material::new(p).map_err(|e| {
+            let key_span = match e.field {
+                "k_a" => m.ka.as_ref().map(S::span),
+                "k_d" => m.kd.as_ref().map(S::span),
+                "k_s" => m.ks.as_ref().map(S::span),
+                "O_d" => m.diffuse.as_ref().map(S::span),
+                "O_s" => m.specular.as_ref().map(S::span),
+                "O_e" => m.shininess.as_ref().map(S::span),
+                _ => None,
+            };
+            self.invalid(
+                key_span.unwrap_or(def.span()),
+                format!("object[{index}].material"),
+                e,
+            )
+        })
+    }
+
+    fn object(&mut self, index: usize, object: &S<ObjectDef>) -> Result<(), AssetError> {
+        let def = object.get_ref();
+        let model = match def.mesh.get_ref() {
+            MeshDef::Path(written) => self.model_file(index, written, def.mesh.span())?,
+            MeshDef::Shape(shape) => Rc::new(self.shape(index, shape, def.mesh.span())?),
+        };
+        let transform = self.transform(index, def)?;
+        let shading = match value(&def.shading) {
+            None => Shading::default(),
+            Some(ShadingDef::Flat) => Shading::Flat,
+            Some(ShadingDef::Gouraud) => Shading::Gouraud,
+            Some(ShadingDef::Phong) => Shading::Phong,
+        };
+        let flags = ShadowFlags {
+            casts: value(&def.casts_shadows).unwrap_or(true),
+            receives: value(&def.receives_shadows).unwrap_or(true),
+        };
+        let name = def
+            .name
+            .as_ref()
+            .map_or_else(|| format!("object[{index}]"), |n| n.get_ref().clone());
+        let single = model.parts.len() == 1;
+        for part in &model.parts {
+            let material = match &def.material {
+                Some(m) => self.material(index, part.material, m)?,
+                None => part.material,
+            };
+            let (placed, mesh) =
+                model::place(&transform, part).map_err(|error| AssetError::Mesh {
+                    file: self.file.to_owned(),
+                    mesh: format!("object[{index}]/{}", part.name),
+                    error,
+                })?;
+            let entity_name = if single {
+                name.clone()
+            } else {
+                format!("{name}/{}", part.name)
+            };
+            self.world.spawn((
+                Name::new(entity_name),
+                placed,
+                mesh,
+                material,
+                shading,
+                flags,
+            ));
+        }
+        Ok(())
+    }
+
+    fn ambient(&mut self, ambient: &S<AmbientDef>) -> Result<(), AssetError> {
+        let def = ambient.get_ref();
+        let intensity = value(&def.intensity).map_or(Vec3::splat(DEFAULT_AMBIENT), |c| c.0);
+        let light = AmbientLight::new(intensity).map_err(|e| {
+            let span = def.intensity.as_ref().map_or(ambient.span(), S::span);
+            self.invalid(span, "ambient", e)
+        })?;
+        self.world.spawn((Name::new("ambient"), light));
+        Ok(())
+    }
+
+    fn light(&mut self, index: usize, light: &S<LightDef>) -> Result<(), AssetError> {
+        let def = light.get_ref();
+        let kind = *def.kind.get_ref();
+        let entity = format!("light[{index}]");
+        let keys: [(&str, Option<Range<usize>>); 7] = [
+            ("direction", def.direction.as_ref().map(S::span)),
+            ("position", def.position.as_ref().map(S::span)),
+            ("attenuation", def.attenuation.as_ref().map(S::span)),
+            ("cutoff_deg", def.cutoff_deg.as_ref().map(S::span)),
+            ("exponent", def.exponent.as_ref().map(S::span)),
+            ("shadows", def.shadows.as_ref().map(S::span)),
+            ("radius", def.radius.as_ref().map(S::span)),
+        ];
+        let (allowed, required): (&[&str], &[(&str, &str)]) = match kind {
+            LightKind::Directional => (
+                &["direction", "shadows", "radius"],
+                &[("direction", "the direction the light travels")],
+            ),
+            LightKind::Point => (
+                &["position", "attenuation", "shadows", "radius"],
+                &[("position", "where the light is")],
+            ),
+            LightKind::Spot => (
+                &[
+                    "position",
+                    "direction",
+                    "attenuation",
+                    "cutoff_deg",
+                    "exponent",
+                    "shadows",
+                    "radius",
+                ],
+                &[
+                    ("position", "where the light is"),
+                    ("direction", "the axis of the cone"),
+                    ("cutoff_deg", "the cone's half-angle in degrees"),
+                ],
+            ),
+        };
+        for (key, span) in &keys {
+            if let Some(span) = span {
+                if !allowed.contains(key) {
+                    return Err(self.entity_error(
+                        span.clone(),
+                        format!("{entity}.{key}"),
+                        format!(
+                            "not allowed for a {} light (it takes: name, kind, intensity, {})",
+                            kind.name(),
+                            allowed.join(", ")
+                        ),
+                    ));
+                }
+            }
+        }
+        for (key, what) in required {
+            let present = keys.iter().any(|(k, s)| k == key && s.is_some());
+            if !present {
+                return Err(self.entity_error(
+                    light.span(),
+                    format!("{entity}.{key}"),
+                    format!("required for a {} light ({what})", kind.name()),
+                ));
+            }
+        }
+        let span_of = |field: &str| -> Range<usize> {
+            let key = match field {
+                "C_1" | "C_2" => "attenuation",
+                other => other,
+            };
+            keys.iter()
+                .find(|(k, _)| *k == key)
+                .and_then(|(_, s)| s.clone())
+                .or_else(|| {
+                    (key == "intensity")
+                        .then(|| def.intensity.as_ref().map(S::span))
+                        .flatten()
+                })
+                .unwrap_or(light.span())
+        };
+        let fail = |e: FieldError| {
+            let entity = if matches!(e.field, "C_1" | "C_2") {
+                format!("{entity}.attenuation")
+            } else {
+                entity.clone()
+            };
+            self.invalid(span_of(e.field), entity, e)
+        };
+        let intensity = value(&def.intensity).map_or(Vec3::ONE, |c| c.0);
+        let direction = value(&def.direction).map_or(Vec3::NEG_Y, |d| d.0);
+        let position = value(&def.position).map_or(Vec3::ZERO, |p| p.0);
+        let attenuation = value(&def.attenuation)
+            .map_or(Ok(Attenuation::NONE), |Pair([c1, c2])| {
+                Attenuation::new(c1, c2)
+            });
+        let shadows = LightShadows::new(
+            value(&def.shadows).unwrap_or(false),
+            value(&def.radius).unwrap_or(0.0),
+        )
+        .map_err(fail)?;
+        let name = Name::new(
+            def.name
+                .as_ref()
+                .map_or_else(|| entity.clone(), |n| n.get_ref().clone()),
+        );
+        match kind {
+            LightKind::Directional => {
+                let mut l = DirectionalLight::new(direction, intensity).map_err(fail)?;
+                l.shadows = shadows;
+                self.world.spawn((name, l));
+            }
+            LightKind::Point => {
+                let mut l = PointLight::new(position, intensity, attenuation.map_err(fail)?)
+                    .map_err(fail)?;
+                l.shadows = shadows;
+                self.world.spawn((name, l));
+            }
+            LightKind::Spot => {
+                let cone = SpotCone::new(
+                    value(&def.cutoff_deg).unwrap_or(f32::NAN),
+                    value(&def.exponent).unwrap_or(DEFAULT_SPOT_EXPONENT),
+                )
+                .map_err(fail)?;
+                let mut l = SpotLight::new(
+                    position,
+                    direction,
+                    intensity,
+                    attenuation.map_err(fail)?,
+                    cone,
+                )
+                .map_err(fail)?;
+                l.shadows = shadows;
+                self.world.spawn((name, l));
+            }
+        }
+        Ok(())
+    }
+
+    fn camera(&self, camera: &S<CameraDef>) -> Result<Camera, AssetError> {
+        let def = camera.get_ref();
+        let projection_kind = value(&def.projection).unwrap_or(ProjectionDef::Perspective);
+        let misplaced = match projection_kind {
+            ProjectionDef::Perspective => def.height.as_ref().map(|h| {
+                (
+                    "height",
+                    h.span(),
+                    "only for an orthographic camera (a perspective one uses fov_y_deg)",
+                )
+            }),
+            ProjectionDef::Orthographic => def.fov_y_deg.as_ref().map(|f| {
+                (
+                    "fov_y_deg",
+                    f.span(),
+                    "only for a perspective camera (an orthographic one uses height)",
+                )
+            }),
+        };
+        if let Some((key, span, message)) = misplaced {
+            return Err(self.entity_error(span, format!("camera.{key}"), message));
+        }
+        let required = |key: &str, v: Option<Vec3>, what: &str| {
+            v.ok_or_else(|| {
+                self.entity_error(
+                    camera.span(),
+                    format!("camera.{key}"),
+                    format!("required ({what})"),
+                )
+            })
+        };
+        let eye = required("eye", value(&def.eye).map(|x| x.0), "where the camera is")?;
+        let target = required(
+            "target",
+            value(&def.target).map(|x| x.0),
+            "the point it looks at",
+        )?;
+        let projection = match projection_kind {
+            ProjectionDef::Perspective => Projection::Perspective {
+                fov_y_deg: value(&def.fov_y_deg).unwrap_or(DEFAULT_FOV_Y_DEG),
+            },
+            ProjectionDef::Orthographic => Projection::Orthographic {
+                height: value(&def.height).ok_or_else(|| {
+                    self.entity_error(
+                        camera.span(),
+                        "camera.height",
+                        "required for an orthographic camera (the world units visible vertically)",
+                    )
+                })?,
+            },
+        };
+        let far = value(&def.far)
+            .map(|f| f.0)
+            .unwrap_or(match projection_kind {
+                ProjectionDef::Perspective => f32::INFINITY,
+                ProjectionDef::Orthographic => DEFAULT_ORTHOGRAPHIC_FAR,
+            });
+        Camera::new(
+            eye,
+            target,
+            value(&def.up).map_or(Vec3::Y, |u| u.0),
+            projection,
+            value(&def.near).unwrap_or(DEFAULT_NEAR),
+            far,
+        )
+        .map_err(|e| {
+            let span = match e.field {
+                "eye" => def.eye.as_ref().map(S::span),
+                "target" => def.target.as_ref().map(S::span),
+                "up" => def.up.as_ref().map(S::span),
+                "fov_y_deg" => def.fov_y_deg.as_ref().map(S::span),
+                "height" => def.height.as_ref().map(S::span),
+                "near" => def.near.as_ref().map(S::span),
+                "far" => def.far.as_ref().map(S::span),
+                _ => None,
+            };
+            self.invalid(span.unwrap_or(camera.span()), "camera", e)
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests;
