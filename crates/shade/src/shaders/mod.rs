@@ -71,3 +71,68 @@ fn face_normal(face_normals: &[Vec3], primitive: u32) -> Vec3 {
         .copied()
         .unwrap_or(Vec3::ZERO)
 }
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec4;
+    use umbra_raster::{Fragment, FragmentShader};
+
+    use super::*;
+
+    #[test]
+    fn interpolated_normals_renormalize_or_fall_back_to_the_face() {
+        let face = Vec3::new(0.0, 1.0, 0.0);
+        // (interpolated normal, expected unit normal)
+        let cases: [(Vec3, Vec3); 6] = [
+            (Vec3::new(0.0, 0.0, 2.0), Vec3::Z),
+            (Vec3::new(0.0, 0.0, 0.5), Vec3::Z),
+            (Vec3::new(3.0, 4.0, 0.0), Vec3::new(0.6, 0.8, 0.0)),
+            // Opposite vertex normals cancelled out.
+            (Vec3::new(1e-7, 0.0, 0.0), face),
+            (Vec3::ZERO, face),
+            (Vec3::new(f32::NAN, 0.0, 1.0), face),
+        ];
+        for (normal, expected) in cases {
+            let got = renormalized(normal, || face);
+            assert!((got - expected).length() < 1e-6, "{normal}: {got}");
+        }
+        let attrs = phong_attrs(Vec3::ZERO, Vec3::new(1.0, 2.0, 3.0));
+        let point = phong::phong_surface(&attrs, || face);
+        assert_eq!(point.pos_world, Vec3::new(1.0, 2.0, 3.0));
+        assert_eq!(point.normal_world, face);
+        assert_eq!(face_normal(&[face], 7), Vec3::ZERO);
+    }
+
+    fn fragment<const N: usize>(primitive: u32, attrs: [f32; N]) -> Fragment<N> {
+        Fragment {
+            x: 0,
+            y: 0,
+            depth: 0.5,
+            primitive,
+            attrs,
+        }
+    }
+
+    #[test]
+    fn shader_outputs_are_finite_whatever_they_are_given() {
+        let gouraud = GouraudShader.shade(&fragment(0, [f32::INFINITY, f32::NAN, 0.5]));
+        assert_eq!(gouraud, Vec4::new(f32::MAX, 0.0, 0.5, 1.0));
+        let colors = [Vec4::new(0.1, 0.2, 0.3, 1.0)];
+        let flat = FlatShader::new(&colors);
+        assert_eq!(flat.shade(&fragment(0, [])), colors[0]);
+        assert_eq!(flat.shade(&fragment(1, [])), Vec4::ZERO);
+        let normal = NormalShader::new(&[]).shade(&fragment(0, [0.0, 0.0, 0.0]));
+        assert_eq!(normal, Vec4::new(0.5, 0.5, 0.5, 1.0));
+    }
+
+    #[test]
+    fn overdraw_counts_exactly_and_saturates_at_255() {
+        let mut stored = Vec4::new(0.0, 0.0, 0.0, 1.0);
+        for count in 1..=300u32 {
+            let src = OverdrawShader.shade(&fragment(0, []));
+            stored = OverdrawShader.blend(stored, src);
+            let byte = (stored.x * 255.0).round() as u32;
+            assert_eq!(byte, count.min(255), "after {count} fragments");
+        }
+    }
+}
