@@ -22,9 +22,9 @@
 //!   clamp happens there).
 //!
 //! Invariants: lighting is computed in world coordinates only; no NaN or
-//! infinity reaches a pixel (every shader's output goes through
-//! [`finite_rgb`]); the per-fragment code neither allocates nor queries the
-//! ECS; the image is bit-identical for any thread count.
+//! infinity reaches a pixel (every shader's output is made finite, lit
+//! colours by [`finite_rgb`]); the per-fragment code neither allocates nor
+//! queries the ECS; the image is bit-identical for any thread count.
 #![warn(missing_docs)]
 
 mod encode;

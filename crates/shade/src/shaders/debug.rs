@@ -67,8 +67,10 @@ impl FragmentShader<0> for OverdrawShader {
 
     #[inline(always)]
     fn blend(&self, dst: Vec4, _src: Vec4) -> Vec4 {
-        let count = (dst.x * 255.0).round() + 1.0;
-        let grey = count.clamp(0.0, 255.0) / 255.0;
+        // Written so that a NaN already stored counts as 0.
+        let before = (dst.x * 255.0).round();
+        let before = if before > 0.0 { before.min(254.0) } else { 0.0 };
+        let grey = (before + 1.0) / 255.0;
         Vec4::new(grey, grey, grey, 1.0)
     }
 }

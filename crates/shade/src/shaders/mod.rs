@@ -134,5 +134,7 @@ mod tests {
             let byte = (stored.x * 255.0).round() as u32;
             assert_eq!(byte, count.min(255), "after {count} fragments");
         }
+        let after_nan = OverdrawShader.blend(Vec4::splat(f32::NAN), Vec4::ZERO);
+        assert_eq!(after_nan, Vec4::new(1.0, 1.0, 1.0, 255.0) / 255.0);
     }
 }
