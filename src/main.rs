@@ -1,0 +1,273 @@
+//! The `umbra` command: render a scene or model headless to PNG, or report
+//! what a file holds.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use umbra::assets::{self, LoadOptions, LoadedScene};
+use umbra::raster::{Framebuffer, Interpolation};
+use umbra::scene::{Encoding, Shading};
+use umbra::shade::{FrameStats, RenderOptions, Renderer, View};
+
+/// The embedded showcase scene, rendered when no scene is given.
+const SHOWCASE: &str = include_str!("../assets/scenes/showcase.toml");
+
+#[derive(Parser)]
+#[command(
+    name = "umbra",
+    version,
+    about = "Umbra: a real-time scene engine that renders on the CPU"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a scene file or a model (OBJ, glTF, GLB) to a PNG.
+    Render(RenderArgs),
+    /// Print what a scene or model file holds.
+    Info(InfoArgs),
+}
+
+#[derive(clap::Args)]
+struct RenderArgs {
+    /// Scene (.toml) or model (.obj, .gltf, .glb); the built-in showcase
+    /// scene when omitted.
+    scene: Option<PathBuf>,
+    /// Output PNG.
+    #[arg(short, long, default_value = "frame.png")]
+    output: PathBuf,
+    /// Image width in pixels (overrides the scene's).
+    #[arg(long)]
+    width: Option<u32>,
+    /// Image height in pixels (overrides the scene's).
+    #[arg(long)]
+    height: Option<u32>,
+    /// Shading for every object (overrides each object's own).
+    #[arg(long, value_enum)]
+    shading: Option<ShadingArg>,
+    /// Attribute interpolation.
+    #[arg(long, value_enum, default_value_t = InterpolationArg::Perspective)]
+    interpolation: InterpolationArg,
+    /// What to show.
+    #[arg(long, value_enum, default_value_t = ViewArg::Color)]
+    view: ViewArg,
+    /// Output encoding (overrides the scene's; `overdraw` defaults to linear).
+    #[arg(long, value_enum)]
+    encoding: Option<EncodingArg>,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Write frame statistics as JSON to this file.
+    #[arg(long)]
+    stats: Option<PathBuf>,
+    /// Allow paths in scene files that are absolute or leave the file's folder.
+    #[arg(long)]
+    allow_outside_paths: bool,
+}
+
+#[derive(clap::Args)]
+struct InfoArgs {
+    /// Scene (.toml) or model (.obj, .gltf, .glb).
+    file: PathBuf,
+    /// Allow paths in scene files that are absolute or leave the file's folder.
+    #[arg(long)]
+    allow_outside_paths: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ShadingArg {
+    Flat,
+    Gouraud,
+    Phong,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum InterpolationArg {
+    Perspective,
+    Affine,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ViewArg {
+    Color,
+    Depth,
+    Normals,
+    Overdraw,
+    ShadowMask,
+    LightCount,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum EncodingArg {
+    Srgb,
+    Linear,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Render(args) => render(&args),
+        Command::Info(args) => info(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("umbra: error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn load(scene: Option<&Path>, allow_outside_paths: bool) -> Result<LoadedScene, String> {
+    let options = LoadOptions {
+        allow_outside_paths,
+    };
+    let loaded = match scene {
+        Some(path) => assets::load(path, &options),
+        None => {
+            let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
+            assets::load_scene_str(SHOWCASE, &base, "showcase.toml", &options)
+        }
+    };
+    loaded.map_err(|e| e.to_string())
+}
+
+fn render(args: &RenderArgs) -> Result<(), String> {
+    let progress = std::io::stderr().is_terminal();
+    let say = |what: &str| {
+        if progress {
+            eprintln!("umbra: {what}");
+        }
+    };
+    say("loading");
+    let scene = load(args.scene.as_deref(), args.allow_outside_paths)?;
+    for warning in &scene.warnings {
+        eprintln!("umbra: warning: {warning}");
+    }
+    let width = args.width.unwrap_or(scene.settings.width);
+    let height = args.height.unwrap_or(scene.settings.height);
+    let mut framebuffer =
+        Framebuffer::new(width, height).map_err(|e| format!("--width/--height: {e}"))?;
+    let view = match args.view {
+        ViewArg::Color => View::Color,
+        ViewArg::Depth => View::Depth,
+        ViewArg::Normals => View::Normals,
+        ViewArg::Overdraw => View::Overdraw,
+        ViewArg::ShadowMask => View::ShadowMask,
+        ViewArg::LightCount => View::LightCount,
+    };
+    let options = RenderOptions {
+        shading: args.shading.map(|s| match s {
+            ShadingArg::Flat => Shading::Flat,
+            ShadingArg::Gouraud => Shading::Gouraud,
+            ShadingArg::Phong => Shading::Phong,
+        }),
+        interpolation: match args.interpolation {
+            InterpolationArg::Perspective => Interpolation::Perspective,
+            InterpolationArg::Affine => Interpolation::Affine,
+        },
+        view,
+        background: scene.settings.background,
+        threads: args.threads,
+    };
+    if args.threads == Some(0) {
+        return Err("--threads: must be at least 1".into());
+    }
+    let mut renderer = Renderer::default();
+    say(&format!("rendering {width}x{height}"));
+    let stats = renderer.render(&scene.world, &scene.camera, &mut framebuffer, &options);
+    let encoding = match (args.encoding, view) {
+        (Some(EncodingArg::Srgb), _) => Encoding::Srgb,
+        (Some(EncodingArg::Linear), _) => Encoding::Linear,
+        (None, View::Overdraw) => Encoding::Linear,
+        (None, _) => scene.settings.encoding,
+    };
+    let rgba = umbra::shade::encode_rgba8(&framebuffer, encoding);
+    assets::write_png(&args.output, width, height, &rgba).map_err(|e| e.to_string())?;
+    say(&format!("wrote {}", args.output.display()));
+    if let Some(path) = &args.stats {
+        let json = stats_json(&stats);
+        std::fs::write(path, json).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    Ok(())
+}
+
+fn stats_json(stats: &FrameStats) -> String {
+    let timings: serde_json::Map<String, serde_json::Value> = stats
+        .timings_ms
+        .iter()
+        .map(|(stage, ms)| (stage.to_string(), serde_json::json!(ms)))
+        .collect();
+    let passes: Vec<serde_json::Value> = stats
+        .passes
+        .iter()
+        .map(|p| serde_json::json!({ "name": p.name, "ran": p.ran, "reason": p.reason }))
+        .collect();
+    let value = serde_json::json!({
+        "width": stats.width,
+        "height": stats.height,
+        "triangles": {
+            "submitted": stats.triangles.submitted,
+            "culled": stats.triangles.culled,
+            "clipped": stats.triangles.clipped,
+            "rasterized": stats.triangles.rasterized,
+        },
+        "fragments": { "shaded": stats.fragments_shaded },
+        "timings_ms": timings,
+        "passes": passes,
+    });
+    serde_json::to_string_pretty(&value).expect("JSON values always serialize") + "\n"
+}
+
+fn info(args: &InfoArgs) -> Result<(), String> {
+    let scene = load(Some(&args.file), args.allow_outside_paths)?;
+    use umbra::scene::{AmbientLight, DirectionalLight, Material, Mesh, PointLight, SpotLight};
+    let mut objects = 0;
+    let mut triangles = 0;
+    let mut materials = Vec::new();
+    for (mesh, material) in scene.world.query::<(&Mesh, &Material)>().iter() {
+        objects += 1;
+        triangles += mesh.triangles().len();
+        if !materials.contains(material) {
+            materials.push(*material);
+        }
+    }
+    let count = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
+    println!("{}", args.file.display());
+    println!(
+        "  {}, {}",
+        count(objects, "object"),
+        count(triangles, "triangle")
+    );
+    println!("  {}", count(materials.len(), "distinct material"));
+    let lights = [
+        (
+            "ambient",
+            scene.world.query::<&AmbientLight>().iter().count(),
+        ),
+        (
+            "directional",
+            scene.world.query::<&DirectionalLight>().iter().count(),
+        ),
+        ("point", scene.world.query::<&PointLight>().iter().count()),
+        ("spot", scene.world.query::<&SpotLight>().iter().count()),
+    ];
+    let light_list: Vec<String> = lights.iter().map(|(k, n)| format!("{n} {k}")).collect();
+    println!("  lights: {}", light_list.join(", "));
+    println!(
+        "  image: {}x{}, {}",
+        scene.settings.width,
+        scene.settings.height,
+        scene.settings.encoding.name()
+    );
+    println!("  {}", count(scene.warnings.len(), "warning"));
+    for warning in &scene.warnings {
+        println!("    {warning}");
+    }
+    Ok(())
+}
