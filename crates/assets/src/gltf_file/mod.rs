@@ -82,6 +82,7 @@ pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetErr
             syntax(Some(at), format!("invalid glTF JSON: {message}"))
         }
     })?;
+    precheck(&root).map_err(|m| syntax(None, format!("invalid glTF: {m}")))?;
     let document = gltf::Document::from_json(root).map_err(|e| match e {
         gltf::Error::Validation(problems) => {
             let more = match problems.len() {
@@ -113,6 +114,41 @@ pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetErr
     loader.buffers = load_buffers(file, &document, bin, options)?;
     check_image_uris(file, &document, options)?;
     loader.walk()
+}
+
+/// Checks what the gltf crate's own validation and accessors take for
+/// granted (and would panic on): that every primitive attribute names an
+/// existing accessor, and that every camera has the projection its type
+/// names.
+fn precheck(root: &gltf::json::Root) -> Result<(), String> {
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            for index in primitive.attributes.values() {
+                if index.value() >= root.accessors.len() {
+                    return Err(format!(
+                        "meshes[{m}].primitives[{p}].attributes: accessor {} is out of range (the file has {})",
+                        index.value(),
+                        root.accessors.len()
+                    ));
+                }
+            }
+        }
+    }
+    for (c, camera) in root.cameras.iter().enumerate() {
+        use gltf::json::camera::Type;
+        use gltf::json::validation::Checked;
+        let consistent = match camera.type_ {
+            Checked::Valid(Type::Perspective) => camera.perspective.is_some(),
+            Checked::Valid(Type::Orthographic) => camera.orthographic.is_some(),
+            Checked::Invalid => true,
+        };
+        if !consistent {
+            return Err(format!(
+                "cameras[{c}]: its type names a projection whose parameters are missing"
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// serde_json's messages end in " at line L column C"; the location is
@@ -215,6 +251,15 @@ fn external_path(
         at: None,
     }
     .resolve(&decoded, options)
+    .map_err(|mut error| {
+        // Name the URI as the file writes it, not percent-decoded.
+        if let AssetError::PathRefused { reference, .. }
+        | AssetError::MissingFile { reference, .. } = &mut error
+        {
+            *reference = uri.to_owned();
+        }
+        error
+    })
 }
 
 /// Images are not read (Umbra has no textures), but their URIs obey the
@@ -227,8 +272,9 @@ fn check_image_uris(
     if options.allow_outside_paths {
         return Ok(());
     }
-    for image in document.images() {
-        if let gltf::image::Source::Uri { uri, .. } = image.source() {
+    // The JSON directly: `Image::source` unwraps fields validation allows to miss.
+    for image in &document.as_json().images {
+        if let Some(uri) = image.uri.as_deref() {
             if uri.starts_with("data:") {
                 continue;
             }
