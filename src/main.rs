@@ -109,7 +109,21 @@ enum EncodingArg {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    // Bad flags exit with 1 like every other user error (clap's own
+    // default is 2); `--help` and `--version` print and exit 0.
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(error) => {
+            let code = if error.use_stderr() {
+                ExitCode::FAILURE
+            } else {
+                ExitCode::SUCCESS
+            };
+            // Printing to a closed pipe is not worth a panic.
+            let _ = error.print();
+            return code;
+        }
+    };
     let result = match cli.command {
         Command::Render(args) => render(&args),
         Command::Info(args) => info(&args),

@@ -1,0 +1,233 @@
+//! The `umbra` command, run as a user would: rendering scenes and models,
+//! reporting on files, and refusing broken input with exit code 1 and a
+//! message that names the file — never a panic.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn umbra(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_umbra"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the umbra binary runs")
+}
+
+/// A fresh output folder for one test.
+fn out_dir(test: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("cli")
+        .join(test);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("the target tmp dir is writable");
+    dir
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn assert_success(output: &Output, what: &str) {
+    assert!(
+        output.status.success(),
+        "{what}: exit {:?}\nstderr: {}",
+        output.status.code(),
+        text(&output.stderr)
+    );
+}
+
+/// The decoded PNG's size, and whether any pixel differs from the first.
+fn png_summary(path: &Path) -> (u32, u32, bool) {
+    let image = image::open(path).expect("a readable PNG").to_rgb8();
+    let first = *image.get_pixel(0, 0);
+    let varied = image.pixels().any(|p| *p != first);
+    (image.width(), image.height(), varied)
+}
+
+#[test]
+fn render_without_a_scene_draws_the_showcase() {
+    let dir = out_dir("showcase");
+    let png = dir.join("frame.png");
+    let stats = dir.join("stats.json");
+    let output = umbra(&[
+        "render",
+        "-o",
+        png.to_str().unwrap(),
+        "--width",
+        "320",
+        "--height",
+        "180",
+        "--stats",
+        stats.to_str().unwrap(),
+    ]);
+    assert_success(&output, "umbra render");
+    assert_eq!(png_summary(&png), (320, 180, true));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).expect("valid JSON");
+    assert_eq!(json["width"], 320);
+    assert_eq!(json["height"], 180);
+    for key in ["submitted", "culled", "clipped", "rasterized"] {
+        assert!(json["triangles"][key].is_u64(), "triangles.{key}");
+    }
+    assert!(json["fragments"]["shaded"].as_u64().unwrap() > 0);
+    assert!(json["timings_ms"].is_object());
+    let passes = json["passes"].as_array().expect("passes is a list");
+    assert!(
+        passes
+            .iter()
+            .all(|p| p["name"].is_string() && p["ran"].is_boolean() && p["reason"].is_string())
+    );
+}
+
+#[test]
+fn scene_files_and_bare_models_render() {
+    let dir = out_dir("models");
+    let inputs = [
+        "tests/data/full.toml",
+        "tests/data/ortho.toml",
+        "assets/models/star_prism.obj",
+        "assets/models/house.gltf",
+        "assets/models/house.glb",
+    ];
+    for input in inputs {
+        let png = dir
+            .join(Path::new(input).file_name().unwrap())
+            .with_extension("png");
+        let output = umbra(&[
+            "render",
+            input,
+            "-o",
+            png.to_str().unwrap(),
+            "--width",
+            "96",
+            "--height",
+            "72",
+        ]);
+        assert_success(&output, input);
+        let (w, h, varied) = png_summary(&png);
+        assert_eq!((w, h), (96, 72), "{input}");
+        assert!(varied, "{input}: the image is one flat colour");
+    }
+}
+
+#[test]
+fn every_view_and_option_renders() {
+    let dir = out_dir("views");
+    let runs: [&[&str]; 10] = [
+        &["--view", "depth"],
+        &["--view", "normals"],
+        &["--view", "overdraw"],
+        &["--view", "shadow-mask"],
+        &["--view", "light-count"],
+        &["--shading", "flat"],
+        &["--shading", "gouraud", "--interpolation", "affine"],
+        &["--encoding", "linear"],
+        &["--threads", "1"],
+        &["--threads", "2", "--shading", "phong"],
+    ];
+    for (i, extra) in runs.iter().enumerate() {
+        let png = dir.join(format!("{i}.png"));
+        let mut args = vec![
+            "render",
+            "-o",
+            png.to_str().unwrap(),
+            "--width",
+            "64",
+            "--height",
+            "48",
+        ];
+        args.extend_from_slice(extra);
+        assert_success(&umbra(&args), &format!("{extra:?}"));
+        assert_eq!(png_summary(&png).0, 64);
+    }
+}
+
+#[test]
+fn broken_files_exit_1_with_a_message_naming_the_file() {
+    let dir = out_dir("bad");
+    let mut files: Vec<PathBuf> =
+        std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/bad"))
+            .expect("tests/data/bad exists")
+            .map(|e| e.unwrap().path())
+            .collect();
+    files.sort();
+    assert!(files.len() >= 12, "only {} broken files", files.len());
+    for file in &files {
+        let relative = file.strip_prefix(env!("CARGO_MANIFEST_DIR")).unwrap();
+        let name = relative.to_str().unwrap();
+        for command in ["render", "info"] {
+            let png = dir.join("never.png");
+            let output = if command == "render" {
+                umbra(&["render", name, "-o", png.to_str().unwrap()])
+            } else {
+                umbra(&["info", name])
+            };
+            let stderr = text(&output.stderr);
+            assert_eq!(output.status.code(), Some(1), "{command} {name}: {stderr}");
+            assert!(
+                stderr.starts_with("umbra: error: "),
+                "{command} {name}: {stderr}"
+            );
+            assert!(
+                stderr.contains(name),
+                "{command} {name}: message does not name the file: {stderr}"
+            );
+            assert!(!stderr.contains("panicked"), "{command} {name}: {stderr}");
+            assert!(!png.exists(), "{name}: a PNG was written despite the error");
+        }
+    }
+}
+
+#[test]
+fn bad_flags_exit_1_and_help_exits_0() {
+    let bad: [&[&str]; 7] = [
+        &["render", "--width", "0"],
+        &["render", "--width", "9000"],
+        &["render", "--threads", "0"],
+        &["render", "--view", "x-ray"],
+        &["render", "--width", "many"],
+        &["render", "no/such/scene.toml"],
+        &["frobnicate"],
+    ];
+    for args in bad {
+        let output = umbra(args);
+        assert_eq!(
+            output.status.code(),
+            Some(1),
+            "{args:?}: {}",
+            text(&output.stderr)
+        );
+        assert!(!text(&output.stderr).contains("panicked"), "{args:?}");
+    }
+    for args in [
+        &["--help"][..],
+        &["render", "--help"],
+        &["info", "--help"],
+        &["--version"],
+    ] {
+        let output = umbra(args);
+        assert_success(&output, &format!("{args:?}"));
+        assert!(!output.stdout.is_empty(), "{args:?} prints something");
+    }
+}
+
+#[test]
+fn info_reports_objects_triangles_materials_and_lights() {
+    let output = umbra(&["info", "assets/scenes/showcase.toml"]);
+    assert_success(&output, "umbra info");
+    let stdout = text(&output.stdout);
+    for expected in [
+        "5 objects",
+        "triangles",
+        "distinct materials",
+        "1 directional",
+        "1 point",
+        "1 spot",
+        "0 warnings",
+    ] {
+        assert!(
+            stdout.contains(expected),
+            "missing {expected:?} in:\n{stdout}"
+        );
+    }
+}
