@@ -442,9 +442,18 @@ pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetErr
                 .iter()
                 .map(|&i| positions.get(i as usize).copied().unwrap_or(Vec3::NAN))
                 .collect();
-            match triangulate_face(&points) {
-                Ok(local) => triangles.extend(local.iter().map(|t| t.map(|k| corners[k as usize]))),
-                Err(_) => degenerate.extend(record.filter(|r| r.corners == arity)),
+            let mapped: Option<Vec<[u32; 3]>> = triangulate_face(&points).ok().and_then(|local| {
+                local
+                    .iter()
+                    .map(|t| {
+                        let [a, b, c] = t.map(|k| corners.get(k as usize).copied());
+                        Some([a?, b?, c?])
+                    })
+                    .collect()
+            });
+            match mapped {
+                Some(mapped) => triangles.extend(mapped),
+                None => degenerate.extend(record.filter(|r| r.corners == arity)),
             }
         }
 

@@ -738,3 +738,55 @@ fn malformed_models_in_memory_never_panic() {
         }
     }
 }
+
+#[test]
+fn the_scene_format_page_examples_load() {
+    let page =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("SCENE_FORMAT.md"))
+            .unwrap();
+    let blocks: Vec<&str> = page
+        .split("```toml\n")
+        .skip(1)
+        .map(|rest| rest.split("```").next().unwrap())
+        .collect();
+    assert!(!blocks.is_empty());
+    for block in blocks {
+        let scene = load_scene_str(block, &data(""), "SCENE_FORMAT.md", &LoadOptions::default())
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(!scene.world.is_empty());
+    }
+}
+
+#[test]
+fn every_table_of_the_format_names_itself_in_unknown_key_errors() {
+    let cube = "[[object]]\nmesh = { shape = \"cube\" }\n";
+    let cases = [
+        ("the top level", format!("bogus = 1\n{cube}")),
+        ("[render]", format!("{cube}[render]\nbogus = 1\n")),
+        ("[camera]", format!("{cube}[camera]\nbogus = 1\n")),
+        ("[ambient]", format!("{cube}[ambient]\nbogus = 1\n")),
+        (
+            "[[light]]",
+            format!("{cube}[[light]]\nkind = \"point\"\nbogus = 1\n"),
+        ),
+        ("[[object]]", format!("{cube}bogus = 1\n")),
+        (
+            "[object.material]",
+            format!("{cube}[object.material]\nbogus = 1\n"),
+        ),
+        (
+            "the mesh shape table",
+            "[[object]]\nmesh = { shape = \"cube\", bogus = 1 }\n".to_owned(),
+        ),
+    ];
+    assert_eq!(cases.len(), crate::scene_file::TABLES.len());
+    for (table, text) in cases {
+        let message = load_scene_str(&text, &data(""), "t.toml", &LoadOptions::default())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            message.contains(&format!("unknown key \"bogus\" in {table} (")),
+            "{message}"
+        );
+    }
+}

@@ -149,7 +149,7 @@ pub(crate) fn read(
     let normalized = accessor.normalized();
     let size = component_size(ty);
     let element_size = size * n;
-    let mut values = Vec::with_capacity(count * n);
+    let mut values = Vec::new();
     match accessor.view() {
         Some(view) => {
             let bytes = view_bytes(&view, buffers)?;
@@ -159,7 +159,10 @@ pub(crate) fn read(
                     "{what}: byteStride {stride} is smaller than one element ({element_size} bytes)"
                 ));
             }
-            for element in elements(bytes, accessor.offset(), stride, element_size, count, &what)? {
+            let elements = elements(bytes, accessor.offset(), stride, element_size, count, &what)?;
+            // Only now that the bytes are known to be there.
+            values.reserve_exact(count * n);
+            for element in elements {
                 values.extend((0..n).map(|c| decode(&element[c * size..], ty, normalized)));
             }
         }

@@ -51,8 +51,10 @@ pub(crate) fn key_before(text: &str, start: usize) -> Option<String> {
     let before = text.get(..i)?.trim_end();
     let before = before.strip_suffix('=')?.trim_end();
     let key_start = before
-        .rfind(|c: char| !(c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.' | '"')))
-        .map_or(0, |k| k + 1);
+        .char_indices()
+        .rev()
+        .find(|&(_, c)| !(c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.' | '"')))
+        .map_or(0, |(k, c)| k + c.len_utf8());
     let key = before[key_start..].trim_matches('"');
     (!key.is_empty()).then(|| key.to_owned())
 }
@@ -122,6 +124,8 @@ mod tests {
         assert_eq!(key_before(text, at("\"x\"")).as_deref(), Some("eye"));
         assert_eq!(key_before(text, at("true")).as_deref(), Some("size"));
         assert_eq!(key_before(text, 0), None);
+        let accented = "é = \"x\"\nçé=1";
+        assert_eq!(key_before(accented, accented.find('1').unwrap()), None);
     }
 
     #[test]

@@ -28,6 +28,9 @@ use crate::paths::{self, Reference};
 use crate::{LoadOptions, LoadedScene, framing};
 use schema::*;
 
+#[cfg(test)]
+pub(crate) use schema::TABLES;
+
 /// The most segments, sides or subdivisions a built-in shape may ask for.
 pub(crate) const MAX_SHAPE_DETAIL: u32 = 1024;
 
@@ -309,6 +312,24 @@ impl Builder<'_> {
                         },
                     ));
                 }
+            }
+        }
+        if kind == ShapeKind::Torus {
+            // The outer radius must stay finite, or the torus's vertices would not.
+            let (major, minor) = (
+                value(&def.major_radius).unwrap_or(1.0),
+                value(&def.minor_radius).unwrap_or(0.25),
+            );
+            if !(major + minor).is_finite() {
+                return Err(self.invalid(
+                    def.major_radius.as_ref().map_or(span.clone(), S::span),
+                    entity,
+                    FieldError {
+                        field: "major_radius",
+                        value: major.to_string(),
+                        rule: "is too large: major_radius + minor_radius must be finite",
+                    },
+                ));
             }
         }
         let data = match kind {

@@ -65,6 +65,17 @@ fn broken_snippets_name_the_line_entity_and_key() {
             ],
         ),
         (
+            "[[object]]\nmesh = { shape = \"torus\", major_radius = 3e38, minor_radius = 2e38 }\n"
+                .into(),
+            "snippet.toml:2:",
+            &["object[0].mesh: major_radius", "must be finite"],
+        ),
+        (
+            "[[object]]\nmesh = { shape = \"sphere\", radius = 1e39 }\n".into(),
+            "snippet.toml:2:",
+            &["object[0].mesh: radius = inf", "finite"],
+        ),
+        (
             "[[object]]\nmesh = { shape = \"sphere\", radius = \"big\" }\n".into(),
             "snippet.toml:2:",
             &["wrong type for \"radius\"", "expected a number"],
