@@ -2,7 +2,7 @@
 //! OBJ/MTL models, glTF 2.0 models (`.gltf` and `.glb`) and PNG images. The
 //! only library crate that touches the file system.
 //!
-//! [`load`] turns a file into a [`LoadedScene`]: a hecs world of objects and
+//! [`load()`] turns a file into a [`LoadedScene`]: a hecs world of objects and
 //! lights, a camera and render settings. A scene file names its models by
 //! paths relative to itself; a bare model is framed by a camera and lit by a
 //! default rig ([`framing`]). Nothing a file contains can make the loader

@@ -3,12 +3,29 @@
 
 use std::path::PathBuf;
 
-/// A fresh, empty scratch folder under the system's temporary folder.
-pub(crate) fn scratch_dir(name: &str) -> PathBuf {
+/// A fresh, empty scratch folder under the system's temporary folder,
+/// removed again when dropped.
+pub(crate) struct Scratch(PathBuf);
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// A scratch folder named after the test and this process.
+pub(crate) fn scratch_dir(name: &str) -> Scratch {
     let dir = std::env::temp_dir().join(format!("umbra-assets-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("the temporary folder is writable");
-    dir
+    Scratch(dir)
 }
 
 use std::path::Path;

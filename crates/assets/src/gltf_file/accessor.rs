@@ -245,3 +245,116 @@ pub(crate) fn read_indices(
         .map(|v| v as u32)
         .collect())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A document over one buffer, with the given accessors and views.
+    fn document(buffer_length: usize, views: &str, accessors: &str) -> gltf::Document {
+        let json = format!(
+            r#"{{"asset": {{"version": "2.0"}}, "buffers": [{{"byteLength": {buffer_length}}}],
+                "bufferViews": [{views}], "accessors": [{accessors}]}}"#
+        );
+        gltf::Document::from_json(gltf::json::Root::from_slice(json.as_bytes()).unwrap()).unwrap()
+    }
+
+    fn floats(values: &[f32]) -> Vec<u8> {
+        values.iter().flat_map(|v| v.to_le_bytes()).collect()
+    }
+
+    #[test]
+    fn strided_normalized_and_sparse_accessors_read_what_the_spec_says() {
+        // Two interleaved vertices: position (3 f32) then two normalized u8s and padding.
+        let mut bytes = Vec::new();
+        for (p, uv) in [([1.0, 2.0, 3.0], [0u8, 255]), ([4.0, 5.0, 6.0], [51, 102])] {
+            bytes.extend(floats(&p));
+            bytes.extend([uv[0], uv[1], 0, 0]);
+        }
+        let sparse_start = bytes.len();
+        bytes.extend(1u16.to_le_bytes()); // sparse index 1
+        bytes.extend([0, 0]);
+        bytes.extend(floats(&[7.0, 8.0, 9.0]));
+        let doc = document(
+            bytes.len(),
+            &format!(
+                r#"{{"buffer": 0, "byteLength": 32, "byteStride": 16}},
+                   {{"buffer": 0, "byteOffset": {sparse_start}, "byteLength": 4}},
+                   {{"buffer": 0, "byteOffset": {}, "byteLength": 12}}"#,
+                sparse_start + 4
+            ),
+            r#"{"bufferView": 0, "componentType": 5126, "count": 2, "type": "VEC3"},
+               {"bufferView": 0, "byteOffset": 12, "componentType": 5121, "normalized": true, "count": 2, "type": "VEC2"},
+               {"componentType": 5126, "count": 3, "type": "VEC3",
+                "sparse": {"count": 1, "indices": {"bufferView": 1, "componentType": 5123},
+                           "values": {"bufferView": 2}}}"#,
+        );
+        let buffers = vec![bytes];
+        let accessors: Vec<_> = doc.accessors().collect();
+        assert_eq!(
+            read(&accessors[0], &buffers, 3, "POSITION").unwrap(),
+            [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
+        );
+        assert_eq!(
+            read(&accessors[1], &buffers, 2, "TEXCOORD_0").unwrap(),
+            [0.0, 1.0, 0.2, 0.4]
+        );
+        assert_eq!(
+            read(&accessors[2], &buffers, 3, "POSITION").unwrap(),
+            [0.0, 0.0, 0.0, 7.0, 8.0, 9.0, 0.0, 0.0, 0.0]
+        );
+        assert!(
+            read(&accessors[0], &buffers, 2, "TEXCOORD_0")
+                .unwrap_err()
+                .contains("Vec3")
+        );
+        assert!(
+            read_indices(&accessors[0], &buffers, "indices")
+                .unwrap_err()
+                .contains("unsigned")
+        );
+    }
+
+    #[test]
+    fn accessors_that_do_not_fit_their_bytes_are_errors() {
+        let cases = [
+            // More elements than the view holds.
+            (
+                r#"{"buffer": 0, "byteLength": 24}"#,
+                r#"{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}"#,
+                "need 36 bytes, but its buffer view has 24",
+            ),
+            // An offset that pushes the last element out.
+            (
+                r#"{"buffer": 0, "byteLength": 24}"#,
+                r#"{"bufferView": 0, "byteOffset": 4, "componentType": 5126, "count": 2, "type": "VEC3"}"#,
+                "need 28 bytes",
+            ),
+            // A view past the end of its buffer.
+            (
+                r#"{"buffer": 0, "byteOffset": 16, "byteLength": 24}"#,
+                r#"{"bufferView": 0, "componentType": 5126, "count": 1, "type": "VEC3"}"#,
+                "runs past the end of buffer 0 (24 bytes)",
+            ),
+            // A count far beyond any limit.
+            (
+                r#"{"buffer": 0, "byteLength": 24}"#,
+                r#"{"bufferView": 0, "componentType": 5126, "count": 4000000000, "type": "VEC3"}"#,
+                "declares 4000000000 elements",
+            ),
+            // Zeros without a view, too many to fill.
+            (
+                r#"{"buffer": 0, "byteLength": 24}"#,
+                r#"{"componentType": 5126, "count": 2000000, "type": "VEC3", "sparse": {"count": 1,
+                    "indices": {"bufferView": 0, "componentType": 5123}, "values": {"bufferView": 0}}}"#,
+                "without a buffer view",
+            ),
+        ];
+        for (view, accessor, needle) in cases {
+            let doc = document(24, view, accessor);
+            let accessor = doc.accessors().next().unwrap();
+            let message = read(&accessor, &[vec![0; 24]], 3, "POSITION").unwrap_err();
+            assert!(message.contains(needle), "{message}");
+        }
+    }
+}

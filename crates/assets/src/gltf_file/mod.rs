@@ -680,6 +680,160 @@ fn triangles(mode: Mode, indices: &[u32]) -> Result<Vec<[u32; 3]>, String> {
 pub(crate) mod tests {
     use super::*;
 
+    /// One triangle's positions as a base64 data URI (36 bytes).
+    const TRIANGLE: &str =
+        "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA";
+
+    /// A one-triangle document with `nodes`, `scenes` and extra top-level
+    /// members spliced in.
+    fn triangle_gltf(nodes: &str, scenes: &str, extra: &str) -> String {
+        format!(
+            r#"{{"asset": {{"version": "2.0"}}, "scenes": {scenes}, "nodes": {nodes},
+               "meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0}}}}]}}],
+               "accessors": [{{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                              "min": [0, 0, 0], "max": [1, 1, 0]}}],
+               "bufferViews": [{{"buffer": 0, "byteLength": 36}}],
+               "buffers": [{{"byteLength": 36, "uri": "{TRIANGLE}"}}]{extra}}}"#
+        )
+    }
+
+    /// Loads `text` as the file `name` in a scratch folder of its own.
+    fn load_text(name: &str, text: &[u8]) -> Result<Model, AssetError> {
+        static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let dir = crate::tests::scratch_dir(&format!("gltf-case-{n}"));
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        load(&path, &LoadOptions::default())
+    }
+
+    #[test]
+    fn structural_problems_are_errors_naming_the_node_or_buffer() {
+        let one = r#"[{"nodes": [0]}]"#;
+        let cases = [
+            (
+                triangle_gltf(r#"[{"mesh": 0, "children": [0]}]"#, one, ""),
+                "node 0: is reached twice",
+            ),
+            (
+                triangle_gltf(
+                    r#"[{"name": "a", "mesh": 0, "children": [1]}, {"children": [1]}]"#,
+                    one,
+                    "",
+                ),
+                "node 1: is reached twice",
+            ),
+            (
+                triangle_gltf(
+                    r#"[{"mesh": 0, "camera": 0}]"#,
+                    one,
+                    r#", "cameras": [{"type": "perspective", "orthographic": {"xmag": 1, "ymag": 1, "znear": 0, "zfar": 1}}]"#,
+                ),
+                "cameras[0]: its type names a projection whose parameters are missing",
+            ),
+            (
+                triangle_gltf(
+                    r#"[{"name": "eye", "mesh": 0, "camera": 0}]"#,
+                    one,
+                    r#", "cameras": [{"type": "perspective", "perspective": {"yfov": 3.5, "znear": 0.1}}]"#,
+                ),
+                "node \"eye\" camera: fov_y_deg",
+            ),
+            (
+                triangle_gltf(
+                    r#"[{"mesh": 0, "matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1e39]}]"#,
+                    one,
+                    "",
+                ),
+                "node 0: has a non-finite transform",
+            ),
+            (
+                triangle_gltf("[{\"mesh\": 0}]", one, "")
+                    .replace("\"byteLength\": 36, \"uri\"", "\"byteLength\": 99, \"uri\""),
+                "buffer 0: holds 36 bytes, but the file declares byteLength 99",
+            ),
+            (
+                triangle_gltf("[{\"mesh\": 0}]", one, "")
+                    .replace(TRIANGLE, "data:application/octet-stream;base64,AA!A"),
+                "buffer 0: invalid base64",
+            ),
+            (
+                triangle_gltf("[{\"mesh\": 0}]", one, "")
+                    .replace(TRIANGLE, "http://example.com/x.bin"),
+                "refusing path \"http://example.com/x.bin\": \"http:\" URIs are not read",
+            ),
+            (
+                triangle_gltf(
+                    "[{\"mesh\": 0}]",
+                    one,
+                    r#", "images": [{"uri": "/etc/textures/x.png"}]"#,
+                ),
+                "refusing path \"/etc/textures/x.png\": absolute",
+            ),
+            (
+                triangle_gltf(
+                    "[{\"mesh\": 0}]",
+                    one,
+                    r#", "extensionsRequired": ["KHR_draco_mesh_compression"], "extensionsUsed": ["KHR_draco_mesh_compression"]"#,
+                ),
+                "\"KHR_draco_mesh_compression\": required extension not supported",
+            ),
+            (triangle_gltf("[{}]", one, ""), "no triangles"),
+            (
+                triangle_gltf("[{\"mesh\": 0}]", "[{\"nodes\": [4]}]", ""),
+                "index out of range",
+            ),
+        ];
+        for (text, needle) in cases {
+            let message = load_text("case.gltf", text.as_bytes())
+                .unwrap_err()
+                .to_string();
+            assert!(message.contains("case.gltf"), "{message}");
+            assert!(message.contains(needle), "{message}\nlacks {needle:?}");
+        }
+    }
+
+    #[test]
+    fn glb_buffers_come_from_the_bin_chunk() {
+        let json = triangle_gltf("[{\"mesh\": 0}]", r#"[{"nodes": [0]}]"#, "")
+            .replace(&format!(", \"uri\": \"{TRIANGLE}\""), "");
+        let bin = crate::gltf_file::uri::decode_data_uri(TRIANGLE)
+            .unwrap()
+            .unwrap();
+        let model = load_text("case.glb", &glb::build(json.as_bytes(), &bin)).unwrap();
+        assert_eq!(model.parts[0].mesh.positions()[1], Vec3::X);
+        let message = load_text("case.glb", &glb::build(json.as_bytes(), &[]))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            message.contains("buffer 0: refers to the GLB's BIN chunk, but the file has none"),
+            "{message}"
+        );
+    }
+
+    #[test]
+    fn what_is_skipped_is_said_once() {
+        let text = triangle_gltf(
+            "[{\"mesh\": 0}, {\"mesh\": 1}]",
+            r#"[{"nodes": [0, 1]}]"#,
+            "",
+        )
+        .replace(
+            r#""meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}]"#,
+            r#""meshes": [{"primitives": [{"attributes": {"POSITION": 0}}, {"attributes": {"POSITION": 0}, "mode": 1}]},
+                          {"primitives": [{"attributes": {"POSITION": 0}, "mode": 0}]}]"#,
+        );
+        let model = load_text("case.gltf", text.as_bytes()).unwrap();
+        assert_eq!(model.parts.len(), 1);
+        assert_eq!(model.warnings.len(), 1, "{:?}", model.warnings);
+        assert!(model.warnings[0].contains("skipped 2 primitive(s) of points or lines"));
+        // No scene at all: the root nodes are shown, with a warning.
+        let text = triangle_gltf("[{\"mesh\": 0}]", "[]", "");
+        let model = load_text("case.gltf", text.as_bytes()).unwrap();
+        assert_eq!(model.parts.len(), 1);
+        assert!(model.warnings[0].contains("defines no scene"));
+    }
+
     #[test]
     fn strips_and_fans_become_counter_clockwise_triangles() {
         assert_eq!(
