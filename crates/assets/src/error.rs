@@ -93,11 +93,11 @@ impl fmt::Display for PathRefusal {
         match self {
             Self::Absolute => f.write_str(
                 "absolute paths are not allowed, paths resolve relative to the file that names them \
-                 (LoadOptions::allow_outside_paths permits it)",
+                 (`umbra --allow-outside-paths` or LoadOptions::allow_outside_paths permits it)",
             ),
             Self::ClimbsOut => f.write_str(
                 "it climbs out of the folder of the file that names it \
-                 (LoadOptions::allow_outside_paths permits it)",
+                 (`umbra --allow-outside-paths` or LoadOptions::allow_outside_paths permits it)",
             ),
             Self::Scheme(scheme) => write!(
                 f,

@@ -171,11 +171,20 @@ fn mesh(
         .expect("generated shapes have valid indices, finite positions and one normal per vertex")
 }
 
+/// Largest size a shape parameter may have: far beyond any scene, and small
+/// enough that no generated coordinate (at most a few times the parameter)
+/// overflows `f32`.
+const MAX_EXTENT: f32 = 1e30;
+
 fn positive(field: &'static str, value: f32) -> Result<(), FieldError> {
-    if value.is_finite() && value > 0.0 {
+    if value > 0.0 && value <= MAX_EXTENT {
         Ok(())
     } else {
-        Err(FieldError::new(field, value, "must be positive and finite"))
+        Err(FieldError::new(
+            field,
+            value,
+            "must be positive, finite and at most 1e30",
+        ))
     }
 }
 
@@ -247,5 +256,12 @@ mod tests {
         assert_eq!(cube(f32::NAN).unwrap_err().field, "size");
         assert_eq!(torus(1.0, 1.0, 8, 8).unwrap_err().field, "minor_radius");
         assert_eq!(sphere(1.0, 100_000).unwrap_err().field, "segments");
+        // Sizes whose coordinates would overflow f32 are refused, not a panic.
+        assert_eq!(cube(f32::MAX).unwrap_err().field, "size");
+        assert_eq!(
+            torus(f32::MAX, f32::MAX / 2.0, 8, 8).unwrap_err().field,
+            "major_radius"
+        );
+        assert!(cube(1e30).is_ok() && torus(1e30, 5e29, 8, 8).is_ok() && sphere(1e30, 8).is_ok());
     }
 }
