@@ -26,32 +26,97 @@ impl AmbientLight {
 
 /// Whether, and how finely, a light casts shadows (SPEC §8; used by the
 /// shadow system).
+///
+/// The filter is chosen by `soft` and `pcf_kernel`: with `soft` and a
+/// `radius` above 0 the shadow is soft (PCSS: penumbra width from the
+/// light's size); otherwise `pcf_kernel` = 1 gives a hard one-tap shadow
+/// and k > 1 a k×k percentage-closer filter. A radius of 0 always gives
+/// hard (or PCF) shadows.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LightShadows {
     /// Whether this light casts shadows at all.
     pub enabled: bool,
     /// The light's radius in world units: 0 gives hard shadows, larger
-    /// values a wider penumbra.
+    /// values a wider penumbra. For a directional light, which has no
+    /// distance, the radius is taken at unit distance: the tangent of the
+    /// sun's angular radius.
     pub radius: f32,
+    /// Texels per side of the shadow map (each of the six cube faces for a
+    /// point light), in [`LightShadows::MIN_MAP_SIZE`,
+    /// `LightShadows::MAX_MAP_SIZE`]. Default 1024.
+    pub map_size: u32,
+    /// Soft shadows from `radius` (PCSS). Default true.
+    pub soft: bool,
+    /// Side of the PCF kernel in texels, odd, in [1,
+    /// `LightShadows::MAX_PCF_KERNEL`]; 1 = hard. Default 3.
+    pub pcf_kernel: u32,
 }
 
 impl Default for LightShadows {
-    /// No shadows, a point-sized light.
+    /// No shadows, a point-sized light, a 1024² map, soft (PCSS) filtering
+    /// (hard while the radius is 0), a 3×3 PCF kernel.
     fn default() -> Self {
         Self {
             enabled: false,
             radius: 0.0,
+            map_size: Self::DEFAULT_MAP_SIZE,
+            soft: true,
+            pcf_kernel: 3,
         }
     }
 }
 
 impl LightShadows {
-    /// Shadows on or off, with a light radius (finite, ≥ 0).
+    /// Smallest shadow map side, in texels.
+    pub const MIN_MAP_SIZE: u32 = 16;
+    /// Largest shadow map side, in texels.
+    pub const MAX_MAP_SIZE: u32 = 4096;
+    /// The default shadow map side, in texels.
+    pub const DEFAULT_MAP_SIZE: u32 = 1024;
+    /// Largest PCF kernel side, in texels.
+    pub const MAX_PCF_KERNEL: u32 = 15;
+
+    /// Shadows on or off, with a light radius (finite, ≥ 0), default map
+    /// size and filter.
     pub fn new(enabled: bool, radius: f32) -> Result<Self, FieldError> {
         if finite("radius", radius)? < 0.0 {
             return Err(FieldError::new("radius", radius, "must be non-negative"));
         }
-        Ok(Self { enabled, radius })
+        Ok(Self {
+            enabled,
+            radius,
+            ..Self::default()
+        })
+    }
+
+    /// These settings with a map of `map_size`² texels (in
+    /// [`Self::MIN_MAP_SIZE`, `Self::MAX_MAP_SIZE`]).
+    pub fn with_map_size(self, map_size: u32) -> Result<Self, FieldError> {
+        if !(Self::MIN_MAP_SIZE..=Self::MAX_MAP_SIZE).contains(&map_size) {
+            return Err(FieldError::new(
+                "shadow_map_size",
+                map_size,
+                "must lie in [16, 4096]",
+            ));
+        }
+        Ok(Self { map_size, ..self })
+    }
+
+    /// These settings with soft (PCSS) filtering on or off and a PCF
+    /// kernel of `pcf_kernel`² taps (odd, in [1, [`Self::MAX_PCF_KERNEL`]]).
+    pub fn with_filter(self, soft: bool, pcf_kernel: u32) -> Result<Self, FieldError> {
+        if pcf_kernel % 2 == 0 || pcf_kernel > Self::MAX_PCF_KERNEL {
+            return Err(FieldError::new(
+                "pcf_kernel",
+                pcf_kernel,
+                "must be odd and in [1, 15]",
+            ));
+        }
+        Ok(Self {
+            soft,
+            pcf_kernel,
+            ..self
+        })
     }
 }
 
@@ -244,7 +309,7 @@ mod tests {
 
     #[test]
     fn out_of_range_parameters_name_their_field() {
-        let cases: [(Result<(), FieldError>, &str); 10] = [
+        let cases: [(Result<(), FieldError>, &str); 12] = [
             (Attenuation::new(0.5, 0.0).map(drop), "C_1"),
             (Attenuation::new(1.0, -0.1).map(drop), "C_2"),
             (Attenuation::new(f32::NAN, 0.0).map(drop), "C_1"),
@@ -264,6 +329,14 @@ mod tests {
                 "position",
             ),
             (LightShadows::new(true, -2.0).map(drop), "radius"),
+            (
+                LightShadows::default().with_map_size(8).map(drop),
+                "shadow_map_size",
+            ),
+            (
+                LightShadows::default().with_filter(true, 4).map(drop),
+                "pcf_kernel",
+            ),
         ];
         for (result, field) in cases {
             assert_eq!(result.unwrap_err().field, field);

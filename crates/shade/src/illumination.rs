@@ -23,6 +23,7 @@
 
 use glam::{Vec3, Vec4};
 use umbra_scene::{Camera, Material, Projection};
+use umbra_shadow::ShadowMaps;
 
 use crate::light_set::{LightSet, clamp_cos};
 
@@ -161,6 +162,50 @@ pub fn illuminate(
             + specular_term(material, intensity, normal, to_light, to_eye);
     });
     finite_rgb(color)
+}
+
+/// C at `point` like [`illuminate`], with shadows (SPEC §8): the diffuse
+/// and specular terms of each shadowed light are multiplied by its
+/// visibility at the point from `shadows` (1 = lit, 0 = in its shadow), so
+/// a point in the shadow of light i keeps ambient light and every other
+/// light. The map is only looked up where light i adds something.
+#[inline]
+pub fn illuminate_shadowed(
+    point: &SurfacePoint,
+    eye: &Eye,
+    material: &MaterialTerms,
+    lights: &LightSet,
+    shadows: &ShadowMaps,
+) -> Vec3 {
+    let normal = point.normal_world;
+    let to_eye = eye.direction_from(point.pos_world);
+    let mut color = ambient_term(material, lights.ambient());
+    lights.for_each_arriving_shadowed(point.pos_world, |to_light, intensity, slot| {
+        let added = diffuse_term(material, intensity, normal, to_light)
+            + specular_term(material, intensity, normal, to_light, to_eye);
+        color += match slot {
+            Some(slot) if added != Vec3::ZERO => {
+                added * shadows.visibility(slot as usize, point.pos_world, normal)
+            }
+            _ => added,
+        };
+    });
+    finite_rgb(color)
+}
+
+/// The mean visibility (SPEC §8) of the shadowed lights at `point`, in
+/// [0, 1]: 1 where every shadowed light reaches it unblocked (or there is
+/// none).
+#[inline]
+pub fn shadow_visibility(point: &SurfacePoint, lights: &LightSet, shadows: &ShadowMaps) -> f32 {
+    let count = lights.shadowed();
+    if count == 0 {
+        return 1.0;
+    }
+    let sum: f32 = (0..count)
+        .map(|slot| shadows.visibility(slot, point.pos_world, point.normal_world))
+        .sum();
+    (sum / count as f32).clamp(0.0, 1.0)
 }
 
 /// How many non-ambient lights add a non-zero diffuse or specular term at

@@ -39,7 +39,7 @@ mod world_mesh;
 pub use encode::{encode_channel, encode_rgb8, encode_rgb8_into, encode_rgba8, encode_rgba8_into};
 pub use illumination::{
     Eye, MaterialTerms, SurfacePoint, ambient_term, count_contributing_lights, diffuse_term,
-    finite_rgb, illuminate, specular_term,
+    finite_rgb, illuminate, illuminate_shadowed, shadow_visibility, specular_term,
 };
 pub use light_set::{LightSet, MIN_LIGHT_DISTANCE, point_intensity, spot_factor};
 pub use options::{RenderOptions, View};
@@ -47,6 +47,6 @@ pub use renderer::{Renderer, render};
 pub use shaders::{
     DepthShader, FlatShader, GOURAUD_ATTRS, GouraudShader, LightCountShader, NormalShader,
     OverdrawShader, PHONG_ATTRS, PhongShader, ShadowMaskShader, flat_triangle_colors,
-    gouraud_attrs, light_vertices, phong_attrs,
+    gouraud_attrs, light_vertices, light_vertices_shadowed, phong_attrs,
 };
 pub use stats::{FrameStats, PassStats, TriangleStats};

@@ -5,8 +5,9 @@
 //! arrays: no ECS query and no allocation per pixel.
 
 use glam::Vec3;
-use hecs::World;
+use hecs::{Entity, World};
 use umbra_scene::{AmbientLight, Attenuation, DirectionalLight, PointLight, SpotCone, SpotLight};
+use umbra_shadow::{ShadowLight, ShadowLightEntry};
 
 /// Distance below which a point light or spot counts as sitting exactly at
 /// the lit point, in world units.
@@ -30,7 +31,9 @@ pub struct LightSet {
     directionals: Vec<Directional>,
     points: Vec<Point>,
     spots: Vec<Spot>,
-    shadowed: usize,
+    /// The lights whose shadows are enabled; a light's `shadow` is its
+    /// index (slot) here.
+    shadow_lights: Vec<ShadowLightEntry>,
 }
 
 /// A directional light: L = −L_g everywhere.
@@ -38,6 +41,7 @@ pub struct LightSet {
 struct Directional {
     to_light: Vec3,
     intensity: Vec3,
+    shadow: Option<u32>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,6 +49,7 @@ struct Point {
     pos_world: Vec3,
     intensity: Vec3,
     attenuation: Attenuation,
+    shadow: Option<u32>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,6 +60,7 @@ struct Spot {
     attenuation: Attenuation,
     cos_cutoff: f32,
     exponent: f32,
+    shadow: Option<u32>,
 }
 
 impl LightSet {
@@ -73,14 +79,14 @@ impl LightSet {
         for light in world.query::<&AmbientLight>().iter() {
             self.push_ambient(light);
         }
-        for light in world.query::<&DirectionalLight>().iter() {
-            self.push_directional(light);
+        for (entity, light) in world.query::<(Entity, &DirectionalLight)>().iter() {
+            self.add_directional(Some(entity), light);
         }
-        for light in world.query::<&PointLight>().iter() {
-            self.push_point(light);
+        for (entity, light) in world.query::<(Entity, &PointLight)>().iter() {
+            self.add_point(Some(entity), light);
         }
-        for light in world.query::<&SpotLight>().iter() {
-            self.push_spot(light);
+        for (entity, light) in world.query::<(Entity, &SpotLight)>().iter() {
+            self.add_spot(Some(entity), light);
         }
     }
 
@@ -90,7 +96,7 @@ impl LightSet {
         self.directionals.clear();
         self.points.clear();
         self.spots.clear();
-        self.shadowed = 0;
+        self.shadow_lights.clear();
     }
 
     /// Adds an ambient light (its intensity adds to I_a).
@@ -100,31 +106,50 @@ impl LightSet {
 
     /// Adds a directional light; one with a zero direction is left out.
     pub fn push_directional(&mut self, light: &DirectionalLight) {
-        if let Some(travel) = light.direction.try_normalize() {
-            self.directionals.push(Directional {
-                to_light: -travel,
-                intensity: intensity(light.intensity),
-            });
-            self.shadowed += usize::from(light.shadows.enabled);
-        }
+        self.add_directional(None, light);
     }
 
     /// Adds a point light; one at a non-finite position is left out.
     pub fn push_point(&mut self, light: &PointLight) {
-        if light.position.is_finite() {
-            self.points.push(Point {
-                pos_world: light.position,
-                intensity: intensity(light.intensity),
-                attenuation: light.attenuation,
-            });
-            self.shadowed += usize::from(light.shadows.enabled);
-        }
+        self.add_point(None, light);
     }
 
     /// Adds a spot light; one at a non-finite position or with a zero axis
     /// is left out.
     pub fn push_spot(&mut self, light: &SpotLight) {
+        self.add_spot(None, light);
+    }
+
+    fn add_directional(&mut self, entity: Option<Entity>, light: &DirectionalLight) {
+        if let Some(travel) = light.direction.try_normalize() {
+            let shadow = self.shadow_slot(entity, light.shadows.enabled, || {
+                ShadowLight::directional(light)
+            });
+            self.directionals.push(Directional {
+                to_light: -travel,
+                intensity: intensity(light.intensity),
+                shadow,
+            });
+        }
+    }
+
+    fn add_point(&mut self, entity: Option<Entity>, light: &PointLight) {
+        if light.position.is_finite() {
+            let shadow =
+                self.shadow_slot(entity, light.shadows.enabled, || ShadowLight::point(light));
+            self.points.push(Point {
+                pos_world: light.position,
+                intensity: intensity(light.intensity),
+                attenuation: light.attenuation,
+                shadow,
+            });
+        }
+    }
+
+    fn add_spot(&mut self, entity: Option<Entity>, light: &SpotLight) {
         if let (true, Some(axis)) = (light.position.is_finite(), light.direction.try_normalize()) {
+            let shadow =
+                self.shadow_slot(entity, light.shadows.enabled, || ShadowLight::spot(light));
             self.spots.push(Spot {
                 pos_world: light.position,
                 axis,
@@ -132,9 +157,37 @@ impl LightSet {
                 attenuation: light.attenuation,
                 cos_cutoff: light.cone.cos_cutoff(),
                 exponent: light.cone.exponent(),
+                shadow,
             });
-            self.shadowed += usize::from(light.shadows.enabled);
         }
+    }
+
+    /// Registers a shadowed light and returns its slot.
+    fn shadow_slot(
+        &mut self,
+        entity: Option<Entity>,
+        enabled: bool,
+        light: impl FnOnce() -> Option<ShadowLight>,
+    ) -> Option<u32> {
+        let light = light().filter(|_| enabled)?;
+        self.shadow_lights.push(ShadowLightEntry { entity, light });
+        Some(self.shadow_lights.len() as u32 - 1)
+    }
+
+    /// The shadowed lights; [`Self::for_each_arriving_shadowed`] passes
+    /// each light's index here (its shadow slot).
+    pub fn shadow_lights(&self) -> &[ShadowLightEntry] {
+        &self.shadow_lights
+    }
+
+    /// The shadow slot of every non-ambient light, in the order of
+    /// [`Self::for_each_arriving`]: `None` for a light without shadows.
+    pub fn shadow_slots(&self) -> impl Iterator<Item = Option<u32>> + '_ {
+        self.directionals
+            .iter()
+            .map(|l| l.shadow)
+            .chain(self.points.iter().map(|l| l.shadow))
+            .chain(self.spots.iter().map(|l| l.shadow))
     }
 
     /// I_a: the sum of the ambient lights.
@@ -154,7 +207,7 @@ impl LightSet {
 
     /// Number of non-ambient lights whose shadows are enabled.
     pub fn shadowed(&self) -> usize {
-        self.shadowed
+        self.shadow_lights.len()
     }
 
     /// Calls `f(L_i, I_e,i)` for each non-ambient light, in the order
@@ -166,14 +219,26 @@ impl LightSet {
     /// [`MIN_LIGHT_DISTANCE`] (L undefined).
     #[inline(always)]
     pub fn for_each_arriving(&self, pos_world: Vec3, mut f: impl FnMut(Vec3, Vec3)) {
+        self.for_each_arriving_shadowed(pos_world, |to_light, intensity, _| f(to_light, intensity));
+    }
+
+    /// Like [`Self::for_each_arriving`], also passing each light's shadow
+    /// slot (`None` without shadows): `f(L_i, I_e,i, slot)`.
+    #[inline(always)]
+    pub fn for_each_arriving_shadowed(
+        &self,
+        pos_world: Vec3,
+        mut f: impl FnMut(Vec3, Vec3, Option<u32>),
+    ) {
         for light in &self.directionals {
-            f(light.to_light, light.intensity);
+            f(light.to_light, light.intensity, light.shadow);
         }
         for light in &self.points {
             if let Some((to_light, r)) = towards(pos_world, light.pos_world) {
                 f(
                     to_light,
                     point_intensity(light.intensity, &light.attenuation, r),
+                    light.shadow,
                 );
             }
         }
@@ -187,6 +252,7 @@ impl LightSet {
                     f(
                         to_light,
                         point_intensity(light.intensity, &light.attenuation, r) * cone,
+                        light.shadow,
                     );
                 }
             }

@@ -12,7 +12,8 @@ use hecs::World;
 use umbra_raster::{
     ClipVertex, CullMode, DepthTest, DrawState, DrawStats, FragmentShader, Framebuffer, Rasterizer,
 };
-use umbra_scene::{Camera, Material, Mesh, MeshData, Shading, Transform};
+use umbra_scene::{Camera, Material, Mesh, MeshData, Shading, ShadowFlags, Transform};
+use umbra_shadow::{ShadowMaps, ShadowPassReport};
 
 use crate::illumination::{Eye, MaterialTerms};
 use crate::light_set::LightSet;
@@ -20,7 +21,7 @@ use crate::options::{RenderOptions, View};
 use crate::shaders::{
     DepthShader, FlatShader, GouraudShader, LightCountShader, NormalShader, OverdrawShader,
     PHONG_ATTRS, PhongShader, ShadowMaskShader, flat_triangle_colors, gouraud_attrs,
-    light_vertices, phong_attrs,
+    light_vertices, light_vertices_shadowed, phong_attrs,
 };
 use crate::stats::{FrameStats, PassStats, TriangleStats};
 use crate::world_mesh::WorldMesh;
@@ -42,6 +43,7 @@ pub struct Renderer {
     /// What `rasterizer` was built for.
     threads: Option<usize>,
     lights: LightSet,
+    shadows: ShadowMaps,
     buffers: DrawBuffers,
 }
 
@@ -101,7 +103,7 @@ impl Pipeline {
     fn needs_face_normals(self) -> bool {
         matches!(
             self,
-            Pipeline::Phong | Pipeline::Normals | Pipeline::LightCount
+            Pipeline::Phong | Pipeline::Normals | Pipeline::LightCount | Pipeline::ShadowMask
         )
     }
 }
@@ -132,6 +134,19 @@ impl Renderer {
         let clear = clear_start.elapsed();
 
         let aspect = framebuffer.width() as f32 / framebuffer.height() as f32;
+        let needs_shadows = matches!(options.view, View::Color | View::ShadowMask);
+        let shadow_reports = if needs_shadows && self.lights.shadowed() > 0 {
+            self.shadows.update(
+                world,
+                camera,
+                aspect,
+                self.lights.shadow_lights(),
+                &mut self.rasterizer,
+            )
+        } else {
+            self.shadows.clear();
+            Vec::new()
+        };
         let overdraw = options.view == View::Overdraw;
         let frame = FrameContext {
             view_projection: camera.view_projection(aspect),
@@ -152,8 +167,15 @@ impl Renderer {
         let mut triangles = TriangleStats::default();
         let mut fragments_shaded = 0;
         let mut draws = 0;
-        let mut query = world.query::<(&Transform, &Mesh, &Material, Option<&Shading>)>();
-        for (transform, mesh, material, shading) in query.iter() {
+        let mut query = world.query::<(
+            &Transform,
+            &Mesh,
+            &Material,
+            Option<&Shading>,
+            Option<&ShadowFlags>,
+        )>();
+        for (transform, mesh, material, shading, flags) in query.iter() {
+            let receives = flags.is_none_or(|f| f.receives) && !shadow_reports.is_empty();
             let shading = options
                 .shading
                 .or_else(|| shading.copied())
@@ -164,6 +186,7 @@ impl Renderer {
                 &frame,
                 pipeline,
                 (transform, &**mesh, material),
+                receives,
                 &mut times,
             );
             triangles.add(&draw);
@@ -171,14 +194,12 @@ impl Renderer {
             draws += 1;
         }
 
-        let shadow_reason = if self.lights.shadowed() == 0 {
-            "no shadowed lights".to_owned()
-        } else {
-            format!(
-                "{} shadowed light(s), but shadow maps are not implemented yet",
-                self.lights.shadowed()
-            )
-        };
+        let mut passes = self.shadow_passes(options.view, &shadow_reports);
+        passes.push(PassStats::new(
+            "main",
+            true,
+            format!("{} view", options.view.name()),
+        ));
         FrameStats {
             width: framebuffer.width(),
             height: framebuffer.height(),
@@ -192,16 +213,58 @@ impl Renderer {
                 ("vertex", milliseconds(times.vertex)),
                 ("raster+shade", milliseconds(times.raster)),
             ],
-            passes: vec![
-                PassStats::new("shadow", false, shadow_reason),
-                PassStats::new("main", true, format!("{} view", options.view.name())),
-            ],
+            passes,
         }
     }
 
     /// The lights of the last frame.
     pub fn lights(&self) -> &LightSet {
         &self.lights
+    }
+
+    /// The shadow maps of the last frame (kept for reuse by the next).
+    pub fn shadows(&self) -> &ShadowMaps {
+        &self.shadows
+    }
+
+    /// The shadow passes of a frame: first a summary named `"shadow"`,
+    /// then one record per non-ambient light, `"shadow:light[i]"` in the
+    /// order of [`LightSet::for_each_arriving`], whose reason is
+    /// `"rendered"`, `"cached"`, `"no casters in reach"`, `"shadows off"`
+    /// or that the view needs no shadows.
+    fn shadow_passes(&self, view: View, reports: &[ShadowPassReport]) -> Vec<PassStats> {
+        let shadowed = self.lights.shadowed();
+        let count = |outcome| reports.iter().filter(|r| r.outcome == outcome).count();
+        let rendered = count(umbra_shadow::PassOutcome::Rendered);
+        let summary = if shadowed == 0 {
+            "no shadowed lights".to_owned()
+        } else if reports.is_empty() {
+            format!(
+                "{shadowed} shadowed light(s), not needed for the {} view",
+                view.name()
+            )
+        } else {
+            format!(
+                "{shadowed} shadowed light(s): {rendered} rendered, {} cached, {} without \
+                 casters in reach",
+                count(umbra_shadow::PassOutcome::Cached),
+                count(umbra_shadow::PassOutcome::NoCastersInReach)
+            )
+        };
+        let mut passes = vec![PassStats::new("shadow", rendered > 0, summary)];
+        for (index, slot) in self.lights.shadow_slots().enumerate() {
+            let name = format!("shadow:light[{index}]");
+            passes.push(match slot.and_then(|s| reports.get(s as usize)) {
+                Some(report) => PassStats::new(
+                    name,
+                    report.outcome == umbra_shadow::PassOutcome::Rendered,
+                    report.outcome.reason(),
+                ),
+                None if slot.is_some() => PassStats::new(name, false, "not needed for this view"),
+                None => PassStats::new(name, false, "shadows off"),
+            });
+        }
+        passes
     }
 
     /// Rebuilds the rasterizer when the thread count changes. A pool that
@@ -225,15 +288,18 @@ impl Renderer {
         frame: &FrameContext,
         pipeline: Pipeline,
         (transform, mesh, material): (&Transform, &MeshData, &Material),
+        receives: bool,
         times: &mut StageTimes,
     ) -> DrawStats {
         let vertex_start = Instant::now();
         let Self {
             rasterizer,
             lights,
+            shadows,
             buffers,
             ..
         } = self;
+        let shadows = receives.then_some(&*shadows);
         let DrawBuffers {
             mesh: world_mesh,
             vertex_colors,
@@ -262,12 +328,12 @@ impl Renderer {
         };
         match pipeline {
             Pipeline::Flat => {
-                light_vertices(
-                    &world_mesh.pos_world,
-                    &world_mesh.normal_world,
+                light_all_vertices(
+                    world_mesh,
                     &frame.eye,
                     &material,
                     lights,
+                    shadows,
                     vertex_colors,
                 );
                 flat_triangle_colors(vertex_colors, triangles, triangle_colors);
@@ -275,12 +341,12 @@ impl Renderer {
                 draw.run(clip0, &FlatShader::new(triangle_colors))
             }
             Pipeline::Gouraud => {
-                light_vertices(
-                    &world_mesh.pos_world,
-                    &world_mesh.normal_world,
+                light_all_vertices(
+                    world_mesh,
                     &frame.eye,
                     &material,
                     lights,
+                    shadows,
                     vertex_colors,
                 );
                 fill_vertices(clip3, &world_mesh.pos_clip, |i| {
@@ -293,7 +359,8 @@ impl Renderer {
                     phong_attrs(world_mesh.normal_world[i], world_mesh.pos_world[i])
                 });
                 if pipeline == Pipeline::Phong {
-                    let shader = PhongShader::new(lights, material, frame.eye, face_normals);
+                    let shader = PhongShader::new(lights, material, frame.eye, face_normals)
+                        .with_shadows(shadows);
                     draw.run(clip6, &shader)
                 } else {
                     let shader = LightCountShader::new(lights, material, frame.eye, face_normals);
@@ -315,8 +382,10 @@ impl Renderer {
                 draw.run(clip0, &OverdrawShader)
             }
             Pipeline::ShadowMask => {
-                fill_vertices(clip0, &world_mesh.pos_clip, |_| []);
-                draw.run(clip0, &ShadowMaskShader)
+                fill_vertices(clip6, &world_mesh.pos_clip, |i| {
+                    phong_attrs(world_mesh.normal_world[i], world_mesh.pos_world[i])
+                });
+                draw.run(clip6, &ShadowMaskShader::new(lights, shadows, face_normals))
             }
         }
     }
@@ -353,6 +422,37 @@ impl DrawCall<'_> {
             .expect("triangle indices come from validated mesh data or are built in range");
         self.times.raster += raster_start.elapsed();
         stats
+    }
+}
+
+/// The vertex colours of flat and Gouraud shading, with per-vertex shadows
+/// when `shadows` is given.
+fn light_all_vertices(
+    mesh: &WorldMesh,
+    eye: &Eye,
+    material: &MaterialTerms,
+    lights: &LightSet,
+    shadows: Option<&ShadowMaps>,
+    out: &mut Vec<Vec3>,
+) {
+    match shadows {
+        Some(shadows) => light_vertices_shadowed(
+            &mesh.pos_world,
+            &mesh.normal_world,
+            eye,
+            material,
+            lights,
+            shadows,
+            out,
+        ),
+        None => light_vertices(
+            &mesh.pos_world,
+            &mesh.normal_world,
+            eye,
+            material,
+            lights,
+            out,
+        ),
     }
 }
 

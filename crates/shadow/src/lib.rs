@@ -1,4 +1,46 @@
 //! Umbra's shadow system: two-pass shadow maps (SPEC §8) with umbra and
 //! penumbra, for directional, spot and point lights.
 //!
-//! Step 3 fills this crate.
+//! ```text
+//! phase 1 (per shadowed light, only when needed):
+//!   casters in reach ──Rasterizer::draw (depth only)──► ShadowMap
+//!      directional: orthographic, fitted to casters ∩ visible receivers
+//!      spot (α ≤ 60°): perspective covering the cone
+//!      point (and wider spots): cube map, six 90° faces, radial distance
+//! phase 2 (per shaded point):
+//!   ShadowMaps::visibility(slot, pos_world, normal_world) ∈ [0, 1]
+//!      hard (1 tap) │ PCF k×k │ PCSS (blocker search → penumbra → PCF)
+//! ```
+//!
+//! - [`ShadowLight`] is the part of a light that shadowing needs.
+//! - [`ShadowMaps`] keeps one map per shadowed light between frames and
+//!   re-renders a map only when its light, its fitted projection or a
+//!   caster in its reach changed ([`PassOutcome`] says which).
+//! - [`ShadowBias`] is the depth bias, in shadow-map texels.
+//!
+//! Stored values are distances in world units, not projected depth:
+//! along the light's direction for a directional light, from the light for
+//! spot and point lights. Radial distance is the same whichever cube face
+//! sees a point, so cube seams need no special care, and the PCSS formula
+//! uses the distances directly.
+//!
+//! Invariants: no NaN comes out of a lookup (every visibility is in
+//! [0, 1]); a point outside every map is lit; nothing here panics on a
+//! scene's content; the maps are bit-identical for any thread count.
+#![warn(missing_docs)]
+
+mod bias;
+mod cache;
+mod filter;
+mod light;
+mod map;
+mod maps;
+mod reach;
+mod render;
+
+pub use bias::ShadowBias;
+pub use filter::ShadowFilter;
+pub use light::{LightShape, ShadowLight};
+pub use map::{MAX_PCSS_TEXELS, ShadowMap};
+pub use maps::{PassOutcome, ShadowLightEntry, ShadowMaps, ShadowPassReport};
+pub use reach::{SceneObject, ShadowScene};

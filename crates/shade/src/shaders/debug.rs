@@ -7,7 +7,11 @@ use umbra_raster::{Fragment, FragmentShader};
 
 use super::phong::{PHONG_ATTRS, phong_surface};
 use super::{face_normal, renormalized};
-use crate::illumination::{Eye, MaterialTerms, count_contributing_lights, opaque};
+use umbra_shadow::ShadowMaps;
+
+use crate::illumination::{
+    Eye, MaterialTerms, count_contributing_lights, opaque, shadow_visibility,
+};
 use crate::light_set::LightSet;
 
 /// Grey = the stored depth `z_clip / w_clip`. Umbra's depth is reversed-Z,
@@ -120,16 +124,44 @@ impl FragmentShader<PHONG_ATTRS> for LightCountShader<'_> {
     }
 }
 
-/// The visibility of the shadowed lights: 1 (white) = lit, 0 = in shadow.
-///
-/// There are no shadows yet, so every covered pixel is lit; the shadow
-/// system (step 3) fills this in.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct ShadowMaskShader;
+/// The visibility of the shadowed lights: grey = the mean over the
+/// shadowed lights of their visibility at the fragment, 1 (white) = lit by
+/// all, 0 = in the shadow of all (SPEC §8); white without shadowed lights
+/// or for an entity that does not receive shadows. Attributes as
+/// [`PhongShader`](super::PhongShader)'s.
+#[derive(Debug, Clone, Copy)]
+pub struct ShadowMaskShader<'a> {
+    lights: &'a LightSet,
+    shadows: Option<&'a ShadowMaps>,
+    face_normals: &'a [Vec3],
+}
 
-impl FragmentShader<0> for ShadowMaskShader {
-    #[inline(always)]
-    fn shade(&self, _: &Fragment<0>) -> Vec4 {
-        Vec4::ONE
+impl<'a> ShadowMaskShader<'a> {
+    /// A shader showing the visibility of `lights`' shadowed lights from
+    /// `shadows` (`None`: everything lit); `face_normals[i]` is the face
+    /// normal of triangle `i`.
+    pub fn new(
+        lights: &'a LightSet,
+        shadows: Option<&'a ShadowMaps>,
+        face_normals: &'a [Vec3],
+    ) -> Self {
+        Self {
+            lights,
+            shadows,
+            face_normals,
+        }
+    }
+}
+
+impl FragmentShader<PHONG_ATTRS> for ShadowMaskShader<'_> {
+    #[inline]
+    fn shade(&self, fragment: &Fragment<PHONG_ATTRS>) -> Vec4 {
+        let Some(shadows) = self.shadows else {
+            return Vec4::ONE;
+        };
+        let point = phong_surface(&fragment.attrs, || {
+            face_normal(self.face_normals, fragment.primitive)
+        });
+        opaque(Vec3::splat(shadow_visibility(&point, self.lights, shadows)))
     }
 }

@@ -19,7 +19,9 @@ pub use phong::{PHONG_ATTRS, PhongShader, phong_attrs};
 
 use glam::Vec3;
 
-use crate::illumination::{Eye, MaterialTerms, SurfacePoint, illuminate};
+use umbra_shadow::ShadowMaps;
+
+use crate::illumination::{Eye, MaterialTerms, SurfacePoint, illuminate, illuminate_shadowed};
 use crate::light_set::LightSet;
 
 /// Squared length below which an interpolated normal counts as cancelled
@@ -47,6 +49,35 @@ pub fn light_vertices(
                     normal_world,
                 };
                 illuminate(&point, eye, material, lights)
+            }),
+    );
+}
+
+/// Lights every vertex like [`light_vertices`], with shadows looked up at
+/// the vertex (SPEC §8): flat and Gouraud shading interpolate lit vertex
+/// colours, so their shadows are per vertex — an edge runs across whole
+/// triangles, and a shadow smaller than a triangle can be missed. Phong
+/// shading looks shadows up per pixel.
+pub fn light_vertices_shadowed(
+    pos_world: &[Vec3],
+    normal_world: &[Vec3],
+    eye: &Eye,
+    material: &MaterialTerms,
+    lights: &LightSet,
+    shadows: &ShadowMaps,
+    out: &mut Vec<Vec3>,
+) {
+    out.clear();
+    out.extend(
+        pos_world
+            .iter()
+            .zip(normal_world)
+            .map(|(&pos_world, &normal_world)| {
+                let point = SurfacePoint {
+                    pos_world,
+                    normal_world,
+                };
+                illuminate_shadowed(&point, eye, material, lights, shadows)
             }),
     );
 }

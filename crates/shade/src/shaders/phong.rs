@@ -5,7 +5,9 @@ use glam::{Vec3, Vec4};
 use umbra_raster::{Fragment, FragmentShader};
 
 use super::{face_normal, renormalized};
-use crate::illumination::{Eye, MaterialTerms, SurfacePoint, illuminate};
+use umbra_shadow::ShadowMaps;
+
+use crate::illumination::{Eye, MaterialTerms, SurfacePoint, illuminate, illuminate_shadowed};
 use crate::light_set::LightSet;
 
 /// Attributes of a Phong vertex: `normal_world` (x, y, z), then
@@ -24,6 +26,7 @@ pub struct PhongShader<'a> {
     material: MaterialTerms,
     eye: Eye,
     face_normals: &'a [Vec3],
+    shadows: Option<&'a ShadowMaps>,
 }
 
 impl<'a> PhongShader<'a> {
@@ -40,7 +43,15 @@ impl<'a> PhongShader<'a> {
             material,
             eye,
             face_normals,
+            shadows: None,
         }
+    }
+
+    /// This shader with shadows: each fragment is lit with
+    /// [`illuminate_shadowed`] (per pixel visibility of each shadowed
+    /// light); `None` lights without shadows.
+    pub fn with_shadows(self, shadows: Option<&'a ShadowMaps>) -> Self {
+        Self { shadows, ..self }
     }
 }
 
@@ -50,7 +61,13 @@ impl FragmentShader<PHONG_ATTRS> for PhongShader<'_> {
         let point = phong_surface(&fragment.attrs, || {
             face_normal(self.face_normals, fragment.primitive)
         });
-        illuminate(&point, &self.eye, &self.material, self.lights).extend(1.0)
+        match self.shadows {
+            Some(shadows) => {
+                illuminate_shadowed(&point, &self.eye, &self.material, self.lights, shadows)
+            }
+            None => illuminate(&point, &self.eye, &self.material, self.lights),
+        }
+        .extend(1.0)
     }
 }
 

@@ -1,0 +1,2 @@
+//! Benchmarks of the shadow pass: filled in below.
+fn main() {}

@@ -1,0 +1,284 @@
+//! One light's shadow map and its lookups (SPEC §8, phase 2).
+
+use glam::{Mat4, Vec3};
+
+use crate::bias::ShadowBias;
+use crate::cache::MapKey;
+use crate::filter::ShadowFilter;
+use crate::reach::{MapProjection, cube_face};
+
+/// Widest PCSS filter, in texels either side of the receiver.
+pub const MAX_PCSS_TEXELS: f32 = 24.0;
+
+/// Widest PCSS blocker search, in texels either side of the receiver.
+const MAX_SEARCH_TEXELS: f32 = 16.0;
+
+/// Taps per side of the PCSS blocker search.
+const SEARCH_TAPS: u32 = 6;
+
+/// Most taps per side of the PCSS filter: wide penumbrae are sampled
+/// sparsely rather than slowly.
+const MAX_PCSS_TAPS: u32 = 9;
+
+/// The distances from one light to its casters, per texel, and how to look
+/// them up.
+#[derive(Debug, Clone)]
+pub struct ShadowMap {
+    pub(crate) projection: MapProjection,
+    pub(crate) size: u32,
+    /// `faces × size × size` distances, row-major per face; +∞ where no
+    /// caster was drawn.
+    pub(crate) texels: Vec<f32>,
+    /// The smallest stored distance (the nearest caster), for the PCSS
+    /// blocker search.
+    pub(crate) nearest: f32,
+    pub(crate) filter: ShadowFilter,
+    pub(crate) bias: ShadowBias,
+    pub(crate) key: MapKey,
+}
+
+/// A receiver point prepared for the taps: offset along its normal, its
+/// distance, its texel size, and the tangent plane it extends to each tap.
+struct Receiver {
+    pos: Vec3,
+    depth: f32,
+    texel: f32,
+    e1: Vec3,
+    e2: Vec3,
+    /// Depth change of the receiver's tangent plane per texel along e1, e2.
+    g1: f32,
+    g2: f32,
+    bias: f32,
+}
+
+impl ShadowMap {
+    /// Texels per side.
+    pub fn size(&self) -> u32 {
+        self.size
+    }
+
+    /// Number of faces: 6 for a cube map, else 1.
+    pub fn faces(&self) -> usize {
+        self.projection.faces()
+    }
+
+    /// The stored distance of `face`'s texel (`x`, `y`) (+∞ where no caster
+    /// was drawn), or `None` outside the map.
+    pub fn texel(&self, face: usize, x: u32, y: u32) -> Option<f32> {
+        if face >= self.faces() || x >= self.size || y >= self.size {
+            return None;
+        }
+        let s = self.size as usize;
+        self.texels
+            .get(face * s * s + y as usize * s + x as usize)
+            .copied()
+    }
+
+    /// The filter lookups use.
+    pub fn filter(&self) -> ShadowFilter {
+        self.filter
+    }
+
+    /// How much of the light reaches `pos_world` on a surface with normal
+    /// `normal_world`: 1 = lit, 0 = in shadow, in between in a filtered
+    /// edge or penumbra. Always in [0, 1]; 1 outside the map.
+    pub fn visibility(&self, pos_world: Vec3, normal_world: Vec3) -> f32 {
+        let Some(receiver) = self.receiver(pos_world, normal_world) else {
+            return 1.0;
+        };
+        let v = match self.filter {
+            ShadowFilter::Hard => self.pcf(&receiver, 0.0, 1),
+            ShadowFilter::Pcf { kernel } => self.pcf(&receiver, 0.5 * kernel as f32, kernel.max(1)),
+            ShadowFilter::Pcss { radius } => self.pcss(&receiver, radius),
+        };
+        if v.is_finite() {
+            v.clamp(0.0, 1.0)
+        } else {
+            1.0
+        }
+    }
+
+    /// The direction light travels at `pos` and the stored-distance
+    /// measure of `pos`.
+    #[inline(always)]
+    fn ray(&self, pos: Vec3) -> Option<(Vec3, f32)> {
+        match self.projection {
+            MapProjection::Ortho { direction, .. } => Some((direction, pos.dot(direction))),
+            MapProjection::Perspective { position, .. } | MapProjection::Cube { position, .. } => {
+                let v = pos - position;
+                let d = v.length();
+                (d > 1e-12 && d.is_finite()).then(|| (v / d, d))
+            }
+        }
+    }
+
+    /// World size of one texel at stored distance `depth`.
+    #[inline(always)]
+    fn texel_world(&self, depth: f32) -> f32 {
+        let size = self.size as f32;
+        match self.projection {
+            MapProjection::Ortho { texel_world, .. } => texel_world,
+            MapProjection::Perspective { tan_half_fov, .. } => 2.0 * tan_half_fov * depth / size,
+            MapProjection::Cube { .. } => 2.0 * depth / size,
+        }
+    }
+
+    fn receiver(&self, pos_world: Vec3, normal_world: Vec3) -> Option<Receiver> {
+        if !pos_world.is_finite() {
+            return None;
+        }
+        let (w, depth) = self.ray(pos_world)?;
+        let mut n = normal_world.normalize_or_zero();
+        if n == Vec3::ZERO || !n.is_finite() {
+            n = -w;
+        }
+        // Light from behind: judge the side that faces the light.
+        if n.dot(w) > 0.0 {
+            n = -n;
+        }
+        let cos = (-n.dot(w)).clamp(1e-6, 1.0);
+        let sin = (1.0 - cos * cos).max(0.0).sqrt();
+        let tan = (sin / cos).min(ShadowBias::MAX_SLOPE);
+        let texel = self.texel_world(depth);
+        let pos = pos_world + n * (self.bias.normal_offset_texels * texel * sin);
+        let (w, depth) = self.ray(pos)?;
+        let texel = self.texel_world(depth);
+        let (e1, e2) = match self.projection {
+            MapProjection::Ortho { right, up, .. } => (right, up),
+            _ => w.any_orthonormal_pair(),
+        };
+        let n_dot_w = n.dot(w).min(-1e-6);
+        let slope = |e: Vec3| {
+            (-n.dot(e) / n_dot_w).clamp(-ShadowBias::MAX_SLOPE, ShadowBias::MAX_SLOPE) * texel
+        };
+        Some(Receiver {
+            pos,
+            depth,
+            texel,
+            e1,
+            e2,
+            g1: slope(e1),
+            g2: slope(e2),
+            bias: texel * (self.bias.depth_texels + self.bias.slope_texels * tan),
+        })
+    }
+
+    /// The stored distance of the texel that sees `pos`, or `None` when no
+    /// texel does (outside a directional or spot map).
+    #[inline(always)]
+    fn sample(&self, pos: Vec3) -> Option<f32> {
+        match self.projection {
+            MapProjection::Ortho {
+                view_projection, ..
+            }
+            | MapProjection::Perspective {
+                view_projection, ..
+            } => self.sample_face(view_projection, 0, pos, false),
+            MapProjection::Cube { faces, position } => {
+                let face = cube_face(pos - position);
+                self.sample_face(faces[face], face, pos, true)
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn sample_face(
+        &self,
+        view_projection: Mat4,
+        face: usize,
+        pos: Vec3,
+        clamp: bool,
+    ) -> Option<f32> {
+        let clip = view_projection * pos.extend(1.0);
+        // Behind the light (or NaN): no texel sees it.
+        if clip.w.is_nan() || clip.w <= 0.0 {
+            return None;
+        }
+        let size = self.size as f32;
+        // The raster core's viewport: NDC y up, rows down.
+        let mut fx = (clip.x / clip.w * 0.5 + 0.5) * size;
+        let mut fy = (0.5 - clip.y / clip.w * 0.5) * size;
+        if clamp {
+            fx = fx.clamp(0.0, size - 1.0);
+            fy = fy.clamp(0.0, size - 1.0);
+        } else if !(fx >= 0.0 && fx < size && fy >= 0.0 && fy < size) {
+            return None;
+        }
+        let s = self.size as usize;
+        self.texels
+            .get(face * s * s + fy as usize * s + fx as usize)
+            .copied()
+    }
+
+    /// The stored distance at the tap `(o1, o2)` texels from the receiver,
+    /// if that tap is occluded.
+    #[inline(always)]
+    fn blocker(&self, r: &Receiver, o1: f32, o2: f32) -> Option<f32> {
+        let tap = r.pos + (o1 * r.e1 + o2 * r.e2) * r.texel;
+        let expected = r.depth + o1 * r.g1 + o2 * r.g2;
+        let stored = self.sample(tap)?;
+        (expected - r.bias > stored).then_some(stored)
+    }
+
+    /// The lit fraction of `taps`² taps spread evenly over ±`half` texels.
+    fn pcf(&self, r: &Receiver, half: f32, taps: u32) -> f32 {
+        if taps <= 1 {
+            return if self.blocker(r, 0.0, 0.0).is_some() {
+                0.0
+            } else {
+                1.0
+            };
+        }
+        let step = 2.0 * half / taps as f32;
+        let offset = |i: u32| -half + (i as f32 + 0.5) * step;
+        let mut occluded = 0u32;
+        for j in 0..taps {
+            for i in 0..taps {
+                occluded += u32::from(self.blocker(r, offset(i), offset(j)).is_some());
+            }
+        }
+        1.0 - occluded as f32 / (taps * taps) as f32
+    }
+
+    /// Percentage-closer soft shadows: the mean blocker distance d_b over
+    /// a search region, the penumbra width `w = radius · (d_r − d_b) /
+    /// d_b` (directional: `radius · (d_r − d_b)`) from similar triangles,
+    /// then PCF over `w`.
+    fn pcss(&self, r: &Receiver, radius: f32) -> f32 {
+        let directional = matches!(self.projection, MapProjection::Ortho { .. });
+        let gap = (r.depth - self.nearest).max(0.0);
+        let search_world = if directional {
+            radius * gap
+        } else {
+            radius * gap / self.nearest.max(1e-6)
+        };
+        let search = (search_world / r.texel).clamp(1.0, MAX_SEARCH_TEXELS);
+        let step = 2.0 * search / SEARCH_TAPS as f32;
+        let offset = |i: u32| -search + (i as f32 + 0.5) * step;
+        let (mut sum, mut count) = (0.0f32, 0u32);
+        for j in 0..SEARCH_TAPS {
+            for i in 0..SEARCH_TAPS {
+                if let Some(d) = self.blocker(r, offset(i), offset(j)) {
+                    sum += d;
+                    count += 1;
+                }
+            }
+        }
+        if count == 0 {
+            return 1.0;
+        }
+        let blocker = sum / count as f32;
+        let gap = (r.depth - blocker).max(0.0);
+        let penumbra_world = if directional {
+            radius * gap
+        } else {
+            radius * gap / blocker.max(1e-6)
+        };
+        let half = (0.5 * penumbra_world / r.texel).min(MAX_PCSS_TEXELS);
+        let taps = ((2.0 * half).ceil() as u32).clamp(1, MAX_PCSS_TAPS);
+        if half < 0.5 {
+            return self.pcf(r, 0.0, 1);
+        }
+        self.pcf(r, half, taps)
+    }
+}

@@ -1,0 +1,436 @@
+//! What a light must see: the casters in its reach of the receivers the
+//! camera can see, and the map projection fitted to them.
+
+use std::sync::Arc;
+
+use glam::{Mat4, Vec2, Vec3, Vec4};
+use hecs::{Entity, World};
+use umbra_scene::{Aabb, Camera, Material, Mesh, MeshData, ShadowFlags, Transform};
+
+use crate::light::{LightShape, ShadowLight};
+
+/// Largest spot half-angle a single perspective map covers; wider spots
+/// use a cube map like a point light.
+pub(crate) const MAX_PERSPECTIVE_CUTOFF_DEG: f32 = 60.0;
+
+/// Near plane of perspective and cube maps, as a fraction of the far
+/// plane: casters closer to the light than this are not in the map.
+const NEAR_FRACTION: f32 = 1e-4;
+
+/// One drawable entity, as shadowing sees it.
+#[derive(Debug, Clone)]
+pub struct SceneObject {
+    /// The entity.
+    pub entity: Entity,
+    /// Its placement.
+    pub transform: Transform,
+    /// Its mesh (compared by pointer to detect a changed mesh).
+    pub mesh: Arc<MeshData>,
+    /// Its world-space bounding box.
+    pub bounds: Aabb,
+    /// Whether the mesh is flat (zero extent along a local axis): a flat
+    /// mesh cannot shadow itself.
+    pub flat: bool,
+    /// Its shadow flags.
+    pub flags: ShadowFlags,
+    /// Whether its bounds meet the camera's view volume.
+    pub visible: bool,
+}
+
+/// The drawable entities of a frame and the part of them the camera sees.
+#[derive(Debug, Clone, Default)]
+pub struct ShadowScene {
+    /// Every entity with a transform, a mesh and a material.
+    pub objects: Vec<SceneObject>,
+    /// The camera's view volume as a box (`None` with an infinite far
+    /// plane): receivers are clipped to it before maps are fitted.
+    pub view_box: Option<Aabb>,
+}
+
+/// How a map projects the world: what phase 1 renders with and phase 2
+/// looks up with.
+// The cube variant is 400 bytes; one projection per map, copied rarely.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum MapProjection {
+    /// Orthographic, for a directional light. Stored: `dot(p, direction)`.
+    Ortho {
+        view_projection: Mat4,
+        direction: Vec3,
+        right: Vec3,
+        up: Vec3,
+        /// World size of one texel.
+        texel_world: f32,
+    },
+    /// Perspective, for a spot light. Stored: distance from `position`.
+    Perspective {
+        view_projection: Mat4,
+        position: Vec3,
+        tan_half_fov: f32,
+    },
+    /// Six 90° faces (+x, −x, +y, −y, +z, −z). Stored: distance from
+    /// `position`.
+    Cube { faces: [Mat4; 6], position: Vec3 },
+}
+
+impl MapProjection {
+    /// Number of faces (square images) the map has.
+    pub fn faces(&self) -> usize {
+        match self {
+            MapProjection::Cube { .. } => 6,
+            _ => 1,
+        }
+    }
+}
+
+impl ShadowScene {
+    /// Replaces the contents with the drawable entities of `world` as
+    /// `camera` sees them on an image of `aspect` (width / height).
+    pub fn gather(&mut self, world: &World, camera: &Camera, aspect: f32) {
+        self.objects.clear();
+        let view_projection = camera.view_projection(aspect);
+        self.view_box = if camera.far().is_finite() {
+            let inverse = view_projection.inverse();
+            Aabb::around((0..8).map(|i| {
+                let ndc = Vec4::new(
+                    if i & 1 == 0 { -1.0 } else { 1.0 },
+                    if i & 2 == 0 { -1.0 } else { 1.0 },
+                    if i & 4 == 0 { 0.0 } else { 1.0 },
+                    1.0,
+                );
+                let p = inverse * ndc;
+                p.truncate() / p.w
+            }))
+            .filter(|b| b.min.is_finite() && b.max.is_finite())
+        } else {
+            None
+        };
+        let mut query =
+            world.query::<(Entity, &Transform, &Mesh, &Material, Option<&ShadowFlags>)>();
+        for (entity, transform, mesh, _, flags) in query.iter() {
+            let Some(local) = mesh.bounds() else { continue };
+            let model = transform.matrix();
+            let Some(bounds) = Aabb::around(local.corners().map(|c| model.transform_point3(c)))
+            else {
+                continue;
+            };
+            if !(bounds.min.is_finite() && bounds.max.is_finite()) {
+                continue;
+            }
+            let extent = local.max - local.min;
+            self.objects.push(SceneObject {
+                entity,
+                transform: *transform,
+                mesh: Arc::clone(&mesh.0),
+                bounds,
+                flat: extent.min_element() <= 0.0,
+                flags: flags.copied().unwrap_or_default(),
+                visible: box_in_view(&bounds, view_projection),
+            });
+        }
+    }
+
+    /// The visible receivers' boxes, clipped to the view box, with their
+    /// object indices.
+    fn visible_receivers(&self) -> impl Iterator<Item = (usize, Aabb)> + '_ {
+        self.objects
+            .iter()
+            .enumerate()
+            .filter(|(_, o)| o.visible && o.flags.receives)
+            .filter_map(|(i, o)| match &self.view_box {
+                Some(view) => intersect(&o.bounds, view).map(|b| (i, b)),
+                None => Some((i, o.bounds)),
+            })
+    }
+
+    /// Whether caster `c` could shadow receiver `r`: always for another
+    /// object, for itself only when it is not flat.
+    fn may_shadow(&self, c: usize, r: usize) -> bool {
+        c != r || !self.objects[c].flat
+    }
+
+    /// Fits the map of `light` of `size`² texels: the casters in its reach
+    /// go into `casters` (object indices) and the projection is returned;
+    /// `None` when no caster lies in its reach of a visible receiver.
+    pub(crate) fn fit(
+        &self,
+        light: &ShadowLight,
+        size: u32,
+        casters: &mut Vec<usize>,
+    ) -> Option<MapProjection> {
+        casters.clear();
+        match light.shape {
+            LightShape::Directional { direction } => self.fit_directional(direction, size, casters),
+            LightShape::Spot {
+                position,
+                direction,
+                cutoff_deg,
+            } => {
+                let cone = Some((direction, cutoff_deg.to_radians()));
+                if cutoff_deg <= MAX_PERSPECTIVE_CUTOFF_DEG {
+                    let far = self.positional_reach(position, cone, casters)?;
+                    let tan_half_fov = cutoff_deg.to_radians().tan() * (1.0 + 4.0 / size as f32);
+                    let fov = 2.0 * tan_half_fov.atan();
+                    let view = Mat4::look_at_rh(position, position + direction, up_for(direction));
+                    let projection =
+                        Mat4::perspective_rh(fov, 1.0, far, (far * NEAR_FRACTION).max(1e-6));
+                    Some(MapProjection::Perspective {
+                        view_projection: projection * view,
+                        position,
+                        tan_half_fov,
+                    })
+                } else {
+                    self.fit_cube(position, cone, casters)
+                }
+            }
+            LightShape::Point { position } => self.fit_cube(position, None, casters),
+        }
+    }
+
+    fn fit_cube(
+        &self,
+        position: Vec3,
+        cone: Option<(Vec3, f32)>,
+        casters: &mut Vec<usize>,
+    ) -> Option<MapProjection> {
+        let far = self.positional_reach(position, cone, casters)?;
+        let projection = Mat4::perspective_rh(
+            std::f32::consts::FRAC_PI_2,
+            1.0,
+            far,
+            (far * NEAR_FRACTION).max(1e-6),
+        );
+        let faces = CUBE_FACES
+            .map(|(axis, up)| projection * Mat4::look_at_rh(position, position + axis, up));
+        Some(MapProjection::Cube { faces, position })
+    }
+
+    /// For a light at `position` (within `cone`, axis and half-angle in
+    /// radians, if a spot): fills `casters` and returns the far distance,
+    /// the farthest visible receiver corner, or `None` when nothing is in
+    /// reach.
+    fn positional_reach(
+        &self,
+        position: Vec3,
+        cone: Option<(Vec3, f32)>,
+        casters: &mut Vec<usize>,
+    ) -> Option<f32> {
+        let in_cone = |b: &Aabb| match cone {
+            Some((axis, half_angle)) => {
+                sphere_in_cone(b.center(), b.radius(), position, axis, half_angle)
+            }
+            None => true,
+        };
+        let receivers: Vec<(usize, Aabb)> = self
+            .visible_receivers()
+            .filter(|(_, b)| in_cone(b))
+            .collect();
+        let far = receivers
+            .iter()
+            .flat_map(|(_, b)| b.corners())
+            .map(|c| c.distance(position))
+            .fold(0.0f32, f32::max);
+        if !(far > 0.0 && far.is_finite()) {
+            return None;
+        }
+        let far = far * 1.01;
+        for (c, object) in self.objects.iter().enumerate() {
+            if !object.flags.casts || !in_cone(&object.bounds) {
+                continue;
+            }
+            let nearest = object.bounds.min.max(position.min(object.bounds.max));
+            if nearest.distance(position) >= far {
+                continue;
+            }
+            if receivers.iter().any(|&(r, _)| self.may_shadow(c, r)) {
+                casters.push(c);
+            }
+        }
+        (!casters.is_empty()).then_some(far)
+    }
+
+    fn fit_directional(
+        &self,
+        direction: Vec3,
+        size: u32,
+        casters: &mut Vec<usize>,
+    ) -> Option<MapProjection> {
+        let view = Mat4::look_at_rh(Vec3::ZERO, direction, up_for(direction));
+        // Light space: x, y across the beam, depth = −z along it.
+        let light_box = |b: &Aabb| {
+            let mut min = Vec3::splat(f32::INFINITY);
+            let mut max = Vec3::splat(f32::NEG_INFINITY);
+            for c in b.corners() {
+                let p = view.transform_point3(c);
+                let p = Vec3::new(p.x, p.y, -p.z);
+                min = min.min(p);
+                max = max.max(p);
+            }
+            (min, max)
+        };
+        let receivers: Vec<(usize, (Vec3, Vec3))> = self
+            .visible_receivers()
+            .map(|(i, b)| (i, light_box(&b)))
+            .collect();
+        let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+        let (mut near, mut far) = (f32::INFINITY, f32::NEG_INFINITY);
+        for (c, object) in self.objects.iter().enumerate() {
+            if !object.flags.casts {
+                continue;
+            }
+            let (cmin, cmax) = light_box(&object.bounds);
+            let mut reach: Option<(Vec2, Vec2)> = None;
+            for &(r, (rmin, rmax)) in &receivers {
+                let overlap_lo = cmin.truncate().max(rmin.truncate());
+                let overlap_hi = cmax.truncate().min(rmax.truncate());
+                // A caster entirely beyond a receiver (farther from the
+                // light) cannot shadow it.
+                if overlap_lo.cmple(overlap_hi).all() && cmin.z <= rmax.z && self.may_shadow(c, r) {
+                    reach = Some(match reach {
+                        None => (overlap_lo, overlap_hi),
+                        Some((a, b)) => (a.min(overlap_lo), b.max(overlap_hi)),
+                    });
+                }
+            }
+            if let Some((a, b)) = reach {
+                casters.push(c);
+                lo = lo.min(a);
+                hi = hi.max(b);
+                near = near.min(cmin.z);
+                far = far.max(cmax.z);
+            }
+        }
+        if casters.is_empty()
+            || !(lo.is_finite() && hi.is_finite() && near.is_finite() && far.is_finite())
+        {
+            return None;
+        }
+        let center = 0.5 * (lo + hi);
+        let extent = (hi - lo).max_element().max(1e-6);
+        // Two texels of margin on each side, so the fitted edge is no
+        // filter's edge.
+        let half = 0.5 * extent * (1.0 + 4.0 / size as f32);
+        let depth_pad = 1e-3 * (far - near) + 1e-4 * (1.0 + near.abs().max(far.abs()));
+        let projection = Mat4::orthographic_rh(
+            center.x - half,
+            center.x + half,
+            center.y - half,
+            center.y + half,
+            far + depth_pad,
+            near - depth_pad,
+        );
+        let inverse_view = view.inverse();
+        Some(MapProjection::Ortho {
+            view_projection: projection * view,
+            direction,
+            right: inverse_view.transform_vector3(Vec3::X),
+            up: inverse_view.transform_vector3(Vec3::Y),
+            texel_world: 2.0 * half / size as f32,
+        })
+    }
+}
+
+/// The cube faces: view axis and up vector.
+const CUBE_FACES: [(Vec3, Vec3); 6] = [
+    (Vec3::X, Vec3::Y),
+    (Vec3::NEG_X, Vec3::Y),
+    (Vec3::Y, Vec3::Z),
+    (Vec3::NEG_Y, Vec3::Z),
+    (Vec3::Z, Vec3::Y),
+    (Vec3::NEG_Z, Vec3::Y),
+];
+
+/// The cube face that sees direction `v` (its largest component; ties go
+/// to x, then y).
+#[inline(always)]
+pub(crate) fn cube_face(v: Vec3) -> usize {
+    let a = v.abs();
+    if a.x >= a.y && a.x >= a.z {
+        usize::from(v.x < 0.0)
+    } else if a.y >= a.z {
+        2 + usize::from(v.y < 0.0)
+    } else {
+        4 + usize::from(v.z < 0.0)
+    }
+}
+
+/// An up vector for a view along `direction`: the world axis least aligned
+/// with it, so straight down (or along any axis) is no special case.
+fn up_for(direction: Vec3) -> Vec3 {
+    let a = direction.abs();
+    if a.x <= a.y && a.x <= a.z {
+        Vec3::X
+    } else if a.y <= a.z {
+        Vec3::Y
+    } else {
+        Vec3::Z
+    }
+}
+
+/// Whether a sphere meets the cone from `apex` around unit `axis` with
+/// half-angle `half_angle` (radians).
+fn sphere_in_cone(center: Vec3, radius: f32, apex: Vec3, axis: Vec3, half_angle: f32) -> bool {
+    let v = center - apex;
+    let dist = v.length();
+    if dist <= radius {
+        return true;
+    }
+    let angle = (v.dot(axis) / dist).clamp(-1.0, 1.0).acos();
+    angle <= half_angle + (radius / dist).clamp(0.0, 1.0).asin()
+}
+
+/// Whether `bounds` may meet the view volume of `view_projection`: false
+/// only when all eight corners lie outside one clip plane.
+fn box_in_view(bounds: &Aabb, view_projection: Mat4) -> bool {
+    let corners = bounds.corners().map(|c| view_projection * c.extend(1.0));
+    let outside = |f: &dyn Fn(Vec4) -> bool| corners.iter().all(|&c| f(c));
+    !(outside(&|c| c.x < -c.w)
+        || outside(&|c| c.x > c.w)
+        || outside(&|c| c.y < -c.w)
+        || outside(&|c| c.y > c.w)
+        || outside(&|c| c.z < 0.0)
+        || outside(&|c| c.z > c.w))
+}
+
+fn intersect(a: &Aabb, b: &Aabb) -> Option<Aabb> {
+    let min = a.min.max(b.min);
+    let max = a.max.min(b.max);
+    min.cmple(max).all().then_some(Aabb { min, max })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_direction_has_exactly_one_cube_face_that_sees_it() {
+        let dirs = [
+            Vec3::X,
+            Vec3::NEG_Y,
+            Vec3::new(1.0, 1.0, 1.0),
+            Vec3::new(-0.3, 0.2, -0.9),
+            Vec3::new(0.5, -0.5, 0.0),
+        ];
+        for d in dirs {
+            let face = cube_face(d);
+            let (axis, _) = CUBE_FACES[face];
+            assert!(
+                axis.dot(d) >= d.abs().max_element() - 1e-6,
+                "{d}: face {face}"
+            );
+        }
+    }
+
+    #[test]
+    fn up_vectors_are_never_parallel_to_the_view() {
+        for d in [
+            Vec3::Y,
+            Vec3::NEG_Y,
+            Vec3::X,
+            Vec3::Z,
+            Vec3::new(0.0, -1.0, 1e-7),
+        ] {
+            assert!(d.normalize().cross(up_for(d)).length() > 0.5, "{d}");
+        }
+    }
+}
