@@ -168,10 +168,14 @@ pub fn illuminate(
 /// and specular terms of each shadowed light are multiplied by its
 /// visibility at the point from `shadows` (1 = lit, 0 = in its shadow), so
 /// a point in the shadow of light i keeps ambient light and every other
-/// light. The map is only looked up where light i adds something.
+/// light. The map is only looked up where light i adds something, with
+/// `geometric_normal` (the triangle's own normal, or the vertex normal
+/// where there is none): biasing along the true surface rather than the
+/// interpolated normal keeps faceted meshes free of acne.
 #[inline]
 pub fn illuminate_shadowed(
     point: &SurfacePoint,
+    geometric_normal: Vec3,
     eye: &Eye,
     material: &MaterialTerms,
     lights: &LightSet,
@@ -185,7 +189,7 @@ pub fn illuminate_shadowed(
             + specular_term(material, intensity, normal, to_light, to_eye);
         color += match slot {
             Some(slot) if added != Vec3::ZERO => {
-                added * shadows.visibility(slot as usize, point.pos_world, normal)
+                added * shadows.visibility(slot as usize, point.pos_world, geometric_normal)
             }
             _ => added,
         };
@@ -195,7 +199,7 @@ pub fn illuminate_shadowed(
 
 /// The mean visibility (SPEC §8) of the shadowed lights at `point`, in
 /// [0, 1]: 1 where every shadowed light reaches it unblocked (or there is
-/// none).
+/// none). `point.normal_world` should be the geometric normal.
 #[inline]
 pub fn shadow_visibility(point: &SurfacePoint, lights: &LightSet, shadows: &ShadowMaps) -> f32 {
     let count = lights.shadowed();

@@ -74,6 +74,13 @@ impl ShadowMap {
             .copied()
     }
 
+    /// The world size of one texel of this map at `pos_world` (the unit of
+    /// [`ShadowBias`]), or `None` where no texel sees it.
+    pub fn texel_size(&self, pos_world: Vec3) -> Option<f32> {
+        let (_, depth) = self.ray(pos_world)?;
+        Some(self.texel_world(depth))
+    }
+
     /// The filter lookups use.
     pub fn filter(&self) -> ShadowFilter {
         self.filter

@@ -527,7 +527,7 @@ impl Builder<'_> {
         let def = light.get_ref();
         let kind = *def.kind.get_ref();
         let entity = format!("light[{index}]");
-        let keys: [(&str, Option<Range<usize>>); 7] = [
+        let keys: [(&str, Option<Range<usize>>); 10] = [
             ("direction", def.direction.as_ref().map(S::span)),
             ("position", def.position.as_ref().map(S::span)),
             ("attenuation", def.attenuation.as_ref().map(S::span)),
@@ -535,14 +535,24 @@ impl Builder<'_> {
             ("exponent", def.exponent.as_ref().map(S::span)),
             ("shadows", def.shadows.as_ref().map(S::span)),
             ("radius", def.radius.as_ref().map(S::span)),
+            ("shadow_map_size", def.shadow_map_size.as_ref().map(S::span)),
+            ("shadow_filter", def.shadow_filter.as_ref().map(S::span)),
+            ("pcf_kernel", def.pcf_kernel.as_ref().map(S::span)),
         ];
-        let (allowed, required): (&[&str], &[(&str, &str)]) = match kind {
+        const SHADOW_KEYS: [&str; 5] = [
+            "shadows",
+            "radius",
+            "shadow_map_size",
+            "shadow_filter",
+            "pcf_kernel",
+        ];
+        let (own, required): (&[&str], &[(&str, &str)]) = match kind {
             LightKind::Directional => (
-                &["direction", "shadows", "radius"],
+                &["direction"],
                 &[("direction", "the direction the light travels")],
             ),
             LightKind::Point => (
-                &["position", "attenuation", "shadows", "radius"],
+                &["position", "attenuation"],
                 &[("position", "where the light is")],
             ),
             LightKind::Spot => (
@@ -552,8 +562,6 @@ impl Builder<'_> {
                     "attenuation",
                     "cutoff_deg",
                     "exponent",
-                    "shadows",
-                    "radius",
                 ],
                 &[
                     ("position", "where the light is"),
@@ -562,6 +570,7 @@ impl Builder<'_> {
                 ],
             ),
         };
+        let allowed: Vec<&str> = own.iter().chain(&SHADOW_KEYS).copied().collect();
         for (key, span) in &keys {
             if let Some(span) = span {
                 if !allowed.contains(key) {
@@ -617,10 +626,19 @@ impl Builder<'_> {
             .map_or(Ok(Attenuation::NONE), |Pair([c1, c2])| {
                 Attenuation::new(c1, c2)
             });
+        let defaults = LightShadows::default();
+        let kernel = value(&def.pcf_kernel).unwrap_or(defaults.pcf_kernel);
+        let (soft, kernel) = match value(&def.shadow_filter).unwrap_or(ShadowFilterDef::Pcss) {
+            ShadowFilterDef::Hard => (false, 1),
+            ShadowFilterDef::Pcf => (false, kernel),
+            ShadowFilterDef::Pcss => (true, kernel),
+        };
         let shadows = LightShadows::new(
             value(&def.shadows).unwrap_or(false),
             value(&def.radius).unwrap_or(0.0),
         )
+        .and_then(|s| s.with_map_size(value(&def.shadow_map_size).unwrap_or(defaults.map_size)))
+        .and_then(|s| s.with_filter(soft, kernel))
         .map_err(fail)?;
         let name = Name::new(
             def.name

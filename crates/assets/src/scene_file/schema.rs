@@ -91,6 +91,18 @@ pub(crate) struct LightDef {
     pub exponent: Option<S<f32>>,
     pub shadows: Option<S<bool>>,
     pub radius: Option<S<f32>>,
+    pub shadow_map_size: Option<S<u32>>,
+    pub shadow_filter: Option<S<ShadowFilterDef>>,
+    pub pcf_kernel: Option<S<u32>>,
+}
+
+/// `shadow_filter = "hard" | "pcf" | "pcss"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum ShadowFilterDef {
+    Hard,
+    Pcf,
+    Pcss,
 }
 
 /// `kind = "directional" | "point" | "spot"`.
@@ -383,6 +395,9 @@ pub(crate) const TABLES: &[(&str, &[&str])] = &[
             "exponent",
             "shadows",
             "radius",
+            "shadow_map_size",
+            "shadow_filter",
+            "pcf_kernel",
         ],
     ),
     (

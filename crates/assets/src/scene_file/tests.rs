@@ -217,6 +217,25 @@ fn broken_snippets_name_the_line_entity_and_key() {
             &["light[0]: radius = -1", "non-negative"],
         ),
         (
+            format!(
+                "{cube}[[light]]\nkind = \"directional\"\ndirection = [0, -1, 0]\nshadow_map_size = 8\n"
+            ),
+            "snippet.toml:6:",
+            &["light[0]: shadow_map_size = 8", "[16, 4096]"],
+        ),
+        (
+            format!("{cube}[[light]]\nkind = \"point\"\nposition = [0, 1, 0]\npcf_kernel = 4\n"),
+            "snippet.toml:6:",
+            &["light[0]: pcf_kernel = 4", "odd"],
+        ),
+        (
+            format!(
+                "{cube}[[light]]\nkind = \"point\"\nposition = [0, 1, 0]\nshadow_filter = \"soft\"\n"
+            ),
+            "snippet.toml:6:",
+            &["shadow_filter"],
+        ),
+        (
             format!("{cube}[ambient]\nintensity = [0.1, -0.1, 0]\n"),
             "snippet.toml:4:",
             &["ambient: intensity", "non-negative"],
@@ -353,6 +372,9 @@ fn built_in_shapes_and_every_key_reach_the_world() {
         exponent = 8
         shadows = true
         radius = 0.2
+        shadow_map_size = 512
+        shadow_filter = "pcf"
+        pcf_kernel = 5
 
         [[object]]
         name = "ball"
@@ -426,6 +448,14 @@ fn built_in_shapes_and_every_key_reach_the_world() {
     assert_eq!((spot.attenuation.c1(), spot.attenuation.c2()), (1.0, 0.5));
     assert_eq!((spot.cone.cutoff_deg(), spot.cone.exponent()), (30.0, 8.0));
     assert!(spot.shadows.enabled && spot.shadows.radius == 0.2);
+    assert_eq!(
+        (
+            spot.shadows.map_size,
+            spot.shadows.soft,
+            spot.shadows.pcf_kernel
+        ),
+        (512, false, 5)
+    );
     drop(spots);
     let mut ambient = scene.world.query::<&AmbientLight>();
     assert_eq!(

@@ -159,9 +159,14 @@ impl FragmentShader<PHONG_ATTRS> for ShadowMaskShader<'_> {
         let Some(shadows) = self.shadows else {
             return Vec4::ONE;
         };
-        let point = phong_surface(&fragment.attrs, || {
+        let mut point = phong_surface(&fragment.attrs, || {
             face_normal(self.face_normals, fragment.primitive)
         });
+        // Shadows are looked up with the geometric normal, as in shading.
+        let face = face_normal(self.face_normals, fragment.primitive);
+        if face != Vec3::ZERO {
+            point.normal_world = face;
+        }
         opaque(Vec3::splat(shadow_visibility(&point, self.lights, shadows)))
     }
 }

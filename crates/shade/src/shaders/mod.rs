@@ -77,7 +77,7 @@ pub fn light_vertices_shadowed(
                     pos_world,
                     normal_world,
                 };
-                illuminate_shadowed(&point, eye, material, lights, shadows)
+                illuminate_shadowed(&point, normal_world, eye, material, lights, shadows)
             }),
     );
 }

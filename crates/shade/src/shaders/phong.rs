@@ -63,7 +63,20 @@ impl FragmentShader<PHONG_ATTRS> for PhongShader<'_> {
         });
         match self.shadows {
             Some(shadows) => {
-                illuminate_shadowed(&point, &self.eye, &self.material, self.lights, shadows)
+                let face = face_normal(self.face_normals, fragment.primitive);
+                let geometric = if face == Vec3::ZERO {
+                    point.normal_world
+                } else {
+                    face
+                };
+                illuminate_shadowed(
+                    &point,
+                    geometric,
+                    &self.eye,
+                    &self.material,
+                    self.lights,
+                    shadows,
+                )
             }
             None => illuminate(&point, &self.eye, &self.material, self.lights),
         }
