@@ -1,0 +1,235 @@
+//! Golden images of the shadow system: one per light kind (directional,
+//! spot, point), each with hard and with soft (PCSS) shadows — a sphere, a
+//! cube and a thin pole on a floor, so contact shadows and penumbrae that
+//! widen away from the contact are both on show.
+//!
+//! Same rules as `shade_golden.rs`: references in
+//! `tests/golden/<name>.png` (sRGB, 160×120), at most 1 level per channel
+//! of difference, `<name>.actual.png` and `<name>.diff.png` on a mismatch,
+//! `UMBRA_BLESS=1` to accept new or changed images.
+
+use std::path::PathBuf;
+
+use glam::Vec3;
+use umbra::raster::Framebuffer;
+use umbra::scene::hecs::World;
+use umbra::scene::{
+    AmbientLight, Attenuation, Camera, DirectionalLight, Encoding, LightShadows, Material,
+    MaterialParams, Mesh, PointLight, Projection, SpotCone, SpotLight, Transform, shapes,
+};
+use umbra::shade::{RenderOptions, encode_rgb8, render};
+
+const WIDTH: u32 = 160;
+const HEIGHT: u32 = 120;
+/// Largest allowed difference per channel, in 8-bit levels.
+const TOLERANCE: u8 = 1;
+
+#[derive(Debug, Clone, Copy)]
+enum Kind {
+    Directional,
+    Spot,
+    Point,
+}
+
+/// (reference name, light kind, soft).
+const CASES: [(&str, Kind, bool); 6] = [
+    ("shadow_directional_hard", Kind::Directional, false),
+    ("shadow_directional_soft", Kind::Directional, true),
+    ("shadow_spot_hard", Kind::Spot, false),
+    ("shadow_spot_soft", Kind::Spot, true),
+    ("shadow_point_hard", Kind::Point, false),
+    ("shadow_point_soft", Kind::Point, true),
+];
+
+fn material(diffuse: Vec3, ks: f32) -> Material {
+    Material::new(MaterialParams {
+        ka: 0.2,
+        kd: 0.75 - ks,
+        ks,
+        diffuse,
+        specular: Vec3::ONE,
+        shininess: 24.0,
+    })
+    .expect("golden materials are valid")
+}
+
+fn scene(kind: Kind, soft: bool) -> World {
+    let mut world = World::new();
+    world.spawn((
+        Transform::default(),
+        Mesh::new(shapes::plane(8.0, 8).unwrap()),
+        material(Vec3::splat(0.75), 0.0),
+    ));
+    world.spawn((
+        Transform::from_translation(Vec3::new(-1.3, 0.6, 0.3)),
+        Mesh::new(shapes::sphere(0.6, 48).unwrap()),
+        material(Vec3::new(0.85, 0.15, 0.1), 0.25),
+    ));
+    world.spawn((
+        Transform::from_translation(Vec3::new(1.2, 0.5, 0.2))
+            .with_rotation_deg(Vec3::new(0.0, 25.0, 0.0)),
+        Mesh::new(shapes::cube(1.0).unwrap()),
+        material(Vec3::new(0.15, 0.35, 0.9), 0.1),
+    ));
+    // A thin pole: its shadow shows the penumbra widening with height.
+    world.spawn((
+        Transform::from_translation(Vec3::new(0.2, 0.9, 1.4))
+            .with_scale(Vec3::new(0.12, 1.8, 0.12)),
+        Mesh::new(shapes::cube(1.0).unwrap()),
+        material(Vec3::new(0.9, 0.8, 0.2), 0.1),
+    ));
+    world.spawn((AmbientLight::new(Vec3::splat(0.2)).unwrap(),));
+    let settings = |radius: f32| {
+        let s = LightShadows::new(true, if soft { radius } else { 0.0 }).unwrap();
+        if soft {
+            s
+        } else {
+            s.with_filter(false, 1).unwrap()
+        }
+    };
+    match kind {
+        Kind::Directional => {
+            let mut light =
+                DirectionalLight::new(Vec3::new(-0.9, -1.0, 0.1), Vec3::splat(0.9)).unwrap();
+            light.shadows = settings(0.1);
+            world.spawn((light,));
+        }
+        Kind::Spot => {
+            let position = Vec3::new(3.0, 5.0, 1.6);
+            let mut light = SpotLight::new(
+                position,
+                Vec3::new(-0.3, 0.0, 0.8) - position,
+                Vec3::splat(1.6),
+                Attenuation::new(1.0, 0.1).unwrap(),
+                SpotCone::new(40.0, 2.0).unwrap(),
+            )
+            .unwrap();
+            light.shadows = settings(0.3);
+            world.spawn((light,));
+        }
+        Kind::Point => {
+            let mut light = PointLight::new(
+                Vec3::new(1.6, 3.4, 1.6),
+                Vec3::splat(1.8),
+                Attenuation::new(1.0, 0.2).unwrap(),
+            )
+            .unwrap();
+            light.shadows = settings(0.25);
+            world.spawn((light,));
+        }
+    }
+    world
+}
+
+fn camera() -> Camera {
+    Camera::new(
+        Vec3::new(0.0, 3.2, 5.0),
+        Vec3::new(0.0, 0.4, 0.0),
+        Vec3::Y,
+        Projection::Perspective { fov_y_deg: 45.0 },
+        0.1,
+        100.0,
+    )
+    .unwrap()
+}
+
+fn golden_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
+}
+
+/// Compares `rgb` with the reference `name`, writing the reference, the
+/// actual image and a diff as described at the top. Returns the failure
+/// message, if any.
+fn check_golden(name: &str, rgb: &[u8]) -> Option<String> {
+    let dir = golden_dir();
+    let reference_path = dir.join(format!("{name}.png"));
+    let actual_path = dir.join(format!("{name}.actual.png"));
+    let diff_path = dir.join(format!("{name}.diff.png"));
+    let bless = std::env::var("UMBRA_BLESS").is_ok_and(|v| v == "1");
+    let save = |path: &PathBuf, pixels: &[u8]| {
+        std::fs::create_dir_all(&dir).expect("tests/golden can be created");
+        image::save_buffer(path, pixels, WIDTH, HEIGHT, image::ColorType::Rgb8)
+            .unwrap_or_else(|e| panic!("cannot write {}: {e}", path.display()));
+    };
+    let reference = match image::open(&reference_path) {
+        Ok(image) => image.to_rgb8(),
+        Err(_) => {
+            save(&reference_path, rgb);
+            return (!bless).then(|| {
+                format!(
+                    "{name}: no reference existed; wrote {}. Look at it, then run with \
+                     UMBRA_BLESS=1 to accept it",
+                    reference_path.display()
+                )
+            });
+        }
+    };
+    if reference.dimensions() != (WIDTH, HEIGHT) {
+        if bless {
+            save(&reference_path, rgb);
+            return None;
+        }
+        save(&actual_path, rgb);
+        return Some(format!(
+            "{name}: reference is {:?}, render is {WIDTH}x{HEIGHT}; wrote {}",
+            reference.dimensions(),
+            actual_path.display()
+        ));
+    }
+    let mut worst = 0u8;
+    let mut bad_pixels = 0usize;
+    let diff: Vec<u8> = rgb
+        .chunks_exact(3)
+        .zip(reference.as_raw().chunks_exact(3))
+        .flat_map(|(a, b)| {
+            let d = std::array::from_fn::<u8, 3, _>(|c| a[c].abs_diff(b[c]));
+            let max = d.into_iter().max().unwrap_or(0);
+            worst = worst.max(max);
+            if max > TOLERANCE {
+                bad_pixels += 1;
+            }
+            // Differences within tolerance dimly, beyond it brightly.
+            d.map(|d| if d > TOLERANCE { 255 } else { d * 60 })
+        })
+        .collect();
+    if bad_pixels == 0 {
+        return None;
+    }
+    if bless {
+        save(&reference_path, rgb);
+        return None;
+    }
+    save(&actual_path, rgb);
+    save(&diff_path, &diff);
+    Some(format!(
+        "{name}: {bad_pixels} pixels differ from {} by more than {TOLERANCE} level(s) \
+         (worst {worst}); wrote {} and {}",
+        reference_path.display(),
+        actual_path.display(),
+        diff_path.display()
+    ))
+}
+
+#[test]
+fn shadow_golden_images_match_their_references() {
+    let mut failures = Vec::new();
+    for (name, kind, soft) in CASES {
+        let world = scene(kind, soft);
+        let mut framebuffer = Framebuffer::new(WIDTH, HEIGHT).unwrap();
+        let stats = render(
+            &world,
+            &camera(),
+            &mut framebuffer,
+            &RenderOptions::default(),
+        );
+        let pass = stats
+            .passes
+            .iter()
+            .find(|p| p.name == "shadow:light[0]")
+            .expect("the light has a shadow pass");
+        assert_eq!(pass.reason, "rendered", "{name}");
+        let rgb = encode_rgb8(&framebuffer, Encoding::Srgb);
+        failures.extend(check_golden(name, &rgb));
+    }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
