@@ -3,6 +3,7 @@
 //!
 //! ```text
 //! hecs World ──gather──► LightSet (flat arrays, once per frame)
+//!     │            └──► ShadowMaps::update (phase 1 per shadowed light, maps kept between frames)
 //!     │
 //!     └─ (Transform, Mesh, Material[, Shading]) ──vertex stage──► world + clip space
 //!                                                     │
@@ -15,6 +16,11 @@
 //!   space, from a [`LightSet`] gathered once per frame.
 //! - The [`shaders`](FlatShader) are raster-core fragment shaders; flat and
 //!   Gouraud light the vertices before the draw, Phong lights every pixel.
+//! - Shadows (SPEC §8, `umbra-shadow`): Phong multiplies each shadowed
+//!   light's diffuse and specular terms by its visibility per pixel
+//!   ([`illuminate_shadowed`]); flat and Gouraud look shadows up at the
+//!   vertices ([`light_vertices_shadowed`]), so their shadow edges follow
+//!   the triangles.
 //! - [`Renderer`] draws a whole frame and reports [`FrameStats`];
 //!   [`RenderOptions`] override shading, pick the interpolation and a
 //!   debug [`View`].

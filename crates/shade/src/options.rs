@@ -26,9 +26,11 @@ pub enum View {
     /// light at the pixel (a non-zero diffuse or specular term), total the
     /// frame's number of non-ambient lights; black without any.
     LightCount,
-    /// Visibility of the shadowed lights, white = lit. There are no
-    /// shadows yet, so every covered pixel is white; the shadow system
-    /// (step 3) fills this in. Nothing black.
+    /// Visibility of the shadowed lights (SPEC §8): grey = the mean over
+    /// the shadowed lights of how much of each reaches the pixel, white =
+    /// lit by all (also without shadowed lights, and on entities that do
+    /// not receive shadows), black = in the shadow of all. Nothing black
+    /// that is lit.
     ShadowMask,
 }
 

@@ -67,11 +67,17 @@ impl TriangleStats {
 /// Whether one pass of the frame ran, and why (not).
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct PassStats {
-    /// The pass: `"shadow"` or `"main"`.
+    /// The pass: `"shadow"` (a summary of phase 1), `"shadow:light[i]"`
+    /// (light i's phase-1 pass, i in the order of
+    /// [`LightSet::for_each_arriving`](crate::LightSet::for_each_arriving))
+    /// or `"main"`.
     pub name: String,
     /// Whether it ran.
     pub ran: bool,
-    /// Why it ran or did not, for the overlay and logs.
+    /// Why it ran or did not, for the overlay and logs; for a light's
+    /// shadow pass one of `"rendered"`, `"cached"`, `"no casters in
+    /// reach"`, `"shadows off"`, `"not needed for this view"`, `"out of
+    /// memory"`.
     pub reason: String,
 }
 
