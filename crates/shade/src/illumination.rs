@@ -199,7 +199,8 @@ pub fn illuminate_shadowed(
 
 /// The mean visibility (SPEC §8) of the shadowed lights at `point`, in
 /// [0, 1]: 1 where every shadowed light reaches it unblocked (or there is
-/// none). `point.normal_world` should be the geometric normal.
+/// none); a light the surface faces away from counts as 0 (the surface's
+/// own shadow). `point.normal_world` should be the geometric normal.
 #[inline]
 pub fn shadow_visibility(point: &SurfacePoint, lights: &LightSet, shadows: &ShadowMaps) -> f32 {
     let count = lights.shadowed();
@@ -207,7 +208,7 @@ pub fn shadow_visibility(point: &SurfacePoint, lights: &LightSet, shadows: &Shad
         return 1.0;
     }
     let sum: f32 = (0..count)
-        .map(|slot| shadows.visibility(slot, point.pos_world, point.normal_world))
+        .map(|slot| shadows.mask_visibility(slot, point.pos_world, point.normal_world))
         .sum();
     (sum / count as f32).clamp(0.0, 1.0)
 }

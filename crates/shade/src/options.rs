@@ -29,8 +29,8 @@ pub enum View {
     /// Visibility of the shadowed lights (SPEC §8): grey = the mean over
     /// the shadowed lights of how much of each reaches the pixel, white =
     /// lit by all (also without shadowed lights, and on entities that do
-    /// not receive shadows), black = in the shadow of all. Nothing black
-    /// that is lit.
+    /// not receive shadows), black = in the shadow of all; a surface
+    /// facing away from a light is in its (own) shadow.
     ShadowMask,
 }
 

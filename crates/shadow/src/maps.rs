@@ -9,7 +9,7 @@ use umbra_scene::Camera;
 use crate::bias::ShadowBias;
 use crate::cache::MapKey;
 use crate::filter::ShadowFilter;
-use crate::light::ShadowLight;
+use crate::light::{LightShape, ShadowLight};
 use crate::map::ShadowMap;
 use crate::reach::{MapProjection, ShadowScene};
 use crate::render::DepthPass;
@@ -83,6 +83,8 @@ pub struct ShadowMaps {
     pass: DepthPass,
     casters: Vec<usize>,
     bias: ShadowBias,
+    /// The shape of each slot's light, this frame.
+    shapes: Vec<LightShape>,
 }
 
 impl ShadowMaps {
@@ -111,6 +113,7 @@ impl ShadowMaps {
 
     /// Drops this frame's maps (kept for reuse by the next update).
     pub fn clear(&mut self) {
+        self.shapes.clear();
         self.spare.extend(self.maps.drain(..).flatten());
     }
 
@@ -127,6 +130,9 @@ impl ShadowMaps {
     ) -> Vec<ShadowPassReport> {
         self.scene.gather(world, camera, aspect);
         self.clear();
+        self.shapes.clear();
+        self.shapes
+            .extend(lights.iter().map(|entry| entry.light.shape));
         let mut reports = Vec::with_capacity(lights.len());
         for (slot, entry) in lights.iter().enumerate() {
             let (map, report) = self.update_one(slot, entry, rasterizer);
@@ -270,6 +276,24 @@ impl ShadowMaps {
             .filter(|d| d.is_finite())
             .fold(f32::INFINITY, f32::min);
         Ok(())
+    }
+
+    /// What the shadow-mask view shows for the light of `slot`: 0 where the
+    /// surface faces away from the light (its own, attached shadow), else
+    /// [`Self::visibility`].
+    pub fn mask_visibility(&self, slot: usize, pos_world: Vec3, normal_world: Vec3) -> f32 {
+        let to_light = match self.shapes.get(slot) {
+            Some(LightShape::Directional { direction }) => -*direction,
+            Some(LightShape::Spot { position, .. } | LightShape::Point { position }) => {
+                *position - pos_world
+            }
+            None => return 1.0,
+        };
+        if normal_world.dot(to_light) > 0.0 {
+            self.visibility(slot, pos_world, normal_world)
+        } else {
+            0.0
+        }
     }
 
     /// Phase 2: how much of the light of `slot` reaches `pos_world` on a
