@@ -179,7 +179,7 @@ fn grazing_light_gives_no_acne() {
 #[test]
 fn a_box_on_a_plane_casts_a_shadow_that_touches_its_base() {
     let travel = Vec3::new(1.0, -1.0, 0.0).normalize();
-    let lights: [(&str, AddLight, f32); 3] = [
+    let lights: [(&str, AddLight, f32); 4] = [
         (
             "directional",
             Box::new(|w: &mut World| {
@@ -202,6 +202,15 @@ fn a_box_on_a_plane_casts_a_shadow_that_touches_its_base() {
             Box::new(|w: &mut World| {
                 let at = Vec3::new(0.5, 1.0, 0.0) - 6.0 * travel;
                 w.spawn((point(at, hard()),));
+            }),
+            1.5,
+        ),
+        // Wider than 60°: a cube map, like a point light.
+        (
+            "wide spot",
+            Box::new(|w: &mut World| {
+                let at = Vec3::new(0.5, 1.0, 0.0) - 6.0 * travel;
+                w.spawn((spot(at, travel, 80.0, hard()),));
             }),
             1.5,
         ),
@@ -565,4 +574,59 @@ fn a_square_occluder_casts_the_analytic_hard_shadow() {
         (edge_px - expected_px).abs() <= 1.0,
         "left edge at {edge_px} px, expected {expected_px}"
     );
+}
+
+/// Flat and Gouraud shading take shadows at the vertices (as Phong does
+/// per pixel); an entity that does not receive shadows shows none.
+#[test]
+fn every_shading_mode_takes_shadows_and_receives_false_opts_out() {
+    use umbra::scene::Shading;
+    // The sun at 45°: the cube (x in ±0.75, y from 0.75 to 2.25) shadows
+    // the floor over x from 0 to 3, z in ±0.75.
+    let build = |receives: bool| {
+        let mut world = World::new();
+        world.spawn((
+            Transform::default(),
+            Mesh::new(shapes::plane(8.0, 16).unwrap()),
+            matte(),
+            ShadowFlags {
+                casts: true,
+                receives,
+            },
+        ));
+        cube_at(&mut world, Vec3::new(0.0, 1.5, 0.0), 1.5);
+        world.spawn((directional(Vec3::new(1.0, -1.0, 0.0), hard()),));
+        world
+    };
+    let top_down = Camera::new(
+        Vec3::new(0.0, 10.0, 0.0),
+        Vec3::ZERO,
+        Vec3::NEG_Z,
+        Projection::Orthographic { height: 8.0 },
+        0.1,
+        20.0,
+    )
+    .unwrap();
+    for shading in Shading::ALL {
+        for receives in [true, false] {
+            let mut framebuffer = Framebuffer::new(64, 64).unwrap();
+            let options = RenderOptions {
+                shading: Some(shading),
+                ..RenderOptions::default()
+            };
+            Renderer::default().render(&build(receives), &top_down, &mut framebuffer, &options);
+            // 8 pixels per unit, x to the right, z down: (x, z) = (2, 0) is
+            // in the shadow, (2, 2) is not.
+            let shadowed = framebuffer.color(48, 32).unwrap();
+            let lit = framebuffer.color(48, 48).unwrap();
+            if receives {
+                assert!(
+                    shadowed.x < 0.5 * lit.x,
+                    "{shading:?}: no shadow ({shadowed} vs {lit})"
+                );
+            } else {
+                assert_eq!(shadowed, lit, "{shading:?}: receives = false");
+            }
+        }
+    }
 }
