@@ -226,6 +226,11 @@ fn a_box_on_a_plane_casts_a_shadow_that_touches_its_base() {
         let base = Vec3::new(0.5, 0.0, 0.0);
         let t = map.texel_size(base).unwrap();
         let v = |x: f32| maps.visibility(0, Vec3::new(x, 0.0, 0.0), Vec3::Y);
+        let gap = (0..1000)
+            .map(|i| 0.5 + i as f32 * 0.01 * t)
+            .find(|&x| v(x) == 0.0)
+            .map_or(f32::INFINITY, |x| (x - 0.5) / t);
+        println!("{kind}: shadow starts {gap:.2} texels from the base (texel {t:.5})");
         assert_eq!(
             v(0.5 + 1.0 * t),
             0.0,
