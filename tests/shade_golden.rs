@@ -12,8 +12,9 @@
 //! image to be looked at. Run with `UMBRA_BLESS=1` to accept new or changed
 //! images: the references are (re)written and the test passes.
 
-use std::path::PathBuf;
+mod common;
 
+use common::golden::check_golden;
 use glam::{Quat, Vec3};
 use umbra::raster::Framebuffer;
 use umbra::scene::hecs::World;
@@ -25,8 +26,6 @@ use umbra::shade::{RenderOptions, encode_rgb8, render};
 
 const WIDTH: u32 = 160;
 const HEIGHT: u32 = 120;
-/// Largest allowed difference per channel, in 8-bit levels.
-const TOLERANCE: u8 = 1;
 
 /// The lights a golden scene is lit by.
 #[derive(Debug, Clone, Copy)]
@@ -157,83 +156,6 @@ fn camera() -> Camera {
     .unwrap()
 }
 
-fn golden_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
-}
-
-/// Compares `rgb` with the reference `name`, writing the reference, the
-/// actual image and a diff as described at the top. Returns the failure
-/// message, if any.
-fn check_golden(name: &str, rgb: &[u8]) -> Option<String> {
-    let dir = golden_dir();
-    let reference_path = dir.join(format!("{name}.png"));
-    let actual_path = dir.join(format!("{name}.actual.png"));
-    let diff_path = dir.join(format!("{name}.diff.png"));
-    let bless = std::env::var("UMBRA_BLESS").is_ok_and(|v| v == "1");
-    let save = |path: &PathBuf, pixels: &[u8]| {
-        std::fs::create_dir_all(&dir).expect("tests/golden can be created");
-        image::save_buffer(path, pixels, WIDTH, HEIGHT, image::ColorType::Rgb8)
-            .unwrap_or_else(|e| panic!("cannot write {}: {e}", path.display()));
-    };
-    let reference = match image::open(&reference_path) {
-        Ok(image) => image.to_rgb8(),
-        Err(_) => {
-            save(&reference_path, rgb);
-            return (!bless).then(|| {
-                format!(
-                    "{name}: no reference existed; wrote {}. Look at it, then run with \
-                     UMBRA_BLESS=1 to accept it",
-                    reference_path.display()
-                )
-            });
-        }
-    };
-    if reference.dimensions() != (WIDTH, HEIGHT) {
-        if bless {
-            save(&reference_path, rgb);
-            return None;
-        }
-        save(&actual_path, rgb);
-        return Some(format!(
-            "{name}: reference is {:?}, render is {WIDTH}x{HEIGHT}; wrote {}",
-            reference.dimensions(),
-            actual_path.display()
-        ));
-    }
-    let mut worst = 0u8;
-    let mut bad_pixels = 0usize;
-    let diff: Vec<u8> = rgb
-        .chunks_exact(3)
-        .zip(reference.as_raw().chunks_exact(3))
-        .flat_map(|(a, b)| {
-            let d = std::array::from_fn::<u8, 3, _>(|c| a[c].abs_diff(b[c]));
-            let max = d.into_iter().max().unwrap_or(0);
-            worst = worst.max(max);
-            if max > TOLERANCE {
-                bad_pixels += 1;
-            }
-            // Differences within tolerance dimly, beyond it brightly.
-            d.map(|d| if d > TOLERANCE { 255 } else { d * 60 })
-        })
-        .collect();
-    if bad_pixels == 0 {
-        return None;
-    }
-    if bless {
-        save(&reference_path, rgb);
-        return None;
-    }
-    save(&actual_path, rgb);
-    save(&diff_path, &diff);
-    Some(format!(
-        "{name}: {bad_pixels} pixels differ from {} by more than {TOLERANCE} level(s) \
-         (worst {worst}); wrote {} and {}",
-        reference_path.display(),
-        actual_path.display(),
-        diff_path.display()
-    ))
-}
-
 #[test]
 fn golden_images_match_their_references() {
     let mut failures = Vec::new();
@@ -247,7 +169,7 @@ fn golden_images_match_their_references() {
         let stats = render(&world, &camera(), &mut framebuffer, &options);
         assert!(stats.fragments_shaded > 0, "{name}: nothing drawn");
         let rgb = encode_rgb8(&framebuffer, Encoding::Srgb);
-        failures.extend(check_golden(name, &rgb));
+        failures.extend(check_golden(name, &rgb, WIDTH, HEIGHT));
     }
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
 }
