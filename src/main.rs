@@ -226,12 +226,12 @@ fn stats_json(stats: &FrameStats) -> String {
         "width": stats.width,
         "height": stats.height,
         "triangles": {
-            "submitted": stats.triangles.submitted,
-            "culled": stats.triangles.culled,
-            "clipped": stats.triangles.clipped,
-            "rasterized": stats.triangles.rasterized,
+            "submitted": stats.raster.submitted,
+            "culled": stats.raster.culled,
+            "clipped": stats.raster.clipped,
+            "rasterized": stats.raster.rasterized,
         },
-        "fragments": { "shaded": stats.fragments_shaded },
+        "fragments": { "shaded": stats.fragments_shaded() },
         "timings_ms": timings,
         "passes": passes,
     });

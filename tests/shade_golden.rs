@@ -167,7 +167,7 @@ fn golden_images_match_their_references() {
             ..RenderOptions::default()
         };
         let stats = render(&world, &camera(), &mut framebuffer, &options);
-        assert!(stats.fragments_shaded > 0, "{name}: nothing drawn");
+        assert!(stats.fragments_shaded() > 0, "{name}: nothing drawn");
         let rgb = encode_rgb8(&framebuffer, Encoding::Srgb);
         failures.extend(check_golden(name, &rgb, WIDTH, HEIGHT));
     }

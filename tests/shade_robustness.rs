@@ -231,7 +231,7 @@ fn no_nan_or_infinity_reaches_a_pixel() {
         let mut drawn = 0;
         for options in all_options() {
             let stats = renderer.render(&world, &camera, &mut framebuffer, &options);
-            drawn += stats.fragments_shaded;
+            drawn += stats.fragments_shaded();
             for (i, c) in framebuffer.color_rows().iter().enumerate() {
                 assert!(c.is_finite(), "{name}, {options:?}: pixel {i} is {c}");
             }
@@ -283,7 +283,7 @@ fn one_and_two_threads_give_bit_identical_frames() {
             };
             let stats = renderer.render(&world, &camera, framebuffer, &options);
             assert_eq!(stats.threads, threads);
-            assert!(stats.triangles.submitted > 2048);
+            assert!(stats.raster.submitted > 2048);
             framebuffer
                 .color_rows()
                 .iter()

@@ -203,7 +203,7 @@ fn flat_shading_fills_with_the_mean_of_the_lit_vertices() {
     let rgb = encode_rgb8(&framebuffer, Encoding::Linear);
     let covered: Vec<&[u8]> = rgb.chunks_exact(3).filter(|p| *p != [0, 0, 0]).collect();
     assert!(covered.len() > 500);
-    assert_eq!(covered.len() as u64, stats.fragments_shaded);
+    assert_eq!(covered.len() as u64, stats.fragments_shaded());
     for pixel in covered {
         assert_eq!(pixel, [200, 20, 20]);
     }

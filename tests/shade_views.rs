@@ -139,8 +139,8 @@ fn the_overdraw_view_counts_fragments_with_culling_but_no_depth_test() {
         }
     }
     let total: u64 = counts.chunks_exact(3).map(|p| u64::from(p[0])).sum();
-    assert_eq!(total, stats.fragments_shaded);
-    assert_eq!(stats.triangles.culled, 2);
+    assert_eq!(total, stats.fragments_shaded());
+    assert_eq!(stats.raster.culled, 2);
 }
 
 #[test]
@@ -211,11 +211,11 @@ fn frame_stats_describe_the_frame() {
         (stats.width, stats.height, stats.draws),
         (SIZE, SIZE / 2, 2)
     );
-    assert_eq!(stats.triangles.submitted, 32 + 12);
+    assert_eq!(stats.raster.submitted, 32 + 12);
     // Of the cube, only the top and the front face the camera (at x = 0,
     // above, in front); the floor is seen from above.
-    assert_eq!(stats.triangles.culled, 8);
-    assert!(stats.fragments_shaded > 0);
+    assert_eq!(stats.raster.culled, 8);
+    assert!(stats.fragments_shaded() > 0);
     let stages: Vec<&str> = stats.timings_ms.iter().map(|(name, _)| *name).collect();
     assert_eq!(stages, ["gather", "clear", "vertex", "raster+shade"]);
     assert!(

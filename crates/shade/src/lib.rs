@@ -55,4 +55,4 @@ pub use shaders::{
     OverdrawShader, PHONG_ATTRS, PhongShader, ShadowMaskShader, flat_triangle_colors,
     gouraud_attrs, light_vertices, light_vertices_shadowed, phong_attrs,
 };
-pub use stats::{FrameStats, PassStats, TriangleStats};
+pub use stats::{FrameStats, PassStats};

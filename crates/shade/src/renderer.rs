@@ -23,7 +23,7 @@ use crate::shaders::{
     PHONG_ATTRS, PhongShader, ShadowMaskShader, flat_triangle_colors, gouraud_attrs,
     light_vertices, light_vertices_shadowed, phong_attrs,
 };
-use crate::stats::{FrameStats, PassStats, TriangleStats};
+use crate::stats::{FrameStats, PassStats};
 use crate::world_mesh::WorldMesh;
 
 /// Renders frames of a world, keeping its working memory between frames.
@@ -164,8 +164,7 @@ impl Renderer {
         };
 
         let mut times = StageTimes::default();
-        let mut triangles = TriangleStats::default();
-        let mut fragments_shaded = 0;
+        let mut raster = DrawStats::default();
         let mut draws = 0;
         let mut query = world.query::<(
             &Transform,
@@ -189,8 +188,7 @@ impl Renderer {
                 receives,
                 &mut times,
             );
-            triangles.add(&draw);
-            fragments_shaded += draw.fragments_shaded;
+            raster += draw;
             draws += 1;
         }
 
@@ -205,8 +203,7 @@ impl Renderer {
             height: framebuffer.height(),
             threads: self.rasterizer.threads(),
             draws,
-            triangles,
-            fragments_shaded,
+            raster,
             timings_ms: vec![
                 ("gather", milliseconds(gather)),
                 ("clear", milliseconds(clear)),

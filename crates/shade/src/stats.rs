@@ -14,10 +14,10 @@ pub struct FrameStats {
     pub threads: usize,
     /// Entities drawn (those with a transform, a mesh and a material).
     pub draws: u32,
-    /// Triangle counts of the main pass, summed over its draws.
-    pub triangles: TriangleStats,
-    /// Fragments that passed the depth test and were shaded.
-    pub fragments_shaded: u64,
+    /// The raster core's counts for the main pass, summed over its draws:
+    /// every submitted triangle in exactly one of `rejected`, `outside`,
+    /// `culled`, `empty` or `visible`, and the fragments covered and shaded.
+    pub raster: DrawStats,
     /// Wall-clock milliseconds per stage, in order: `"gather"` (lights),
     /// `"clear"`, `"vertex"` (world and clip transforms, vertex lighting)
     /// and `"raster+shade"`. For display only: timings are never compared.
@@ -26,41 +26,10 @@ pub struct FrameStats {
     pub passes: Vec<PassStats>,
 }
 
-/// What happened to the submitted triangles. Every submitted triangle is
-/// counted in exactly one of `rejected`, `outside`, `culled`, `empty` or
-/// `visible`; `clipped` counts those that went through the clipper, and
-/// `rasterized` the pieces that reached traversal.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct TriangleStats {
-    /// Triangles handed to the rasterizer.
-    pub submitted: u64,
-    /// Dropped for a NaN or infinite clip-space coordinate.
-    pub rejected: u64,
-    /// Entirely outside the view volume.
-    pub outside: u64,
-    /// Crossed a clip plane and were clipped.
-    pub clipped: u64,
-    /// Removed by back-face culling.
-    pub culled: u64,
-    /// Zero area after snapping, or covering no pixel centre.
-    pub empty: u64,
-    /// Reached traversal with at least one piece.
-    pub visible: u64,
-    /// Pieces set up and traversed (a clipped triangle may make several).
-    pub rasterized: u64,
-}
-
-impl TriangleStats {
-    /// Adds the triangle counts of one draw.
-    pub fn add(&mut self, draw: &DrawStats) {
-        self.submitted += draw.submitted;
-        self.rejected += draw.rejected;
-        self.outside += draw.outside;
-        self.clipped += draw.clipped;
-        self.culled += draw.culled;
-        self.empty += draw.empty;
-        self.visible += draw.visible;
-        self.rasterized += draw.rasterized;
+impl FrameStats {
+    /// Fragments of the main pass that passed the depth test and were shaded.
+    pub fn fragments_shaded(&self) -> u64 {
+        self.raster.fragments_shaded
     }
 }
 
