@@ -29,8 +29,22 @@ struct Cli {
 enum Command {
     /// Render a scene file or a model (OBJ, glTF, GLB) to a PNG.
     Render(RenderArgs),
+    /// Open a scene file or a model in a window with the orbit camera.
+    View(ViewArgs),
     /// Print what a scene or model file holds.
     Info(InfoArgs),
+}
+
+#[derive(clap::Args)]
+struct ViewArgs {
+    /// Scene (.toml) or model (.obj, .gltf, .glb); the built-in showcase
+    /// scene when omitted.
+    scene: Option<PathBuf>,
+    /// Allow paths in scene files that are absolute or leave the file's folder.
+    #[arg(long)]
+    allow_outside_paths: bool,
+    #[command(flatten)]
+    run: umbra::runtime::RunArgs,
 }
 
 #[derive(clap::Args)]
@@ -126,6 +140,7 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Render(args) => render(&args),
+        Command::View(args) => view(args),
         Command::Info(args) => info(&args),
     };
     match result {
@@ -209,6 +224,19 @@ fn render(args: &RenderArgs) -> Result<(), String> {
         std::fs::write(path, json).map_err(|e| format!("{}: {e}", path.display()))?;
     }
     Ok(())
+}
+
+fn view(args: ViewArgs) -> Result<(), String> {
+    let scene = load(args.scene.as_deref(), args.allow_outside_paths)?;
+    let title = match &args.scene {
+        Some(path) => format!("umbra view {}", path.display()),
+        None => "umbra view showcase".to_owned(),
+    };
+    umbra::runtime::App::new(title)
+        .scene(scene)
+        .args(args.run)
+        .run()
+        .map_err(|e| e.to_string())
 }
 
 fn stats_json(stats: &FrameStats) -> String {

@@ -1,20 +1,41 @@
 //! Umbra's windowed runtime: the window (winit) and its presentation
-//! (softbuffer), the fixed-step frame loop, input, systems and the overlay.
-//! The only crate that opens a window.
+//! (softbuffer), the fixed-step frame loop, input, systems, camera
+//! controllers and the overlay. The only crate that opens a window.
 //!
-//! Step 4 is in progress: this crate so far holds the parts that need no
-//! window — the fixed-step clock, input state, the system context and the
-//! orbit and fly camera controllers.
+//! A program builds an [`App`]: a scene (a file, or a world built in code),
+//! systems — plain `fn(&mut World, &Context)` run on a 64 Hz fixed step —
+//! and a camera controller, then runs it. The window's work is split from
+//! the engine's: a [`Session`] holds the world, clock, renderer and the
+//! presented image, and both the window driver and the headless driver
+//! (`--headless`) feed it, so a test can render exactly the frames a
+//! window would show.
 #![warn(missing_docs)]
 
+mod app;
+mod args;
+mod camera;
 mod context;
+mod error;
 mod fixed_step;
 mod fly;
+mod headless;
 mod input;
 mod orbit;
+mod overlay;
+mod quality;
+mod session;
+mod window;
 
+pub use app::App;
+pub use args::RunArgs;
+pub use camera::{ActiveCamera, CameraControl, active_camera, fly_camera, orbit_camera};
 pub use context::{Context, System, Time, run_systems};
+pub use error::RuntimeError;
 pub use fixed_step::FixedStep;
 pub use fly::FlyController;
+pub use hecs;
 pub use input::{Input, KeyCode, MouseButton};
 pub use orbit::OrbitController;
+pub use overlay::{OverlayText, draw_lines};
+pub use quality::{KeyAction, Quality};
+pub use session::{MAX_STEPS_PER_FRAME, STEP_RATE_HZ, Session};

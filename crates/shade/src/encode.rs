@@ -7,8 +7,9 @@
 //! - [`Encoding::Srgb`]: the IEC 61966-2-1 transfer curve,
 //!   `12.92 · C` for `C ≤ 0.003 130 8`, else `1.055 · C^(1/2.4) − 0.055`,
 //!   then `round(· 255)` to nearest. The result is exactly that formula
-//!   evaluated in `f64`, found by binary search in a table of the 255 `f32`
-//!   values where the byte changes (8 comparisons, no `powf` per pixel).
+//!   evaluated in `f64`, found by one lookup on the value's top 16 bits and
+//!   one comparison with the `f32` threshold where the byte changes (no
+//!   `powf` and no search per pixel).
 //! - [`Encoding::Linear`]: `round(clamp(C, 0, 1) · 255)`.
 
 use std::sync::OnceLock;
@@ -33,12 +34,40 @@ pub fn encode_rgb8(framebuffer: &Framebuffer, encoding: Encoding) -> Vec<u8> {
 
 /// [`encode_rgba8`] into `out` (replacing its contents, keeping its memory).
 pub fn encode_rgba8_into(framebuffer: &Framebuffer, encoding: Encoding, out: &mut Vec<u8>) {
-    encode_into::<4>(framebuffer, encoding, out);
+    encode_bytes::<4>(framebuffer, encoding, out);
 }
 
 /// [`encode_rgb8`] into `out` (replacing its contents, keeping its memory).
 pub fn encode_rgb8_into(framebuffer: &Framebuffer, encoding: Encoding, out: &mut Vec<u8>) {
-    encode_into::<3>(framebuffer, encoding, out);
+    encode_bytes::<3>(framebuffer, encoding, out);
+}
+
+/// The framebuffer's colours as `0x00RRGGBB` words (the "0RGB" format of
+/// window surfaces such as softbuffer's), row-major, top row first, RGB in
+/// `encoding`; alpha is dropped. `out` must hold exactly `width · height`
+/// words; returns `false` (writing nothing) when it does not.
+pub fn encode_xrgb8888_into(framebuffer: &Framebuffer, encoding: Encoding, out: &mut [u32]) -> bool {
+    let width = framebuffer.width() as usize;
+    if out.len() != width * framebuffer.height() as usize {
+        return false;
+    }
+    fn words(framebuffer: &Framebuffer, out: &mut [u32], byte: impl Fn(f32) -> u8) {
+        for_each_row(framebuffer, |y, row| {
+            let out_row = &mut out[y * row.len()..(y + 1) * row.len()];
+            for (word, color) in out_row.iter_mut().zip(row) {
+                let [r, g, b] = [color.x, color.y, color.z].map(|c| u32::from(byte(c)));
+                *word = (r << 16) | (g << 8) | b;
+            }
+        });
+    }
+    match encoding {
+        Encoding::Srgb => {
+            let table = srgb_table();
+            words(framebuffer, out, |c| table.byte(c));
+        }
+        Encoding::Linear => words(framebuffer, out, linear_byte),
+    }
+    true
 }
 
 /// One linear colour channel as an 8-bit value in `encoding`.
@@ -50,36 +79,49 @@ pub fn encode_channel(linear: f32, encoding: Encoding) -> u8 {
     }
 }
 
-/// One pixel as `CHANNELS` bytes: RGB in `encoding`, then alpha (linear)
-/// if `CHANNELS` is 4.
-#[inline]
-fn encode_pixel<const CHANNELS: usize>(color: Vec4, encoding: Encoding) -> [u8; CHANNELS] {
-    let channels = color.to_array();
-    std::array::from_fn(|c| {
-        if c < 3 {
-            encode_channel(channels[c], encoding)
-        } else {
-            linear_byte(channels[c])
-        }
-    })
+/// Calls `f(y, row)` with every row of colours, top first.
+fn for_each_row(framebuffer: &Framebuffer, mut f: impl FnMut(usize, &[Vec4])) {
+    let mut row = vec![Vec4::ZERO; framebuffer.width() as usize];
+    for y in 0..framebuffer.height() {
+        // The row has the framebuffer's width and y is inside: always read.
+        framebuffer.read_color_row(y, &mut row);
+        f(y as usize, &row);
+    }
 }
 
-fn encode_into<const CHANNELS: usize>(
+/// RGB (in `encoding`) then, for 4 channels, linear alpha, as bytes.
+fn encode_bytes<const CHANNELS: usize>(
     framebuffer: &Framebuffer,
     encoding: Encoding,
     out: &mut Vec<u8>,
 ) {
-    let (width, height) = (framebuffer.width() as usize, framebuffer.height() as usize);
+    fn bytes<const CHANNELS: usize>(
+        framebuffer: &Framebuffer,
+        out: &mut Vec<u8>,
+        byte: impl Fn(f32) -> u8,
+    ) {
+        for_each_row(framebuffer, |_, row| {
+            out.extend(row.iter().flat_map(|color| {
+                let channels = color.to_array();
+                std::array::from_fn::<u8, CHANNELS, _>(|c| {
+                    if c < 3 {
+                        byte(channels[c])
+                    } else {
+                        linear_byte(channels[c])
+                    }
+                })
+            }));
+        });
+    }
+    let pixels = framebuffer.width() as usize * framebuffer.height() as usize;
     out.clear();
-    out.reserve(width * height * CHANNELS);
-    let mut row = vec![Vec4::ZERO; width];
-    for y in 0..framebuffer.height() {
-        // The row has the framebuffer's width and y is inside: always read.
-        framebuffer.read_color_row(y, &mut row);
-        out.extend(
-            row.iter()
-                .flat_map(|&c| encode_pixel::<CHANNELS>(c, encoding)),
-        );
+    out.reserve(pixels * CHANNELS);
+    match encoding {
+        Encoding::Srgb => {
+            let table = srgb_table();
+            bytes::<CHANNELS>(framebuffer, out, |c| table.byte(c));
+        }
+        Encoding::Linear => bytes::<CHANNELS>(framebuffer, out, linear_byte),
     }
 }
 
@@ -87,24 +129,81 @@ fn encode_into<const CHANNELS: usize>(
 #[inline]
 fn linear_byte(c: f32) -> u8 {
     if c > 0.0 {
-        (c.min(1.0) * 255.0).round() as u8
+        // `f32::round` is a library call on baseline x86-64; for y ≥ 0,
+        // y + 0.5 is exact in f64 and truncation is the floor, so this is
+        // the same rounding (half away from zero) without the call.
+        (f64::from(c.min(1.0) * 255.0) + 0.5) as u8
     } else {
         0
     }
 }
 
 /// The sRGB byte of a linear value, exactly as [`srgb_byte_f64`] computes
-/// it, by counting the thresholds at or below `c`.
+/// it: a table lookup on the top 16 bits of `c`, and one comparison with
+/// the next threshold (see [`SrgbTable`]).
 #[inline]
 fn srgb_byte(c: f32) -> u8 {
+    srgb_table().byte(c)
+}
+
+/// The sRGB byte by binary search of the thresholds (8 comparisons); what
+/// [`SrgbTable`] is built from.
+fn srgb_byte_searched(c: f32) -> u8 {
     if c >= 1.0 {
         255
     } else if c > 0.0 {
         srgb_thresholds().partition_point(|&t| t <= c) as u8
     } else {
-        // Zero, negative or NaN.
         0
     }
+}
+
+/// The sRGB bytes of all `f32` in (0, 1), bucketed by their top 16 bits
+/// (sign, exponent and 7 mantissa bits): `base[b]` is the byte of the
+/// bucket's smallest value and `next[b]` the threshold of the byte after.
+/// A bucket spans at most 1/128 of its value, over which the transfer
+/// curve rises by less than one byte (at most 0.9 near 1, where its slope
+/// in bytes is smallest relative to its value), so one comparison
+/// finishes the lookup; a test checks this for every bucket.
+struct SrgbTable {
+    base: Vec<u8>,
+    next: Vec<f32>,
+}
+
+impl SrgbTable {
+    const SHIFT: u32 = 16;
+    /// Buckets below 1.0.
+    const LEN: usize = (0x3f80_0000 >> Self::SHIFT) as usize;
+
+    /// The sRGB byte of `c`.
+    #[inline(always)]
+    fn byte(&self, c: f32) -> u8 {
+        if c > 0.0 && c < 1.0 {
+            let bucket = (c.to_bits() >> Self::SHIFT) as usize;
+            self.base[bucket] + u8::from(c >= self.next[bucket])
+        } else if c >= 1.0 {
+            255
+        } else {
+            // Zero, negative or NaN.
+            0
+        }
+    }
+}
+
+fn srgb_table() -> &'static SrgbTable {
+    static TABLE: OnceLock<SrgbTable> = OnceLock::new();
+    TABLE.get_or_init(|| {
+        let thresholds = srgb_thresholds();
+        let (base, next) = (0..SrgbTable::LEN)
+            .map(|bucket| {
+                let start = f32::from_bits((bucket as u32) << SrgbTable::SHIFT);
+                let byte = srgb_byte_searched(start);
+                let next = thresholds.get(usize::from(byte)).copied().unwrap_or(f32::INFINITY);
+                (byte, next)
+            })
+            .unzip();
+        SrgbTable { base, next }
+    })
 }
 
 /// `thresholds[k]` is the smallest `f32` whose sRGB byte is at least
@@ -182,6 +281,20 @@ mod tests {
     }
 
     #[test]
+    fn no_bucket_of_the_table_holds_two_thresholds() {
+        let table = srgb_table();
+        for bucket in 0..SrgbTable::LEN {
+            let last = f32::from_bits(((bucket as u32 + 1) << SrgbTable::SHIFT) - 1);
+            let byte = usize::from(table.base[bucket]);
+            // The threshold after `next` lies beyond the bucket's last value.
+            if let Some(&after) = srgb_thresholds().get(byte + 1) {
+                assert!(after > last, "bucket {bucket} spans two thresholds");
+            }
+            assert_eq!(srgb_byte(last), srgb_byte_searched(last), "end of bucket {bucket}");
+        }
+    }
+
+    #[test]
     fn the_threshold_table_agrees_with_the_formula_everywhere() {
         // Both sides of every threshold, and a dense sweep of [0, 1].
         for &t in srgb_thresholds() {
@@ -206,5 +319,17 @@ mod tests {
         let rgb = encode_rgb8(&framebuffer, Encoding::Linear);
         assert_eq!(rgb.len(), 70 * 2 * 3);
         assert!(rgb.chunks_exact(3).all(|p| p == [128, 255, 0]));
+    }
+
+    #[test]
+    fn xrgb_words_match_the_rgba_bytes() {
+        let mut framebuffer = Framebuffer::new(70, 3).unwrap();
+        framebuffer.clear_color(Vec4::new(0.5, 2.0, 0.001, 0.25));
+        let mut words = vec![0u32; 70 * 3];
+        assert!(encode_xrgb8888_into(&framebuffer, Encoding::Srgb, &mut words));
+        assert!(words.iter().all(|&w| w == (188 << 16) | (255 << 8) | 3));
+        let mut short = vec![7u32; 70 * 3 - 1];
+        assert!(!encode_xrgb8888_into(&framebuffer, Encoding::Srgb, &mut short));
+        assert!(short.iter().all(|&w| w == 7));
     }
 }

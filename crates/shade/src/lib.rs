@@ -42,7 +42,10 @@ mod shaders;
 mod stats;
 mod world_mesh;
 
-pub use encode::{encode_channel, encode_rgb8, encode_rgb8_into, encode_rgba8, encode_rgba8_into};
+pub use encode::{
+    encode_channel, encode_rgb8, encode_rgb8_into, encode_rgba8, encode_rgba8_into,
+    encode_xrgb8888_into,
+};
 pub use illumination::{
     Eye, MaterialTerms, SurfacePoint, ambient_term, count_contributing_lights, diffuse_term,
     finite_rgb, illuminate, illuminate_shadowed, shadow_visibility, specular_term,

@@ -1,0 +1,158 @@
+//! The command-line flags every windowed program shares: `umbra view` and
+//! every example take them, so each can be run for N frames, screenshot and
+//! compared headlessly.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+/// How a run is driven and when it ends.
+///
+/// Parse it on its own with [`RunArgs::from_env`] (the examples) or
+/// flatten it into a larger clap command (`umbra view`).
+#[derive(Debug, Clone, PartialEq, clap::Args)]
+pub struct RunArgs {
+    /// Quit after this many displayed frames.
+    #[arg(long, value_name = "N")]
+    pub frames: Option<u64>,
+    /// Write the last presented frame to this PNG on exit (F12 writes
+    /// `umbra-<frame>.png` at any time).
+    #[arg(long, value_name = "PATH")]
+    pub screenshot: Option<PathBuf>,
+    /// Advance the clock by exactly this many seconds per frame instead of
+    /// the wall clock, so that N frames always give the same image.
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
+    pub fixed_dt: Option<Duration>,
+    /// Window (or headless image) size in physical pixels, WIDTHxHEIGHT.
+    #[arg(long, value_name = "WxH", value_parser = parse_size, default_value = "1280x720")]
+    pub size: (u32, u32),
+    /// Render threads (default: one per core); F7/F8 change it live.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=256))]
+    pub threads: Option<u64>,
+    /// Start with the overlay hidden (F1 toggles it).
+    #[arg(long)]
+    pub no_overlay: bool,
+    /// Run without a window: same systems, clock and renderer, nothing
+    /// presented. Needs `--frames`.
+    #[arg(long, requires = "frames")]
+    pub headless: bool,
+}
+
+impl Default for RunArgs {
+    /// An interactive window of 1280×720 on the wall clock.
+    fn default() -> Self {
+        Self {
+            frames: None,
+            screenshot: None,
+            fixed_dt: None,
+            size: (1280, 720),
+            threads: None,
+            no_overlay: false,
+            headless: false,
+        }
+    }
+}
+
+/// A program that takes nothing but [`RunArgs`] (the examples).
+#[derive(Debug, clap::Parser)]
+struct RunOnly {
+    #[command(flatten)]
+    run: RunArgs,
+}
+
+impl RunArgs {
+    /// The flags of this process's command line; on a bad flag, prints
+    /// clap's message and exits with 1 (`--help` exits with 0).
+    pub fn from_env() -> Self {
+        use clap::Parser;
+        match RunOnly::try_parse() {
+            Ok(parsed) => parsed.run,
+            Err(error) => {
+                let code = if error.use_stderr() { 1 } else { 0 };
+                let _ = error.print();
+                std::process::exit(code);
+            }
+        }
+    }
+}
+
+/// A positive, finite number of seconds.
+fn parse_seconds(text: &str) -> Result<Duration, String> {
+    let seconds: f64 = text
+        .parse()
+        .map_err(|_| format!("{text:?} is not a number of seconds"))?;
+    if !(seconds.is_finite() && seconds > 0.0 && seconds <= 10.0) {
+        return Err(format!("{text} must be above 0 and at most 10 seconds"));
+    }
+    Ok(Duration::from_secs_f64(seconds))
+}
+
+/// `WIDTHxHEIGHT`, each in 1..=8192 (the framebuffer's limits).
+fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let (w, h) = text
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("{text:?} is not WIDTHxHEIGHT"))?;
+    let side = |s: &str| -> Result<u32, String> {
+        match s.trim().parse::<u32>() {
+            Ok(v) if (1..=8192).contains(&v) => Ok(v),
+            _ => Err(format!("{s:?} in {text:?} is not a size from 1 to 8192")),
+        }
+    };
+    Ok((side(w)?, side(h)?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    fn parse(args: &[&str]) -> Result<RunArgs, clap::Error> {
+        RunOnly::try_parse_from(std::iter::once("prog").chain(args.iter().copied())).map(|p| p.run)
+    }
+
+    #[test]
+    fn defaults_are_an_interactive_window() {
+        assert_eq!(parse(&[]).unwrap(), RunArgs::default());
+    }
+
+    #[test]
+    fn every_flag_parses() {
+        let args = parse(&[
+            "--frames",
+            "30",
+            "--screenshot",
+            "a.png",
+            "--fixed-dt",
+            "0.015625",
+            "--size",
+            "320x240",
+            "--threads",
+            "2",
+            "--no-overlay",
+            "--headless",
+        ])
+        .unwrap();
+        assert_eq!(args.frames, Some(30));
+        assert_eq!(args.screenshot, Some(PathBuf::from("a.png")));
+        assert_eq!(args.fixed_dt, Some(Duration::from_nanos(15_625_000)));
+        assert_eq!(args.size, (320, 240));
+        assert_eq!(args.threads, Some(2));
+        assert!(args.no_overlay && args.headless);
+    }
+
+    #[test]
+    fn bad_values_are_refused() {
+        for bad in [
+            &["--size", "0x10"][..],
+            &["--size", "10"],
+            &["--size", "9000x10"],
+            &["--fixed-dt", "0"],
+            &["--fixed-dt", "nan"],
+            &["--fixed-dt", "-1"],
+            &["--threads", "0"],
+            &["--frames", "-3"],
+            &["--headless"],
+        ] {
+            assert!(parse(bad).is_err(), "{bad:?} was accepted");
+        }
+    }
+}

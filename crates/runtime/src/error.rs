@@ -1,0 +1,34 @@
+//! Why a run could not start or had to stop.
+
+use std::path::PathBuf;
+
+use umbra_assets::AssetError;
+use umbra_raster::FramebufferError;
+
+/// An error of the runtime, naming what failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RuntimeError {
+    /// A scene, model or screenshot file.
+    #[error(transparent)]
+    Asset(#[from] AssetError),
+    /// The window's size cannot be rendered (above the framebuffer's limit,
+    /// or out of memory).
+    #[error("window of {width}x{height} pixels: {source}")]
+    Framebuffer {
+        /// Requested width.
+        width: u32,
+        /// Requested height.
+        height: u32,
+        /// What the framebuffer said.
+        source: FramebufferError,
+    },
+    /// The windowing system refused (no display, no window, no surface).
+    #[error("window: {0}")]
+    Window(String),
+    /// The app was run without a scene.
+    #[error("no scene: call App::scene or App::world before App::run")]
+    NoScene,
+    /// A screenshot was asked for before any frame was presented.
+    #[error("{}: no frame was presented to save", .0.display())]
+    NoFrame(PathBuf),
+}

@@ -1,0 +1,145 @@
+//! Text drawn over the presented image with an 8×8 bitmap font: the frame
+//! statistics and whatever systems put in [`OverlayText`] components.
+
+use font8x8::UnicodeFonts;
+
+/// A line of text that systems show on screen (a score, a hint), drawn
+/// under the statistics whether or not the statistics overlay is on.
+/// Lines are drawn in the order of their `order` key, then their text.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct OverlayText {
+    /// Sort key among the lines (smaller first).
+    pub order: i32,
+    /// The text; characters the font lacks are drawn as `?`.
+    pub text: String,
+}
+
+impl OverlayText {
+    /// A line with sort key `order`.
+    pub fn new(order: i32, text: impl Into<String>) -> Self {
+        Self {
+            order,
+            text: text.into(),
+        }
+    }
+}
+
+/// Pixels per glyph side at scale 1.
+pub const GLYPH: u32 = 8;
+
+/// Draws `lines` into a row-major `0RGB` image of `width` × `height` at
+/// `(x, y)`, each glyph `scale` × 8 pixels, on a darkened band so that it
+/// reads on any background. Text that runs off the image is clipped.
+pub fn draw_lines(
+    pixels: &mut [u32],
+    width: u32,
+    height: u32,
+    (x, y): (u32, u32),
+    scale: u32,
+    lines: &[&str],
+    color: u32,
+) {
+    let scale = scale.max(1);
+    let line_height = (GLYPH + 2) * scale;
+    let widest = lines.iter().map(|l| l.chars().count()).max().unwrap_or(0) as u32;
+    let pad = 2 * scale;
+    darken(
+        pixels,
+        width,
+        height,
+        (x, y),
+        (
+            widest * GLYPH * scale + 2 * pad,
+            lines.len() as u32 * line_height + 2 * pad,
+        ),
+    );
+    for (i, line) in lines.iter().enumerate() {
+        let y0 = y + pad + i as u32 * line_height;
+        for (j, c) in line.chars().enumerate() {
+            let x0 = x + pad + j as u32 * GLYPH * scale;
+            draw_glyph(pixels, width, height, (x0, y0), scale, c, color);
+        }
+    }
+}
+
+/// Halves the brightness of a rectangle (clipped to the image).
+fn darken(pixels: &mut [u32], width: u32, height: u32, (x, y): (u32, u32), (w, h): (u32, u32)) {
+    let x_end = x.saturating_add(w).min(width);
+    for row in y..y.saturating_add(h).min(height) {
+        let start = (row * width) as usize;
+        for p in &mut pixels[start + x.min(x_end) as usize..start + x_end as usize] {
+            *p = (*p >> 1) & 0x007f_7f7f;
+        }
+    }
+}
+
+fn draw_glyph(
+    pixels: &mut [u32],
+    width: u32,
+    height: u32,
+    (x, y): (u32, u32),
+    scale: u32,
+    c: char,
+    color: u32,
+) {
+    let Some(glyph) = font8x8::BASIC_FONTS
+        .get(c)
+        .or_else(|| font8x8::BASIC_FONTS.get('?'))
+    else {
+        return;
+    };
+    // Each byte is a row, top first; bit 0 is the leftmost pixel.
+    for (gy, bits) in glyph.iter().enumerate() {
+        for gx in 0..GLYPH {
+            if bits & (1 << gx) == 0 {
+                continue;
+            }
+            for sy in 0..scale {
+                let py = y + gy as u32 * scale + sy;
+                if py >= height {
+                    break;
+                }
+                for sx in 0..scale {
+                    let px = x + gx * scale + sx;
+                    if px < width {
+                        pixels[(py * width + px) as usize] = color;
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_glyph_lands_where_the_font_says() {
+        let (w, h) = (20u32, 14u32);
+        let mut pixels = vec![0x00ff_ffffu32; (w * h) as usize];
+        draw_lines(&mut pixels, w, h, (0, 0), 1, &["A"], 0x00ff_0000);
+        let glyph = font8x8::BASIC_FONTS.get('A').unwrap();
+        let pad = 2;
+        for gy in 0..8u32 {
+            for gx in 0..8u32 {
+                let p = pixels[((pad + gy) * w + pad + gx) as usize];
+                let on = glyph[gy as usize] & (1 << gx) != 0;
+                assert_eq!(p, if on { 0x00ff_0000 } else { 0x007f_7f7f }, "({gx}, {gy})");
+            }
+        }
+        // Outside the band the image is untouched.
+        assert_eq!(pixels[(13 * w + 19) as usize], 0x00ff_ffff);
+    }
+
+    #[test]
+    fn text_off_the_image_is_clipped_not_a_panic() {
+        let (w, h) = (10u32, 5u32);
+        let mut pixels = vec![0u32; (w * h) as usize];
+        draw_lines(&mut pixels, w, h, (0, 0), 1, &["long line", "ö€"], 0x00ff_ffff);
+        draw_lines(&mut pixels, w, h, (6, 3), 3, &["long line"], 0x00ff_ffff);
+        draw_lines(&mut pixels, w, h, (100, 100), 1, &["x"], 0x00ff_ffff);
+        draw_lines(&mut pixels, w, h, (0, 0), 0, &[], 0x00ff_ffff);
+        assert!(pixels.iter().any(|&p| p == 0x00ff_ffff));
+    }
+}

@@ -1,0 +1,211 @@
+//! The quality settings a user switches live with the function keys, and
+//! how they become the renderer's [`RenderOptions`].
+//!
+//! | key | setting |
+//! |---|---|
+//! | F1 | overlay on / off |
+//! | F2 | shading: scene's own → flat → Gouraud → Phong |
+//! | F3 | interpolation: perspective-correct ↔ affine |
+//! | F7 / F8 | render threads − / + |
+//! | F9 | view: color → depth → normals → overdraw → light count → shadow mask |
+//! | F12 | screenshot |
+//! | Esc | quit |
+
+use glam::Vec3;
+use umbra_raster::Interpolation;
+use umbra_scene::{Encoding, Shading};
+use umbra_shade::{RenderOptions, View};
+
+use crate::input::KeyCode;
+
+/// The live quality settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Quality {
+    /// Shading for every object; `None` keeps each object's own.
+    pub shading: Option<Shading>,
+    /// Attribute interpolation.
+    pub interpolation: Interpolation,
+    /// What is shown.
+    pub view: View,
+    /// Render threads, at least 1.
+    pub threads: usize,
+    /// Whether the statistics overlay is drawn.
+    pub overlay: bool,
+}
+
+/// What a key asked the runtime to do beyond changing [`Quality`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KeyAction {
+    /// Nothing (the key is the systems' business, or changed quality).
+    None,
+    /// Save a screenshot.
+    Screenshot,
+    /// Leave the loop.
+    Quit,
+}
+
+impl Quality {
+    /// The scene's own shading, perspective-correct, the lit image, one
+    /// thread per core (at most `max_threads`), overlay on.
+    pub fn new(max_threads: usize) -> Self {
+        Self {
+            shading: None,
+            interpolation: Interpolation::Perspective,
+            view: View::Color,
+            threads: max_threads.max(1),
+            overlay: true,
+        }
+    }
+
+    /// Applies a key press; `max_threads` bounds F8.
+    pub fn press(&mut self, key: KeyCode, max_threads: usize) -> KeyAction {
+        match key {
+            KeyCode::F1 => self.overlay = !self.overlay,
+            KeyCode::F2 => {
+                self.shading = match self.shading {
+                    None => Some(Shading::Flat),
+                    Some(Shading::Flat) => Some(Shading::Gouraud),
+                    Some(Shading::Gouraud) => Some(Shading::Phong),
+                    Some(Shading::Phong) => None,
+                }
+            }
+            KeyCode::F3 => {
+                self.interpolation = match self.interpolation {
+                    Interpolation::Perspective => Interpolation::Affine,
+                    Interpolation::Affine => Interpolation::Perspective,
+                }
+            }
+            KeyCode::F7 => self.threads = self.threads.saturating_sub(1).max(1),
+            KeyCode::F8 => self.threads = (self.threads + 1).min(max_threads.max(1)),
+            KeyCode::F9 => {
+                let at = View::ALL.iter().position(|&v| v == self.view).unwrap_or(0);
+                self.view = View::ALL[(at + 1) % View::ALL.len()];
+            }
+            KeyCode::F12 => return KeyAction::Screenshot,
+            KeyCode::Escape => return KeyAction::Quit,
+            _ => {}
+        }
+        KeyAction::None
+    }
+
+    /// The renderer's options for these settings on `background`.
+    pub fn render_options(&self, background: Vec3) -> RenderOptions {
+        RenderOptions {
+            shading: self.shading,
+            interpolation: self.interpolation,
+            view: self.view,
+            background,
+            threads: Some(self.threads),
+        }
+    }
+
+    /// The encoding to present with: the scene's, except the overdraw view,
+    /// whose grey levels are counts and so are shown linearly.
+    pub fn encoding(&self, scene: Encoding) -> Encoding {
+        match self.view {
+            View::Overdraw => Encoding::Linear,
+            _ => scene,
+        }
+    }
+
+    /// The settings as overlay text, one line per group, each with its keys.
+    pub fn describe(&self) -> [String; 2] {
+        let shading = match self.shading {
+            None => "scene",
+            Some(Shading::Flat) => "flat",
+            Some(Shading::Gouraud) => "gouraud",
+            Some(Shading::Phong) => "phong",
+        };
+        let interpolation = match self.interpolation {
+            Interpolation::Perspective => "perspective",
+            Interpolation::Affine => "affine",
+        };
+        [
+            format!(
+                "F2 shading {shading}  F3 {interpolation}  F9 view {}",
+                self.view.name()
+            ),
+            format!(
+                "F7/F8 threads {}  F1 overlay  F12 screenshot  Esc quit",
+                self.threads
+            ),
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shading_cycles_through_every_mode_and_back() {
+        let mut q = Quality::new(2);
+        let mut seen = vec![q.shading];
+        for _ in 0..4 {
+            assert_eq!(q.press(KeyCode::F2, 2), KeyAction::None);
+            seen.push(q.shading);
+        }
+        use Shading::*;
+        assert_eq!(seen, [None, Some(Flat), Some(Gouraud), Some(Phong), None]);
+        assert_eq!(q.render_options(Vec3::ZERO).shading, None);
+    }
+
+    #[test]
+    fn interpolation_toggles_and_reaches_the_options() {
+        let mut q = Quality::new(2);
+        q.press(KeyCode::F3, 2);
+        assert_eq!(
+            q.render_options(Vec3::ZERO).interpolation,
+            Interpolation::Affine
+        );
+        q.press(KeyCode::F3, 2);
+        assert_eq!(q.interpolation, Interpolation::Perspective);
+    }
+
+    #[test]
+    fn threads_stay_between_one_and_the_core_count() {
+        let mut q = Quality::new(3);
+        assert_eq!(q.threads, 3);
+        q.press(KeyCode::F8, 3);
+        assert_eq!(q.threads, 3);
+        for _ in 0..5 {
+            q.press(KeyCode::F7, 3);
+        }
+        assert_eq!(q.threads, 1);
+        assert_eq!(q.render_options(Vec3::ZERO).threads, Some(1));
+        q.press(KeyCode::F8, 3);
+        assert_eq!(q.threads, 2);
+        assert_eq!(Quality::new(0).threads, 1);
+    }
+
+    #[test]
+    fn views_cycle_and_overdraw_is_presented_linearly() {
+        let mut q = Quality::new(1);
+        let mut views = Vec::new();
+        for _ in 0..View::ALL.len() {
+            views.push(q.view);
+            q.press(KeyCode::F9, 1);
+        }
+        assert_eq!(views, View::ALL);
+        assert_eq!(q.view, View::Color);
+        assert_eq!(q.encoding(Encoding::Srgb), Encoding::Srgb);
+        q.view = View::Overdraw;
+        assert_eq!(q.encoding(Encoding::Srgb), Encoding::Linear);
+    }
+
+    #[test]
+    fn keys_ask_for_screenshots_quit_and_overlay() {
+        let mut q = Quality::new(1);
+        assert_eq!(q.press(KeyCode::F12, 1), KeyAction::Screenshot);
+        assert_eq!(q.press(KeyCode::Escape, 1), KeyAction::Quit);
+        assert_eq!(q.press(KeyCode::KeyW, 1), KeyAction::None);
+        assert!(q.overlay);
+        q.press(KeyCode::F1, 1);
+        assert!(!q.overlay);
+        assert_eq!(q, {
+            let mut expected = Quality::new(1);
+            expected.overlay = false;
+            expected
+        });
+    }
+}

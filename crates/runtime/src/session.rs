@@ -1,0 +1,321 @@
+//! One running scene, independent of any window: the world and its
+//! systems on the fixed-step clock, the renderer, the presented image and
+//! its overlay. The window driver and the headless driver both feed it
+//! time and input and take its pixels, so a headless run computes exactly
+//! the frames a window would show.
+
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use hecs::World;
+use umbra_raster::Framebuffer;
+use umbra_scene::{Camera, RenderSettings};
+use umbra_shade::{FrameStats, Renderer, encode_xrgb8888_into};
+
+use crate::camera::active_camera;
+use crate::context::{Context, System, Time, run_systems};
+use crate::error::RuntimeError;
+use crate::fixed_step::FixedStep;
+use crate::input::{Input, KeyCode};
+use crate::overlay::{OverlayText, draw_lines};
+use crate::quality::{KeyAction, Quality};
+
+/// Fixed steps per second of simulated time.
+pub const STEP_RATE_HZ: f64 = 64.0;
+/// Most fixed steps one displayed frame may run (see [`FixedStep`]).
+pub const MAX_STEPS_PER_FRAME: u32 = 8;
+
+/// Frames the frame-rate figure averages over.
+const FPS_WINDOW: usize = 32;
+
+/// Text colour of the overlay.
+const OVERLAY_COLOR: u32 = 0x00f0_f0a0;
+/// Colour of lines that systems write ([`OverlayText`]).
+const HUD_COLOR: u32 = 0x00ff_ffff;
+
+/// A scene running: see the module documentation.
+pub struct Session {
+    title: String,
+    world: World,
+    systems: Vec<System>,
+    clock: FixedStep,
+    input: Input,
+    step: u64,
+    elapsed: f64,
+    frame: u64,
+    settings: RenderSettings,
+    quality: Quality,
+    max_threads: usize,
+    renderer: Renderer,
+    framebuffer: Option<Framebuffer>,
+    pixels: Vec<u32>,
+    size: (u32, u32),
+    camera: Camera,
+    stats: FrameStats,
+    encode_ms: f64,
+    present_ms: f64,
+    ui_scale: u32,
+    last_frame_start: Option<Instant>,
+    frame_times: [f64; FPS_WINDOW],
+}
+
+impl std::fmt::Debug for Session {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Session")
+            .field("title", &self.title)
+            .field("frame", &self.frame)
+            .field("step", &self.step)
+            .field("size", &self.size)
+            .field("quality", &self.quality)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Session {
+    /// A session over `world`, seen by `camera` until a system changes the
+    /// [`ActiveCamera`](crate::ActiveCamera), with `systems` run in order
+    /// on every fixed step.
+    pub fn new(
+        title: impl Into<String>,
+        world: World,
+        camera: Camera,
+        settings: RenderSettings,
+        systems: Vec<System>,
+        quality: Quality,
+    ) -> Self {
+        let max_threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        Self {
+            title: title.into(),
+            world,
+            systems,
+            clock: FixedStep::new(STEP_RATE_HZ, MAX_STEPS_PER_FRAME),
+            input: Input::default(),
+            step: 0,
+            elapsed: 0.0,
+            frame: 0,
+            settings,
+            quality,
+            max_threads,
+            renderer: Renderer::default(),
+            framebuffer: None,
+            pixels: Vec::new(),
+            size: (0, 0),
+            camera,
+            stats: FrameStats::default(),
+            encode_ms: 0.0,
+            present_ms: 0.0,
+            ui_scale: 1,
+            last_frame_start: None,
+            frame_times: [0.0; FPS_WINDOW],
+        }
+    }
+
+    /// The window title.
+    pub fn title(&self) -> &str {
+        &self.title
+    }
+
+    /// The world the systems run on.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The input state the window fills in.
+    pub fn input_mut(&mut self) -> &mut Input {
+        &mut self.input
+    }
+
+    /// The live quality settings.
+    pub fn quality(&self) -> &Quality {
+        &self.quality
+    }
+
+    /// Displayed frames so far.
+    pub fn frame(&self) -> u64 {
+        self.frame
+    }
+
+    /// The statistics of the last rendered frame.
+    pub fn stats(&self) -> &FrameStats {
+        &self.stats
+    }
+
+    /// A key went down (not a repeat): quality keys act at once; every key
+    /// also reaches the systems through [`Input`].
+    pub fn press(&mut self, key: KeyCode) -> KeyAction {
+        self.quality.press(key, self.max_threads)
+    }
+
+    /// Text scale for the overlay from the window's scale factor.
+    pub fn set_scale_factor(&mut self, scale_factor: f64) {
+        self.ui_scale = if scale_factor.is_finite() {
+            scale_factor.round().clamp(1.0, 4.0) as u32
+        } else {
+            1
+        };
+    }
+
+    /// Records how long presenting the last image took, for the overlay.
+    pub fn set_present_time(&mut self, present: Duration) {
+        self.present_ms = present.as_secs_f64() * 1e3;
+    }
+
+    /// Advances simulated time by `dt`: runs every fixed step now due,
+    /// each system in order, then forgets the input's presses, motion and
+    /// wheel once a step has seen them (a press between two steps waits
+    /// for the next one, and is seen exactly once).
+    pub fn update(&mut self, dt: Duration) {
+        let steps = self.clock.advance(dt);
+        let step_seconds = self.clock.step().as_secs_f64();
+        for _ in 0..steps {
+            let time = Time {
+                dt: step_seconds as f32,
+                elapsed: self.elapsed,
+                step: self.step,
+                frame: self.frame,
+            };
+            let ctx = Context::new(&self.input, time);
+            run_systems(&self.systems, &mut self.world, &ctx);
+            drop(ctx);
+            self.input.end_frame();
+            self.step += 1;
+            self.elapsed = self.step as f64 * step_seconds;
+        }
+    }
+
+    /// Renders the world at `width` × `height` and returns the image as
+    /// row-major `0x00RRGGBB` words, overlay included.
+    pub fn render(&mut self, width: u32, height: u32) -> Result<&[u32], RuntimeError> {
+        let start = Instant::now();
+        if let Some(last) = self.last_frame_start.replace(start) {
+            self.frame_times[self.frame as usize % FPS_WINDOW] =
+                start.duration_since(last).as_secs_f64();
+        }
+        if self.size != (width, height) || self.framebuffer.is_none() {
+            let framebuffer = Framebuffer::new(width, height).map_err(|source| {
+                RuntimeError::Framebuffer {
+                    width,
+                    height,
+                    source,
+                }
+            })?;
+            self.framebuffer = Some(framebuffer);
+            self.pixels = vec![0; width as usize * height as usize];
+            self.size = (width, height);
+        }
+        let Some(framebuffer) = self.framebuffer.as_mut() else {
+            unreachable!("the framebuffer was made above");
+        };
+        if let Some(camera) = active_camera(&self.world) {
+            self.camera = camera;
+        }
+        let options = self.quality.render_options(self.settings.background);
+        self.stats = self
+            .renderer
+            .render(&self.world, &self.camera, framebuffer, &options);
+        let encode_start = Instant::now();
+        let encoding = self.quality.encoding(self.settings.encoding);
+        encode_xrgb8888_into(framebuffer, encoding, &mut self.pixels);
+        self.encode_ms = encode_start.elapsed().as_secs_f64() * 1e3;
+        self.draw_overlay();
+        self.frame += 1;
+        Ok(&self.pixels)
+    }
+
+    /// The last rendered image (row-major `0x00RRGGBB`) and its size.
+    pub fn pixels(&self) -> (&[u32], u32, u32) {
+        (&self.pixels, self.size.0, self.size.1)
+    }
+
+    /// Writes the last rendered image to a PNG at `path`.
+    pub fn screenshot(&self, path: &Path) -> Result<(), RuntimeError> {
+        if self.pixels.is_empty() {
+            return Err(RuntimeError::NoFrame(path.to_owned()));
+        }
+        let rgba: Vec<u8> = self
+            .pixels
+            .iter()
+            .flat_map(|&p| {
+                let [_, r, g, b] = p.to_be_bytes();
+                [r, g, b, 255]
+            })
+            .collect();
+        umbra_assets::write_png(path, self.size.0, self.size.1, &rgba)?;
+        Ok(())
+    }
+
+    /// Frames per second and milliseconds per frame over the last frames.
+    fn frame_rate(&self) -> (f64, f64) {
+        let measured = (self.frame as usize).min(FPS_WINDOW);
+        if measured == 0 {
+            return (0.0, 0.0);
+        }
+        let total: f64 = self.frame_times.iter().take(measured).sum();
+        let mean = total / measured as f64;
+        (if mean > 0.0 { 1.0 / mean } else { 0.0 }, mean * 1e3)
+    }
+
+    fn draw_overlay(&mut self) {
+        let (width, height) = self.size;
+        let margin = 6 * self.ui_scale;
+        let mut y = margin;
+        if self.quality.overlay {
+            let (fps, ms) = self.frame_rate();
+            let stages: Vec<String> = self
+                .stats
+                .timings_ms
+                .iter()
+                .map(|(name, ms)| format!("{name} {ms:.1}"))
+                .chain([
+                    format!("encode {:.1}", self.encode_ms),
+                    format!("present {:.1}", self.present_ms),
+                ])
+                .collect();
+            let raster = &self.stats.raster;
+            let [quality_a, quality_b] = self.quality.describe();
+            let lines = [
+                format!(
+                    "{}  {fps:.1} fps  {ms:.1} ms/frame  {width}x{height}  {} threads",
+                    self.title, self.stats.threads
+                ),
+                format!("ms: {}", stages.join("  ")),
+                format!(
+                    "{} of {} triangles drawn, {} fragments shaded",
+                    raster.visible,
+                    raster.submitted,
+                    self.stats.fragments_shaded()
+                ),
+                quality_a,
+                quality_b,
+            ];
+            let lines: Vec<&str> = lines.iter().map(String::as_str).collect();
+            draw_lines(
+                &mut self.pixels,
+                width,
+                height,
+                (margin, y),
+                self.ui_scale,
+                &lines,
+                OVERLAY_COLOR,
+            );
+            y += (lines.len() as u32 * 10 + 8) * self.ui_scale;
+        }
+        let mut hud: Vec<&OverlayText> = Vec::new();
+        let mut query = self.world.query::<&OverlayText>();
+        hud.extend(query.iter());
+        if hud.is_empty() {
+            return;
+        }
+        hud.sort_by(|a, b| a.order.cmp(&b.order).then_with(|| a.text.cmp(&b.text)));
+        let lines: Vec<&str> = hud.iter().map(|t| t.text.as_str()).collect();
+        draw_lines(
+            &mut self.pixels,
+            width,
+            height,
+            (margin, y),
+            self.ui_scale,
+            &lines,
+            HUD_COLOR,
+        );
+    }
+}
