@@ -92,13 +92,19 @@ mod tests {
         let mut input = Input::default();
         step(&mut world, &input, orbit_camera);
         let still = active_camera(&world).unwrap();
-        assert!((still.eye() - start.eye()).length() < 1e-5, "no input, no motion");
+        assert!(
+            (still.eye() - start.eye()).length() < 1e-5,
+            "no input, no motion"
+        );
         input.button_down(MouseButton::Left);
         input.mouse_moved(Vec2::new(100.0, 0.0));
         step(&mut world, &input, orbit_camera);
         let turned = active_camera(&world).unwrap();
         assert!((turned.eye() - start.eye()).length() > 0.5);
-        assert!((turned.eye().length() - 5.0).abs() < 1e-4, "stays on the sphere");
+        assert!(
+            (turned.eye().length() - 5.0).abs() < 1e-4,
+            "stays on the sphere"
+        );
     }
 
     #[test]

@@ -125,7 +125,11 @@ mod tests {
             for gx in 0..8u32 {
                 let p = pixels[((pad + gy) * w + pad + gx) as usize];
                 let on = glyph[gy as usize] & (1 << gx) != 0;
-                assert_eq!(p, if on { 0x00ff_0000 } else { 0x007f_7f7f }, "({gx}, {gy})");
+                assert_eq!(
+                    p,
+                    if on { 0x00ff_0000 } else { 0x007f_7f7f },
+                    "({gx}, {gy})"
+                );
             }
         }
         // Outside the band the image is untouched.
@@ -136,10 +140,18 @@ mod tests {
     fn text_off_the_image_is_clipped_not_a_panic() {
         let (w, h) = (10u32, 5u32);
         let mut pixels = vec![0u32; (w * h) as usize];
-        draw_lines(&mut pixels, w, h, (0, 0), 1, &["long line", "ö€"], 0x00ff_ffff);
+        draw_lines(
+            &mut pixels,
+            w,
+            h,
+            (0, 0),
+            1,
+            &["long line", "ö€"],
+            0x00ff_ffff,
+        );
         draw_lines(&mut pixels, w, h, (6, 3), 3, &["long line"], 0x00ff_ffff);
         draw_lines(&mut pixels, w, h, (100, 100), 1, &["x"], 0x00ff_ffff);
         draw_lines(&mut pixels, w, h, (0, 0), 0, &[], 0x00ff_ffff);
-        assert!(pixels.iter().any(|&p| p == 0x00ff_ffff));
+        assert!(pixels.contains(&0x00ff_ffff));
     }
 }

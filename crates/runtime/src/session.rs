@@ -192,13 +192,12 @@ impl Session {
                 start.duration_since(last).as_secs_f64();
         }
         if self.size != (width, height) || self.framebuffer.is_none() {
-            let framebuffer = Framebuffer::new(width, height).map_err(|source| {
-                RuntimeError::Framebuffer {
+            let framebuffer =
+                Framebuffer::new(width, height).map_err(|source| RuntimeError::Framebuffer {
                     width,
                     height,
                     source,
-                }
-            })?;
+                })?;
             self.framebuffer = Some(framebuffer);
             self.pixels = vec![0; width as usize * height as usize];
             self.size = (width, height);

@@ -31,7 +31,13 @@ fn gradient_frame() -> Framebuffer {
         ..DrawState::default()
     };
     Rasterizer::default()
-        .draw(&mut framebuffer, &vertices, &[[0, 1, 2], [0, 2, 3]], &state, &Rgb)
+        .draw(
+            &mut framebuffer,
+            &vertices,
+            &[[0, 1, 2], [0, 2, 3]],
+            &state,
+            &Rgb,
+        )
         .expect("two triangles draw");
     framebuffer
 }

@@ -46,7 +46,11 @@ pub fn encode_rgb8_into(framebuffer: &Framebuffer, encoding: Encoding, out: &mut
 /// window surfaces such as softbuffer's), row-major, top row first, RGB in
 /// `encoding`; alpha is dropped. `out` must hold exactly `width · height`
 /// words; returns `false` (writing nothing) when it does not.
-pub fn encode_xrgb8888_into(framebuffer: &Framebuffer, encoding: Encoding, out: &mut [u32]) -> bool {
+pub fn encode_xrgb8888_into(
+    framebuffer: &Framebuffer,
+    encoding: Encoding,
+    out: &mut [u32],
+) -> bool {
     let width = framebuffer.width() as usize;
     if out.len() != width * framebuffer.height() as usize {
         return false;
@@ -198,7 +202,10 @@ fn srgb_table() -> &'static SrgbTable {
             .map(|bucket| {
                 let start = f32::from_bits((bucket as u32) << SrgbTable::SHIFT);
                 let byte = srgb_byte_searched(start);
-                let next = thresholds.get(usize::from(byte)).copied().unwrap_or(f32::INFINITY);
+                let next = thresholds
+                    .get(usize::from(byte))
+                    .copied()
+                    .unwrap_or(f32::INFINITY);
                 (byte, next)
             })
             .unzip();
@@ -290,7 +297,11 @@ mod tests {
             if let Some(&after) = srgb_thresholds().get(byte + 1) {
                 assert!(after > last, "bucket {bucket} spans two thresholds");
             }
-            assert_eq!(srgb_byte(last), srgb_byte_searched(last), "end of bucket {bucket}");
+            assert_eq!(
+                srgb_byte(last),
+                srgb_byte_searched(last),
+                "end of bucket {bucket}"
+            );
         }
     }
 
@@ -326,10 +337,18 @@ mod tests {
         let mut framebuffer = Framebuffer::new(70, 3).unwrap();
         framebuffer.clear_color(Vec4::new(0.5, 2.0, 0.001, 0.25));
         let mut words = vec![0u32; 70 * 3];
-        assert!(encode_xrgb8888_into(&framebuffer, Encoding::Srgb, &mut words));
+        assert!(encode_xrgb8888_into(
+            &framebuffer,
+            Encoding::Srgb,
+            &mut words
+        ));
         assert!(words.iter().all(|&w| w == (188 << 16) | (255 << 8) | 3));
         let mut short = vec![7u32; 70 * 3 - 1];
-        assert!(!encode_xrgb8888_into(&framebuffer, Encoding::Srgb, &mut short));
+        assert!(!encode_xrgb8888_into(
+            &framebuffer,
+            Encoding::Srgb,
+            &mut short
+        ));
         assert!(short.iter().all(|&w| w == 7));
     }
 }
