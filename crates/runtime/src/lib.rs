@@ -36,6 +36,6 @@ pub use fly::FlyController;
 pub use hecs;
 pub use input::{Input, KeyCode, MouseButton};
 pub use orbit::OrbitController;
-pub use overlay::{OverlayText, draw_lines};
+pub use overlay::{GLYPH, OverlayText, draw_lines, wrap_items};
 pub use quality::{KeyAction, Quality};
 pub use session::{MAX_STEPS_PER_FRAME, STEP_RATE_HZ, Session};

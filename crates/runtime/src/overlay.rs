@@ -62,6 +62,29 @@ pub fn draw_lines(
     }
 }
 
+/// Joins `items` with two spaces into lines of at most `max_chars`
+/// characters, breaking only between items (an item longer than a line
+/// gets a line of its own).
+pub fn wrap_items<S: AsRef<str>>(items: &[S], max_chars: usize) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut line = String::new();
+    for item in items {
+        let item = item.as_ref();
+        let needed = line.chars().count() + 2 + item.chars().count();
+        if !line.is_empty() && needed > max_chars {
+            lines.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push_str("  ");
+        }
+        line.push_str(item);
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
 /// Halves the brightness of a rectangle (clipped to the image).
 fn darken(pixels: &mut [u32], width: u32, height: u32, (x, y): (u32, u32), (w, h): (u32, u32)) {
     let x_end = x.saturating_add(w).min(width);
@@ -134,6 +157,26 @@ mod tests {
         }
         // Outside the band the image is untouched.
         assert_eq!(pixels[(13 * w + 19) as usize], 0x00ff_ffff);
+    }
+
+    #[test]
+    fn items_wrap_between_items_only() {
+        let items = [
+            "shadow 1.0",
+            "vertex 2.0",
+            "raster+shade 30.1",
+            "a-very-long-item-indeed",
+        ];
+        assert_eq!(
+            wrap_items(&items, 24),
+            [
+                "shadow 1.0  vertex 2.0",
+                "raster+shade 30.1",
+                "a-very-long-item-indeed"
+            ]
+        );
+        assert_eq!(wrap_items(&items, 200).len(), 1);
+        assert!(wrap_items::<&str>(&[], 10).is_empty());
     }
 
     #[test]

@@ -108,8 +108,8 @@ impl Quality {
         }
     }
 
-    /// The settings as overlay text, one line per group, each with its keys.
-    pub fn describe(&self) -> [String; 2] {
+    /// The settings as overlay items, each with its key.
+    pub fn describe(&self) -> Vec<String> {
         let shading = match self.shading {
             None => "scene",
             Some(Shading::Flat) => "flat",
@@ -120,15 +120,14 @@ impl Quality {
             Interpolation::Perspective => "perspective",
             Interpolation::Affine => "affine",
         };
-        [
-            format!(
-                "F2 shading {shading}  F3 {interpolation}  F9 view {}",
-                self.view.name()
-            ),
-            format!(
-                "F7/F8 threads {}  F1 overlay  F12 screenshot  Esc quit",
-                self.threads
-            ),
+        vec![
+            format!("F2 shading {shading}"),
+            format!("F3 {interpolation}"),
+            format!("F9 view {}", self.view.name()),
+            format!("F7/F8 threads {}", self.threads),
+            "F1 overlay".to_owned(),
+            "F12 screenshot".to_owned(),
+            "Esc quit".to_owned(),
         ]
     }
 }

@@ -17,7 +17,7 @@ use crate::context::{Context, System, Time, run_systems};
 use crate::error::RuntimeError;
 use crate::fixed_step::FixedStep;
 use crate::input::{Input, KeyCode};
-use crate::overlay::{OverlayText, draw_lines};
+use crate::overlay::{GLYPH, OverlayText, draw_lines, wrap_items};
 use crate::quality::{KeyAction, Quality};
 
 /// Fixed steps per second of simulated time.
@@ -260,33 +260,43 @@ impl Session {
         let mut y = margin;
         if self.quality.overlay {
             let (fps, ms) = self.frame_rate();
-            let stages: Vec<String> = self
-                .stats
-                .timings_ms
-                .iter()
-                .map(|(name, ms)| format!("{name} {ms:.1}"))
+            let max_chars = (width.saturating_sub(2 * margin) / (GLYPH * self.ui_scale)) as usize;
+            let max_chars = max_chars.saturating_sub(1).max(1);
+            let raster = &self.stats.raster;
+            let mut lines = wrap_items(
+                &[
+                    self.title.clone(),
+                    format!("{fps:.1} fps"),
+                    format!("{ms:.1} ms/frame"),
+                    format!("{width}x{height}"),
+                    format!("{} threads", self.stats.threads),
+                ],
+                max_chars,
+            );
+            let stages: Vec<String> = std::iter::once("ms:".to_owned())
+                .chain(
+                    self.stats
+                        .timings_ms
+                        .iter()
+                        .map(|(name, ms)| format!("{name} {ms:.1}")),
+                )
                 .chain([
                     format!("encode {:.1}", self.encode_ms),
                     format!("present {:.1}", self.present_ms),
                 ])
                 .collect();
-            let raster = &self.stats.raster;
-            let [quality_a, quality_b] = self.quality.describe();
-            let lines = [
-                format!(
-                    "{}  {fps:.1} fps  {ms:.1} ms/frame  {width}x{height}  {} threads",
-                    self.title, self.stats.threads
-                ),
-                format!("ms: {}", stages.join("  ")),
-                format!(
-                    "{} of {} triangles drawn, {} fragments shaded",
-                    raster.visible,
-                    raster.submitted,
-                    self.stats.fragments_shaded()
-                ),
-                quality_a,
-                quality_b,
-            ];
+            lines.extend(wrap_items(&stages, max_chars));
+            lines.extend(wrap_items(
+                &[
+                    format!(
+                        "{} of {} triangles drawn,",
+                        raster.visible, raster.submitted
+                    ),
+                    format!("{} fragments shaded", self.stats.fragments_shaded()),
+                ],
+                max_chars,
+            ));
+            lines.extend(wrap_items(&self.quality.describe(), max_chars));
             let lines: Vec<&str> = lines.iter().map(String::as_str).collect();
             draw_lines(
                 &mut self.pixels,
@@ -297,7 +307,7 @@ impl Session {
                 &lines,
                 OVERLAY_COLOR,
             );
-            y += (lines.len() as u32 * 10 + 8) * self.ui_scale;
+            y += (lines.len() as u32 * (GLYPH + 2) + 8) * self.ui_scale;
         }
         let mut hud: Vec<&OverlayText> = Vec::new();
         let mut query = self.world.query::<&OverlayText>();

@@ -1,0 +1,250 @@
+//! The window, for real: programs run under Xvfb (a virtual X server) and
+//! present through softbuffer; their screenshots must be the scene (not
+//! black, equal to the headless render of the same frames), and a grab of
+//! the X window itself (`xwd`) must equal the screenshot, which proves that
+//! what softbuffer presented is that image.
+//!
+//! Needs `xvfb-run`, `xwd`, `xdotool` and ImageMagick's `convert`, and the
+//! X client libraries winit loads at run time — the README's setup line
+//! installs them, and `.ci/run` does too.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+/// One fixed step per frame: frame N always shows the same world.
+const FIXED_DT: &str = "0.015625";
+/// Small, so that a debug build renders 30 frames quickly.
+const SIZE: (u32, u32) = (320, 240);
+/// A program that takes longer than this is hung (a panic in the event
+/// loop, an X server that never answers).
+const TIMEOUT: Duration = Duration::from_secs(240);
+
+fn out_dir(test: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("window")
+        .join(test);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("the target tmp dir is writable");
+    dir
+}
+
+/// Fails with the install line when a tool the test needs is missing.
+fn require_tools() {
+    for tool in ["xvfb-run", "xwd", "xdotool", "convert"] {
+        let found = Command::new("sh")
+            .args(["-c", &format!("command -v {tool}")])
+            .stdout(Stdio::null())
+            .status()
+            .is_ok_and(|s| s.success());
+        assert!(
+            found,
+            "`{tool}` is missing; install the window-test tools with\n  \
+             apt-get install -y xvfb x11-apps xdotool imagemagick libxkbcommon-x11-0 libxcursor1 libxi6"
+        );
+    }
+}
+
+/// Runs `command` to completion, killing it after [`TIMEOUT`].
+fn run_bounded(mut command: Command, what: &str) -> Output {
+    // winit prefers Wayland whenever these are set, with no X11 fallback.
+    command
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .current_dir(env!("CARGO_MANIFEST_DIR"));
+    let mut child = command.spawn().unwrap_or_else(|e| panic!("{what}: {e}"));
+    let start = Instant::now();
+    loop {
+        match child.try_wait() {
+            Ok(Some(_)) => break,
+            Ok(None) if start.elapsed() > TIMEOUT => {
+                let _ = child.kill();
+                let output = child.wait_with_output().expect("a killed child is reaped");
+                panic!(
+                    "{what}: no exit after {TIMEOUT:?}\nstderr: {}",
+                    String::from_utf8_lossy(&output.stderr)
+                );
+            }
+            Ok(None) => std::thread::sleep(Duration::from_millis(50)),
+            Err(e) => panic!("{what}: {e}"),
+        }
+    }
+    let output = child.wait_with_output().expect("an exited child is reaped");
+    assert!(
+        output.status.success(),
+        "{what}: exit {:?}\nstdout: {}\nstderr: {}",
+        output.status.code(),
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    );
+    output
+}
+
+/// `program args…` inside a fresh virtual X server with a 24-bit screen
+/// (softbuffer needs 24-bit colour).
+fn under_xvfb(program: &Path, args: &[&str]) -> Command {
+    let mut command = Command::new("xvfb-run");
+    command
+        .args(["-a", "-s", "-screen 0 1280x1024x24"])
+        .arg(program)
+        .args(args);
+    command
+}
+
+fn frame_args(frames: u32, screenshot: &Path) -> Vec<String> {
+    vec![
+        "--frames".into(),
+        frames.to_string(),
+        "--fixed-dt".into(),
+        FIXED_DT.into(),
+        "--size".into(),
+        format!("{}x{}", SIZE.0, SIZE.1),
+        "--no-overlay".into(),
+        "--screenshot".into(),
+        screenshot.display().to_string(),
+    ]
+}
+
+fn rgb(path: &Path) -> image::RgbImage {
+    image::open(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .to_rgb8()
+}
+
+/// Largest per-channel difference, and the fraction of pixels that differ
+/// by more than 2 levels in some channel.
+fn difference(a: &image::RgbImage, b: &image::RgbImage) -> (u8, f64) {
+    assert_eq!(a.dimensions(), b.dimensions(), "image sizes differ");
+    let mut worst = 0u8;
+    let mut off = 0usize;
+    for (p, q) in a.pixels().zip(b.pixels()) {
+        let d = (0..3).map(|c| p[c].abs_diff(q[c])).max().unwrap_or(0);
+        worst = worst.max(d);
+        off += usize::from(d > 2);
+    }
+    (worst, off as f64 / (a.width() * a.height()) as f64)
+}
+
+/// The image shows a scene: not one flat colour, and not mostly black.
+fn assert_is_a_scene(image: &image::RgbImage, what: &str) {
+    let first = image.pixels().next().copied();
+    assert!(
+        image.pixels().any(|p| Some(*p) != first),
+        "{what}: one flat colour"
+    );
+    let lit = image
+        .pixels()
+        .filter(|p| p.0.iter().any(|&c| c > 40))
+        .count();
+    assert!(
+        lit * 4 > image.pixels().len(),
+        "{what}: only {lit} of {} pixels are lit",
+        image.pixels().len()
+    );
+}
+
+/// A windowed run and a headless run of the same program and frames give
+/// the same image, and it is a scene.
+fn window_matches_headless(program: &Path, extra: &[&str], test: &str) -> image::RgbImage {
+    let dir = out_dir(test);
+    let windowed = dir.join("window.png");
+    let headless = dir.join("headless.png");
+    let mut args: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
+    args.extend(frame_args(30, &windowed));
+    let args_ref: Vec<&str> = args.iter().map(String::as_str).collect();
+    run_bounded(
+        under_xvfb(program, &args_ref),
+        &format!("{test} in a window"),
+    );
+
+    let mut args: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
+    args.extend(frame_args(30, &headless));
+    args.push("--headless".into());
+    let mut command = Command::new(program);
+    command.args(&args);
+    run_bounded(command, &format!("{test} headless"));
+
+    let (window_image, headless_image) = (rgb(&windowed), rgb(&headless));
+    assert_eq!(window_image.dimensions(), SIZE, "{test}: window size");
+    assert_is_a_scene(&window_image, test);
+    let (worst, off) = difference(&window_image, &headless_image);
+    // The same frames through the same renderer: identical but for the
+    // examples' measured timings printed in their text.
+    assert!(
+        off < 0.01,
+        "{test}: {:.2} % of pixels differ from the headless run (worst {worst})",
+        off * 100.0
+    );
+    window_image
+}
+
+fn umbra() -> &'static Path {
+    Path::new(env!("CARGO_BIN_EXE_umbra"))
+}
+
+#[test]
+fn umbra_view_shows_the_showcase_as_umbra_render_does() {
+    require_tools();
+    let window = window_matches_headless(umbra(), &["view"], "view");
+    // And that frame is the scene `umbra render` draws headless.
+    let dir = out_dir("view-render");
+    let rendered = dir.join("render.png");
+    let size = (SIZE.0.to_string(), SIZE.1.to_string());
+    let mut command = Command::new(umbra());
+    command.args(["render", "--width", &size.0, "--height", &size.1, "-o"]);
+    command.arg(&rendered);
+    run_bounded(command, "umbra render");
+    let (worst, off) = difference(&window, &rgb(&rendered));
+    assert!(
+        off < 0.002 && worst < 64,
+        "view vs render: {:.3} % of pixels differ by more than 2 levels, worst {worst}",
+        off * 100.0
+    );
+}
+
+#[test]
+fn the_x_window_holds_exactly_the_presented_frame() {
+    require_tools();
+    let dir = out_dir("xwd");
+    let screenshot = dir.join("screenshot.png");
+    let grab = dir.join("xwd.png");
+    // Run until the window is closed; grab it once a lit frame is up; the
+    // scene is static, so every presented frame is the same image.
+    let script = r#"
+        "$UMBRA" view --fixed-dt 0.015625 --size 320x240 --no-overlay --screenshot "$SHOT" &
+        pid=$!
+        for i in $(seq 1 600); do
+            wid=$(xdotool search --name 'umbra view showcase' 2>/dev/null | head -n 1)
+            if [ -n "$wid" ]; then
+                xwd -id "$wid" -silent | convert xwd:- png:"$GRAB" 2>/dev/null
+                lit=$(convert "$GRAB" -format '%[fx:mean>0.05]' info: 2>/dev/null)
+                [ "$lit" = 1 ] && break
+            fi
+            kill -0 "$pid" 2>/dev/null || { echo "umbra exited early"; exit 3; }
+            sleep 0.2
+        done
+        [ -n "$wid" ] || { kill "$pid"; echo "no window"; exit 4; }
+        # A frame drawn after the grab: the grab is not of a half-presented one.
+        sleep 1
+        xwd -id "$wid" -silent | convert xwd:- png:"$GRAB"
+        xdotool windowclose "$wid"
+        wait "$pid"
+    "#;
+    let mut command = Command::new("xvfb-run");
+    command
+        .args(["-a", "-s", "-screen 0 1280x1024x24", "sh", "-c", script])
+        .env("UMBRA", umbra())
+        .env("SHOT", &screenshot)
+        .env("GRAB", &grab);
+    run_bounded(command, "view with an xwd grab");
+    let (grabbed, saved) = (rgb(&grab), rgb(&screenshot));
+    assert_is_a_scene(&grabbed, "xwd grab");
+    let (worst, off) = difference(&grabbed, &saved);
+    assert!(
+        worst == 0,
+        "the X window differs from the screenshot: worst {worst}, {:.2} % of pixels",
+        off * 100.0
+    );
+}
