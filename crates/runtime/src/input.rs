@@ -8,7 +8,9 @@ pub use winit::event::MouseButton;
 pub use winit::keyboard::KeyCode;
 
 /// What the user did, as of this frame. The runtime feeds window events in
-/// and calls [`Input::end_frame`] after the frame's systems have run.
+/// and calls [`Input::end_frame`] after each fixed step, so a press, a
+/// mouse motion or a wheel turn is seen by exactly one step (the first one
+/// after it happened), however many steps a displayed frame runs.
 #[derive(Debug, Clone, Default)]
 pub struct Input {
     keys_held: HashSet<KeyCode>,

@@ -328,3 +328,139 @@ impl Session {
         );
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use glam::{Quat, Vec3};
+    use umbra_scene::{
+        AmbientLight, DirectionalLight, Material, Mesh, Projection, Transform, shapes,
+    };
+
+    use super::*;
+
+    /// Counts the steps that saw a press of W.
+    struct Presses(u32);
+
+    fn count_presses(world: &mut World, ctx: &Context) {
+        for presses in world.query_mut::<&mut Presses>() {
+            presses.0 += u32::from(ctx.input.pressed(KeyCode::KeyW));
+        }
+    }
+
+    fn spin(world: &mut World, ctx: &Context) {
+        for transform in world.query_mut::<&mut Transform>() {
+            transform.rotation = Quat::from_rotation_y(ctx.time.dt) * transform.rotation;
+        }
+    }
+
+    fn scene(systems: Vec<System>) -> Session {
+        let mut world = World::new();
+        world.spawn((
+            Transform::default(),
+            Mesh::new(shapes::cube(1.0).unwrap()),
+            Material::matte(Vec3::new(0.8, 0.3, 0.2)),
+        ));
+        world.spawn((AmbientLight::new(Vec3::splat(0.1)).unwrap(),));
+        world.spawn((DirectionalLight::new(Vec3::new(-1.0, -2.0, -1.5), Vec3::ONE).unwrap(),));
+        world.spawn((Presses(0),));
+        let camera = Camera::new(
+            Vec3::new(1.5, 1.2, 2.5),
+            Vec3::ZERO,
+            Vec3::Y,
+            Projection::Perspective { fov_y_deg: 50.0 },
+            0.1,
+            20.0,
+        )
+        .unwrap();
+        let mut quality = Quality::new(1);
+        quality.overlay = false;
+        Session::new(
+            "test",
+            world,
+            camera,
+            RenderSettings::default(),
+            systems,
+            quality,
+        )
+    }
+
+    fn presses(session: &Session) -> u32 {
+        session
+            .world()
+            .query::<&Presses>()
+            .iter()
+            .map(|p| p.0)
+            .sum()
+    }
+
+    #[test]
+    fn a_press_is_seen_by_exactly_one_step() {
+        let mut session = scene(vec![count_presses]);
+        let step = session.clock.step();
+        session.input_mut().key_down(KeyCode::KeyW);
+        // A frame too short for a step: the press waits.
+        session.update(step / 2);
+        assert_eq!(presses(&session), 0);
+        // A frame of three steps: only the first sees it.
+        session.update(step * 3);
+        assert_eq!(presses(&session), 1);
+        // Still held, not pressed again.
+        session.update(step * 2);
+        assert_eq!(presses(&session), 1);
+        assert_eq!(session.step, 5);
+    }
+
+    #[test]
+    fn fixed_dt_runs_give_identical_frames_that_move() {
+        let dt = Duration::from_nanos(15_625_000);
+        let run = |frames: u32| {
+            let mut session = scene(vec![spin]);
+            for _ in 0..frames {
+                session.update(dt);
+                session.render(64, 48).unwrap();
+            }
+            session.pixels().0.to_vec()
+        };
+        let (first, a, b) = (run(1), run(20), run(20));
+        assert_eq!(a, b, "same frames, same image");
+        assert_ne!(first, a, "the cube turned");
+    }
+
+    #[test]
+    fn a_size_the_framebuffer_cannot_hold_is_an_error() {
+        let mut session = scene(Vec::new());
+        assert!(matches!(
+            session.render(0, 10),
+            Err(RuntimeError::Framebuffer { width: 0, .. })
+        ));
+        assert!(session.render(9000, 10).is_err());
+        assert!(matches!(
+            session.screenshot(Path::new("never.png")),
+            Err(RuntimeError::NoFrame(_))
+        ));
+        // And it still renders afterwards.
+        assert_eq!(session.render(16, 8).unwrap().len(), 16 * 8);
+    }
+
+    #[test]
+    fn text_from_systems_is_drawn_with_the_overlay_off() {
+        let mut plain = scene(Vec::new());
+        plain.render(96, 32).unwrap();
+        let mut with_text = scene(Vec::new());
+        with_text.world.spawn((OverlayText::new(0, "score 3"),));
+        with_text.render(96, 32).unwrap();
+        let changed = plain
+            .pixels()
+            .0
+            .iter()
+            .zip(with_text.pixels().0)
+            .filter(|(a, b)| a != b)
+            .count();
+        assert!(changed > 20, "{changed} pixels changed");
+        // The statistics overlay changes more again.
+        let mut overlay = scene(Vec::new());
+        overlay.quality.overlay = true;
+        overlay.render(96, 32).unwrap();
+        assert_ne!(overlay.pixels().0, plain.pixels().0);
+    }
+}
