@@ -248,3 +248,73 @@ fn the_x_window_holds_exactly_the_presented_frame() {
         off * 100.0
     );
 }
+
+#[test]
+fn the_window_answers_keys_and_drags() {
+    require_tools();
+    let dir = out_dir("input");
+    // Grab the window until it shows something other than `$1` (bounded),
+    // into `$2`.
+    let script = r#"
+        grab_until_changed() {
+            for i in $(seq 1 150); do
+                xwd -id "$wid" -silent | convert xwd:- png:"$2" 2>/dev/null
+                changed=$(compare -metric AE "$1" "$2" null: 2>&1 >/dev/null || true)
+                [ -n "$changed" ] && [ "$changed" != 0 ] && return 0
+                kill -0 "$pid" 2>/dev/null || { echo "umbra exited early"; exit 3; }
+                sleep 0.2
+            done
+            echo "the window did not change after $3"; exit 5
+        }
+        "$UMBRA" view --fixed-dt 0.015625 --size 320x240 --no-overlay --screenshot "$OUT/final.png" &
+        pid=$!
+        for i in $(seq 1 600); do
+            wid=$(xdotool search --name 'umbra view showcase' 2>/dev/null | head -n 1)
+            [ -n "$wid" ] && break
+            kill -0 "$pid" 2>/dev/null || { echo "umbra exited early"; exit 3; }
+            sleep 0.2
+        done
+        [ -n "$wid" ] || { kill "$pid"; echo "no window"; exit 4; }
+        convert -size 320x240 xc:black "$OUT/black.png"
+        grab_until_changed "$OUT/black.png" "$OUT/start.png" "the first frame"
+        sleep 1
+        xwd -id "$wid" -silent | convert xwd:- png:"$OUT/start.png"
+        xdotool windowfocus --sync "$wid"
+        xdotool mousemove --window "$wid" 160 120
+        xdotool key F2
+        grab_until_changed "$OUT/start.png" "$OUT/flat.png" "F2"
+        sleep 1
+        xwd -id "$wid" -silent | convert xwd:- png:"$OUT/flat.png"
+        xdotool mousedown 1 mousemove_relative --sync 60 0 mouseup 1
+        grab_until_changed "$OUT/flat.png" "$OUT/turned.png" "a drag"
+        xdotool key Escape
+        wait "$pid"
+    "#;
+    let mut command = Command::new("xvfb-run");
+    command
+        .args(["-a", "-s", "-screen 0 1280x1024x24", "sh", "-c", script])
+        .env("UMBRA", umbra())
+        .env("OUT", &dir);
+    run_bounded(command, "view answering input");
+    let start = rgb(&dir.join("start.png"));
+    let flat = rgb(&dir.join("flat.png"));
+    let final_frame = rgb(&dir.join("final.png"));
+    assert_is_a_scene(&flat, "after F2");
+    assert_is_a_scene(&final_frame, "after the drag");
+    // F2 switched every object to flat shading: the curved surfaces change
+    // but the framing does not (most pixels stay close).
+    let (_, off) = difference(&start, &flat);
+    assert!(
+        off > 0.01 && off < 0.6,
+        "F2 changed {:.1} % of pixels",
+        off * 100.0
+    );
+    // The drag turned the camera: the final frame (saved on Esc) differs
+    // from the flat one much more.
+    let (_, turned) = difference(&flat, &final_frame);
+    assert!(
+        turned > off,
+        "the drag changed {:.1} % of pixels",
+        turned * 100.0
+    );
+}

@@ -1,6 +1,6 @@
 //! The fly camera controller: WASD to move, mouse to look.
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use umbra_scene::Camera;
 
 use crate::input::{Input, KeyCode, MouseButton};
@@ -49,8 +49,8 @@ impl FlyController {
 
     /// Applies this frame's input over `dt_seconds`.
     pub fn update(&mut self, input: &Input, dt_seconds: f32) {
-        if input.button_held(MouseButton::Right) {
-            let delta = input.mouse_delta();
+        let delta = input.drag_delta(MouseButton::Right);
+        if delta != Vec2::ZERO {
             self.yaw_rad -= delta.x * self.radians_per_pixel;
             self.pitch_rad = (self.pitch_rad - delta.y * self.radians_per_pixel)
                 .clamp(-MAX_PITCH_RAD, MAX_PITCH_RAD);

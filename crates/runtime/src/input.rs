@@ -19,6 +19,8 @@ pub struct Input {
     buttons_held: HashSet<MouseButton>,
     buttons_pressed: HashSet<MouseButton>,
     mouse_delta: Vec2,
+    /// Motion while each button was held, this frame.
+    drags: Vec<(MouseButton, Vec2)>,
     wheel: f32,
     cursor: Option<Vec2>,
 }
@@ -52,8 +54,15 @@ impl Input {
 
     /// The mouse moved by `delta` (physical pixels, y down).
     pub fn mouse_moved(&mut self, delta: Vec2) {
-        if delta.is_finite() {
-            self.mouse_delta += delta;
+        if !delta.is_finite() {
+            return;
+        }
+        self.mouse_delta += delta;
+        for &button in &self.buttons_held {
+            match self.drags.iter_mut().find(|(b, _)| *b == button) {
+                Some((_, drag)) => *drag += delta,
+                None => self.drags.push((button, delta)),
+            }
         }
     }
 
@@ -84,6 +93,7 @@ impl Input {
         self.keys_released.clear();
         self.buttons_pressed.clear();
         self.mouse_delta = Vec2::ZERO;
+        self.drags.clear();
         self.wheel = 0.0;
     }
 
@@ -115,6 +125,16 @@ impl Input {
     /// Mouse motion this frame, physical pixels, y down.
     pub fn mouse_delta(&self) -> Vec2 {
         self.mouse_delta
+    }
+
+    /// Mouse motion this frame made while `button` was held — also when
+    /// the button went down and up again within the frame, so a quick drag
+    /// is not lost between two steps.
+    pub fn drag_delta(&self, button: MouseButton) -> Vec2 {
+        self.drags
+            .iter()
+            .find(|(b, _)| *b == button)
+            .map_or(Vec2::ZERO, |(_, d)| *d)
     }
 
     /// Wheel lines this frame.
@@ -178,6 +198,25 @@ mod tests {
         );
         input.end_frame();
         assert_eq!((input.mouse_delta(), input.wheel()), (Vec2::ZERO, 0.0));
+    }
+
+    #[test]
+    fn a_drag_within_one_frame_is_kept_for_its_button() {
+        let mut input = Input::default();
+        input.mouse_moved(Vec2::new(7.0, 0.0));
+        input.button_down(MouseButton::Left);
+        input.mouse_moved(Vec2::new(3.0, 1.0));
+        input.button_down(MouseButton::Right);
+        input.mouse_moved(Vec2::new(1.0, 1.0));
+        input.button_up(MouseButton::Left);
+        input.button_up(MouseButton::Right);
+        input.mouse_moved(Vec2::new(100.0, 0.0));
+        assert_eq!(input.drag_delta(MouseButton::Left), Vec2::new(4.0, 2.0));
+        assert_eq!(input.drag_delta(MouseButton::Right), Vec2::new(1.0, 1.0));
+        assert_eq!(input.drag_delta(MouseButton::Middle), Vec2::ZERO);
+        assert_eq!(input.mouse_delta(), Vec2::new(111.0, 2.0));
+        input.end_frame();
+        assert_eq!(input.drag_delta(MouseButton::Left), Vec2::ZERO);
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! The orbit camera controller: drag to turn around a target, wheel to zoom.
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use umbra_scene::Camera;
 
 use crate::input::{Input, MouseButton};
@@ -48,8 +48,8 @@ impl OrbitController {
 
     /// Applies this frame's input: a left-button drag turns, the wheel zooms.
     pub fn update(&mut self, input: &Input) {
-        if input.button_held(MouseButton::Left) {
-            let delta = input.mouse_delta();
+        let delta = input.drag_delta(MouseButton::Left);
+        if delta != Vec2::ZERO {
             self.yaw_rad -= delta.x * self.radians_per_pixel;
             self.pitch_rad = (self.pitch_rad + delta.y * self.radians_per_pixel)
                 .clamp(-MAX_PITCH_RAD, MAX_PITCH_RAD);
