@@ -250,7 +250,7 @@ fn the_x_window_holds_exactly_the_presented_frame() {
 }
 
 #[test]
-fn the_window_answers_keys_and_drags() {
+fn the_window_answers_keys_drags_and_resizes() {
     require_tools();
     let dir = out_dir("input");
     // Grab the window until it shows something other than `$1` (bounded),
@@ -287,6 +287,16 @@ fn the_window_answers_keys_and_drags() {
         xwd -id "$wid" -silent | convert xwd:- png:"$OUT/flat.png"
         xdotool mousedown 1 mousemove_relative --sync 60 0 mouseup 1
         grab_until_changed "$OUT/flat.png" "$OUT/turned.png" "a drag"
+        sleep 1
+        xwd -id "$wid" -silent | convert xwd:- png:"$OUT/turned.png"
+        # A resize: the next frames are rendered at the new size.
+        xdotool windowsize --sync "$wid" 200 150
+        for i in $(seq 1 150); do
+            xwd -id "$wid" -silent | convert xwd:- png:"$OUT/resized.png" 2>/dev/null
+            [ "$(convert "$OUT/resized.png" -format '%w %[fx:mean>0.05]' info:)" = "200 1" ] && break
+            sleep 0.2
+        done
+        sleep 1
         xdotool key Escape
         wait "$pid"
     "#;
@@ -298,9 +308,13 @@ fn the_window_answers_keys_and_drags() {
     run_bounded(command, "view answering input");
     let start = rgb(&dir.join("start.png"));
     let flat = rgb(&dir.join("flat.png"));
+    let turned = rgb(&dir.join("turned.png"));
     let final_frame = rgb(&dir.join("final.png"));
     assert_is_a_scene(&flat, "after F2");
-    assert_is_a_scene(&final_frame, "after the drag");
+    assert_is_a_scene(&turned, "after the drag");
+    // The last frame (saved on Esc) was rendered at the resized size.
+    assert_eq!(final_frame.dimensions(), (200, 150), "after the resize");
+    assert_is_a_scene(&final_frame, "after the resize");
     // F2 switched every object to flat shading: the curved surfaces change
     // but the framing does not (most pixels stay close).
     let (_, off) = difference(&start, &flat);
@@ -309,12 +323,11 @@ fn the_window_answers_keys_and_drags() {
         "F2 changed {:.1} % of pixels",
         off * 100.0
     );
-    // The drag turned the camera: the final frame (saved on Esc) differs
-    // from the flat one much more.
-    let (_, turned) = difference(&flat, &final_frame);
+    // The drag turned the camera: that differs from the flat frame more.
+    let (_, moved) = difference(&flat, &turned);
     assert!(
-        turned > off,
+        moved > off,
         "the drag changed {:.1} % of pixels",
-        turned * 100.0
+        moved * 100.0
     );
 }
