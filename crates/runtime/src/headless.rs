@@ -26,6 +26,9 @@ pub fn run(mut session: Session, args: &RunArgs) -> Result<(), RuntimeError> {
         session.update(dt);
         session.render(width, height)?;
     }
+    if let Some(summary) = session.summary() {
+        eprintln!("{summary}");
+    }
     if let Some(path) = &args.screenshot {
         session.screenshot(path)?;
     }

@@ -57,7 +57,13 @@ pub struct Session {
     ui_scale: u32,
     last_frame_start: Option<Instant>,
     frame_times: [f64; FPS_WINDOW],
+    /// Every frame's duration (start to next start), seconds, for the
+    /// summary on exit; at most [`FRAME_LOG_LEN`].
+    frame_log: Vec<f32>,
 }
+
+/// Frames whose durations are kept for the summary (about 4 hours at 60 Hz).
+const FRAME_LOG_LEN: usize = 1 << 20;
 
 impl std::fmt::Debug for Session {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -107,6 +113,7 @@ impl Session {
             ui_scale: 1,
             last_frame_start: None,
             frame_times: [0.0; FPS_WINDOW],
+            frame_log: Vec::new(),
         }
     }
 
@@ -188,8 +195,11 @@ impl Session {
     pub fn render(&mut self, width: u32, height: u32) -> Result<&[u32], RuntimeError> {
         let start = Instant::now();
         if let Some(last) = self.last_frame_start.replace(start) {
-            self.frame_times[self.frame as usize % FPS_WINDOW] =
-                start.duration_since(last).as_secs_f64();
+            let seconds = start.duration_since(last).as_secs_f64();
+            self.frame_times[self.frame as usize % FPS_WINDOW] = seconds;
+            if self.frame_log.len() < FRAME_LOG_LEN {
+                self.frame_log.push(seconds as f32);
+            }
         }
         if self.size != (width, height) || self.framebuffer.is_none() {
             let framebuffer =
@@ -241,6 +251,29 @@ impl Session {
             .collect();
         umbra_assets::write_png(path, self.size.0, self.size.1, &rgba)?;
         Ok(())
+    }
+
+    /// A line for the end of a run: frames shown and the median frame time
+    /// (wall clock from one frame's start to the next, so it includes
+    /// presenting), or `None` before two frames.
+    pub fn summary(&self) -> Option<String> {
+        let mut times = self.frame_log.clone();
+        if times.is_empty() {
+            return None;
+        }
+        times.sort_by(f32::total_cmp);
+        let median = f64::from(times[times.len() / 2]);
+        let worst = f64::from(times[times.len() - 1]);
+        Some(format!(
+            "{}: {} frames at {}x{}, median {:.1} ms/frame ({:.1} fps), slowest {:.1} ms",
+            self.title,
+            self.frame,
+            self.size.0,
+            self.size.1,
+            median * 1e3,
+            if median > 0.0 { 1.0 / median } else { 0.0 },
+            worst * 1e3
+        ))
     }
 
     /// Frames per second and milliseconds per frame over the last frames.

@@ -70,6 +70,9 @@ pub fn run(session: Session, args: &RunArgs) -> Result<(), RuntimeError> {
     if let Some(error) = driver.error {
         return Err(error);
     }
+    if let Some(summary) = driver.session.summary() {
+        eprintln!("{summary}");
+    }
     if let Some(path) = &args.screenshot {
         driver.session.screenshot(path)?;
     }
