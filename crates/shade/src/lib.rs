@@ -34,6 +34,7 @@
 #![warn(missing_docs)]
 
 mod encode;
+mod frame_inputs;
 mod illumination;
 mod light_set;
 mod options;
@@ -46,6 +47,7 @@ pub use encode::{
     encode_channel, encode_rgb8, encode_rgb8_into, encode_rgba8, encode_rgba8_into,
     encode_xrgb8888_into,
 };
+pub use frame_inputs::FrameInputs;
 pub use illumination::{
     Eye, MaterialTerms, SurfacePoint, ambient_term, count_contributing_lights, diffuse_term,
     finite_rgb, illuminate, illuminate_shadowed, shadow_visibility, specular_term,
