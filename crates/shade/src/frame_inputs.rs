@@ -108,6 +108,9 @@ mod tests {
         inputs
     }
 
+    /// A change to a world, boxed so that a list can hold several.
+    type Edit = Box<dyn Fn(&mut World)>;
+
     #[test]
     fn every_input_the_renderer_reads_is_a_change() {
         let mut world = World::new();
@@ -123,7 +126,7 @@ mod tests {
         assert_ne!(base, capture(&world, &camera(0.5)), "camera");
 
         // Each edit alone, then undone.
-        let edits: [(&str, Box<dyn Fn(&mut World)>, Box<dyn Fn(&mut World)>); 5] = [
+        let edits: [(&str, Edit, Edit); 5] = [
             (
                 "transform",
                 Box::new(move |w| w.get::<&mut Transform>(cube).unwrap().translation.x = 1.0),
