@@ -1,5 +1,8 @@
 //! The shadow pass: phase 1 (rendering a map) per light kind and map size,
-//! and phase 2 (lookups) per filter.
+//! and phase 2 (lookups) per filter, each lookup both the fast way
+//! (`fast`: taps stepped in texel space) and the reference way
+//! (`reference`: every tap through the map's matrix), so the two can be
+//! compared within one run.
 //!
 //! Run briefly: `cargo bench -p umbra-shadow --bench shadow`.
 
@@ -126,9 +129,9 @@ fn phase_two(c: &mut Criterion) {
     let points: Vec<Vec3> = (0..64 * 64)
         .map(|i| {
             Vec3::new(
-                -3.0 + 6.0 * (i % 64) as f32 / 63.0,
+                -2.0 + 4.0 * (i % 64) as f32 / 63.0,
                 0.0,
-                -3.0 + 6.0 * (i / 64) as f32 / 63.0,
+                -2.0 + 4.0 * (i / 64) as f32 / 63.0,
             )
         })
         .collect();
@@ -136,7 +139,6 @@ fn phase_two(c: &mut Criterion) {
         let filters = [
             ("hard", 0.0, false, 1),
             ("pcf3", 0.0, false, 3),
-            ("pcf5", 0.0, false, 5),
             ("pcf7", 0.0, false, 7),
             ("pcss", 0.15, true, 3),
         ];
@@ -151,11 +153,20 @@ fn phase_two(c: &mut Criterion) {
             }];
             let mut maps = ShadowMaps::default();
             maps.update(&world, &camera, 4.0 / 3.0, &lights, &mut rasterizer);
-            group.bench_function(BenchmarkId::new(kind, name), |b| {
+            let map = maps.map(0).expect("casters are in reach");
+            group.bench_function(BenchmarkId::new(kind, format!("{name}/fast")), |b| {
                 b.iter(|| {
                     points
                         .iter()
-                        .map(|&p| maps.visibility(0, p, Vec3::Y))
+                        .map(|&p| map.visibility(p, Vec3::Y))
+                        .sum::<f32>()
+                })
+            });
+            group.bench_function(BenchmarkId::new(kind, format!("{name}/reference")), |b| {
+                b.iter(|| {
+                    points
+                        .iter()
+                        .map(|&p| map.visibility_reference(p, Vec3::Y))
                         .sum::<f32>()
                 })
             });

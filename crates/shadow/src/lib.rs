@@ -37,6 +37,7 @@ mod map;
 mod maps;
 mod reach;
 mod render;
+mod taps;
 
 pub use bias::ShadowBias;
 pub use filter::ShadowFilter;

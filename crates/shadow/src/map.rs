@@ -6,6 +6,7 @@ use crate::bias::ShadowBias;
 use crate::cache::MapKey;
 use crate::filter::ShadowFilter;
 use crate::reach::{MapProjection, cube_face};
+use crate::taps::TexelPlane;
 
 /// Widest PCSS filter, in texels either side of the receiver.
 pub const MAX_PCSS_TEXELS: f32 = 24.0;
@@ -51,6 +52,17 @@ struct Receiver {
     bias: f32,
 }
 
+/// How the taps of one lookup find their texels.
+#[derive(Debug, Clone, Copy)]
+enum TapPath {
+    /// Each tap through the map's projection (and, for a cube map, its
+    /// face selection): the reference.
+    Exact,
+    /// Through the receiver's tangent plane in texel space (`taps.rs`),
+    /// falling back to `Exact` for taps that leave a cube face.
+    Plane(TexelPlane),
+}
+
 impl ShadowMap {
     /// Texels per side.
     pub fn size(&self) -> u32 {
@@ -90,19 +102,67 @@ impl ShadowMap {
     /// `normal_world`: 1 = lit, 0 = in shadow, in between in a filtered
     /// edge or penumbra. Always in [0, 1]; 1 outside the map.
     pub fn visibility(&self, pos_world: Vec3, normal_world: Vec3) -> f32 {
+        self.lookup(pos_world, normal_world, false)
+    }
+
+    /// [`Self::visibility`] with every tap projected through the map's
+    /// matrix and, for a cube map, its own face selection: the slow
+    /// reference the fast lookup is tested and benchmarked against. The
+    /// two agree up to rounding (a tap within rounding error of a texel
+    /// edge may land on the neighbouring texel).
+    pub fn visibility_reference(&self, pos_world: Vec3, normal_world: Vec3) -> f32 {
+        self.lookup(pos_world, normal_world, true)
+    }
+
+    #[inline(always)]
+    fn lookup(&self, pos_world: Vec3, normal_world: Vec3, reference: bool) -> f32 {
         let Some(receiver) = self.receiver(pos_world, normal_world) else {
             return 1.0;
         };
+        // One tap needs no plane: building it costs more than the tap.
+        let path = if reference || self.filter == ShadowFilter::Hard {
+            TapPath::Exact
+        } else {
+            TapPath::Plane(self.texel_plane(&receiver))
+        };
         let v = match self.filter {
-            ShadowFilter::Hard => self.pcf(&receiver, 0.0, 1),
-            ShadowFilter::Pcf { kernel } => self.pcf(&receiver, 0.5 * kernel as f32, kernel.max(1)),
-            ShadowFilter::Pcss { radius } => self.pcss(&receiver, radius),
+            ShadowFilter::Hard => self.pcf(&receiver, &path, 0.0, 1),
+            ShadowFilter::Pcf { kernel } => {
+                self.pcf(&receiver, &path, 0.5 * kernel as f32, kernel.max(1))
+            }
+            ShadowFilter::Pcss { radius } => self.pcss(&receiver, &path, radius),
         };
         if v.is_finite() {
             v.clamp(0.0, 1.0)
         } else {
             1.0
         }
+    }
+
+    /// The receiver's tangent plane in the texel space of the map (for a
+    /// cube map, of the face that sees the receiver).
+    fn texel_plane(&self, r: &Receiver) -> TexelPlane {
+        let (view_projection, face, cube) = match self.projection {
+            MapProjection::Ortho {
+                view_projection, ..
+            }
+            | MapProjection::Perspective {
+                view_projection, ..
+            } => (view_projection, 0, false),
+            MapProjection::Cube { faces, position } => {
+                let face = cube_face(r.pos - position);
+                (faces[face], face, true)
+            }
+        };
+        TexelPlane::new(
+            view_projection,
+            face,
+            cube,
+            self.size,
+            r.pos,
+            r.e1 * r.texel,
+            r.e2 * r.texel,
+        )
     }
 
     /// The direction light travels at `pos` and the stored-distance
@@ -227,23 +287,63 @@ impl ShadowMap {
         (expected - r.bias > stored).then_some(stored)
     }
 
-    /// The lit fraction of `taps`² taps spread evenly over ±`half` texels.
-    fn pcf(&self, r: &Receiver, half: f32, taps: u32) -> f32 {
-        if taps <= 1 {
-            return if self.blocker(r, 0.0, 0.0).is_some() {
-                0.0
-            } else {
-                1.0
-            };
+    /// Calls `occluded(stored)` for each occluded tap of `taps`² taps
+    /// spread evenly over ±`half` texels (one tap at the receiver for
+    /// `taps` ≤ 1).
+    #[inline(always)]
+    fn for_each_blocker(
+        &self,
+        r: &Receiver,
+        path: &TapPath,
+        half: f32,
+        taps: u32,
+        mut occluded: impl FnMut(f32),
+    ) {
+        let (half, taps) = if taps <= 1 { (0.0, 1) } else { (half, taps) };
+        // No tap can be occluded when even the tangent plane's farthest
+        // tap is nearer than the nearest caster.
+        let farthest = r.depth + half * (r.g1.abs() + r.g2.abs()) - r.bias;
+        if farthest + 1e-5 * farthest.abs() <= self.nearest {
+            return;
         }
         let step = 2.0 * half / taps as f32;
         let offset = |i: u32| -half + (i as f32 + 0.5) * step;
-        let mut occluded = 0u32;
-        for j in 0..taps {
-            for i in 0..taps {
-                occluded += u32::from(self.blocker(r, offset(i), offset(j)).is_some());
+        match path {
+            TapPath::Plane(plane) if plane.covers(half) => {
+                for j in 0..taps {
+                    let o2 = offset(j);
+                    let row = plane.row(o2);
+                    for i in 0..taps {
+                        let o1 = offset(i);
+                        let Some(stored) = plane
+                            .texel_index(row, o1)
+                            .and_then(|t| self.texels.get(t).copied())
+                        else {
+                            continue;
+                        };
+                        if (r.depth + o1 * r.g1 + o2 * r.g2) - r.bias > stored {
+                            occluded(stored);
+                        }
+                    }
+                }
+            }
+            _ => {
+                for j in 0..taps {
+                    for i in 0..taps {
+                        if let Some(stored) = self.blocker(r, offset(i), offset(j)) {
+                            occluded(stored);
+                        }
+                    }
+                }
             }
         }
+    }
+
+    /// The lit fraction of `taps`² taps spread evenly over ±`half` texels.
+    fn pcf(&self, r: &Receiver, path: &TapPath, half: f32, taps: u32) -> f32 {
+        let taps = taps.max(1);
+        let mut occluded = 0u32;
+        self.for_each_blocker(r, path, half, taps, |_| occluded += 1);
         1.0 - occluded as f32 / (taps * taps) as f32
     }
 
@@ -251,7 +351,7 @@ impl ShadowMap {
     /// a search region, the penumbra width `w = radius · (d_r − d_b) /
     /// d_b` (directional: `radius · (d_r − d_b)`) from similar triangles,
     /// then PCF over `w`.
-    fn pcss(&self, r: &Receiver, radius: f32) -> f32 {
+    fn pcss(&self, r: &Receiver, path: &TapPath, radius: f32) -> f32 {
         let directional = matches!(self.projection, MapProjection::Ortho { .. });
         let gap = (r.depth - self.nearest).max(0.0);
         let search_world = if directional {
@@ -260,17 +360,11 @@ impl ShadowMap {
             radius * gap / self.nearest.max(1e-6)
         };
         let search = (search_world / r.texel).clamp(1.0, MAX_SEARCH_TEXELS);
-        let step = 2.0 * search / SEARCH_TAPS as f32;
-        let offset = |i: u32| -search + (i as f32 + 0.5) * step;
         let (mut sum, mut count) = (0.0f32, 0u32);
-        for j in 0..SEARCH_TAPS {
-            for i in 0..SEARCH_TAPS {
-                if let Some(d) = self.blocker(r, offset(i), offset(j)) {
-                    sum += d;
-                    count += 1;
-                }
-            }
-        }
+        self.for_each_blocker(r, path, search, SEARCH_TAPS, |stored| {
+            sum += stored;
+            count += 1;
+        });
         if count == 0 {
             return 1.0;
         }
@@ -284,8 +378,8 @@ impl ShadowMap {
         let half = (0.5 * penumbra_world / r.texel).min(MAX_PCSS_TEXELS);
         let taps = ((2.0 * half).ceil() as u32).clamp(1, MAX_PCSS_TAPS);
         if half < 0.5 {
-            return self.pcf(r, 0.0, 1);
+            return self.pcf(r, path, 0.0, 1);
         }
-        self.pcf(r, half, taps)
+        self.pcf(r, path, half, taps)
     }
 }

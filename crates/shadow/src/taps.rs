@@ -1,0 +1,142 @@
+//! A receiver's filter taps in a map's texel space, without a matrix per
+//! tap (SPEC §8, phase 2).
+//!
+//! The taps of one lookup lie on the receiver's tangent plane, at
+//! `p + o1 · s1 + o2 · s2` (offsets `o1`, `o2` in texels along the steps
+//! `s1`, `s2`). A projection is linear in homogeneous coordinates, so the
+//! homogeneous texel coordinates `(X, Y, W)` of a tap are
+//! `h(o1, o2) = h0 + o1 · h1 + o2 · h2`, three vectors computed once per
+//! lookup; the texel is `(X / W, Y / W)`. For an orthographic map `W = 1`
+//! and this is the exact texel; for perspective and cube maps it is the
+//! same projection, rounded differently. A cube map's plane uses the face
+//! that sees the receiver; a lookup whose taps leave that face goes
+//! through the exact path instead.
+
+use glam::{Mat4, Vec3, Vec4};
+
+/// The homogeneous texel coordinates of a receiver's taps: `h0 + o1 · h1 +
+/// o2 · h2`, on one face of a map.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct TexelPlane {
+    h0: Vec3,
+    h1: Vec3,
+    h2: Vec3,
+    /// Index of the face's first texel.
+    face_start: usize,
+    size: u32,
+    /// Cube faces clamp a tap into the face (the exact path does too);
+    /// single-face maps see nothing outside.
+    cube: bool,
+}
+
+impl TexelPlane {
+    /// The taps `pos + o1 · step1 + o2 · step2` (world) seen through
+    /// `view_projection` on face `face` of a map of `size`² texels per
+    /// face.
+    pub fn new(
+        view_projection: Mat4,
+        face: usize,
+        cube: bool,
+        size: u32,
+        pos: Vec3,
+        step1: Vec3,
+        step2: Vec3,
+    ) -> Self {
+        let half_size = 0.5 * size as f32;
+        // The raster core's viewport (NDC y up, rows down), before the
+        // divide: X = (x + w) · size / 2, Y = (w − y) · size / 2.
+        let texel = |clip: Vec4| {
+            Vec3::new(
+                (clip.x + clip.w) * half_size,
+                (clip.w - clip.y) * half_size,
+                clip.w,
+            )
+        };
+        Self {
+            h0: texel(view_projection * pos.extend(1.0)),
+            h1: texel(view_projection * step1.extend(0.0)),
+            h2: texel(view_projection * step2.extend(0.0)),
+            face_start: face * size as usize * size as usize,
+            size,
+            cube,
+        }
+    }
+
+    /// Whether every tap within ±`extent` texels of the receiver can be
+    /// looked up on this plane: always for a single-face map (taps outside
+    /// it are checked one by one); for a cube map when the four corners of
+    /// the tap square, and so (the image of a square being convex) every
+    /// tap, lie in front of the light on this face.
+    pub fn covers(&self, extent: f32) -> bool {
+        if !self.cube {
+            return true;
+        }
+        let size = self.size as f32;
+        [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)]
+            .into_iter()
+            .all(|(a, b)| {
+                let h = self.h0 + (a * extent) * self.h1 + (b * extent) * self.h2;
+                let (x, y) = (h.x / h.z, h.y / h.z);
+                h.z > 0.0 && x >= 0.0 && x <= size && y >= 0.0 && y <= size
+            })
+    }
+
+    /// The part of a tap's coordinates shared by one row of taps (offset
+    /// `o2`).
+    #[inline(always)]
+    pub fn row(&self, o2: f32) -> Vec3 {
+        self.h0 + o2 * self.h2
+    }
+
+    /// The index of the texel of tap `o1` on `row`, or `None` when no
+    /// texel sees it (behind the light, or outside a single-face map).
+    #[inline(always)]
+    pub fn texel_index(&self, row: Vec3, o1: f32) -> Option<usize> {
+        let h = row + o1 * self.h1;
+        // Behind the light (or NaN): no texel sees it.
+        if !(h.z > 0.0) {
+            return None;
+        }
+        let size = self.size as f32;
+        let inverse_w = 1.0 / h.z;
+        let mut fx = h.x * inverse_w;
+        let mut fy = h.y * inverse_w;
+        if self.cube {
+            fx = fx.clamp(0.0, size - 1.0);
+            fy = fy.clamp(0.0, size - 1.0);
+        } else if !(fx >= 0.0 && fx < size && fy >= 0.0 && fy < size) {
+            return None;
+        }
+        Some(self.face_start + fy as usize * self.size as usize + fx as usize)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The plane's texel is the one the full projection gives, for taps
+    /// away from texel edges.
+    #[test]
+    fn plane_taps_match_projected_taps() {
+        let size = 256u32;
+        let view = Mat4::look_at_rh(Vec3::new(1.0, 4.0, 2.0), Vec3::ZERO, Vec3::Y);
+        let projections = [
+            Mat4::perspective_rh(1.2, 1.0, 20.0, 0.01),
+            Mat4::orthographic_rh(-3.0, 3.0, -3.0, 3.0, 20.0, 0.01),
+        ];
+        let pos = Vec3::new(0.3, 0.0, -0.2);
+        let (step1, step2) = (Vec3::new(0.011, 0.0, 0.002), Vec3::new(0.0, 0.003, 0.013));
+        for projection in projections {
+            let view_projection = projection * view;
+            let plane = TexelPlane::new(view_projection, 0, false, size, pos, step1, step2);
+            for (o1, o2) in [(0.0, 0.0), (-7.5, 3.25), (12.0, -9.0), (2.5, 2.5)] {
+                let clip = view_projection * (pos + o1 * step1 + o2 * step2).extend(1.0);
+                let fx = (clip.x / clip.w * 0.5 + 0.5) * size as f32;
+                let fy = (0.5 - clip.y / clip.w * 0.5) * size as f32;
+                let expected = fy as usize * size as usize + fx as usize;
+                assert_eq!(plane.texel_index(plane.row(o2), o1), Some(expected));
+            }
+        }
+    }
+}
