@@ -217,7 +217,10 @@ fn frame_stats_describe_the_frame() {
     assert_eq!(stats.raster.culled, 8);
     assert!(stats.fragments_shaded() > 0);
     let stages: Vec<&str> = stats.timings_ms.iter().map(|(name, _)| *name).collect();
-    assert_eq!(stages, ["gather", "clear", "vertex", "raster+shade"]);
+    assert_eq!(
+        stages,
+        ["gather", "clear", "shadow", "vertex", "raster+shade"]
+    );
     assert!(
         stats
             .timings_ms

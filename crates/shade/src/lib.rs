@@ -48,7 +48,7 @@ pub use illumination::{
     finite_rgb, illuminate, illuminate_shadowed, shadow_visibility, specular_term,
 };
 pub use light_set::{LightSet, MIN_LIGHT_DISTANCE, point_intensity, spot_factor};
-pub use options::{RenderOptions, View};
+pub use options::{RenderOptions, ShadowOverrides, ShadowQuality, View};
 pub use renderer::{Renderer, render};
 pub use shaders::{
     DepthShader, FlatShader, GOURAUD_ATTRS, GouraudShader, LightCountShader, NormalShader,

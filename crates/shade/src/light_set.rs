@@ -6,8 +6,12 @@
 
 use glam::Vec3;
 use hecs::{Entity, World};
-use umbra_scene::{AmbientLight, Attenuation, DirectionalLight, PointLight, SpotCone, SpotLight};
+use umbra_scene::{
+    AmbientLight, Attenuation, DirectionalLight, LightShadows, PointLight, SpotCone, SpotLight,
+};
 use umbra_shadow::{ShadowLight, ShadowLightEntry};
+
+use crate::options::ShadowOverrides;
 
 /// Distance below which a point light or spot counts as sitting exactly at
 /// the lit point, in world units.
@@ -34,6 +38,9 @@ pub struct LightSet {
     /// The lights whose shadows are enabled; a light's `shadow` is its
     /// index (slot) here.
     shadow_lights: Vec<ShadowLightEntry>,
+    /// Applied to the lights being gathered; the default otherwise (so
+    /// `push_*` take a light's settings as they are).
+    overrides: ShadowOverrides,
 }
 
 /// A directional light: L = −L_g everywhere.
@@ -75,7 +82,15 @@ impl LightSet {
     /// Replaces the contents with the lights of `world`, keeping the
     /// arrays' memory. Ambient intensities add up.
     pub fn gather(&mut self, world: &World) {
+        self.gather_with(world, &ShadowOverrides::default());
+    }
+
+    /// [`Self::gather`], each light's shadow settings passed through
+    /// `overrides` ([`ShadowOverrides::apply`]): the shadowed lights and
+    /// their settings are those the overrides leave.
+    pub fn gather_with(&mut self, world: &World, overrides: &ShadowOverrides) {
         self.clear();
+        self.overrides = *overrides;
         for light in world.query::<&AmbientLight>().iter() {
             self.push_ambient(light);
         }
@@ -88,6 +103,7 @@ impl LightSet {
         for (entity, light) in world.query::<(Entity, &SpotLight)>().iter() {
             self.add_spot(Some(entity), light);
         }
+        self.overrides = ShadowOverrides::default();
     }
 
     /// Removes every light.
@@ -122,7 +138,7 @@ impl LightSet {
 
     fn add_directional(&mut self, entity: Option<Entity>, light: &DirectionalLight) {
         if let Some(travel) = light.direction.try_normalize() {
-            let shadow = self.shadow_slot(entity, light.shadows.enabled, || {
+            let shadow = self.shadow_slot(entity, light.shadows, true, || {
                 ShadowLight::directional(light)
             });
             self.directionals.push(Directional {
@@ -136,7 +152,7 @@ impl LightSet {
     fn add_point(&mut self, entity: Option<Entity>, light: &PointLight) {
         if light.position.is_finite() {
             let shadow =
-                self.shadow_slot(entity, light.shadows.enabled, || ShadowLight::point(light));
+                self.shadow_slot(entity, light.shadows, false, || ShadowLight::point(light));
             self.points.push(Point {
                 pos_world: light.position,
                 intensity: intensity(light.intensity),
@@ -149,7 +165,7 @@ impl LightSet {
     fn add_spot(&mut self, entity: Option<Entity>, light: &SpotLight) {
         if let (true, Some(axis)) = (light.position.is_finite(), light.direction.try_normalize()) {
             let shadow =
-                self.shadow_slot(entity, light.shadows.enabled, || ShadowLight::spot(light));
+                self.shadow_slot(entity, light.shadows, false, || ShadowLight::spot(light));
             self.spots.push(Spot {
                 pos_world: light.position,
                 axis,
@@ -162,14 +178,24 @@ impl LightSet {
         }
     }
 
-    /// Registers a shadowed light and returns its slot.
+    /// Registers a light authored with shadow settings `authored` (as
+    /// the overrides leave them) and returns its slot, if its shadows are
+    /// enabled.
     fn shadow_slot(
         &mut self,
         entity: Option<Entity>,
-        enabled: bool,
+        authored: LightShadows,
+        directional: bool,
         light: impl FnOnce() -> Option<ShadowLight>,
     ) -> Option<u32> {
-        let light = light().filter(|_| enabled)?;
+        let settings = self.overrides.apply(authored, directional);
+        if !settings.enabled {
+            return None;
+        }
+        let light = ShadowLight {
+            settings,
+            ..light()?
+        };
         self.shadow_lights.push(ShadowLightEntry { entity, light });
         Some(self.shadow_lights.len() as u32 - 1)
     }

@@ -3,7 +3,7 @@
 
 use glam::Vec3;
 use umbra_raster::Interpolation;
-use umbra_scene::Shading;
+use umbra_scene::{LightShadows, Shading};
 
 /// What the renderer shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -90,6 +90,207 @@ impl Default for RenderOptions {
             view: View::Color,
             background: Vec3::new(0.02, 0.025, 0.035),
             threads: None,
+        }
+    }
+}
+
+/// Which shadows a frame draws, whatever the scene asks for: the live
+/// runtime's quality keys.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum ShadowQuality {
+    /// Each light's own [`LightShadows`].
+    #[default]
+    Scene,
+    /// No shadows at all: no shadow pass, no lookup; the image is that of
+    /// the scene with every light's `shadows.enabled = false`.
+    Off,
+    /// One tap per lookup (SPEC §8's two-pass test, no filtering), on
+    /// every light whose shadows are enabled.
+    Hard,
+    /// PCF with each light's `pcf_kernel`, or 3×3 where it is 1.
+    Pcf,
+    /// PCSS umbra and penumbra (SPEC §8) with each light's radius, or
+    /// [`ShadowOverrides::DEFAULT_RADIUS`] (directional:
+    /// [`ShadowOverrides::DEFAULT_DIRECTIONAL_RADIUS`]) where it is 0.
+    Soft,
+}
+
+impl ShadowQuality {
+    /// All qualities, the scene's own first.
+    pub const ALL: [ShadowQuality; 5] = [
+        ShadowQuality::Scene,
+        ShadowQuality::Off,
+        ShadowQuality::Hard,
+        ShadowQuality::Pcf,
+        ShadowQuality::Soft,
+    ];
+
+    /// The name used in the overlay and logs.
+    pub fn name(self) -> &'static str {
+        match self {
+            ShadowQuality::Scene => "scene",
+            ShadowQuality::Off => "off",
+            ShadowQuality::Hard => "hard",
+            ShadowQuality::Pcf => "pcf",
+            ShadowQuality::Soft => "soft",
+        }
+    }
+}
+
+/// Overrides of every light's shadow settings, applied when the lights
+/// are gathered (so the shadow pass, its map cache and the lookups all
+/// see the overridden settings). The default changes nothing.
+///
+/// The shadow map cache follows: a map whose size changes is re-rendered;
+/// a filter change needs no new map (texels do not depend on the filter)
+/// and takes effect on the next lookup; unchanged overrides keep the maps
+/// cached.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct ShadowOverrides {
+    /// Which shadows to draw.
+    pub quality: ShadowQuality,
+    /// Texels per side of every shadow map (each cube face), clamped into
+    /// [`LightShadows::MIN_MAP_SIZE`, `LightShadows::MAX_MAP_SIZE`];
+    /// `None` keeps each light's `map_size`.
+    pub map_size: Option<u32>,
+}
+
+impl ShadowOverrides {
+    /// Radius of a point or spot light that [`ShadowQuality::Soft`] makes
+    /// soft although its scene gives it none, in world units: a 10 cm
+    /// lamp in a scene measured in metres with objects about a metre in
+    /// size (the showcase's lamps are 0.1 and 0.15).
+    pub const DEFAULT_RADIUS: f32 = 0.1;
+
+    /// Radius at unit distance (the tangent of the angular radius) of a
+    /// directional light that [`ShadowQuality::Soft`] makes soft although
+    /// its scene gives it none: 0.02, a sun about 1.1° in radius, soft
+    /// enough to see (the real sun's 0.27° is 0.0047).
+    pub const DEFAULT_DIRECTIONAL_RADIUS: f32 = 0.02;
+
+    /// The shadow settings a light authored with `authored` gets:
+    /// disabled under [`ShadowQuality::Off`], else the forced filter and
+    /// map size; `directional` picks the default soft radius.
+    pub fn apply(&self, authored: LightShadows, directional: bool) -> LightShadows {
+        let mut settings = authored;
+        if let Some(size) = self.map_size {
+            settings.map_size = size.clamp(LightShadows::MIN_MAP_SIZE, LightShadows::MAX_MAP_SIZE);
+        }
+        match self.quality {
+            ShadowQuality::Scene => {}
+            ShadowQuality::Off => settings.enabled = false,
+            ShadowQuality::Hard => {
+                settings.soft = false;
+                settings.pcf_kernel = 1;
+            }
+            ShadowQuality::Pcf => {
+                settings.soft = false;
+                if settings.pcf_kernel <= 1 {
+                    settings.pcf_kernel = 3;
+                }
+            }
+            ShadowQuality::Soft => {
+                settings.soft = true;
+                if !(settings.radius > 0.0 && settings.radius.is_finite()) {
+                    settings.radius = if directional {
+                        Self::DEFAULT_DIRECTIONAL_RADIUS
+                    } else {
+                        Self::DEFAULT_RADIUS
+                    };
+                }
+            }
+        }
+        settings
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn overrides_force_filter_and_size() {
+        let authored = LightShadows::new(true, 0.0)
+            .unwrap()
+            .with_filter(true, 1)
+            .unwrap()
+            .with_map_size(2048)
+            .unwrap();
+        let soft = LightShadows::new(true, 0.3)
+            .unwrap()
+            .with_filter(false, 5)
+            .unwrap();
+        let with = |quality, map_size| ShadowOverrides { quality, map_size };
+        // (overrides, authored, directional, expected (enabled, soft, kernel, radius, size))
+        let cases = [
+            (
+                with(ShadowQuality::Scene, None),
+                authored,
+                false,
+                (true, true, 1, 0.0, 2048),
+            ),
+            (
+                with(ShadowQuality::Off, None),
+                authored,
+                false,
+                (false, true, 1, 0.0, 2048),
+            ),
+            (
+                with(ShadowQuality::Hard, None),
+                soft,
+                false,
+                (true, false, 1, 0.3, 1024),
+            ),
+            (
+                with(ShadowQuality::Pcf, None),
+                authored,
+                false,
+                (true, false, 3, 0.0, 2048),
+            ),
+            (
+                with(ShadowQuality::Pcf, None),
+                soft,
+                false,
+                (true, false, 5, 0.3, 1024),
+            ),
+            (
+                with(ShadowQuality::Soft, None),
+                authored,
+                false,
+                (true, true, 1, 0.1, 2048),
+            ),
+            (
+                with(ShadowQuality::Soft, None),
+                authored,
+                true,
+                (true, true, 1, 0.02, 2048),
+            ),
+            (
+                with(ShadowQuality::Soft, None),
+                soft,
+                true,
+                (true, true, 5, 0.3, 1024),
+            ),
+            (
+                with(ShadowQuality::Scene, Some(1)),
+                soft,
+                false,
+                (true, false, 5, 0.3, 16),
+            ),
+            (
+                with(ShadowQuality::Scene, Some(1 << 20)),
+                soft,
+                false,
+                (true, false, 5, 0.3, 4096),
+            ),
+        ];
+        for (overrides, authored, directional, expected) in cases {
+            let s = overrides.apply(authored, directional);
+            assert_eq!(
+                (s.enabled, s.soft, s.pcf_kernel, s.radius, s.map_size),
+                expected,
+                "{overrides:?}"
+            );
         }
     }
 }

@@ -17,7 +17,7 @@ use umbra_shadow::{ShadowMaps, ShadowPassReport};
 
 use crate::illumination::{Eye, MaterialTerms};
 use crate::light_set::LightSet;
-use crate::options::{RenderOptions, View};
+use crate::options::{RenderOptions, ShadowOverrides, ShadowQuality, View};
 use crate::shaders::{
     DepthShader, FlatShader, GouraudShader, LightCountShader, NormalShader, OverdrawShader,
     PHONG_ATTRS, PhongShader, ShadowMaskShader, flat_triangle_colors, gouraud_attrs,
@@ -36,7 +36,8 @@ use crate::world_mesh::WorldMesh;
 /// Entities with a [`Transform`], a [`Mesh`] and a [`Material`] are drawn
 /// (others are not), each with its [`Shading`] component, Phong without
 /// one, or [`RenderOptions::shading`] for all. Back-face culling is on;
-/// depth is reversed-Z.
+/// depth is reversed-Z. [`Renderer::set_shadow_overrides`] overrides the
+/// lights' shadow settings for the frames that follow.
 #[derive(Debug, Default)]
 pub struct Renderer {
     rasterizer: Rasterizer,
@@ -44,6 +45,7 @@ pub struct Renderer {
     threads: Option<usize>,
     lights: LightSet,
     shadows: ShadowMaps,
+    shadow_overrides: ShadowOverrides,
     buffers: DrawBuffers,
 }
 
@@ -121,7 +123,7 @@ impl Renderer {
         self.use_threads(options.threads);
 
         let gather_start = Instant::now();
-        self.lights.gather(world);
+        self.lights.gather_with(world, &self.shadow_overrides);
         let gather = gather_start.elapsed();
 
         let clear_start = Instant::now();
@@ -133,6 +135,7 @@ impl Renderer {
         framebuffer.clear_depth(0.0);
         let clear = clear_start.elapsed();
 
+        let shadow_start = Instant::now();
         let aspect = framebuffer.width() as f32 / framebuffer.height() as f32;
         let needs_shadows = matches!(options.view, View::Color | View::ShadowMask);
         let shadow_reports = if needs_shadows && self.lights.shadowed() > 0 {
@@ -147,6 +150,7 @@ impl Renderer {
             self.shadows.clear();
             Vec::new()
         };
+        let shadow = shadow_start.elapsed();
         let overdraw = options.view == View::Overdraw;
         let frame = FrameContext {
             view_projection: camera.view_projection(aspect),
@@ -207,6 +211,7 @@ impl Renderer {
             timings_ms: vec![
                 ("gather", milliseconds(gather)),
                 ("clear", milliseconds(clear)),
+                ("shadow", milliseconds(shadow)),
                 ("vertex", milliseconds(times.vertex)),
                 ("raster+shade", milliseconds(times.raster)),
             ],
@@ -224,6 +229,18 @@ impl Renderer {
         &self.shadows
     }
 
+    /// The overrides of the lights' shadow settings the next frames use.
+    pub fn shadow_overrides(&self) -> ShadowOverrides {
+        self.shadow_overrides
+    }
+
+    /// Overrides every light's shadow settings from the next frame on
+    /// (the live runtime's quality keys). Maps are kept: the next frame
+    /// re-renders those whose size changed and reuses the rest.
+    pub fn set_shadow_overrides(&mut self, overrides: ShadowOverrides) {
+        self.shadow_overrides = overrides;
+    }
+
     /// The shadow passes of a frame: first a summary named `"shadow"`,
     /// then one record per non-ambient light, `"shadow:light[i]"` in the
     /// order of [`LightSet::for_each_arriving`], whose reason is
@@ -233,7 +250,9 @@ impl Renderer {
         let shadowed = self.lights.shadowed();
         let count = |outcome| reports.iter().filter(|r| r.outcome == outcome).count();
         let rendered = count(umbra_shadow::PassOutcome::Rendered);
-        let summary = if shadowed == 0 {
+        let summary = if self.shadow_overrides.quality == ShadowQuality::Off {
+            "shadows off (quality override)".to_owned()
+        } else if shadowed == 0 {
             "no shadowed lights".to_owned()
         } else if reports.is_empty() {
             format!(

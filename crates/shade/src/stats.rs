@@ -19,7 +19,9 @@ pub struct FrameStats {
     /// `culled`, `empty` or `visible`, and the fragments covered and shaded.
     pub raster: DrawStats,
     /// Wall-clock milliseconds per stage, in order: `"gather"` (lights),
-    /// `"clear"`, `"vertex"` (world and clip transforms, vertex lighting)
+    /// `"clear"`, `"shadow"` (phase 1 of SPEC §8: fitting, rendering or
+    /// reusing the shadow maps; the lookups of phase 2 are part of
+    /// shading), `"vertex"` (world and clip transforms, vertex lighting)
     /// and `"raster+shade"`. For display only: timings are never compared.
     pub timings_ms: Vec<(&'static str, f64)>,
     /// The passes of the frame, in the order they are considered.

@@ -94,7 +94,7 @@ impl TexelPlane {
     pub fn texel_index(&self, row: Vec3, o1: f32) -> Option<usize> {
         let h = row + o1 * self.h1;
         // Behind the light (or NaN): no texel sees it.
-        if !(h.z > 0.0) {
+        if h.z.is_nan() || h.z <= 0.0 {
             return None;
         }
         let size = self.size as f32;

@@ -15,7 +15,10 @@ fn scene() -> World {
     let objects = [
         (Vec3::ZERO, shapes::plane(8.0, 8).unwrap()),
         (Vec3::new(-1.3, 0.6, 0.3), shapes::sphere(0.6, 32).unwrap()),
-        (Vec3::new(0.0, 0.8, -0.5), shapes::torus(0.5, 0.2, 32, 16).unwrap()),
+        (
+            Vec3::new(0.0, 0.8, -0.5),
+            shapes::torus(0.5, 0.2, 32, 16).unwrap(),
+        ),
         (Vec3::new(1.2, 0.5, 0.2), shapes::cube(1.0).unwrap()),
     ];
     for (at, mesh) in objects {
