@@ -12,6 +12,14 @@
 //!      hard (1 tap) │ PCF k×k │ PCSS (blocker search → penumbra → PCF)
 //! ```
 //!
+//! Lookups are fast without changing what they compute: the taps of one
+//! lookup are stepped on the receiver's tangent plane in the map's texel
+//! space (one projection per lookup, not per tap; `taps.rs`), and a
+//! min/max pyramid of each map (`pyramid.rs`) tells when none or all of a
+//! lookup's taps can be occluded, so they need not be taken.
+//! [`ShadowMap::visibility_reference`] is the tap-by-tap reference they
+//! are tested against.
+//!
 //! - [`ShadowLight`] is the part of a light that shadowing needs.
 //! - [`ShadowMaps`] keeps one map per shadowed light between frames and
 //!   re-renders a map only when its light, its fitted projection or a
@@ -35,6 +43,7 @@ mod filter;
 mod light;
 mod map;
 mod maps;
+mod pyramid;
 mod reach;
 mod render;
 mod taps;

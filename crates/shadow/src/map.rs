@@ -5,6 +5,7 @@ use glam::{Mat4, Vec3};
 use crate::bias::ShadowBias;
 use crate::cache::MapKey;
 use crate::filter::ShadowFilter;
+use crate::pyramid::DepthPyramid;
 use crate::reach::{MapProjection, cube_face};
 use crate::taps::TexelPlane;
 
@@ -33,6 +34,8 @@ pub struct ShadowMap {
     /// The smallest stored distance (the nearest caster), for the PCSS
     /// blocker search.
     pub(crate) nearest: f32,
+    /// Nearest and farthest distance per block, for early-outs.
+    pub(crate) pyramid: DepthPyramid,
     pub(crate) filter: ShadowFilter,
     pub(crate) bias: ShadowBias,
     pub(crate) key: MapKey,
@@ -50,6 +53,17 @@ struct Receiver {
     g1: f32,
     g2: f32,
     bias: f32,
+}
+
+/// What is known of a lookup's taps before taking them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Occlusion {
+    /// No tap can be occluded.
+    None,
+    /// Every tap is occluded.
+    All,
+    /// Unknown: the taps must be taken.
+    Some,
 }
 
 /// How the taps of one lookup find their texels.
@@ -300,12 +314,6 @@ impl ShadowMap {
         mut occluded: impl FnMut(f32),
     ) {
         let (half, taps) = if taps <= 1 { (0.0, 1) } else { (half, taps) };
-        // No tap can be occluded when even the tangent plane's farthest
-        // tap is nearer than the nearest caster.
-        let farthest = r.depth + half * (r.g1.abs() + r.g2.abs()) - r.bias;
-        if farthest + 1e-5 * farthest.abs() <= self.nearest {
-            return;
-        }
         let step = 2.0 * half / taps as f32;
         let offset = |i: u32| -half + (i as f32 + 0.5) * step;
         match path {
@@ -339,9 +347,45 @@ impl ShadowMap {
         }
     }
 
+    /// What can be told of the taps within ±`half` texels without taking
+    /// them. A tap is occluded when its expected distance minus the bias
+    /// exceeds the stored one; the expected distances lie within
+    /// `half · (|g1| + |g2|)` of the receiver's, and the stored ones
+    /// within the map's nearest distance or, on the plane path, the depth
+    /// pyramid's bounds over the texels the taps read.
+    fn occlusion(&self, r: &Receiver, path: &TapPath, half: f32) -> Occlusion {
+        let spread = half * (r.g1.abs() + r.g2.abs());
+        let farthest = r.depth + spread - r.bias;
+        let nearest = r.depth - spread - r.bias;
+        // Rounding of the per-tap expected distance.
+        let margin = 1e-5 * (r.depth.abs() + spread + r.bias.abs());
+        if farthest + margin <= self.nearest {
+            return Occlusion::None;
+        }
+        let TapPath::Plane(plane) = path else {
+            return Occlusion::Some;
+        };
+        let Some(([x0, y0, x1, y1], inside)) = plane.texel_rect(half) else {
+            return Occlusion::Some;
+        };
+        let (stored_min, stored_max) = self.pyramid.bounds(plane.face(), x0, y0, x1, y1);
+        if farthest + margin <= stored_min {
+            Occlusion::None
+        } else if inside && nearest - margin > stored_max {
+            Occlusion::All
+        } else {
+            Occlusion::Some
+        }
+    }
+
     /// The lit fraction of `taps`² taps spread evenly over ±`half` texels.
     fn pcf(&self, r: &Receiver, path: &TapPath, half: f32, taps: u32) -> f32 {
         let taps = taps.max(1);
+        match self.occlusion(r, path, if taps == 1 { 0.0 } else { half }) {
+            Occlusion::None => return 1.0,
+            Occlusion::All => return 0.0,
+            Occlusion::Some => {}
+        }
         let mut occluded = 0u32;
         self.for_each_blocker(r, path, half, taps, |_| occluded += 1);
         1.0 - occluded as f32 / (taps * taps) as f32
@@ -360,6 +404,9 @@ impl ShadowMap {
             radius * gap / self.nearest.max(1e-6)
         };
         let search = (search_world / r.texel).clamp(1.0, MAX_SEARCH_TEXELS);
+        if self.occlusion(r, path, search) == Occlusion::None {
+            return 1.0;
+        }
         let (mut sum, mut count) = (0.0f32, 0u32);
         self.for_each_blocker(r, path, search, SEARCH_TAPS, |stored| {
             sum += stored;

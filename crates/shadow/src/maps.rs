@@ -11,6 +11,7 @@ use crate::cache::MapKey;
 use crate::filter::ShadowFilter;
 use crate::light::{LightShape, ShadowLight};
 use crate::map::ShadowMap;
+use crate::pyramid::DepthPyramid;
 use crate::reach::{MapProjection, ShadowScene};
 use crate::render::DepthPass;
 
@@ -206,6 +207,7 @@ impl ShadowMaps {
             size,
             texels: Vec::new(),
             nearest: f32::INFINITY,
+            pyramid: DepthPyramid::default(),
             filter,
             bias: self.bias,
             key,
@@ -275,6 +277,8 @@ impl ShadowMaps {
             .copied()
             .filter(|d| d.is_finite())
             .fold(f32::INFINITY, f32::min);
+        map.pyramid
+            .build(&map.texels, size as usize, projection.faces());
         Ok(())
     }
 

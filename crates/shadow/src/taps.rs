@@ -81,6 +81,42 @@ impl TexelPlane {
             })
     }
 
+    /// The face the plane looks up.
+    pub fn face(&self) -> usize {
+        self.face_start / (self.size as usize * self.size as usize).max(1)
+    }
+
+    /// The texels `x0..=x1` × `y0..=y1` (inside the map) that hold every
+    /// texel a tap within ±`extent` texels reads, with a texel of margin
+    /// against rounding, and whether every such tap has a texel (none
+    /// falls outside a single-face map). `None` when unknown: a corner
+    /// behind the light, or taps leaving a cube face.
+    pub fn texel_rect(&self, extent: f32) -> Option<([usize; 4], bool)> {
+        if self.cube && !self.covers(extent) {
+            return None;
+        }
+        let (mut lo_x, mut lo_y) = (f32::INFINITY, f32::INFINITY);
+        let (mut hi_x, mut hi_y) = (f32::NEG_INFINITY, f32::NEG_INFINITY);
+        for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)] {
+            let h = self.h0 + (a * extent) * self.h1 + (b * extent) * self.h2;
+            if h.z.is_nan() || h.z <= 0.0 {
+                return None;
+            }
+            let (x, y) = (h.x / h.z, h.y / h.z);
+            if !(x.is_finite() && y.is_finite()) {
+                return None;
+            }
+            (lo_x, hi_x) = (lo_x.min(x), hi_x.max(x));
+            (lo_y, hi_y) = (lo_y.min(y), hi_y.max(y));
+        }
+        let last = self.size as f32 - 1.0;
+        let (x0, y0) = (lo_x.floor() - 1.0, lo_y.floor() - 1.0);
+        let (x1, y1) = (hi_x.floor() + 1.0, hi_y.floor() + 1.0);
+        let inside = self.cube || (x0 >= 0.0 && y0 >= 0.0 && x1 <= last && y1 <= last);
+        let clamp = |v: f32| v.clamp(0.0, last) as usize;
+        Some(([clamp(x0), clamp(y0), clamp(x1), clamp(y1)], inside))
+    }
+
     /// The part of a tap's coordinates shared by one row of taps (offset
     /// `o2`).
     #[inline(always)]

@@ -1,0 +1,131 @@
+//! The nearest and farthest stored distance over square blocks of a map,
+//! so that a lookup can tell that none (or all) of its taps are occluded
+//! without taking them (SPEC §8, phase 2).
+
+/// Per face, levels 1, 2, … of a min/max pyramid: level k holds, per
+/// block of 2^k × 2^k texels, the smallest and largest stored distance
+/// (a block at the map's edge covers what is left); the last level is
+/// one block per face.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct DepthPyramid {
+    /// (start in `min`/`max` of face 0, side in blocks) per level k ≥ 1
+    /// (index k − 1); face f starts `f · side²` later.
+    levels: Vec<(usize, usize)>,
+    faces: usize,
+    min: Vec<f32>,
+    max: Vec<f32>,
+}
+
+impl DepthPyramid {
+    /// Rebuilds the pyramid of `faces` faces of `size`² `texels`; leaves
+    /// it empty (no early-outs) when its memory cannot be had.
+    pub fn build(&mut self, texels: &[f32], size: usize, faces: usize) {
+        self.levels.clear();
+        self.min.clear();
+        self.max.clear();
+        self.faces = faces;
+        let mut len = 0;
+        let mut side = size;
+        while side > 1 {
+            side = side.div_ceil(2);
+            self.levels.push((len, side));
+            len += faces * side * side;
+        }
+        if self.min.try_reserve_exact(len).is_err() || self.max.try_reserve_exact(len).is_err() {
+            self.levels.clear();
+            return;
+        }
+        self.min.resize(len, f32::INFINITY);
+        self.max.resize(len, f32::NEG_INFINITY);
+        let mut source_side = size;
+        for level in 0..self.levels.len() {
+            let (start, side) = self.levels[level];
+            for face in 0..faces {
+                for y in 0..source_side {
+                    for x in 0..source_side {
+                        let (lo, hi) = if level == 0 {
+                            let d = texels[(face * size + y) * size + x];
+                            (d, d)
+                        } else {
+                            let (source_start, _) = self.levels[level - 1];
+                            let i = source_start + (face * source_side + y) * source_side + x;
+                            (self.min[i], self.max[i])
+                        };
+                        let o = start + (face * side + y / 2) * side + x / 2;
+                        self.min[o] = self.min[o].min(lo);
+                        self.max[o] = self.max[o].max(hi);
+                    }
+                }
+            }
+            source_side = side;
+        }
+    }
+
+    /// The smallest and largest stored distance over the texels
+    /// `x0..=x1` × `y0..=y1` of `face` (and possibly a few more around
+    /// them); (−∞, +∞) when the pyramid is empty.
+    #[inline]
+    pub fn bounds(&self, face: usize, x0: usize, y0: usize, x1: usize, y1: usize) -> (f32, f32) {
+        if self.levels.is_empty() || face >= self.faces {
+            return (f32::NEG_INFINITY, f32::INFINITY);
+        }
+        // The first level where the rectangle spans at most 2×2 blocks.
+        let mut level = 0;
+        while level + 1 < self.levels.len()
+            && ((x1 >> (level + 1)) - (x0 >> (level + 1)) > 1
+                || (y1 >> (level + 1)) - (y0 >> (level + 1)) > 1)
+        {
+            level += 1;
+        }
+        let (start, side) = self.levels[level];
+        let shift = level + 1;
+        let (bx0, by0) = ((x0 >> shift).min(side - 1), (y0 >> shift).min(side - 1));
+        let (bx1, by1) = ((x1 >> shift).min(side - 1), (y1 >> shift).min(side - 1));
+        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+        for by in by0..=by1 {
+            for bx in bx0..=bx1 {
+                let i = start + (face * side + by) * side + bx;
+                lo = lo.min(self.min[i]);
+                hi = hi.max(self.max[i]);
+            }
+        }
+        (lo, hi)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Bounds over every rectangle of a small odd-sized two-face map
+    /// contain the exact min and max of the rectangle.
+    #[test]
+    fn bounds_contain_every_rectangle() {
+        let size = 13;
+        let texels: Vec<f32> = (0..2 * size * size)
+            .map(|i| {
+                if i % 7 == 3 {
+                    f32::INFINITY
+                } else {
+                    ((i * 37) % 101) as f32
+                }
+            })
+            .collect();
+        let mut pyramid = DepthPyramid::default();
+        pyramid.build(&texels, size, 2);
+        for face in 0..2 {
+            for (x0, y0, x1, y1) in [(0, 0, 12, 12), (3, 4, 5, 4), (11, 0, 12, 9), (6, 6, 6, 6)] {
+                let (lo, hi) = pyramid.bounds(face, x0, y0, x1, y1);
+                for y in y0..=y1 {
+                    for x in x0..=x1 {
+                        let d = texels[(face * size + y) * size + x];
+                        assert!(
+                            lo <= d && d <= hi,
+                            "{face} ({x}, {y}): {d} not in [{lo}, {hi}]"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
