@@ -40,20 +40,36 @@ impl DepthPyramid {
         let mut source_side = size;
         for level in 0..self.levels.len() {
             let (start, side) = self.levels[level];
+            let (lower, upper) = (self.min.split_at_mut(start), self.max.split_at_mut(start));
+            let (source_min, source_max): (&[f32], &[f32]) = match level {
+                0 => (texels, texels),
+                _ => {
+                    let (source_start, _) = self.levels[level - 1];
+                    (&lower.0[source_start..], &upper.0[source_start..])
+                }
+            };
+            let (dst_min, dst_max) = (
+                &mut lower.1[..faces * side * side],
+                &mut upper.1[..faces * side * side],
+            );
+            // Each block reads its (up to) 2×2 sources directly.
             for face in 0..faces {
-                for y in 0..source_side {
-                    for x in 0..source_side {
-                        let (lo, hi) = if level == 0 {
-                            let d = texels[(face * size + y) * size + x];
-                            (d, d)
-                        } else {
-                            let (source_start, _) = self.levels[level - 1];
-                            let i = source_start + (face * source_side + y) * source_side + x;
-                            (self.min[i], self.max[i])
-                        };
-                        let o = start + (face * side + y / 2) * side + x / 2;
-                        self.min[o] = self.min[o].min(lo);
-                        self.max[o] = self.max[o].max(hi);
+                let face_source = face * source_side * source_side;
+                for by in 0..side {
+                    let rows = [2 * by, (2 * by + 1).min(source_side - 1)];
+                    for bx in 0..side {
+                        let cols = [2 * bx, (2 * bx + 1).min(source_side - 1)];
+                        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+                        for y in rows {
+                            for x in cols {
+                                let i = face_source + y * source_side + x;
+                                lo = lo.min(source_min[i]);
+                                hi = hi.max(source_max[i]);
+                            }
+                        }
+                        let o = (face * side + by) * side + bx;
+                        dst_min[o] = lo;
+                        dst_max[o] = hi;
                     }
                 }
             }
