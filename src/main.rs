@@ -9,7 +9,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use umbra::assets::{self, LoadOptions, LoadedScene};
 use umbra::raster::{Framebuffer, Interpolation};
 use umbra::scene::{Encoding, Shading};
-use umbra::shade::{FrameStats, RenderOptions, Renderer, View};
+use umbra::shade::{FrameStats, RenderOptions, Renderer, ShadowOverrides, ShadowQuality, View};
 
 /// The embedded showcase scene, rendered when no scene is given.
 const SHOWCASE: &str = include_str!("../assets/scenes/showcase.toml");
@@ -76,6 +76,12 @@ struct RenderArgs {
     /// Worker threads (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
+    /// Shadows for every light (overrides the scene's; `scene` keeps them).
+    #[arg(long, value_enum, default_value_t = ShadowsArg::Scene)]
+    shadows: ShadowsArg,
+    /// Texels per side of every shadow map (overrides the scene's; 16 to 4096).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(16..=4096))]
+    shadow_map_size: Option<u32>,
     /// Write frame statistics as JSON to this file.
     #[arg(long)]
     stats: Option<PathBuf>,
@@ -114,6 +120,15 @@ enum ViewArg {
     Overdraw,
     ShadowMask,
     LightCount,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ShadowsArg {
+    Scene,
+    Off,
+    Hard,
+    Pcf,
+    Soft,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -203,6 +218,16 @@ fn render(args: &RenderArgs) -> Result<(), String> {
         view,
         background: scene.settings.background,
         threads: args.threads,
+        shadows: ShadowOverrides {
+            quality: match args.shadows {
+                ShadowsArg::Scene => ShadowQuality::Scene,
+                ShadowsArg::Off => ShadowQuality::Off,
+                ShadowsArg::Hard => ShadowQuality::Hard,
+                ShadowsArg::Pcf => ShadowQuality::Pcf,
+                ShadowsArg::Soft => ShadowQuality::Soft,
+            },
+            map_size: args.shadow_map_size,
+        },
     };
     if args.threads == Some(0) {
         return Err("--threads: must be at least 1".into());

@@ -113,7 +113,7 @@ fn scene_files_and_bare_models_render() {
 #[test]
 fn every_view_and_option_renders() {
     let dir = out_dir("views");
-    let runs: [&[&str]; 10] = [
+    let runs: [&[&str]; 13] = [
         &["--view", "depth"],
         &["--view", "normals"],
         &["--view", "overdraw"],
@@ -124,6 +124,9 @@ fn every_view_and_option_renders() {
         &["--encoding", "linear"],
         &["--threads", "1"],
         &["--threads", "2", "--shading", "phong"],
+        &["--shadows", "off"],
+        &["--shadows", "hard", "--shadow-map-size", "256"],
+        &["--shadows", "soft"],
     ];
     for (i, extra) in runs.iter().enumerate() {
         let png = dir.join(format!("{i}.png"));
@@ -139,6 +142,40 @@ fn every_view_and_option_renders() {
         args.extend_from_slice(extra);
         assert_success(&umbra(&args), &format!("{extra:?}"));
         assert_eq!(png_summary(&png).0, 64);
+    }
+}
+
+#[test]
+fn shadow_overrides_reach_the_frame() {
+    let dir = out_dir("shadow-overrides");
+    let passes = |extra: &[&str]| {
+        let stats = dir.join("stats.json");
+        let png = dir.join("frame.png");
+        let mut args = vec!["render", "-o", png.to_str().unwrap()];
+        args.extend(["--width", "64", "--height", "48", "--stats"]);
+        args.push(stats.to_str().unwrap());
+        args.extend(extra);
+        assert_success(&umbra(&args), &format!("{extra:?}"));
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+        json["passes"].as_array().unwrap().clone()
+    };
+    let ran = |passes: &[serde_json::Value]| {
+        passes
+            .iter()
+            .filter(|p| p["name"].as_str().unwrap().starts_with("shadow:"))
+            .filter(|p| p["ran"].as_bool().unwrap())
+            .count()
+    };
+    // The showcase has three shadowed lights.
+    assert_eq!(ran(&passes(&[])), 3);
+    let off = passes(&["--shadows", "off"]);
+    assert_eq!(ran(&off), 0, "{off:?}");
+    assert!(off[0]["reason"].as_str().unwrap().contains("shadows off"));
+    for bad in [&["--shadow-map-size", "8"][..], &["--shadows", "blurry"]] {
+        let mut args = vec!["render", "-o", "/dev/null"];
+        args.extend(bad);
+        assert_eq!(umbra(&args).status.code(), Some(1), "{bad:?}");
     }
 }
 

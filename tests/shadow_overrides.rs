@@ -79,14 +79,17 @@ fn authored(_: &str) -> LightShadows {
 }
 
 /// The frame's linear colours, as bits (compared exactly), and its stats.
-fn render(renderer: &mut Renderer, world: &World) -> (Vec<[u32; 4]>, FrameStats) {
+fn render(
+    renderer: &mut Renderer,
+    world: &World,
+    shadows: ShadowOverrides,
+) -> (Vec<[u32; 4]>, FrameStats) {
     let mut framebuffer = Framebuffer::new(96, 64).unwrap();
-    let stats = renderer.render(
-        world,
-        &camera(),
-        &mut framebuffer,
-        &RenderOptions::default(),
-    );
+    let options = RenderOptions {
+        shadows,
+        ..RenderOptions::default()
+    };
+    let stats = renderer.render(world, &camera(), &mut framebuffer, &options);
     let mut row = vec![Vec4::ZERO; framebuffer.width() as usize];
     let mut bits = Vec::new();
     for y in 0..framebuffer.height() {
@@ -97,9 +100,7 @@ fn render(renderer: &mut Renderer, world: &World) -> (Vec<[u32; 4]>, FrameStats)
 }
 
 fn render_with(world: &World, overrides: ShadowOverrides) -> (Vec<[u32; 4]>, FrameStats) {
-    let mut renderer = Renderer::default();
-    renderer.set_shadow_overrides(overrides);
-    render(&mut renderer, world)
+    render(&mut Renderer::default(), world, overrides)
 }
 
 fn quality(quality: ShadowQuality) -> ShadowOverrides {
@@ -181,8 +182,7 @@ fn the_map_cache_follows_the_overrides() {
     let world = scene(authored);
     let mut renderer = Renderer::default();
     let frame = |renderer: &mut Renderer, overrides| {
-        renderer.set_shadow_overrides(overrides);
-        let (_, stats) = render(renderer, &world);
+        let (_, stats) = render(renderer, &world, overrides);
         reasons(&stats).join(", ")
     };
     let all = |reason: &str| [reason; 3].join(", ");

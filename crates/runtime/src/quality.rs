@@ -6,6 +6,8 @@
 //! | F1 | overlay on / off |
 //! | F2 | shading: scene's own → flat → Gouraud → Phong |
 //! | F3 | interpolation: perspective-correct ↔ affine |
+//! | F4 | shadows: scene's own → off → hard → PCF → soft (PCSS) |
+//! | F5 / F6 | shadow map size: halve / double (from the scene's, 1024 if unknown) |
 //! | F7 / F8 | render threads − / + |
 //! | F9 | view: color → depth → normals → overdraw → light count → shadow mask |
 //! | F12 | screenshot |
@@ -13,8 +15,9 @@
 
 use glam::Vec3;
 use umbra_raster::Interpolation;
+use umbra_scene::LightShadows;
 use umbra_scene::{Encoding, Shading};
-use umbra_shade::{RenderOptions, View};
+use umbra_shade::{RenderOptions, ShadowOverrides, ShadowQuality, View};
 
 use crate::input::KeyCode;
 
@@ -27,6 +30,8 @@ pub struct Quality {
     pub interpolation: Interpolation,
     /// What is shown.
     pub view: View,
+    /// Shadow overrides: which shadows, and the map size.
+    pub shadows: ShadowOverrides,
     /// Render threads, at least 1.
     pub threads: usize,
     /// Whether the statistics overlay is drawn.
@@ -52,6 +57,7 @@ impl Quality {
             shading: None,
             interpolation: Interpolation::Perspective,
             view: View::Color,
+            shadows: ShadowOverrides::default(),
             threads: max_threads.max(1),
             overlay: true,
         }
@@ -75,6 +81,23 @@ impl Quality {
                     Interpolation::Affine => Interpolation::Perspective,
                 }
             }
+            KeyCode::F4 => {
+                self.shadows.quality = match self.shadows.quality {
+                    ShadowQuality::Scene => ShadowQuality::Off,
+                    ShadowQuality::Off => ShadowQuality::Hard,
+                    ShadowQuality::Hard => ShadowQuality::Pcf,
+                    ShadowQuality::Pcf => ShadowQuality::Soft,
+                    ShadowQuality::Soft => ShadowQuality::Scene,
+                }
+            }
+            KeyCode::F5 => {
+                let smaller = (self.map_size() / 2).max(LightShadows::MIN_MAP_SIZE);
+                self.shadows.map_size = Some(smaller);
+            }
+            KeyCode::F6 => {
+                let larger = (self.map_size() * 2).min(LightShadows::MAX_MAP_SIZE);
+                self.shadows.map_size = Some(larger);
+            }
             KeyCode::F7 => self.threads = self.threads.saturating_sub(1).max(1),
             KeyCode::F8 => self.threads = (self.threads + 1).min(max_threads.max(1)),
             KeyCode::F9 => {
@@ -88,6 +111,14 @@ impl Quality {
         KeyAction::None
     }
 
+    /// The shadow map size F5/F6 start from: the override, else the
+    /// default map size (scenes that set their own keep it until F5/F6).
+    pub fn map_size(&self) -> u32 {
+        self.shadows
+            .map_size
+            .unwrap_or(LightShadows::DEFAULT_MAP_SIZE)
+    }
+
     /// The renderer's options for these settings on `background`.
     pub fn render_options(&self, background: Vec3) -> RenderOptions {
         RenderOptions {
@@ -96,6 +127,7 @@ impl Quality {
             view: self.view,
             background,
             threads: Some(self.threads),
+            shadows: self.shadows,
         }
     }
 
@@ -120,9 +152,22 @@ impl Quality {
             Interpolation::Perspective => "perspective",
             Interpolation::Affine => "affine",
         };
+        let shadows = match self.shadows.quality {
+            ShadowQuality::Scene => "scene",
+            ShadowQuality::Off => "off",
+            ShadowQuality::Hard => "hard",
+            ShadowQuality::Pcf => "pcf",
+            ShadowQuality::Soft => "soft",
+        };
+        let map = match self.shadows.map_size {
+            Some(size) => size.to_string(),
+            None => "scene".to_owned(),
+        };
         vec![
             format!("F2 shading {shading}"),
             format!("F3 {interpolation}"),
+            format!("F4 shadows {shadows}"),
+            format!("F5/F6 map {map}"),
             format!("F9 view {}", self.view.name()),
             format!("F7/F8 threads {}", self.threads),
             "F1 overlay".to_owned(),
@@ -159,6 +204,30 @@ mod tests {
         );
         q.press(KeyCode::F3, 2);
         assert_eq!(q.interpolation, Interpolation::Perspective);
+    }
+
+    #[test]
+    fn shadows_cycle_and_map_sizes_halve_and_double_within_limits() {
+        let mut q = Quality::new(1);
+        let mut seen = vec![q.shadows.quality];
+        for _ in 0..5 {
+            q.press(KeyCode::F4, 1);
+            seen.push(q.shadows.quality);
+        }
+        use ShadowQuality::*;
+        assert_eq!(seen, [Scene, Off, Hard, Pcf, Soft, Scene]);
+        assert_eq!(q.shadows.map_size, None);
+        q.press(KeyCode::F6, 1);
+        assert_eq!(q.shadows.map_size, Some(2 * LightShadows::DEFAULT_MAP_SIZE));
+        for _ in 0..20 {
+            q.press(KeyCode::F5, 1);
+        }
+        assert_eq!(q.shadows.map_size, Some(LightShadows::MIN_MAP_SIZE));
+        for _ in 0..20 {
+            q.press(KeyCode::F6, 1);
+        }
+        assert_eq!(q.shadows.map_size, Some(LightShadows::MAX_MAP_SIZE));
+        assert_eq!(q.render_options(Vec3::ZERO).shadows, q.shadows);
     }
 
     #[test]

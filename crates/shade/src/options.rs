@@ -77,12 +77,15 @@ pub struct RenderOptions {
     /// Threads to rasterize on: `None` uses rayon's global pool,
     /// `Some(0)` one thread per core. The image is the same for any count.
     pub threads: Option<usize>,
+    /// Overrides of every light's shadow settings (off, a forced filter, a
+    /// map size); the default keeps the scene's.
+    pub shadows: ShadowOverrides,
 }
 
 impl Default for RenderOptions {
     /// Each entity's own shading, perspective-correct, the lit image on a
     /// dark blue-grey background (that of `RenderSettings::default()`),
-    /// rayon's global pool.
+    /// rayon's global pool, the scene's own shadows.
     fn default() -> Self {
         Self {
             shading: None,
@@ -90,6 +93,7 @@ impl Default for RenderOptions {
             view: View::Color,
             background: Vec3::new(0.02, 0.025, 0.035),
             threads: None,
+            shadows: ShadowOverrides::default(),
         }
     }
 }

@@ -17,7 +17,7 @@ use umbra_shadow::{ShadowMaps, ShadowPassReport};
 
 use crate::illumination::{Eye, MaterialTerms};
 use crate::light_set::LightSet;
-use crate::options::{RenderOptions, ShadowOverrides, ShadowQuality, View};
+use crate::options::{RenderOptions, ShadowQuality, View};
 use crate::shaders::{
     DepthShader, FlatShader, GouraudShader, LightCountShader, NormalShader, OverdrawShader,
     PHONG_ATTRS, PhongShader, ShadowMaskShader, flat_triangle_colors, gouraud_attrs,
@@ -36,8 +36,8 @@ use crate::world_mesh::WorldMesh;
 /// Entities with a [`Transform`], a [`Mesh`] and a [`Material`] are drawn
 /// (others are not), each with its [`Shading`] component, Phong without
 /// one, or [`RenderOptions::shading`] for all. Back-face culling is on;
-/// depth is reversed-Z. [`Renderer::set_shadow_overrides`] overrides the
-/// lights' shadow settings for the frames that follow.
+/// depth is reversed-Z. [`RenderOptions::shadows`] overrides the lights'
+/// shadow settings.
 #[derive(Debug, Default)]
 pub struct Renderer {
     rasterizer: Rasterizer,
@@ -45,7 +45,6 @@ pub struct Renderer {
     threads: Option<usize>,
     lights: LightSet,
     shadows: ShadowMaps,
-    shadow_overrides: ShadowOverrides,
     buffers: DrawBuffers,
 }
 
@@ -123,7 +122,7 @@ impl Renderer {
         self.use_threads(options.threads);
 
         let gather_start = Instant::now();
-        self.lights.gather_with(world, &self.shadow_overrides);
+        self.lights.gather_with(world, &options.shadows);
         let gather = gather_start.elapsed();
 
         let clear_start = Instant::now();
@@ -196,7 +195,11 @@ impl Renderer {
             draws += 1;
         }
 
-        let mut passes = self.shadow_passes(options.view, &shadow_reports);
+        let mut passes = self.shadow_passes(
+            options.view,
+            options.shadows.quality == ShadowQuality::Off,
+            &shadow_reports,
+        );
         passes.push(PassStats::new(
             "main",
             true,
@@ -229,28 +232,21 @@ impl Renderer {
         &self.shadows
     }
 
-    /// The overrides of the lights' shadow settings the next frames use.
-    pub fn shadow_overrides(&self) -> ShadowOverrides {
-        self.shadow_overrides
-    }
-
-    /// Overrides every light's shadow settings from the next frame on
-    /// (the live runtime's quality keys). Maps are kept: the next frame
-    /// re-renders those whose size changed and reuses the rest.
-    pub fn set_shadow_overrides(&mut self, overrides: ShadowOverrides) {
-        self.shadow_overrides = overrides;
-    }
-
     /// The shadow passes of a frame: first a summary named `"shadow"`,
     /// then one record per non-ambient light, `"shadow:light[i]"` in the
     /// order of [`LightSet::for_each_arriving`], whose reason is
     /// `"rendered"`, `"cached"`, `"no casters in reach"`, `"shadows off"`
     /// or that the view needs no shadows.
-    fn shadow_passes(&self, view: View, reports: &[ShadowPassReport]) -> Vec<PassStats> {
+    fn shadow_passes(
+        &self,
+        view: View,
+        shadows_off: bool,
+        reports: &[ShadowPassReport],
+    ) -> Vec<PassStats> {
         let shadowed = self.lights.shadowed();
         let count = |outcome| reports.iter().filter(|r| r.outcome == outcome).count();
         let rendered = count(umbra_shadow::PassOutcome::Rendered);
-        let summary = if self.shadow_overrides.quality == ShadowQuality::Off {
+        let summary = if shadows_off {
             "shadows off (quality override)".to_owned()
         } else if shadowed == 0 {
             "no shadowed lights".to_owned()
