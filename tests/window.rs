@@ -331,3 +331,42 @@ fn the_window_answers_keys_drags_and_resizes() {
         moved * 100.0
     );
 }
+
+/// An example program, built by `cargo test` next to the `umbra` binary.
+fn example(name: &str) -> PathBuf {
+    let path = umbra()
+        .parent()
+        .expect("the binary lives in the target folder")
+        .join("examples")
+        .join(name);
+    assert!(
+        path.exists(),
+        "{} is missing: `cargo test` builds the examples",
+        path.display()
+    );
+    path
+}
+
+#[test]
+fn the_orbit_example_runs_in_a_window() {
+    require_tools();
+    window_matches_headless(&example("orbit"), &[], "orbit");
+}
+
+#[test]
+fn the_lights_example_runs_in_a_window() {
+    require_tools();
+    window_matches_headless(&example("lights"), &[], "lights");
+}
+
+#[test]
+fn the_game_example_runs_in_a_window() {
+    require_tools();
+    window_matches_headless(&example("game"), &[], "game");
+}
+
+#[test]
+fn the_shading_example_runs_in_a_window() {
+    require_tools();
+    window_matches_headless(&example("shading"), &[], "shading");
+}
