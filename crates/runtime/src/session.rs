@@ -9,8 +9,8 @@ use std::time::{Duration, Instant};
 
 use hecs::World;
 use umbra_raster::Framebuffer;
-use umbra_scene::{Camera, RenderSettings};
-use umbra_shade::{FrameStats, Renderer, encode_xrgb8888_into};
+use umbra_scene::{Camera, Encoding, RenderSettings};
+use umbra_shade::{FrameInputs, FrameStats, RenderOptions, Renderer, encode_xrgb8888_into};
 
 use crate::camera::active_camera;
 use crate::context::{Context, System, Time, run_systems};
@@ -57,6 +57,15 @@ pub struct Session {
     ui_scale: u32,
     last_frame_start: Option<Instant>,
     frame_times: [f64; FPS_WINDOW],
+    /// What the last rendered frame was rendered from and with.
+    inputs: FrameInputs,
+    rendered_inputs: FrameInputs,
+    rendered_with: Option<(RenderOptions, Encoding)>,
+    /// The last rendered image without the overlay.
+    scene_pixels: Vec<u32>,
+    drawn_lines: OverlayLines,
+    last_outcome: FrameOutcome,
+    rendered: u64,
     /// Every frame's duration (start to next start), seconds, for the
     /// summary on exit; at most [`FRAME_LOG_LEN`].
     frame_log: Vec<f32>,
@@ -114,6 +123,13 @@ impl Session {
             last_frame_start: None,
             frame_times: [0.0; FPS_WINDOW],
             frame_log: Vec::new(),
+            inputs: FrameInputs::default(),
+            rendered_inputs: FrameInputs::default(),
+            rendered_with: None,
+            scene_pixels: Vec::new(),
+            drawn_lines: OverlayLines::default(),
+            last_outcome: FrameOutcome::Unchanged,
+            rendered: 0,
         }
     }
 
@@ -190,17 +206,14 @@ impl Session {
         }
     }
 
-    /// Renders the world at `width` × `height` and returns the image as
-    /// row-major `0x00RRGGBB` words, overlay included.
-    pub fn render(&mut self, width: u32, height: u32) -> Result<&[u32], RuntimeError> {
+    /// Shows the world at `width` × `height`: renders it if anything the
+    /// image depends on changed since the last rendered frame — the
+    /// components the renderer reads, the camera, the size or a quality
+    /// setting ([`FrameInputs`]) — and otherwise keeps the last image.
+    /// The overlay is redrawn when its text changed. The image is then
+    /// [`Session::pixels`].
+    pub fn render(&mut self, width: u32, height: u32) -> Result<FrameOutcome, RuntimeError> {
         let start = Instant::now();
-        if let Some(last) = self.last_frame_start.replace(start) {
-            let seconds = start.duration_since(last).as_secs_f64();
-            self.frame_times[self.frame as usize % FPS_WINDOW] = seconds;
-            if self.frame_log.len() < FRAME_LOG_LEN {
-                self.frame_log.push(seconds as f32);
-            }
-        }
         if self.size != (width, height) || self.framebuffer.is_none() {
             let framebuffer =
                 Framebuffer::new(width, height).map_err(|source| RuntimeError::Framebuffer {
@@ -209,8 +222,11 @@ impl Session {
                     source,
                 })?;
             self.framebuffer = Some(framebuffer);
-            self.pixels = vec![0; width as usize * height as usize];
+            let pixels = width as usize * height as usize;
+            self.pixels = vec![0; pixels];
+            self.scene_pixels = vec![0; pixels];
             self.size = (width, height);
+            self.rendered_with = None;
         }
         let Some(framebuffer) = self.framebuffer.as_mut() else {
             unreachable!("the framebuffer was made above");
@@ -219,16 +235,78 @@ impl Session {
             self.camera = camera;
         }
         let options = self.quality.render_options(self.settings.background);
-        self.stats = self
-            .renderer
-            .render(&self.world, &self.camera, framebuffer, &options);
-        let encode_start = Instant::now();
         let encoding = self.quality.encoding(self.settings.encoding);
-        encode_xrgb8888_into(framebuffer, encoding, &mut self.pixels);
-        self.encode_ms = encode_start.elapsed().as_secs_f64() * 1e3;
-        self.draw_overlay();
+        self.inputs.capture(&self.world, &self.camera);
+        let current =
+            self.rendered_with == Some((options, encoding)) && self.inputs == self.rendered_inputs;
+        let mut outcome = FrameOutcome::Unchanged;
+        if !current {
+            // Frame rate over consecutive rendered frames only: an idle
+            // stretch is not a slow frame.
+            if let Some(last) = self.last_frame_start.replace(start)
+                && self.last_outcome == FrameOutcome::Rendered
+            {
+                let seconds = start.duration_since(last).as_secs_f64();
+                self.frame_times[self.frame_log.len() % FPS_WINDOW] = seconds;
+                if self.frame_log.len() < FRAME_LOG_LEN {
+                    self.frame_log.push(seconds as f32);
+                }
+            }
+            self.stats = self
+                .renderer
+                .render(&self.world, &self.camera, framebuffer, &options);
+            let encode_start = Instant::now();
+            encode_xrgb8888_into(framebuffer, encoding, &mut self.scene_pixels);
+            self.encode_ms = encode_start.elapsed().as_secs_f64() * 1e3;
+            std::mem::swap(&mut self.inputs, &mut self.rendered_inputs);
+            self.rendered_with = Some((options, encoding));
+            self.rendered += 1;
+            outcome = FrameOutcome::Rendered;
+        }
+        let lines = self.overlay_lines();
+        if outcome == FrameOutcome::Rendered || lines != self.drawn_lines {
+            self.pixels.copy_from_slice(&self.scene_pixels);
+            self.draw_overlay(&lines);
+            self.drawn_lines = lines;
+            if outcome == FrameOutcome::Unchanged {
+                outcome = FrameOutcome::OverlayRedrawn;
+            }
+        }
+        self.last_outcome = outcome;
         self.frame += 1;
-        Ok(&self.pixels)
+        Ok(outcome)
+    }
+
+    /// Whether [`Session::render`] at this size would keep the last image
+    /// and overlay (nothing to present).
+    pub fn is_current(&mut self, width: u32, height: u32) -> bool {
+        if self.size != (width, height) || self.framebuffer.is_none() {
+            return false;
+        }
+        let camera = active_camera(&self.world).unwrap_or(self.camera);
+        let options = self.quality.render_options(self.settings.background);
+        let encoding = self.quality.encoding(self.settings.encoding);
+        self.inputs.capture(&self.world, &camera);
+        self.rendered_with == Some((options, encoding))
+            && self.inputs == self.rendered_inputs
+            && self.overlay_lines() == self.drawn_lines
+    }
+
+    /// Counts a frame in which nothing changed without calling
+    /// [`Session::render`] (the window keeps showing the last image).
+    pub fn skip_frame(&mut self) {
+        self.last_outcome = FrameOutcome::Unchanged;
+        self.frame += 1;
+    }
+
+    /// How the last frame was made.
+    pub fn last_outcome(&self) -> FrameOutcome {
+        self.last_outcome
+    }
+
+    /// Frames rendered (not kept from the frame before) so far.
+    pub fn frames_rendered(&self) -> u64 {
+        self.rendered
     }
 
     /// The last rendered image (row-major `0x00RRGGBB`) and its size.
@@ -253,9 +331,10 @@ impl Session {
         Ok(())
     }
 
-    /// A line for the end of a run: frames shown and the median frame time
-    /// (wall clock from one frame's start to the next, so it includes
-    /// presenting), or `None` before two frames.
+    /// A line for the end of a run: frames shown and rendered, and the
+    /// median time between consecutive rendered frames (wall clock from one
+    /// start to the next, so it includes presenting), or `None` before two
+    /// consecutive rendered frames.
     pub fn summary(&self) -> Option<String> {
         let mut times = self.frame_log.clone();
         if times.is_empty() {
@@ -265,9 +344,10 @@ impl Session {
         let median = f64::from(times[times.len() / 2]);
         let worst = f64::from(times[times.len() - 1]);
         Some(format!(
-            "{}: {} frames at {}x{}, median {:.1} ms/frame ({:.1} fps), slowest {:.1} ms",
+            "{}: {} frames ({} rendered) at {}x{}, median {:.1} ms/frame ({:.1} fps), slowest {:.1} ms",
             self.title,
             self.frame,
+            self.rendered,
             self.size.0,
             self.size.1,
             median * 1e3,
@@ -278,7 +358,7 @@ impl Session {
 
     /// Frames per second and milliseconds per frame over the last frames.
     fn frame_rate(&self) -> (f64, f64) {
-        let measured = (self.frame as usize).min(FPS_WINDOW);
+        let measured = self.frame_log.len().min(FPS_WINDOW);
         if measured == 0 {
             return (0.0, 0.0);
         }
@@ -287,22 +367,30 @@ impl Session {
         (if mean > 0.0 { 1.0 / mean } else { 0.0 }, mean * 1e3)
     }
 
-    fn draw_overlay(&mut self) {
-        let (width, height) = self.size;
+    /// The overlay's text: the statistics lines (when the overlay is on),
+    /// then the systems' [`OverlayText`] lines. Statistics are those of
+    /// the last rendered frame, so an idle scene's text does not change.
+    fn overlay_lines(&self) -> OverlayLines {
+        let (width, _) = self.size;
         let margin = 6 * self.ui_scale;
-        let mut y = margin;
+        let mut stats = Vec::new();
         if self.quality.overlay {
             let (fps, ms) = self.frame_rate();
             let max_chars = (width.saturating_sub(2 * margin) / (GLYPH * self.ui_scale)) as usize;
             let max_chars = max_chars.saturating_sub(1).max(1);
             let raster = &self.stats.raster;
-            let mut lines = wrap_items(
+            let state = match self.last_outcome {
+                FrameOutcome::Rendered => "rendering",
+                _ => "idle",
+            };
+            stats = wrap_items(
                 &[
                     self.title.clone(),
                     format!("{fps:.1} fps"),
                     format!("{ms:.1} ms/frame"),
-                    format!("{width}x{height}"),
+                    format!("{}x{}", self.size.0, self.size.1),
                     format!("{} threads", self.stats.threads),
+                    state.to_owned(),
                 ],
                 max_chars,
             );
@@ -318,8 +406,8 @@ impl Session {
                     format!("present {:.1}", self.present_ms),
                 ])
                 .collect();
-            lines.extend(wrap_items(&stages, max_chars));
-            lines.extend(wrap_items(
+            stats.extend(wrap_items(&stages, max_chars));
+            stats.extend(wrap_items(
                 &[
                     format!(
                         "{} of {} triangles drawn,",
@@ -329,36 +417,65 @@ impl Session {
                 ],
                 max_chars,
             ));
-            lines.extend(wrap_items(&self.quality.describe(), max_chars));
-            let lines: Vec<&str> = lines.iter().map(String::as_str).collect();
+            stats.extend(wrap_items(&self.quality.describe(), max_chars));
+        }
+        let mut hud: Vec<&OverlayText> = Vec::new();
+        let mut query = self.world.query::<&OverlayText>();
+        hud.extend(query.iter());
+        hud.sort_by(|a, b| a.order.cmp(&b.order).then_with(|| a.text.cmp(&b.text)));
+        let hud = hud.iter().map(|t| t.text.clone()).collect();
+        OverlayLines { stats, hud }
+    }
+
+    fn draw_overlay(&mut self, lines: &OverlayLines) {
+        let (width, height) = self.size;
+        let margin = 6 * self.ui_scale;
+        let mut y = margin;
+        for (text, color) in [(&lines.stats, OVERLAY_COLOR), (&lines.hud, HUD_COLOR)] {
+            if text.is_empty() {
+                continue;
+            }
+            let text: Vec<&str> = text.iter().map(String::as_str).collect();
             draw_lines(
                 &mut self.pixels,
                 width,
                 height,
                 (margin, y),
                 self.ui_scale,
-                &lines,
-                OVERLAY_COLOR,
+                &text,
+                color,
             );
-            y += (lines.len() as u32 * (GLYPH + 2) + 8) * self.ui_scale;
+            y += (text.len() as u32 * (GLYPH + 2) + 8) * self.ui_scale;
         }
-        let mut hud: Vec<&OverlayText> = Vec::new();
-        let mut query = self.world.query::<&OverlayText>();
-        hud.extend(query.iter());
-        if hud.is_empty() {
-            return;
+    }
+}
+
+/// The text drawn over a frame.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+struct OverlayLines {
+    stats: Vec<String>,
+    hud: Vec<String>,
+}
+
+/// How a frame's image was made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FrameOutcome {
+    /// Rendered: something the image depends on changed.
+    Rendered,
+    /// The last rendered image kept, with new overlay text over it.
+    OverlayRedrawn,
+    /// Nothing changed: the last image stands (re-presented as it was).
+    Unchanged,
+}
+
+impl FrameOutcome {
+    /// `"rendered"`, `"overlay"` or `"re-presented"`, for statistics.
+    pub fn name(self) -> &'static str {
+        match self {
+            FrameOutcome::Rendered => "rendered",
+            FrameOutcome::OverlayRedrawn => "overlay",
+            FrameOutcome::Unchanged => "re-presented",
         }
-        hud.sort_by(|a, b| a.order.cmp(&b.order).then_with(|| a.text.cmp(&b.text)));
-        let lines: Vec<&str> = hud.iter().map(|t| t.text.as_str()).collect();
-        draw_lines(
-            &mut self.pixels,
-            width,
-            height,
-            (margin, y),
-            self.ui_scale,
-            &lines,
-            HUD_COLOR,
-        );
     }
 }
 
@@ -472,7 +589,111 @@ mod tests {
             Err(RuntimeError::NoFrame(_))
         ));
         // And it still renders afterwards.
-        assert_eq!(session.render(16, 8).unwrap().len(), 16 * 8);
+        assert_eq!(session.render(16, 8).unwrap(), FrameOutcome::Rendered);
+        assert_eq!(session.pixels().0.len(), 16 * 8);
+    }
+
+    fn shadowed_scene(systems: Vec<System>) -> Session {
+        let mut session = scene(systems);
+        let mut sun = DirectionalLight::new(Vec3::new(-1.0, -2.0, -1.5), Vec3::ONE).unwrap();
+        sun.shadows = umbra_scene::LightShadows::new(true, 0.0).unwrap();
+        session.world.spawn((sun,));
+        session.world.spawn((
+            Transform::from_translation(Vec3::new(0.0, -0.5, 0.0)),
+            Mesh::new(shapes::plane(6.0, 1).unwrap()),
+            Material::matte(Vec3::splat(0.7)),
+        ));
+        session
+    }
+
+    fn rendered_shadow_maps(session: &Session) -> usize {
+        session
+            .stats()
+            .passes
+            .iter()
+            .filter(|p| p.name.starts_with("shadow:") && p.reason == "rendered")
+            .count()
+    }
+
+    #[test]
+    fn an_unchanged_scene_renders_its_shadow_maps_and_frame_once() {
+        let mut session = shadowed_scene(Vec::new());
+        let dt = Duration::from_nanos(15_625_000);
+        let mut outcomes = Vec::new();
+        let mut maps = 0;
+        for _ in 0..3 {
+            session.update(dt);
+            outcomes.push(session.render(64, 48).unwrap());
+            if outcomes.last() == Some(&FrameOutcome::Rendered) {
+                maps += rendered_shadow_maps(&session);
+            }
+        }
+        use FrameOutcome::*;
+        assert_eq!(outcomes, [Rendered, Unchanged, Unchanged]);
+        assert_eq!(maps, 1, "one shadow map, rendered once");
+        assert_eq!(session.frames_rendered(), 1);
+        assert!(session.is_current(64, 48));
+        assert!(!session.is_current(65, 48), "a new size is a change");
+    }
+
+    #[test]
+    fn skipping_an_unchanged_frame_changes_no_pixel() {
+        // What the idle frames show is what rendering them would give.
+        let dt = Duration::from_nanos(15_625_000);
+        let mut idle = shadowed_scene(Vec::new());
+        idle.update(dt);
+        idle.render(64, 48).unwrap();
+        idle.update(dt);
+        assert_eq!(idle.render(64, 48).unwrap(), FrameOutcome::Unchanged);
+        let mut fresh = shadowed_scene(Vec::new());
+        fresh.update(dt);
+        fresh.update(dt);
+        assert_eq!(fresh.render(64, 48).unwrap(), FrameOutcome::Rendered);
+        assert_eq!(idle.pixels().0, fresh.pixels().0);
+    }
+
+    #[test]
+    fn systems_quality_and_camera_changes_re_render() {
+        let dt = Duration::from_nanos(15_625_000);
+        let mut session = shadowed_scene(vec![spin]);
+        session.update(dt);
+        assert_eq!(session.render(64, 48).unwrap(), FrameOutcome::Rendered);
+        session.update(dt);
+        assert_eq!(
+            session.render(64, 48).unwrap(),
+            FrameOutcome::Rendered,
+            "spinning"
+        );
+
+        let mut still = shadowed_scene(Vec::new());
+        still.render(64, 48).unwrap();
+        still.press(KeyCode::F2);
+        assert_eq!(still.render(64, 48).unwrap(), FrameOutcome::Rendered, "F2");
+        assert_eq!(still.render(64, 48).unwrap(), FrameOutcome::Unchanged);
+        // The overlay's own key redraws the text only.
+        still.press(KeyCode::F1);
+        assert_eq!(still.render(64, 48).unwrap(), FrameOutcome::OverlayRedrawn);
+        assert_eq!(
+            still.render(64, 48).unwrap(),
+            FrameOutcome::Unchanged,
+            "idle text is stable"
+        );
+        // A new active camera (the session had only its starting one).
+        let camera = Camera::new(
+            Vec3::new(2.0, 1.0, 2.0),
+            Vec3::ZERO,
+            Vec3::Y,
+            Projection::Perspective { fov_y_deg: 50.0 },
+            0.1,
+            20.0,
+        )
+        .unwrap();
+        still.world.spawn((camera, crate::ActiveCamera));
+        assert_eq!(
+            still.render(64, 48).unwrap(),
+            FrameOutcome::Rendered,
+            "camera"
+        );
     }
 
     #[test]

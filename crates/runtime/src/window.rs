@@ -3,8 +3,14 @@
 //!
 //! Every frame the whole buffer is written (softbuffer's buffer age is not
 //! relied on). A window of zero size (minimized) renders nothing and asks
-//! for no redraws until it is resized. The loop polls: a new frame is
-//! requested as soon as one has been presented.
+//! for no redraws until it is resized.
+//!
+//! On the wall clock, the clock advances between events: when the fixed
+//! steps changed nothing the image depends on ([`Session::is_current`]),
+//! no frame is drawn and the loop sleeps until the next step is due, so an
+//! idle scene costs (almost) no CPU; otherwise a redraw is requested and
+//! the loop keeps polling. With `--fixed-dt` every frame advances the clock
+//! by exactly that and is presented, like the headless driver's frames.
 
 use std::num::NonZeroU32;
 use std::rc::Rc;
@@ -43,8 +49,10 @@ struct Driver<'a> {
     /// The window's inner size in physical pixels, as last reported.
     size: (u32, u32),
     cursor: Option<Vec2>,
-    last_frame: Option<Instant>,
-    presented: u64,
+    /// When the clock last advanced (wall-clock mode).
+    last_update: Option<Instant>,
+    /// Frames shown: presented, or idle (nothing changed).
+    frames: u64,
     error: Option<RuntimeError>,
 }
 
@@ -60,8 +68,8 @@ pub fn run(session: Session, args: &RunArgs) -> Result<(), RuntimeError> {
         presenter: None,
         size: args.size,
         cursor: None,
-        last_frame: None,
-        presented: 0,
+        last_update: None,
+        frames: 0,
         error: None,
     };
     event_loop
@@ -109,21 +117,18 @@ impl Driver<'_> {
         })
     }
 
-    /// One displayed frame: advance the clock, render, present.
+    /// One displayed frame: advance the clock (in fixed-dt mode; on the
+    /// wall clock `about_to_wait` has), render if anything changed,
+    /// present.
     fn frame(&mut self, event_loop: &ActiveEventLoop) {
         let (width, height) = self.size;
         let (Some(w), Some(h)) = (NonZeroU32::new(width), NonZeroU32::new(height)) else {
             // Minimized: nothing to draw into.
             return;
         };
-        let now = Instant::now();
-        let dt = match (self.args.fixed_dt, self.last_frame) {
-            (Some(dt), _) => dt,
-            (None, Some(last)) => now - last,
-            (None, None) => Duration::ZERO,
-        };
-        self.last_frame = Some(now);
-        self.session.update(dt);
+        if let Some(dt) = self.args.fixed_dt {
+            self.session.update(dt);
+        }
         if let Err(error) = self.session.render(width, height) {
             return self.fail(event_loop, error);
         }
@@ -154,8 +159,12 @@ impl Driver<'_> {
             return self.fail(event_loop, RuntimeError::Window(e.to_string()));
         }
         self.session.set_present_time(present_start.elapsed());
-        self.presented += 1;
-        if self.args.frames.is_some_and(|n| self.presented >= n) {
+        self.count_frame(event_loop);
+    }
+
+    fn count_frame(&mut self, event_loop: &ActiveEventLoop) {
+        self.frames += 1;
+        if self.args.frames.is_some_and(|n| self.frames >= n) {
             event_loop.exit();
         }
     }
@@ -249,12 +258,34 @@ impl ApplicationHandler for Driver<'_> {
         }
     }
 
-    fn about_to_wait(&mut self, _: &ActiveEventLoop) {
-        if let Some(presenter) = &self.presenter
-            && self.size.0 > 0
-            && self.size.1 > 0
-        {
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        let Some(presenter) = &self.presenter else {
+            return;
+        };
+        let (width, height) = self.size;
+        if width == 0 || height == 0 {
+            // Minimized: sleep until an event (a resize) wakes the loop.
+            event_loop.set_control_flow(ControlFlow::Wait);
+            return;
+        }
+        if self.args.fixed_dt.is_some() {
+            // Deterministic mode: every frame steps and presents.
             presenter.window.request_redraw();
+            return;
+        }
+        let now = Instant::now();
+        let dt = self.last_update.map_or(Duration::ZERO, |last| now - last);
+        self.last_update = Some(now);
+        self.session.update(dt);
+        if self.session.is_current(width, height) {
+            // Idle: the window keeps showing the last frame.
+            self.session.skip_frame();
+            self.count_frame(event_loop);
+            let step = Duration::from_secs_f64(1.0 / crate::session::STEP_RATE_HZ);
+            event_loop.set_control_flow(ControlFlow::WaitUntil(now + step));
+        } else {
+            presenter.window.request_redraw();
+            event_loop.set_control_flow(ControlFlow::Poll);
         }
     }
 }
