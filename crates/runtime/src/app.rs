@@ -28,7 +28,7 @@ use umbra_assets::{LoadOptions, LoadedScene};
 use umbra_scene::{Camera, RenderSettings};
 
 use crate::args::RunArgs;
-use crate::camera::{ActiveCamera, CameraControl, fly_camera, orbit_camera};
+use crate::camera::{ActiveCamera, CameraControl, Turntable, fly_camera, orbit_camera, turn_table};
 use crate::context::System;
 use crate::error::RuntimeError;
 use crate::fly::FlyController;
@@ -142,6 +142,10 @@ impl App {
             CameraControl::Orbit => {
                 // The entity was found or spawned above: inserting cannot fail.
                 let _ = world.insert_one(camera_entity, OrbitController::from_camera(&camera));
+                if let Some(deg_per_s) = self.args.turntable {
+                    world.spawn((Turntable { deg_per_s },));
+                    systems.push(turn_table);
+                }
                 systems.push(orbit_camera);
             }
             CameraControl::Fly => {

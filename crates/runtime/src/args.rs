@@ -28,6 +28,11 @@ pub struct RunArgs {
     /// Render threads (default: one per core); F7/F8 change it live.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=256))]
     pub threads: Option<u64>,
+    /// Turn the orbit camera about its target at this many degrees per
+    /// second (a turntable: for demos, and to measure the frame rate of a
+    /// scene that changes every frame).
+    #[arg(long, value_name = "DEG_PER_S", allow_negative_numbers = true, value_parser = parse_turntable)]
+    pub turntable: Option<f32>,
     /// Start with the overlay hidden (F1 toggles it).
     #[arg(long)]
     pub no_overlay: bool,
@@ -46,6 +51,7 @@ impl Default for RunArgs {
             fixed_dt: None,
             size: (1280, 720),
             threads: None,
+            turntable: None,
             no_overlay: false,
             headless: false,
         }
@@ -84,6 +90,16 @@ fn parse_seconds(text: &str) -> Result<Duration, String> {
         return Err(format!("{text} must be above 0 and at most 10 seconds"));
     }
     Ok(Duration::from_secs_f64(seconds))
+}
+
+/// A finite rate of at most 3600 degrees per second either way.
+fn parse_turntable(text: &str) -> Result<f32, String> {
+    match text.parse::<f32>() {
+        Ok(v) if v.is_finite() && v.abs() <= 3600.0 => Ok(v),
+        _ => Err(format!(
+            "{text:?} is not a rate from -3600 to 3600 degrees per second"
+        )),
+    }
 }
 
 /// `WIDTHxHEIGHT`, each in 1..=8192 (the framebuffer's limits).
@@ -129,6 +145,8 @@ mod tests {
             "2",
             "--no-overlay",
             "--headless",
+            "--turntable",
+            "-20",
         ])
         .unwrap();
         assert_eq!(args.frames, Some(30));
@@ -137,6 +155,7 @@ mod tests {
         assert_eq!(args.size, (320, 240));
         assert_eq!(args.threads, Some(2));
         assert!(args.no_overlay && args.headless);
+        assert_eq!(args.turntable, Some(-20.0));
     }
 
     #[test]
@@ -151,6 +170,8 @@ mod tests {
             &["--threads", "0"],
             &["--frames", "-3"],
             &["--headless"],
+            &["--turntable", "inf"],
+            &["--turntable", "5000"],
         ] {
             assert!(parse(bad).is_err(), "{bad:?} was accepted");
         }

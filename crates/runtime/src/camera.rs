@@ -44,6 +44,29 @@ pub fn orbit_camera(world: &mut World, ctx: &Context) {
     }
 }
 
+/// Turns every [`OrbitController`] about its target at `deg_per_s`
+/// (the `--turntable` flag); run before [`orbit_camera`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Turntable {
+    /// Degrees per second, positive counter-clockwise seen from above.
+    pub deg_per_s: f32,
+}
+
+/// A system: each [`Turntable`] turns the orbit controllers.
+pub fn turn_table(world: &mut World, ctx: &Context) {
+    let rate: f32 = world
+        .query::<&Turntable>()
+        .iter()
+        .map(|t| t.deg_per_s)
+        .sum();
+    if rate == 0.0 {
+        return;
+    }
+    for orbit in world.query_mut::<&mut OrbitController>() {
+        orbit.yaw_rad += rate.to_radians() * ctx.time.dt;
+    }
+}
+
 /// A system: every camera with a [`FlyController`] follows it.
 pub fn fly_camera(world: &mut World, ctx: &Context) {
     for (camera, fly) in world.query_mut::<(&mut Camera, &mut FlyController)>() {
@@ -118,6 +141,24 @@ mod tests {
         let moved = active_camera(&world).unwrap();
         assert!(moved.eye().z < start.eye().z - 0.1, "{:?}", moved.eye());
         assert!((moved.eye().x).abs() < 1e-5);
+    }
+
+    #[test]
+    fn the_turntable_turns_the_orbit_at_its_rate() {
+        let mut world = World::new();
+        let start = camera();
+        let orbit = OrbitController::from_camera(&start);
+        world.spawn((start, ActiveCamera, orbit));
+        world.spawn((Turntable { deg_per_s: 90.0 },));
+        let input = Input::default();
+        step(&mut world, &input, turn_table);
+        step(&mut world, &input, orbit_camera);
+        let yaw = world.query::<&OrbitController>().iter().next().unwrap().yaw_rad;
+        // One step of 0.5 s at 90°/s: 45°.
+        assert!((yaw - orbit.yaw_rad - 45f32.to_radians()).abs() < 1e-5, "{yaw}");
+        let moved = active_camera(&world).unwrap();
+        assert!((moved.eye().length() - start.eye().length()).abs() < 1e-4);
+        assert!((moved.eye() - start.eye()).length() > 1.0);
     }
 
     #[test]

@@ -28,7 +28,9 @@ mod window;
 
 pub use app::App;
 pub use args::RunArgs;
-pub use camera::{ActiveCamera, CameraControl, active_camera, fly_camera, orbit_camera};
+pub use camera::{
+    ActiveCamera, CameraControl, Turntable, active_camera, fly_camera, orbit_camera, turn_table,
+};
 pub use context::{Context, System, Time, run_systems};
 pub use error::RuntimeError;
 pub use fixed_step::FixedStep;
