@@ -160,6 +160,9 @@ impl App {
         if let Some(threads) = self.args.threads {
             quality.threads = threads as usize;
         }
+        if let Some(shadows) = self.args.shadows {
+            quality.shadows.quality = shadows.quality();
+        }
         if self.args.no_overlay {
             quality.overlay = false;
         }

@@ -33,6 +33,10 @@ pub struct RunArgs {
     /// scene that changes every frame).
     #[arg(long, value_name = "DEG_PER_S", allow_negative_numbers = true, value_parser = parse_turntable)]
     pub turntable: Option<f32>,
+    /// Start with these shadows for every light instead of the scene's
+    /// (F4 cycles them live).
+    #[arg(long, value_enum, value_name = "QUALITY")]
+    pub shadows: Option<ShadowsArg>,
     /// Start with the overlay hidden (F1 toggles it).
     #[arg(long)]
     pub no_overlay: bool,
@@ -52,8 +56,38 @@ impl Default for RunArgs {
             size: (1280, 720),
             threads: None,
             turntable: None,
+            shadows: None,
             no_overlay: false,
             headless: false,
+        }
+    }
+}
+
+/// The `--shadows` choices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ShadowsArg {
+    /// Each light's own settings.
+    Scene,
+    /// No shadows.
+    Off,
+    /// One tap.
+    Hard,
+    /// Percentage-closer filtering.
+    Pcf,
+    /// PCSS from each light's radius.
+    Soft,
+}
+
+impl ShadowsArg {
+    /// The renderer's override.
+    pub fn quality(self) -> umbra_shade::ShadowQuality {
+        use umbra_shade::ShadowQuality;
+        match self {
+            ShadowsArg::Scene => ShadowQuality::Scene,
+            ShadowsArg::Off => ShadowQuality::Off,
+            ShadowsArg::Hard => ShadowQuality::Hard,
+            ShadowsArg::Pcf => ShadowQuality::Pcf,
+            ShadowsArg::Soft => ShadowQuality::Soft,
         }
     }
 }
@@ -147,6 +181,8 @@ mod tests {
             "--headless",
             "--turntable",
             "-20",
+            "--shadows",
+            "pcf",
         ])
         .unwrap();
         assert_eq!(args.frames, Some(30));
@@ -156,6 +192,7 @@ mod tests {
         assert_eq!(args.threads, Some(2));
         assert!(args.no_overlay && args.headless);
         assert_eq!(args.turntable, Some(-20.0));
+        assert_eq!(args.shadows, Some(ShadowsArg::Pcf));
     }
 
     #[test]

@@ -153,9 +153,17 @@ mod tests {
         let input = Input::default();
         step(&mut world, &input, turn_table);
         step(&mut world, &input, orbit_camera);
-        let yaw = world.query::<&OrbitController>().iter().next().unwrap().yaw_rad;
+        let yaw = world
+            .query::<&OrbitController>()
+            .iter()
+            .next()
+            .unwrap()
+            .yaw_rad;
         // One step of 0.5 s at 90°/s: 45°.
-        assert!((yaw - orbit.yaw_rad - 45f32.to_radians()).abs() < 1e-5, "{yaw}");
+        assert!(
+            (yaw - orbit.yaw_rad - 45f32.to_radians()).abs() < 1e-5,
+            "{yaw}"
+        );
         let moved = active_camera(&world).unwrap();
         assert!((moved.eye().length() - start.eye().length()).abs() < 1e-4);
         assert!((moved.eye() - start.eye()).length() > 1.0);

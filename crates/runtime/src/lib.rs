@@ -27,7 +27,7 @@ mod session;
 mod window;
 
 pub use app::App;
-pub use args::RunArgs;
+pub use args::{RunArgs, ShadowsArg};
 pub use camera::{
     ActiveCamera, CameraControl, Turntable, active_camera, fly_camera, orbit_camera, turn_table,
 };
