@@ -417,6 +417,12 @@ impl Session {
                 ],
                 max_chars,
             ));
+            if let Some(shadow) = self.stats.passes.iter().find(|p| p.name == "shadow") {
+                stats.extend(wrap_items(
+                    &[format!("shadows: {}", shadow.reason)],
+                    max_chars,
+                ));
+            }
             stats.extend(wrap_items(&self.quality.describe(), max_chars));
         }
         let mut hud: Vec<&OverlayText> = Vec::new();

@@ -233,7 +233,7 @@ impl ShadowScene {
         if !(far > 0.0 && far.is_finite()) {
             return None;
         }
-        let far = far * 1.01;
+        let far = stable_far(far * 1.01);
         for (c, object) in self.objects.iter().enumerate() {
             if !object.flags.casts || !in_cone(&object.bounds) {
                 continue;
@@ -367,6 +367,27 @@ fn up_for(direction: Vec3) -> Vec3 {
     }
 }
 
+/// `far` rounded up to the next of 8 steps per octave (2^(k/8)): the far
+/// plane of a positional light's map only bounds what it holds, so a
+/// slightly farther plane changes no lookup, while a plane that follows
+/// every small camera motion would make the map's key change every frame
+/// and the map be re-rendered although no texel changes. With the steps,
+/// an orbiting camera keeps the map cached until the farthest visible
+/// receiver moves by about 9 %.
+fn stable_far(far: f32) -> f32 {
+    const STEPS_PER_OCTAVE: f32 = 8.0;
+    let stepped = (far.log2() * STEPS_PER_OCTAVE).ceil() / STEPS_PER_OCTAVE;
+    let rounded = stepped.exp2();
+    // Never nearer than asked (rounding in log2/exp2), never non-finite.
+    if rounded.is_finite() && rounded >= far {
+        rounded
+    } else if (rounded * 1.0001).is_finite() && rounded * 1.0001 >= far {
+        rounded * 1.0001
+    } else {
+        far
+    }
+}
+
 /// Whether a sphere meets the cone from `apex` around unit `axis` with
 /// half-angle `half_angle` (radians).
 fn sphere_in_cone(center: Vec3, radius: f32, apex: Vec3, axis: Vec3, half_angle: f32) -> bool {
@@ -400,6 +421,21 @@ fn intersect(a: &Aabb, b: &Aabb) -> Option<Aabb> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn stable_far_planes_round_up_in_eighth_octaves() {
+        use super::stable_far;
+        for far in [1e-3f32, 0.37, 1.0, 5.0, 9.99, 1234.5, 3e30] {
+            let stepped = stable_far(far);
+            assert!(
+                stepped >= far && stepped <= far * 1.0906,
+                "{far} → {stepped}"
+            );
+        }
+        // Nearby distances share a plane: the map key does not change.
+        assert_eq!(stable_far(10.0), stable_far(10.3));
+        assert!(stable_far(1e38).is_finite());
+    }
+
     use super::*;
 
     #[test]
