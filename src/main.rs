@@ -246,7 +246,7 @@ fn render(args: &RenderArgs) -> Result<(), String> {
     say(&format!("wrote {}", args.output.display()));
     if let Some(path) = &args.stats {
         let json = stats_json(&stats);
-        std::fs::write(path, json).map_err(|e| format!("{}: {e}", path.display()))?;
+        assets::write_text(path, &json).map_err(|e| e.to_string())?;
     }
     Ok(())
 }
@@ -265,29 +265,9 @@ fn view(args: ViewArgs) -> Result<(), String> {
 }
 
 fn stats_json(stats: &FrameStats) -> String {
-    let timings: serde_json::Map<String, serde_json::Value> = stats
-        .timings_ms
-        .iter()
-        .map(|(stage, ms)| (stage.to_string(), serde_json::json!(ms)))
-        .collect();
-    let passes: Vec<serde_json::Value> = stats
-        .passes
-        .iter()
-        .map(|p| serde_json::json!({ "name": p.name, "ran": p.ran, "reason": p.reason }))
-        .collect();
-    let value = serde_json::json!({
-        "width": stats.width,
-        "height": stats.height,
-        "triangles": {
-            "submitted": stats.raster.submitted,
-            "culled": stats.raster.culled,
-            "clipped": stats.raster.clipped,
-            "rasterized": stats.raster.rasterized,
-        },
-        "fragments": { "shaded": stats.fragments_shaded() },
-        "timings_ms": timings,
-        "passes": passes,
-    });
+    let mut value = umbra::runtime::frame_stats_json(stats);
+    // A headless render always renders its one frame.
+    value["frame"] = serde_json::json!("rendered");
     serde_json::to_string_pretty(&value).expect("JSON values always serialize") + "\n"
 }
 

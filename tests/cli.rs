@@ -180,6 +180,46 @@ fn shadow_overrides_reach_the_frame() {
 }
 
 #[test]
+fn an_unchanged_scene_is_rendered_once_over_three_frames() {
+    let dir = out_dir("view-stats");
+    let stats = dir.join("frames.json");
+    let output = umbra(&[
+        "view",
+        "--headless",
+        "--frames",
+        "3",
+        "--fixed-dt",
+        "0.015625",
+        "--size",
+        "64x48",
+        "--stats",
+        stats.to_str().unwrap(),
+    ]);
+    assert_success(&output, "view --headless --stats");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+    let outcomes: Vec<&str> = json["frames"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["outcome"].as_str().unwrap())
+        .collect();
+    assert_eq!(outcomes, ["rendered", "re-presented", "re-presented"]);
+    assert_eq!(
+        (json["rendered"].as_u64(), json["re_presented"].as_u64()),
+        (Some(1), Some(2))
+    );
+    // The showcase's three shadow maps were rendered in the one rendered frame.
+    let rendered_maps = json["frames"][0]["stats"]["passes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["name"].as_str().unwrap().starts_with("shadow:") && p["reason"] == "rendered")
+        .count();
+    assert_eq!(rendered_maps, 3);
+}
+
+#[test]
 fn broken_files_exit_1_with_a_message_naming_the_file() {
     let dir = out_dir("bad");
     let mut files: Vec<PathBuf> =

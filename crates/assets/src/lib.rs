@@ -35,10 +35,12 @@ mod obj;
 mod paths;
 mod png;
 mod scene_file;
+mod text;
 
 pub use error::{AssetError, Location, PathRefusal};
 pub use load::{LoadOptions, LoadedScene, load, load_scene_str};
 pub use png::write_png;
+pub use text::write_text;
 
 #[cfg(test)]
 mod tests;

@@ -166,7 +166,10 @@ impl App {
         if self.args.no_overlay {
             quality.overlay = false;
         }
-        let session = Session::new(self.title, world, camera, settings, systems, quality);
+        let mut session = Session::new(self.title, world, camera, settings, systems, quality);
+        if self.args.stats.is_some() {
+            session.keep_frame_log();
+        }
         if self.args.headless {
             crate::headless::run(session, &self.args)
         } else {

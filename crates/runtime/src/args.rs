@@ -37,6 +37,11 @@ pub struct RunArgs {
     /// (F4 cycles them live).
     #[arg(long, value_enum, value_name = "QUALITY")]
     pub shadows: Option<ShadowsArg>,
+    /// Write every frame's statistics (rendered or re-presented, and the
+    /// rendered frames' counts, timings and passes) as JSON to this file on
+    /// exit.
+    #[arg(long, value_name = "PATH")]
+    pub stats: Option<PathBuf>,
     /// Start with the overlay hidden (F1 toggles it).
     #[arg(long)]
     pub no_overlay: bool,
@@ -57,6 +62,7 @@ impl Default for RunArgs {
             threads: None,
             turntable: None,
             shadows: None,
+            stats: None,
             no_overlay: false,
             headless: false,
         }

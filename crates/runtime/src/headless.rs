@@ -32,5 +32,8 @@ pub fn run(mut session: Session, args: &RunArgs) -> Result<(), RuntimeError> {
     if let Some(path) = &args.screenshot {
         session.screenshot(path)?;
     }
+    if let Some(path) = &args.stats {
+        session.write_frame_log(path)?;
+    }
     Ok(())
 }

@@ -23,6 +23,7 @@ mod input;
 mod orbit;
 mod overlay;
 mod quality;
+mod report;
 mod session;
 mod window;
 
@@ -40,4 +41,5 @@ pub use input::{Input, KeyCode, MouseButton};
 pub use orbit::OrbitController;
 pub use overlay::{GLYPH, OverlayText, draw_lines, wrap_items};
 pub use quality::{KeyAction, Quality};
-pub use session::{MAX_STEPS_PER_FRAME, STEP_RATE_HZ, Session};
+pub use report::{FrameLog, frame_stats_json};
+pub use session::{FrameOutcome, MAX_STEPS_PER_FRAME, STEP_RATE_HZ, Session};

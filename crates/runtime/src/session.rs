@@ -19,6 +19,7 @@ use crate::fixed_step::FixedStep;
 use crate::input::{Input, KeyCode};
 use crate::overlay::{GLYPH, OverlayText, draw_lines, wrap_items};
 use crate::quality::{KeyAction, Quality};
+use crate::report::FrameLog;
 
 /// Fixed steps per second of simulated time.
 pub const STEP_RATE_HZ: f64 = 64.0;
@@ -66,6 +67,8 @@ pub struct Session {
     drawn_lines: OverlayLines,
     last_outcome: FrameOutcome,
     rendered: u64,
+    /// Per-frame records, when `--stats` asked for them.
+    log: Option<FrameLog>,
     /// Every frame's duration (start to next start), seconds, for the
     /// summary on exit; at most [`FRAME_LOG_LEN`].
     frame_log: Vec<f32>,
@@ -130,6 +133,7 @@ impl Session {
             drawn_lines: OverlayLines::default(),
             last_outcome: FrameOutcome::Unchanged,
             rendered: 0,
+            log: None,
         }
     }
 
@@ -273,6 +277,9 @@ impl Session {
             }
         }
         self.last_outcome = outcome;
+        if let Some(log) = &mut self.log {
+            log.record(self.frame, outcome, &self.stats);
+        }
         self.frame += 1;
         Ok(outcome)
     }
@@ -296,7 +303,29 @@ impl Session {
     /// [`Session::render`] (the window keeps showing the last image).
     pub fn skip_frame(&mut self) {
         self.last_outcome = FrameOutcome::Unchanged;
+        if let Some(log) = &mut self.log {
+            log.record(self.frame, FrameOutcome::Unchanged, &self.stats);
+        }
         self.frame += 1;
+    }
+
+    /// Starts keeping a record of every frame ([`Session::frame_log`]).
+    pub fn keep_frame_log(&mut self) {
+        self.log.get_or_insert_with(FrameLog::default);
+    }
+
+    /// The record of every frame since [`Session::keep_frame_log`].
+    pub fn frame_log(&self) -> Option<&FrameLog> {
+        self.log.as_ref()
+    }
+
+    /// Writes the frame record to `path` as JSON, if one is kept.
+    pub fn write_frame_log(&self, path: &Path) -> Result<(), RuntimeError> {
+        let Some(log) = &self.log else {
+            return Ok(());
+        };
+        umbra_assets::write_text(path, &log.to_json())?;
+        Ok(())
     }
 
     /// How the last frame was made.
@@ -379,10 +408,6 @@ impl Session {
             let max_chars = (width.saturating_sub(2 * margin) / (GLYPH * self.ui_scale)) as usize;
             let max_chars = max_chars.saturating_sub(1).max(1);
             let raster = &self.stats.raster;
-            let state = match self.last_outcome {
-                FrameOutcome::Rendered => "rendering",
-                _ => "idle",
-            };
             stats = wrap_items(
                 &[
                     self.title.clone(),
@@ -390,7 +415,6 @@ impl Session {
                     format!("{ms:.1} ms/frame"),
                     format!("{}x{}", self.size.0, self.size.1),
                     format!("{} threads", self.stats.threads),
-                    state.to_owned(),
                 ],
                 max_chars,
             );

@@ -84,6 +84,9 @@ pub fn run(session: Session, args: &RunArgs) -> Result<(), RuntimeError> {
     if let Some(path) = &args.screenshot {
         driver.session.screenshot(path)?;
     }
+    if let Some(path) = &args.stats {
+        driver.session.write_frame_log(path)?;
+    }
     Ok(())
 }
 
