@@ -228,6 +228,7 @@ fn render(args: &RenderArgs) -> Result<(), String> {
             },
             map_size: args.shadow_map_size,
         },
+        exhaustive: false,
     };
     if args.threads == Some(0) {
         return Err("--threads: must be at least 1".into());

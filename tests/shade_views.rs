@@ -219,7 +219,14 @@ fn frame_stats_describe_the_frame() {
     let stages: Vec<&str> = stats.timings_ms.iter().map(|(name, _)| *name).collect();
     assert_eq!(
         stages,
-        ["gather", "clear", "shadow", "vertex", "raster+shade"]
+        [
+            "gather",
+            "clear",
+            "shadow",
+            "plan",
+            "vertex",
+            "raster+shade"
+        ]
     );
     assert!(
         stats

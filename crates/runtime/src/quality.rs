@@ -128,6 +128,7 @@ impl Quality {
             background,
             threads: Some(self.threads),
             shadows: self.shadows,
+            exhaustive: false,
         }
     }
 

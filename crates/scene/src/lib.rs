@@ -30,5 +30,5 @@ pub use material::{Material, MaterialParams};
 pub use mesh::{Aabb, Mesh, MeshData, MeshError};
 pub use name::Name;
 pub use settings::{Encoding, RenderSettings};
-pub use shading::{Shading, ShadowFlags};
+pub use shading::{DoubleSided, Shading, ShadowFlags};
 pub use transform::Transform;

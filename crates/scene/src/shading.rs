@@ -44,3 +44,10 @@ impl Default for ShadowFlags {
         }
     }
 }
+
+/// Marks an entity whose surface has two sides: both faces are drawn (no
+/// back-face culling), and a face seen from behind is lit as if its normal
+/// pointed towards the eye. Without it, faces turned away from the viewer
+/// are culled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct DoubleSided;

@@ -25,7 +25,7 @@ use glam::{Vec3, Vec4};
 use umbra_scene::{Camera, Material, Projection};
 use umbra_shadow::ShadowMaps;
 
-use crate::light_set::{LightSet, clamp_cos};
+use crate::light_set::{LightList, LightSet, clamp_cos};
 
 /// A point of a surface, in world space.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -194,6 +194,58 @@ pub fn illuminate_shadowed(
             _ => added,
         };
     });
+    finite_rgb(color)
+}
+
+/// C at `point` (SPEC §6, §8) as the frame planner runs it: `ambient` is
+/// C_a, computed once per draw; only the lights of `list` are evaluated;
+/// and the terms are compile-time choices, so a draw without specular (or
+/// diffuse, or shadows) pays nothing for them per point.
+///
+/// With every term on and a list of all lights this is [`illuminate`] (or
+/// [`illuminate_shadowed`] with `shadows`), bit for bit: the lights are
+/// visited and summed in the same order.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // the hot path: one flat call, no bundling struct
+pub(crate) fn illuminate_planned<const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool>(
+    point: &SurfacePoint,
+    geometric_normal: Vec3,
+    eye: &Eye,
+    material: &MaterialTerms,
+    ambient: Vec3,
+    lights: &LightSet,
+    list: LightList<'_>,
+    shadows: Option<&ShadowMaps>,
+) -> Vec3 {
+    let mut color = ambient;
+    if DIFFUSE || SPECULAR {
+        let normal = point.normal_world;
+        let to_eye = if SPECULAR {
+            eye.direction_from(point.pos_world)
+        } else {
+            Vec3::ZERO
+        };
+        lights.for_each_arriving_in(list, point.pos_world, |to_light, intensity, slot| {
+            let added = match (DIFFUSE, SPECULAR) {
+                (true, true) => {
+                    diffuse_term(material, intensity, normal, to_light)
+                        + specular_term(material, intensity, normal, to_light, to_eye)
+                }
+                (true, false) => diffuse_term(material, intensity, normal, to_light),
+                _ => specular_term(material, intensity, normal, to_light, to_eye),
+            };
+            if SHADOWS {
+                if let (Some(slot), Some(shadows)) = (slot, shadows) {
+                    if added != Vec3::ZERO {
+                        color += added
+                            * shadows.visibility(slot as usize, point.pos_world, geometric_normal);
+                        return;
+                    }
+                }
+            }
+            color += added;
+        });
+    }
     finite_rgb(color)
 }
 

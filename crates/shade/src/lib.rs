@@ -38,6 +38,7 @@ mod frame_inputs;
 mod illumination;
 mod light_set;
 mod options;
+mod planner;
 mod renderer;
 mod shaders;
 mod stats;
@@ -52,12 +53,16 @@ pub use illumination::{
     Eye, MaterialTerms, SurfacePoint, ambient_term, count_contributing_lights, diffuse_term,
     finite_rgb, illuminate, illuminate_shadowed, shadow_visibility, specular_term,
 };
-pub use light_set::{LightSet, MIN_LIGHT_DISTANCE, point_intensity, spot_factor};
+pub use light_set::{LightList, LightSet, MIN_LIGHT_DISTANCE, point_intensity, spot_factor};
 pub use options::{RenderOptions, ShadowOverrides, ShadowQuality, View};
+pub use planner::{
+    DrawTerms, FramePlan, PixelRect, PlanInput, PlannedDraw, SKIP_BUDGET, Sphere, TILE_SIZE,
+    TileLights, WorldBounds, box_in_view, light_budget, reach, screen_rect,
+};
 pub use renderer::{Renderer, render};
 pub use shaders::{
     DepthShader, FlatShader, GOURAUD_ATTRS, GouraudShader, LightCountShader, NormalShader,
     OverdrawShader, PHONG_ATTRS, PhongShader, ShadowMaskShader, flat_triangle_colors,
     gouraud_attrs, light_vertices, light_vertices_shadowed, phong_attrs,
 };
-pub use stats::{FrameStats, PassStats};
+pub use stats::{FrameStats, PassStats, PlanStats, TermCounts};

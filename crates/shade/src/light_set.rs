@@ -41,33 +41,65 @@ pub struct LightSet {
     /// Applied to the lights being gathered; the default otherwise (so
     /// `push_*` take a light's settings as they are).
     overrides: ShadowOverrides,
+    /// The list of every light ([`Self::all`]): `0..directionals`, then
+    /// `0..points`, then `0..spots`, bounded by `all_range`.
+    all_indices: Vec<u32>,
+    all_range: [[u32; 4]; 1],
 }
 
 /// A directional light: L = −L_g everywhere.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Directional {
-    to_light: Vec3,
-    intensity: Vec3,
-    shadow: Option<u32>,
+pub(crate) struct Directional {
+    pub to_light: Vec3,
+    pub intensity: Vec3,
+    pub shadow: Option<u32>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Point {
-    pos_world: Vec3,
-    intensity: Vec3,
-    attenuation: Attenuation,
-    shadow: Option<u32>,
+pub(crate) struct Point {
+    pub pos_world: Vec3,
+    pub intensity: Vec3,
+    pub attenuation: Attenuation,
+    pub shadow: Option<u32>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Spot {
-    pos_world: Vec3,
-    axis: Vec3,
-    intensity: Vec3,
-    attenuation: Attenuation,
-    cos_cutoff: f32,
-    exponent: f32,
-    shadow: Option<u32>,
+pub(crate) struct Spot {
+    pub pos_world: Vec3,
+    pub axis: Vec3,
+    pub intensity: Vec3,
+    pub attenuation: Attenuation,
+    pub cos_cutoff: f32,
+    pub exponent: f32,
+    pub shadow: Option<u32>,
+}
+
+/// A subset of a frame's non-ambient lights: for each kind, ascending
+/// indices into that kind's lights (directional, point, spot, each in
+/// gathering order). The planner builds one per object and per screen
+/// tile; [`LightSet::for_each_arriving_in`] walks it.
+///
+/// Indices out of range are ignored, so a stale list cannot panic.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct LightList<'a> {
+    /// Indices of directional lights.
+    pub directionals: &'a [u32],
+    /// Indices of point lights.
+    pub points: &'a [u32],
+    /// Indices of spot lights.
+    pub spots: &'a [u32],
+}
+
+impl LightList<'_> {
+    /// Number of lights in the list.
+    pub fn len(&self) -> usize {
+        self.directionals.len() + self.points.len() + self.spots.len()
+    }
+
+    /// Whether the list holds no light.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
 }
 
 impl LightSet {
@@ -113,6 +145,31 @@ impl LightSet {
         self.points.clear();
         self.spots.clear();
         self.shadow_lights.clear();
+        self.list_all();
+    }
+
+    /// Rebuilds the list of every light after a light was added.
+    fn list_all(&mut self) {
+        self.all_indices.clear();
+        let mut bounds = [0; 4];
+        for (k, count) in [self.directionals.len(), self.points.len(), self.spots.len()]
+            .into_iter()
+            .enumerate()
+        {
+            self.all_indices.extend(0..count as u32);
+            bounds[k + 1] = self.all_indices.len() as u32;
+        }
+        self.all_range = [bounds];
+    }
+
+    /// Every non-ambient light, as a list.
+    pub fn all(&self) -> LightList<'_> {
+        crate::planner::list_of(&self.all_indices, &self.all_range[0])
+    }
+
+    /// The list of every light as one tile: `(ranges, indices)`.
+    pub(crate) fn all_as_tile(&self) -> (&[[u32; 4]], &[u32]) {
+        (&self.all_range, &self.all_indices)
     }
 
     /// Adds an ambient light (its intensity adds to I_a).
@@ -146,6 +203,7 @@ impl LightSet {
                 intensity: intensity(light.intensity),
                 shadow,
             });
+            self.list_all();
         }
     }
 
@@ -159,6 +217,7 @@ impl LightSet {
                 attenuation: light.attenuation,
                 shadow,
             });
+            self.list_all();
         }
     }
 
@@ -175,6 +234,7 @@ impl LightSet {
                 exponent: light.cone.exponent(),
                 shadow,
             });
+            self.list_all();
         }
     }
 
@@ -236,6 +296,21 @@ impl LightSet {
         self.shadow_lights.len()
     }
 
+    /// The directional lights (for the planner).
+    pub(crate) fn directionals(&self) -> &[Directional] {
+        &self.directionals
+    }
+
+    /// The point lights (for the planner).
+    pub(crate) fn points(&self) -> &[Point] {
+        &self.points
+    }
+
+    /// The spot lights (for the planner).
+    pub(crate) fn spots(&self) -> &[Spot] {
+        &self.spots
+    }
+
     /// Calls `f(L_i, I_e,i)` for each non-ambient light, in the order
     /// directional, point, spot: L_i the unit vector from `pos_world`
     /// towards the light, I_e,i the intensity arriving there (SPEC §4).
@@ -257,31 +332,73 @@ impl LightSet {
         mut f: impl FnMut(Vec3, Vec3, Option<u32>),
     ) {
         for light in &self.directionals {
-            f(light.to_light, light.intensity, light.shadow);
+            directional_arriving(light, &mut f);
         }
         for light in &self.points {
-            if let Some((to_light, r)) = towards(pos_world, light.pos_world) {
-                f(
-                    to_light,
-                    point_intensity(light.intensity, &light.attenuation, r),
-                    light.shadow,
-                );
-            }
+            point_arriving(light, pos_world, &mut f);
         }
         for light in &self.spots {
-            if let Some((to_light, r)) = towards(pos_world, light.pos_world) {
-                // θ is the angle between the axis and the ray from the
-                // light to the point, which is −L.
-                let cos_theta = -light.axis.dot(to_light);
-                let cone = spot_cone_factor(cos_theta, light.cos_cutoff, light.exponent);
-                if cone > 0.0 {
-                    f(
-                        to_light,
-                        point_intensity(light.intensity, &light.attenuation, r) * cone,
-                        light.shadow,
-                    );
-                }
+            spot_arriving(light, pos_world, &mut f);
+        }
+    }
+
+    /// Like [`Self::for_each_arriving_shadowed`], for the lights of `list`
+    /// only, in the same order (so a list of every light gives the very
+    /// same sums, bit for bit).
+    #[inline(always)]
+    pub fn for_each_arriving_in(
+        &self,
+        list: LightList<'_>,
+        pos_world: Vec3,
+        mut f: impl FnMut(Vec3, Vec3, Option<u32>),
+    ) {
+        for &i in list.directionals {
+            if let Some(light) = self.directionals.get(i as usize) {
+                directional_arriving(light, &mut f);
             }
+        }
+        for &i in list.points {
+            if let Some(light) = self.points.get(i as usize) {
+                point_arriving(light, pos_world, &mut f);
+            }
+        }
+        for &i in list.spots {
+            if let Some(light) = self.spots.get(i as usize) {
+                spot_arriving(light, pos_world, &mut f);
+            }
+        }
+    }
+}
+
+#[inline(always)]
+fn directional_arriving(light: &Directional, f: &mut impl FnMut(Vec3, Vec3, Option<u32>)) {
+    f(light.to_light, light.intensity, light.shadow);
+}
+
+#[inline(always)]
+fn point_arriving(light: &Point, pos_world: Vec3, f: &mut impl FnMut(Vec3, Vec3, Option<u32>)) {
+    if let Some((to_light, r)) = towards(pos_world, light.pos_world) {
+        f(
+            to_light,
+            point_intensity(light.intensity, &light.attenuation, r),
+            light.shadow,
+        );
+    }
+}
+
+#[inline(always)]
+fn spot_arriving(light: &Spot, pos_world: Vec3, f: &mut impl FnMut(Vec3, Vec3, Option<u32>)) {
+    if let Some((to_light, r)) = towards(pos_world, light.pos_world) {
+        // θ is the angle between the axis and the ray from the light to
+        // the point, which is −L.
+        let cos_theta = -light.axis.dot(to_light);
+        let cone = spot_cone_factor(cos_theta, light.cos_cutoff, light.exponent);
+        if cone > 0.0 {
+            f(
+                to_light,
+                point_intensity(light.intensity, &light.attenuation, r) * cone,
+                light.shadow,
+            );
         }
     }
 }

@@ -80,12 +80,19 @@ pub struct RenderOptions {
     /// Overrides of every light's shadow settings (off, a forced filter, a
     /// map size); the default keeps the scene's.
     pub shadows: ShadowOverrides,
+    /// Disables every skip of the frame planner: every entity is drawn
+    /// (no frustum culling), every light evaluated at every pixel, every
+    /// term of SPEC §6 computed. The image differs from the planned one by
+    /// at most one 8-bit level per channel; this is the reference the
+    /// planner is tested against. Back faces are still culled (except on
+    /// double-sided entities): that is what the image shows, not a skip.
+    pub exhaustive: bool,
 }
 
 impl Default for RenderOptions {
     /// Each entity's own shading, perspective-correct, the lit image on a
     /// dark blue-grey background (that of `RenderSettings::default()`),
-    /// rayon's global pool, the scene's own shadows.
+    /// rayon's global pool, the scene's own shadows, the planner on.
     fn default() -> Self {
         Self {
             shading: None,
@@ -94,6 +101,7 @@ impl Default for RenderOptions {
             background: Vec3::new(0.02, 0.025, 0.035),
             threads: None,
             shadows: ShadowOverrides::default(),
+            exhaustive: false,
         }
     }
 }

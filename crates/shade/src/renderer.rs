@@ -12,16 +12,17 @@ use hecs::World;
 use umbra_raster::{
     ClipVertex, CullMode, DepthTest, DrawState, DrawStats, FragmentShader, Framebuffer, Rasterizer,
 };
-use umbra_scene::{Camera, Material, Mesh, MeshData, Shading, ShadowFlags, Transform};
+use umbra_scene::{Camera, Material, Mesh, MeshData, Shading, Transform};
 use umbra_shadow::{ShadowMaps, ShadowPassReport};
 
 use crate::illumination::{Eye, MaterialTerms};
-use crate::light_set::LightSet;
+use crate::light_set::{LightList, LightSet};
 use crate::options::{RenderOptions, ShadowQuality, View};
+use crate::planner::{DrawTerms, FramePlan, PlanInput, PlannedDraw, TileLights};
 use crate::shaders::{
     DepthShader, FlatShader, GouraudShader, LightCountShader, NormalShader, OverdrawShader,
-    PHONG_ATTRS, PhongShader, ShadowMaskShader, flat_triangle_colors, gouraud_attrs,
-    light_vertices, light_vertices_shadowed, phong_attrs,
+    PHONG_ATTRS, PhongShader, ShadowMaskShader, VertexInput, flat_triangle_colors, gouraud_attrs,
+    light_vertices_planned, phong_attrs,
 };
 use crate::stats::{FrameStats, PassStats};
 use crate::world_mesh::WorldMesh;
@@ -45,6 +46,7 @@ pub struct Renderer {
     threads: Option<usize>,
     lights: LightSet,
     shadows: ShadowMaps,
+    plan: FramePlan,
     buffers: DrawBuffers,
 }
 
@@ -57,6 +59,8 @@ struct DrawBuffers {
     clip0: Vec<ClipVertex<0>>,
     clip3: Vec<ClipVertex<3>>,
     clip6: Vec<ClipVertex<PHONG_ATTRS>>,
+    /// Per triangle of a double-sided draw: 1 front, −1 back.
+    facing: Vec<f32>,
 }
 
 /// What stays fixed for all draws of a frame.
@@ -166,32 +170,44 @@ impl Renderer {
             },
         };
 
+        let plan_start = Instant::now();
+        self.plan.build(
+            world,
+            &PlanInput {
+                view_projection: frame.view_projection,
+                inverse_view_projection: frame.view_projection.inverse(),
+                width: framebuffer.width(),
+                height: framebuffer.height(),
+                lights: &self.lights,
+                options,
+                shadows_ready: !shadow_reports.is_empty(),
+            },
+        );
+        let plan = plan_start.elapsed();
+
         let mut times = StageTimes::default();
         let mut raster = DrawStats::default();
         let mut draws = 0;
-        let mut query = world.query::<(
-            &Transform,
-            &Mesh,
-            &Material,
-            Option<&Shading>,
-            Option<&ShadowFlags>,
-        )>();
-        for (transform, mesh, material, shading, flags) in query.iter() {
-            let receives = flags.is_none_or(|f| f.receives) && !shadow_reports.is_empty();
-            let shading = options
-                .shading
-                .or_else(|| shading.copied())
-                .unwrap_or_default();
-            let pipeline = Pipeline::new(options.view, shading);
-            let draw = self.draw_entity(
+        for index in 0..self.plan.draws().len() {
+            let draw = self.plan.draws()[index];
+            if !draw.visible {
+                continue;
+            }
+            // The plan was built from this very world a moment ago: the
+            // entity and its components are there.
+            let mut components = world.query_one::<(&Transform, &Mesh, &Material)>(draw.entity);
+            let Ok((transform, mesh, material)) = components.get() else {
+                continue;
+            };
+            let pipeline = Pipeline::new(options.view, draw.shading);
+            raster += self.draw_entity(
                 framebuffer,
                 &frame,
                 pipeline,
+                &draw,
                 (transform, &**mesh, material),
-                receives,
                 &mut times,
             );
-            raster += draw;
             draws += 1;
         }
 
@@ -215,10 +231,12 @@ impl Renderer {
                 ("gather", milliseconds(gather)),
                 ("clear", milliseconds(clear)),
                 ("shadow", milliseconds(shadow)),
+                ("plan", milliseconds(plan)),
                 ("vertex", milliseconds(times.vertex)),
                 ("raster+shade", milliseconds(times.raster)),
             ],
             passes,
+            plan: *self.plan.stats(),
         }
     }
 
@@ -293,14 +311,14 @@ impl Renderer {
         self.threads = threads;
     }
 
-    /// The vertex stage and the draw call of one entity.
+    /// The vertex stage and the draw call of one entity, as `planned`.
     fn draw_entity(
         &mut self,
         framebuffer: &mut Framebuffer,
         frame: &FrameContext,
         pipeline: Pipeline,
+        planned: &PlannedDraw,
         (transform, mesh, material): (&Transform, &MeshData, &Material),
-        receives: bool,
         times: &mut StageTimes,
     ) -> DrawStats {
         let vertex_start = Instant::now();
@@ -308,10 +326,12 @@ impl Renderer {
             rasterizer,
             lights,
             shadows,
+            plan,
             buffers,
             ..
         } = self;
-        let shadows = receives.then_some(&*shadows);
+        let receiver_shadows = planned.receives.then_some(&*shadows);
+        let lit_shadows = planned.terms.shadows.then_some(&*shadows);
         let DrawBuffers {
             mesh: world_mesh,
             vertex_colors,
@@ -319,6 +339,7 @@ impl Renderer {
             clip0,
             clip3,
             clip6,
+            facing,
         } = buffers;
         world_mesh.load(
             mesh,
@@ -330,37 +351,41 @@ impl Renderer {
         let triangles = world_mesh.triangles(mesh);
         let material = MaterialTerms::new(material);
         let face_normals = &world_mesh.face_normal_world[..];
+        let state = DrawState {
+            cull: planned.cull,
+            ..frame.state
+        };
         let mut draw = DrawCall {
             rasterizer,
             framebuffer,
             triangles,
-            state: &frame.state,
+            state: &state,
             times,
             vertex_start,
         };
+        let vertices = VertexInput {
+            pos_world: &world_mesh.pos_world,
+            normal_world: &world_mesh.normal_world,
+            double_sided: planned.double_sided,
+        };
+        let lit = VertexLighting {
+            vertices: &vertices,
+            eye: &frame.eye,
+            material: &material,
+            lights,
+            list: plan.lights_of(planned),
+            shadows: lit_shadows,
+            terms: planned.terms,
+        };
         match pipeline {
             Pipeline::Flat => {
-                light_all_vertices(
-                    world_mesh,
-                    &frame.eye,
-                    &material,
-                    lights,
-                    shadows,
-                    vertex_colors,
-                );
+                lit.run(vertex_colors);
                 flat_triangle_colors(vertex_colors, triangles, triangle_colors);
                 fill_vertices(clip0, &world_mesh.pos_clip, |_| []);
                 draw.run(clip0, &FlatShader::new(triangle_colors))
             }
             Pipeline::Gouraud => {
-                light_all_vertices(
-                    world_mesh,
-                    &frame.eye,
-                    &material,
-                    lights,
-                    shadows,
-                    vertex_colors,
-                );
+                lit.run(vertex_colors);
                 fill_vertices(clip3, &world_mesh.pos_clip, |i| {
                     gouraud_attrs(vertex_colors[i])
                 });
@@ -371,9 +396,27 @@ impl Renderer {
                     phong_attrs(world_mesh.normal_world[i], world_mesh.pos_world[i])
                 });
                 if pipeline == Pipeline::Phong {
-                    let shader = PhongShader::new(lights, material, frame.eye, face_normals)
-                        .with_shadows(shadows);
-                    draw.run(clip6, &shader)
+                    facing.clear();
+                    if planned.double_sided {
+                        facing.extend(triangles.iter().zip(face_normals).map(|(tri, n)| {
+                            let corner = world_mesh.pos_world[tri[0] as usize];
+                            if n.dot(frame.eye.direction_from(corner)) < 0.0 {
+                                -1.0
+                            } else {
+                                1.0
+                            }
+                        }));
+                    }
+                    let phong = PhongDraw {
+                        lights,
+                        material,
+                        eye: frame.eye,
+                        face_normals,
+                        tiles: plan.tiles_of(planned),
+                        shadows: lit_shadows,
+                        facing,
+                    };
+                    phong.run_diffuse(&mut draw, clip6, planned)
                 } else {
                     let shader = LightCountShader::new(lights, material, frame.eye, face_normals);
                     draw.run(clip6, &shader)
@@ -397,9 +440,129 @@ impl Renderer {
                 fill_vertices(clip6, &world_mesh.pos_clip, |i| {
                     phong_attrs(world_mesh.normal_world[i], world_mesh.pos_world[i])
                 });
-                draw.run(clip6, &ShadowMaskShader::new(lights, shadows, face_normals))
+                draw.run(
+                    clip6,
+                    &ShadowMaskShader::new(lights, receiver_shadows, face_normals),
+                )
             }
         }
+    }
+}
+
+/// The vertex lighting of one flat or Gouraud draw.
+struct VertexLighting<'a> {
+    vertices: &'a VertexInput<'a>,
+    eye: &'a Eye,
+    material: &'a MaterialTerms,
+    lights: &'a LightSet,
+    list: LightList<'a>,
+    shadows: Option<&'a ShadowMaps>,
+    terms: DrawTerms,
+}
+
+impl VertexLighting<'_> {
+    /// Lights the vertices into `out` with the loop specialized for the
+    /// draw's terms.
+    fn run(&self, out: &mut Vec<Vec3>) {
+        let Self {
+            vertices,
+            eye,
+            material,
+            lights,
+            list,
+            shadows,
+            terms,
+        } = *self;
+        let light = match (terms.diffuse, terms.specular, terms.shadows) {
+            (true, true, true) => light_vertices_planned::<true, true, true>,
+            (true, true, false) => light_vertices_planned::<true, true, false>,
+            (true, false, true) => light_vertices_planned::<true, false, true>,
+            (true, false, false) => light_vertices_planned::<true, false, false>,
+            (false, true, true) => light_vertices_planned::<false, true, true>,
+            (false, true, false) => light_vertices_planned::<false, true, false>,
+            (false, false, _) => light_vertices_planned::<false, false, false>,
+        };
+        light(vertices, eye, material, lights, list, shadows, out);
+    }
+}
+
+/// A Phong draw about to pick its specialized shader: one generic step
+/// per planned term, so each combination gets its own inner loop.
+struct PhongDraw<'a> {
+    lights: &'a LightSet,
+    material: MaterialTerms,
+    eye: Eye,
+    face_normals: &'a [Vec3],
+    tiles: TileLights<'a>,
+    shadows: Option<&'a ShadowMaps>,
+    facing: &'a [f32],
+}
+
+impl PhongDraw<'_> {
+    fn run_diffuse(
+        &self,
+        draw: &mut DrawCall<'_>,
+        clip: &[ClipVertex<PHONG_ATTRS>],
+        planned: &PlannedDraw,
+    ) -> DrawStats {
+        if planned.terms.diffuse {
+            self.run_specular::<true>(draw, clip, planned)
+        } else {
+            self.run_specular::<false>(draw, clip, planned)
+        }
+    }
+
+    fn run_specular<const D: bool>(
+        &self,
+        draw: &mut DrawCall<'_>,
+        clip: &[ClipVertex<PHONG_ATTRS>],
+        planned: &PlannedDraw,
+    ) -> DrawStats {
+        if planned.terms.specular {
+            self.run_shadows::<D, true>(draw, clip, planned)
+        } else {
+            self.run_shadows::<D, false>(draw, clip, planned)
+        }
+    }
+
+    fn run_shadows<const D: bool, const S: bool>(
+        &self,
+        draw: &mut DrawCall<'_>,
+        clip: &[ClipVertex<PHONG_ATTRS>],
+        planned: &PlannedDraw,
+    ) -> DrawStats {
+        if planned.terms.shadows {
+            self.run_sides::<D, S, true>(draw, clip, planned)
+        } else {
+            self.run_sides::<D, S, false>(draw, clip, planned)
+        }
+    }
+
+    fn run_sides<const D: bool, const S: bool, const SH: bool>(
+        &self,
+        draw: &mut DrawCall<'_>,
+        clip: &[ClipVertex<PHONG_ATTRS>],
+        planned: &PlannedDraw,
+    ) -> DrawStats {
+        if planned.double_sided {
+            draw.run(clip, &self.shader::<D, S, SH, true>())
+        } else {
+            draw.run(clip, &self.shader::<D, S, SH, false>())
+        }
+    }
+
+    fn shader<const D: bool, const S: bool, const SH: bool, const DS: bool>(
+        &self,
+    ) -> PhongShader<'_, D, S, SH, DS> {
+        PhongShader::<D, S, SH, DS>::planned(
+            self.lights,
+            self.material,
+            self.eye,
+            self.face_normals,
+            self.tiles,
+        )
+        .with_shadows(self.shadows)
+        .with_facing(self.facing)
     }
 }
 
@@ -434,37 +597,6 @@ impl DrawCall<'_> {
             .expect("triangle indices come from validated mesh data or are built in range");
         self.times.raster += raster_start.elapsed();
         stats
-    }
-}
-
-/// The vertex colours of flat and Gouraud shading, with per-vertex shadows
-/// when `shadows` is given.
-fn light_all_vertices(
-    mesh: &WorldMesh,
-    eye: &Eye,
-    material: &MaterialTerms,
-    lights: &LightSet,
-    shadows: Option<&ShadowMaps>,
-    out: &mut Vec<Vec3>,
-) {
-    match shadows {
-        Some(shadows) => light_vertices_shadowed(
-            &mesh.pos_world,
-            &mesh.normal_world,
-            eye,
-            material,
-            lights,
-            shadows,
-            out,
-        ),
-        None => light_vertices(
-            &mesh.pos_world,
-            &mesh.normal_world,
-            eye,
-            material,
-            lights,
-            out,
-        ),
     }
 }
 

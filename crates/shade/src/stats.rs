@@ -21,11 +21,62 @@ pub struct FrameStats {
     /// Wall-clock milliseconds per stage, in order: `"gather"` (lights),
     /// `"clear"`, `"shadow"` (phase 1 of SPEC §8: fitting, rendering or
     /// reusing the shadow maps; the lookups of phase 2 are part of
-    /// shading), `"vertex"` (world and clip transforms, vertex lighting)
+    /// shading), `"plan"` (the frame planner: culling, light lists, tile
+    /// lists), `"vertex"` (world and clip transforms, vertex lighting)
     /// and `"raster+shade"`. For display only: timings are never compared.
     pub timings_ms: Vec<(&'static str, f64)>,
     /// The passes of the frame, in the order they are considered.
     pub passes: Vec<PassStats>,
+    /// What the frame planner drew and skipped.
+    pub plan: PlanStats,
+}
+
+/// What the frame planner decided for one frame: the work done and the
+/// work skipped. "Objects" are the entities with a transform, a mesh and a
+/// material; light counts are of non-ambient lights.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlanStats {
+    /// Whether the frame was rendered with
+    /// [`RenderOptions::exhaustive`](crate::RenderOptions::exhaustive)
+    /// (nothing skipped).
+    pub exhaustive: bool,
+    /// Objects drawn (a draw call each).
+    pub objects_drawn: u32,
+    /// Objects not drawn because their world box lies outside the view
+    /// volume.
+    pub objects_culled: u32,
+    /// Over the drawn objects in the lit view, the (light, object) pairs
+    /// whose light is evaluated for the object.
+    pub light_object_pairs_evaluated: u64,
+    /// Over the drawn objects in the lit view, the (light, object) pairs
+    /// skipped: the light cannot change the object's pixels (below its
+    /// budget at the bounding sphere, or a cone that misses it).
+    pub light_object_pairs_skipped: u64,
+    /// Over the tiles of the tiled (Phong) draws, the (light, tile) pairs
+    /// evaluated: lights of the object's list whose reach covers the tile.
+    pub light_tile_pairs_evaluated: u64,
+    /// Over the tiles of the tiled draws, the (light, tile) pairs of the
+    /// object's list skipped for the tile.
+    pub light_tile_pairs_skipped: u64,
+    /// How many draws evaluated each term of SPEC §6.
+    pub terms: TermCounts,
+    /// The largest contribution (linear light, per channel) a skipped
+    /// light may have at a pixel: `SKIP_BUDGET / lights`.
+    pub light_budget: f32,
+}
+
+/// Numbers of draws that evaluated each term of SPEC §6 (debug views
+/// evaluate none).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct TermCounts {
+    /// Draws with an ambient term C_a.
+    pub ambient: u32,
+    /// Draws with diffuse terms C_d,i.
+    pub diffuse: u32,
+    /// Draws with specular terms C_s,i.
+    pub specular: u32,
+    /// Draws that look shadows up (SPEC §8).
+    pub shadows: u32,
 }
 
 impl FrameStats {

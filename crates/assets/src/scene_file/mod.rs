@@ -17,9 +17,9 @@ use std::rc::Rc;
 use glam::Vec3;
 use hecs::World;
 use umbra_scene::{
-    AmbientLight, Attenuation, Camera, DirectionalLight, Encoding, FieldError, LightShadows,
-    Material, Mesh, Name, PointLight, Projection, RenderSettings, Shading, ShadowFlags, SpotCone,
-    SpotLight, Transform, shapes,
+    AmbientLight, Attenuation, Camera, DirectionalLight, DoubleSided, Encoding, FieldError,
+    LightShadows, Material, Mesh, Name, PointLight, Projection, RenderSettings, Shading,
+    ShadowFlags, SpotCone, SpotLight, Transform, shapes,
 };
 
 use crate::error::{AssetError, Location};
@@ -479,6 +479,7 @@ impl Builder<'_> {
             casts: value(&def.casts_shadows).unwrap_or(true),
             receives: value(&def.receives_shadows).unwrap_or(true),
         };
+        let double_sided = value(&def.double_sided).unwrap_or(false);
         let name = def
             .name
             .as_ref()
@@ -500,7 +501,7 @@ impl Builder<'_> {
             } else {
                 format!("{name}/{}", part.name)
             };
-            self.world.spawn((
+            let entity = self.world.spawn((
                 Name::new(entity_name),
                 placed,
                 mesh,
@@ -508,6 +509,11 @@ impl Builder<'_> {
                 shading,
                 flags,
             ));
+            if double_sided {
+                self.world
+                    .insert_one(entity, DoubleSided)
+                    .expect("the entity was spawned just above");
+            }
         }
         Ok(())
     }

@@ -136,6 +136,7 @@ pub(crate) struct ObjectDef {
     pub shading: Option<S<ShadingDef>>,
     pub casts_shadows: Option<S<bool>>,
     pub receives_shadows: Option<S<bool>>,
+    pub double_sided: Option<S<bool>>,
     pub material: Option<S<MaterialDef>>,
 }
 
@@ -411,6 +412,7 @@ pub(crate) const TABLES: &[(&str, &[&str])] = &[
             "shading",
             "casts_shadows",
             "receives_shadows",
+            "double_sided",
             "material",
         ],
     ),

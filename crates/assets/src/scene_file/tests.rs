@@ -5,8 +5,8 @@ use std::path::Path;
 
 use glam::Vec3;
 use umbra_scene::{
-    AmbientLight, Camera, DirectionalLight, Encoding, Material, Mesh, Name, PointLight, Projection,
-    Shading, ShadowFlags, SpotLight, Transform,
+    AmbientLight, Camera, DirectionalLight, DoubleSided, Encoding, Material, Mesh, Name,
+    PointLight, Projection, Shading, ShadowFlags, SpotLight, Transform,
 };
 
 use crate::{LoadOptions, LoadedScene, load_scene_str};
@@ -385,6 +385,7 @@ fn built_in_shapes_and_every_key_reach_the_world() {
         shading = "flat"
         casts_shadows = false
         receives_shadows = false
+        double_sided = true
 
         [object.material]
         ka = 0.2
@@ -438,6 +439,14 @@ fn built_in_shapes_and_every_key_reach_the_world() {
             receives: false
         }
     );
+    let mut double_sided = scene.world.query::<(&Name, Option<&DoubleSided>)>();
+    let sides: Vec<(String, bool)> = double_sided
+        .iter()
+        .filter(|(name, _)| name.0 == "ball")
+        .map(|(name, d)| (name.0.clone(), d.is_some()))
+        .collect();
+    assert_eq!(sides, [("ball".to_owned(), true)]);
+    drop(double_sided);
     drop(objects);
 
     let mut spots = scene.world.query::<(&Name, &SpotLight)>();

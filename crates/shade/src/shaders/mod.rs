@@ -21,8 +21,8 @@ use glam::Vec3;
 
 use umbra_shadow::ShadowMaps;
 
-use crate::illumination::{Eye, MaterialTerms, SurfacePoint, illuminate, illuminate_shadowed};
-use crate::light_set::LightSet;
+use crate::illumination::{Eye, MaterialTerms, SurfacePoint, ambient_term, illuminate_planned};
+use crate::light_set::{LightList, LightSet};
 
 /// Squared length below which an interpolated normal counts as cancelled
 /// out (opposite vertex normals) and the face normal is used instead.
@@ -38,18 +38,19 @@ pub fn light_vertices(
     lights: &LightSet,
     out: &mut Vec<Vec3>,
 ) {
-    out.clear();
-    out.extend(
-        pos_world
-            .iter()
-            .zip(normal_world)
-            .map(|(&pos_world, &normal_world)| {
-                let point = SurfacePoint {
-                    pos_world,
-                    normal_world,
-                };
-                illuminate(&point, eye, material, lights)
-            }),
+    let vertices = VertexInput {
+        pos_world,
+        normal_world,
+        double_sided: false,
+    };
+    light_vertices_planned::<true, true, false>(
+        &vertices,
+        eye,
+        material,
+        lights,
+        lights.all(),
+        None,
+        out,
     );
 }
 
@@ -67,19 +68,70 @@ pub fn light_vertices_shadowed(
     shadows: &ShadowMaps,
     out: &mut Vec<Vec3>,
 ) {
-    out.clear();
-    out.extend(
-        pos_world
-            .iter()
-            .zip(normal_world)
-            .map(|(&pos_world, &normal_world)| {
-                let point = SurfacePoint {
-                    pos_world,
-                    normal_world,
-                };
-                illuminate_shadowed(&point, normal_world, eye, material, lights, shadows)
-            }),
+    let vertices = VertexInput {
+        pos_world,
+        normal_world,
+        double_sided: false,
+    };
+    light_vertices_planned::<true, true, true>(
+        &vertices,
+        eye,
+        material,
+        lights,
+        lights.all(),
+        Some(shadows),
+        out,
     );
+}
+
+/// The vertices of one draw, as vertex lighting reads them.
+pub(crate) struct VertexInput<'a> {
+    pub pos_world: &'a [Vec3],
+    pub normal_world: &'a [Vec3],
+    /// Turn each normal that faces away from the eye towards it (a
+    /// double-sided surface seen from behind).
+    pub double_sided: bool,
+}
+
+/// Lights every vertex with the lights of `list` and the terms chosen at
+/// compile time (see [`PhongShader`]); shadows are looked up with the
+/// vertex normal where `SHADOWS` and `shadows` are given.
+pub(crate) fn light_vertices_planned<
+    const DIFFUSE: bool,
+    const SPECULAR: bool,
+    const SHADOWS: bool,
+>(
+    vertices: &VertexInput<'_>,
+    eye: &Eye,
+    material: &MaterialTerms,
+    lights: &LightSet,
+    list: LightList<'_>,
+    shadows: Option<&ShadowMaps>,
+    out: &mut Vec<Vec3>,
+) {
+    let ambient = ambient_term(material, lights.ambient());
+    out.clear();
+    out.extend(vertices.pos_world.iter().zip(vertices.normal_world).map(
+        |(&pos_world, &normal)| {
+            let facing_away =
+                vertices.double_sided && normal.dot(eye.direction_from(pos_world)) < 0.0;
+            let normal_world = if facing_away { -normal } else { normal };
+            let point = SurfacePoint {
+                pos_world,
+                normal_world,
+            };
+            illuminate_planned::<DIFFUSE, SPECULAR, SHADOWS>(
+                &point,
+                normal_world,
+                eye,
+                material,
+                ambient,
+                lights,
+                list,
+                shadows,
+            )
+        },
+    ));
 }
 
 /// An interpolated normal renormalized, or `face_normal()` when it has

@@ -7,8 +7,9 @@ use umbra_raster::{Fragment, FragmentShader};
 use super::{face_normal, renormalized};
 use umbra_shadow::ShadowMaps;
 
-use crate::illumination::{Eye, MaterialTerms, SurfacePoint, illuminate, illuminate_shadowed};
+use crate::illumination::{Eye, MaterialTerms, SurfacePoint, ambient_term, illuminate_planned};
 use crate::light_set::LightSet;
+use crate::planner::{TileLights, TileRect};
 
 /// Attributes of a Phong vertex: `normal_world` (x, y, z), then
 /// `pos_world` (x, y, z).
@@ -20,66 +21,136 @@ pub const PHONG_ATTRS: usize = 6;
 /// Where the interpolated normal cancels out (opposite vertex normals) the
 /// triangle's face normal is used; where that is zero too (a degenerate
 /// triangle), the point gets ambient light only.
+///
+/// The const parameters are the terms the draw evaluates (the frame
+/// planner's [`DrawTerms`](crate::DrawTerms)), so each combination is its
+/// own inner loop: `DIFFUSE` and `SPECULAR` terms of SPEC §6, `SHADOWS`
+/// lookups (SPEC §8), and `DOUBLE_SIDED`, where a triangle seen from
+/// behind is lit with its normals turned towards the eye. The defaults
+/// (everything but double-sided) are the shader [`Self::new`] builds.
 #[derive(Debug, Clone, Copy)]
-pub struct PhongShader<'a> {
+pub struct PhongShader<
+    'a,
+    const DIFFUSE: bool = true,
+    const SPECULAR: bool = true,
+    const SHADOWS: bool = true,
+    const DOUBLE_SIDED: bool = false,
+> {
     lights: &'a LightSet,
     material: MaterialTerms,
+    /// C_a, the same at every point of the draw.
+    ambient: Vec3,
     eye: Eye,
     face_normals: &'a [Vec3],
     shadows: Option<&'a ShadowMaps>,
+    tiles: TileLights<'a>,
+    /// Per triangle, 1 when its front faces the eye, −1 when its back does
+    /// (read only when `DOUBLE_SIDED`).
+    facing: &'a [f32],
 }
 
 impl<'a> PhongShader<'a> {
-    /// A shader lighting `material` with `lights` seen from `eye`;
-    /// `face_normals[i]` is the world face normal of the draw's triangle `i`.
+    /// A shader lighting `material` with every light of `lights` seen from
+    /// `eye`; `face_normals[i]` is the world face normal of the draw's
+    /// triangle `i`.
     pub fn new(
         lights: &'a LightSet,
         material: MaterialTerms,
         eye: Eye,
         face_normals: &'a [Vec3],
     ) -> Self {
-        Self {
+        let (ranges, indices) = lights.all_as_tile();
+        Self::planned(
             lights,
             material,
             eye,
             face_normals,
-            shadows: None,
-        }
-    }
-
-    /// This shader with shadows: each fragment is lit with
-    /// [`illuminate_shadowed`] (per pixel visibility of each shadowed
-    /// light); `None` lights without shadows.
-    pub fn with_shadows(self, shadows: Option<&'a ShadowMaps>) -> Self {
-        Self { shadows, ..self }
+            TileLights::new(TileRect::one(), ranges, indices),
+        )
     }
 }
 
-impl FragmentShader<PHONG_ATTRS> for PhongShader<'_> {
+impl<'a, const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool, const DOUBLE_SIDED: bool>
+    PhongShader<'a, DIFFUSE, SPECULAR, SHADOWS, DOUBLE_SIDED>
+{
+    /// A shader evaluating, at each pixel, the lights `tiles` lists for
+    /// the pixel's tile.
+    pub fn planned(
+        lights: &'a LightSet,
+        material: MaterialTerms,
+        eye: Eye,
+        face_normals: &'a [Vec3],
+        tiles: TileLights<'a>,
+    ) -> Self {
+        Self {
+            lights,
+            material,
+            ambient: ambient_term(&material, lights.ambient()),
+            eye,
+            face_normals,
+            shadows: None,
+            tiles,
+            facing: &[],
+        }
+    }
+
+    /// This shader with shadows: each fragment is lit with per pixel
+    /// visibility of each shadowed light
+    /// ([`illuminate_shadowed`](crate::illuminate_shadowed)); `None`
+    /// lights without shadows.
+    pub fn with_shadows(self, shadows: Option<&'a ShadowMaps>) -> Self {
+        Self { shadows, ..self }
+    }
+
+    /// This shader with the facing of each triangle (1 front, −1 back),
+    /// used by the double-sided variant.
+    pub fn with_facing(self, facing: &'a [f32]) -> Self {
+        Self { facing, ..self }
+    }
+}
+
+impl<const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool, const DOUBLE_SIDED: bool>
+    FragmentShader<PHONG_ATTRS> for PhongShader<'_, DIFFUSE, SPECULAR, SHADOWS, DOUBLE_SIDED>
+{
     #[inline]
     fn shade(&self, fragment: &Fragment<PHONG_ATTRS>) -> Vec4 {
-        let point = phong_surface(&fragment.attrs, || {
+        let mut point = phong_surface(&fragment.attrs, || {
             face_normal(self.face_normals, fragment.primitive)
         });
-        match self.shadows {
-            Some(shadows) => {
-                let face = face_normal(self.face_normals, fragment.primitive);
-                let geometric = if face == Vec3::ZERO {
+        let sign = if DOUBLE_SIDED {
+            self.facing
+                .get(fragment.primitive as usize)
+                .copied()
+                .unwrap_or(1.0)
+        } else {
+            1.0
+        };
+        if DOUBLE_SIDED {
+            point.normal_world *= sign;
+        }
+        let shadows = if SHADOWS { self.shadows } else { None };
+        let geometric = match shadows {
+            Some(_) => {
+                let face = face_normal(self.face_normals, fragment.primitive) * sign;
+                if face == Vec3::ZERO {
                     point.normal_world
                 } else {
                     face
-                };
-                illuminate_shadowed(
-                    &point,
-                    geometric,
-                    &self.eye,
-                    &self.material,
-                    self.lights,
-                    shadows,
-                )
+                }
             }
-            None => illuminate(&point, &self.eye, &self.material, self.lights),
-        }
+            None => point.normal_world,
+        };
+        let list = self.tiles.at(fragment.x, fragment.y);
+        illuminate_planned::<DIFFUSE, SPECULAR, SHADOWS>(
+            &point,
+            geometric,
+            &self.eye,
+            &self.material,
+            self.ambient,
+            self.lights,
+            list,
+            shadows,
+        )
         .extend(1.0)
     }
 }

@@ -1,0 +1,392 @@
+//! The frame planner: before a frame is drawn, derive from the world the
+//! work its image depends on, so that the renderer does only that.
+//!
+//! [`FramePlan::build`] decides, per drawable entity:
+//! - whether it is drawn at all: its world box must meet the view volume
+//!   ([`culling`]), and with which cull mode (back faces are culled unless
+//!   the entity is [`DoubleSided`]);
+//! - which lights it evaluates: a point or spot light whose bound at the
+//!   entity's bounding sphere is below its share of [`SKIP_BUDGET`], or a
+//!   spot whose cone misses the sphere, is left out ([`light_cull`]);
+//! - per 32×32 screen tile, for Phong, which of those lights can reach
+//!   the part of the object the tile sees: the same bound, at the sphere
+//!   around the object's box clipped to the tile's view frustum slice
+//!   ([`tiles`]);
+//! - which terms of SPEC §6 run ([`DrawTerms`]): no diffuse work where
+//!   k_d · O_d = 0, no specular where k_s · O_s = 0, no ambient where
+//!   k_a · O_d · I_a = 0, shadow lookups only for a receiver with a listed
+//!   shadowed light.
+//!
+//! Every skip changes each pixel by at most one 8-bit level (terms and
+//! culled objects by nothing at all): see [`SKIP_BUDGET`]. With
+//! [`RenderOptions::exhaustive`] the plan skips nothing — every entity
+//! drawn, every light at every pixel, every term — which is what the tests
+//! compare against.
+
+mod culling;
+mod light_cull;
+mod tiles;
+
+pub use culling::{PixelRect, WorldBounds, box_in_view, screen_rect};
+pub use light_cull::{
+    SKIP_BUDGET, Sphere, light_budget, point_bound, reach, reflectance_bound, spot_bound,
+};
+pub use tiles::{TILE_SIZE, TileLights};
+
+use glam::{Mat4, Vec3};
+use hecs::{Entity, World};
+use umbra_raster::{CullMode, Interpolation};
+use umbra_scene::{Aabb, DoubleSided, Material, Mesh, Shading, ShadowFlags, Transform};
+
+use crate::illumination::MaterialTerms;
+use crate::light_set::{LightList, LightSet};
+use crate::options::{RenderOptions, View};
+use crate::stats::PlanStats;
+use light_cull::worth_evaluating;
+use tiles::{ListRange, ONE_TILE_SHIFT, TILE_SHIFT, visible_part};
+pub(crate) use tiles::{TileRect, list_of};
+
+/// Which terms of SPEC §6 one draw evaluates. The renderer picks a shader
+/// specialized for exactly these, so a term a draw lacks costs nothing per
+/// pixel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct DrawTerms {
+    /// C_a (constant over the draw: computed once, not per pixel).
+    pub ambient: bool,
+    /// C_d,i.
+    pub diffuse: bool,
+    /// C_s,i.
+    pub specular: bool,
+    /// Shadow lookups (SPEC §8) for the listed shadowed lights.
+    pub shadows: bool,
+}
+
+/// What the plan decided for one drawable entity.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlannedDraw {
+    /// The entity (with a transform, a mesh and a material).
+    pub entity: Entity,
+    /// Whether it is drawn: false when frustum culling removed it.
+    pub visible: bool,
+    /// Its shading mode (the override, its own, or Phong).
+    pub shading: Shading,
+    /// The raster core's cull mode: `None` for a [`DoubleSided`] entity.
+    pub cull: CullMode,
+    /// Whether it is [`DoubleSided`] (back faces lit with the normal
+    /// turned towards the eye).
+    pub double_sided: bool,
+    /// Whether it receives shadows this frame (its flags allow it and
+    /// shadow maps were prepared).
+    pub receives: bool,
+    /// Which terms run (all off in the debug views).
+    pub terms: DrawTerms,
+    lights: ListRange,
+    tiles: TileRect,
+}
+
+/// The plan of one frame: the drawable entities in query order, with what
+/// each draw evaluates, and the counters of what was skipped.
+///
+/// Kept by the renderer from frame to frame, so its arrays are reused.
+#[derive(Debug, Default)]
+pub struct FramePlan {
+    draws: Vec<PlannedDraw>,
+    /// Light indices of every object's list and every tile's list.
+    indices: Vec<u32>,
+    tile_ranges: Vec<ListRange>,
+    stats: PlanStats,
+    /// Scratch: one object's list while its tile lists are built.
+    scratch_indices: Vec<u32>,
+}
+
+/// What a plan is built from, besides the world.
+#[derive(Debug, Clone, Copy)]
+pub struct PlanInput<'a> {
+    /// The camera's world → clip matrix for this image.
+    pub view_projection: Mat4,
+    /// Its inverse (clip → world).
+    pub inverse_view_projection: Mat4,
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// The frame's lights.
+    pub lights: &'a LightSet,
+    /// The frame's options (view, shading override, interpolation,
+    /// exhaustive).
+    pub options: &'a RenderOptions,
+    /// Whether shadow maps were prepared for this frame (so receivers
+    /// look shadows up).
+    pub shadows_ready: bool,
+}
+
+impl FramePlan {
+    /// Plans the frame of `world` described by `input`, replacing the
+    /// previous plan.
+    pub fn build(&mut self, world: &World, input: &PlanInput<'_>) {
+        self.draws.clear();
+        self.indices.clear();
+        self.tile_ranges.clear();
+        let exhaustive = input.options.exhaustive;
+        self.stats = PlanStats {
+            exhaustive,
+            light_budget: light_budget(input.lights.len()),
+            ..PlanStats::default()
+        };
+        let mut query = world.query::<(
+            Entity,
+            &Transform,
+            &Mesh,
+            &Material,
+            Option<&Shading>,
+            Option<&ShadowFlags>,
+            Option<&DoubleSided>,
+        )>();
+        for (entity, transform, mesh, material, shading, flags, double_sided) in query.iter() {
+            let bounds = mesh
+                .bounds()
+                .and_then(|local| WorldBounds::new(local, transform));
+            let visible =
+                exhaustive || bounds.is_none_or(|b| box_in_view(&b.aabb, input.view_projection));
+            let shading = input
+                .options
+                .shading
+                .or_else(|| shading.copied())
+                .unwrap_or_default();
+            let receives = flags.is_none_or(|f| f.receives) && input.shadows_ready;
+            let double_sided = double_sided.is_some();
+            let mut draw = PlannedDraw {
+                entity,
+                visible,
+                shading,
+                cull: if double_sided {
+                    CullMode::None
+                } else {
+                    CullMode::Back
+                },
+                double_sided,
+                receives,
+                terms: DrawTerms::default(),
+                lights: [0; 4],
+                tiles: TileRect {
+                    shift: ONE_TILE_SHIFT,
+                    ..TileRect::default()
+                },
+            };
+            if !visible {
+                self.stats.objects_culled += 1;
+            } else {
+                self.stats.objects_drawn += 1;
+                if input.options.view == View::Color {
+                    self.plan_lighting(&mut draw, bounds, material, receives, input);
+                }
+            }
+            self.draws.push(draw);
+        }
+    }
+
+    /// The light list, the tile lists and the terms of a drawn object in
+    /// the lit view.
+    fn plan_lighting(
+        &mut self,
+        draw: &mut PlannedDraw,
+        bounds: Option<WorldBounds>,
+        material: &Material,
+        receives: bool,
+        input: &PlanInput<'_>,
+    ) {
+        let lights = input.lights;
+        let terms = MaterialTerms::new(material);
+        let exhaustive = input.options.exhaustive;
+        let reflectance = reflectance_bound(&terms);
+        let budget = self.stats.light_budget;
+        // Nothing is skipped for an object of unknown extent.
+        let sphere = bounds.filter(|_| !exhaustive).map(|b| b.sphere);
+        let keep = |bound: f32| sphere.is_none() || worth_evaluating(bound, budget);
+
+        let start = self.indices.len() as u32;
+        for (i, light) in lights.directionals().iter().enumerate() {
+            // No distance: only a light too dim for this material goes.
+            if keep(light.intensity.max_element() * reflectance) {
+                self.indices.push(i as u32);
+            }
+        }
+        let points_start = self.indices.len() as u32;
+        for (i, light) in lights.points().iter().enumerate() {
+            if sphere.is_none_or(|s| keep(point_bound(light, &s, reflectance))) {
+                self.indices.push(i as u32);
+            }
+        }
+        let spots_start = self.indices.len() as u32;
+        for (i, light) in lights.spots().iter().enumerate() {
+            if sphere.is_none_or(|s| keep(spot_bound(light, &s, reflectance))) {
+                self.indices.push(i as u32);
+            }
+        }
+        draw.lights = [start, points_start, spots_start, self.indices.len() as u32];
+
+        let listed = list_of(&self.indices, &draw.lights);
+        let evaluated = listed.len() as u64;
+        self.stats.light_object_pairs_evaluated += evaluated;
+        self.stats.light_object_pairs_skipped += lights.len() as u64 - evaluated;
+
+        let any_light = !listed.is_empty();
+        let shadowed = listed_shadowed(lights, listed);
+        draw.terms = if exhaustive {
+            DrawTerms {
+                ambient: true,
+                diffuse: true,
+                specular: true,
+                shadows: receives,
+            }
+        } else {
+            DrawTerms {
+                ambient: terms.ambient * lights.ambient() != Vec3::ZERO,
+                diffuse: any_light && terms.diffuse != Vec3::ZERO,
+                specular: any_light && terms.specular != Vec3::ZERO,
+                shadows: receives && shadowed,
+            }
+        };
+        let counts = &mut self.stats.terms;
+        counts.ambient += u32::from(draw.terms.ambient);
+        counts.diffuse += u32::from(draw.terms.diffuse);
+        counts.specular += u32::from(draw.terms.specular);
+        counts.shadows += u32::from(draw.terms.shadows);
+
+        // Tiles pay off only where lights have a finite reach; affine
+        // interpolation puts the lit point off the pixel's own ray, where
+        // a screen-space bound no longer holds.
+        let tiled = !exhaustive
+            && draw.shading == Shading::Phong
+            && input.options.interpolation == Interpolation::Perspective
+            && (draw.terms.diffuse || draw.terms.specular)
+            && listed.points.len() + listed.spots.len() > 0;
+        match (tiled, bounds) {
+            (true, Some(bounds)) => self.plan_tiles(draw, &bounds.aabb, reflectance, input),
+            _ => {
+                draw.tiles = TileRect {
+                    shift: ONE_TILE_SHIFT,
+                    first_range: self.tile_ranges.len() as u32,
+                    ..TileRect::default()
+                };
+                self.tile_ranges.push(draw.lights);
+            }
+        }
+    }
+
+    /// The tile lists of a tiled draw whose world box is `aabb`.
+    fn plan_tiles(
+        &mut self,
+        draw: &mut PlannedDraw,
+        aabb: &Aabb,
+        reflectance: f32,
+        input: &PlanInput<'_>,
+    ) {
+        let (width, height) = (input.width, input.height);
+        let lights = input.lights;
+        let budget = self.stats.light_budget;
+        let object = screen_rect(aabb, input.view_projection, width, height).unwrap_or(PixelRect {
+            x0: 0,
+            y0: 0,
+            x1: width.saturating_sub(1),
+            y1: height.saturating_sub(1),
+        });
+        let rect = TileRect {
+            shift: TILE_SHIFT,
+            x0: object.x0 >> TILE_SHIFT,
+            y0: object.y0 >> TILE_SHIFT,
+            x1: object.x1 >> TILE_SHIFT,
+            y1: object.y1 >> TILE_SHIFT,
+            first_range: self.tile_ranges.len() as u32,
+        };
+        draw.tiles = rect;
+
+        // The object's list, copied: the tile lists are appended behind it.
+        let [d0, p0, s0, end] = draw.lights.map(|i| i as usize);
+        self.scratch_indices.clear();
+        self.scratch_indices
+            .extend_from_slice(&self.indices[d0..end]);
+        let (p0, s0, end) = (p0 - d0, s0 - d0, end - d0);
+        let listed = end as u64;
+        let size = TILE_SIZE as f32;
+        for ty in rect.y0..=rect.y1 {
+            for tx in rect.x0..=rect.x1 {
+                // The tile, one pixel wider on each side against rounding.
+                let pixels = (
+                    tx as f32 * size - 1.0,
+                    ty as f32 * size - 1.0,
+                    (tx + 1) as f32 * size + 1.0,
+                    (ty + 1) as f32 * size + 1.0,
+                );
+                // No part of the object seen: no fragment here either;
+                // the whole list keeps even a stray one exact.
+                let sphere =
+                    visible_part(aabb, input.inverse_view_projection, (width, height), pixels).map(
+                        |part| Sphere {
+                            center: part.center(),
+                            radius: part.radius(),
+                        },
+                    );
+                let keep = |bound: f32| worth_evaluating(bound, budget);
+                let start = self.indices.len() as u32;
+                self.indices.extend_from_slice(&self.scratch_indices[..p0]);
+                let points_start = self.indices.len() as u32;
+                for &i in &self.scratch_indices[p0..s0] {
+                    let light = &lights.points()[i as usize];
+                    if sphere.is_none_or(|s| keep(point_bound(light, &s, reflectance))) {
+                        self.indices.push(i);
+                    }
+                }
+                let spots_start = self.indices.len() as u32;
+                for &i in &self.scratch_indices[s0..end] {
+                    let light = &lights.spots()[i as usize];
+                    if sphere.is_none_or(|s| keep(spot_bound(light, &s, reflectance))) {
+                        self.indices.push(i);
+                    }
+                }
+                let tile_end = self.indices.len() as u32;
+                self.tile_ranges
+                    .push([start, points_start, spots_start, tile_end]);
+                let evaluated = u64::from(tile_end - start);
+                self.stats.light_tile_pairs_evaluated += evaluated;
+                self.stats.light_tile_pairs_skipped += listed - evaluated;
+            }
+        }
+    }
+
+    /// The planned entities, in query order.
+    pub fn draws(&self) -> &[PlannedDraw] {
+        &self.draws
+    }
+
+    /// The counters of this plan.
+    pub fn stats(&self) -> &PlanStats {
+        &self.stats
+    }
+
+    /// The lights `draw` evaluates (at every vertex, for flat and Gouraud).
+    pub fn lights_of(&self, draw: &PlannedDraw) -> LightList<'_> {
+        list_of(&self.indices, &draw.lights)
+    }
+
+    /// The per-tile lights of `draw` (what Phong evaluates per pixel).
+    pub fn tiles_of(&self, draw: &PlannedDraw) -> TileLights<'_> {
+        TileLights::new(draw.tiles, &self.tile_ranges, &self.indices)
+    }
+}
+
+/// Whether a light of `list` has its shadows on.
+fn listed_shadowed(lights: &LightSet, list: LightList<'_>) -> bool {
+    let slot = |shadow: Option<u32>| shadow.is_some();
+    list.directionals
+        .iter()
+        .any(|&i| slot(lights.directionals()[i as usize].shadow))
+        || list
+            .points
+            .iter()
+            .any(|&i| slot(lights.points()[i as usize].shadow))
+        || list
+            .spots
+            .iter()
+            .any(|&i| slot(lights.spots()[i as usize].shadow))
+}
