@@ -82,6 +82,10 @@ struct RenderArgs {
     /// Texels per side of every shadow map (overrides the scene's; 16 to 4096).
     #[arg(long, value_parser = clap::value_parser!(u32).range(16..=4096))]
     shadow_map_size: Option<u32>,
+    /// Skip nothing: no culling, no light or term skipping (to check or time
+    /// the planner).
+    #[arg(long)]
+    exhaustive: bool,
     /// Write frame statistics as JSON to this file.
     #[arg(long)]
     stats: Option<PathBuf>,
@@ -228,7 +232,7 @@ fn render(args: &RenderArgs) -> Result<(), String> {
             },
             map_size: args.shadow_map_size,
         },
-        exhaustive: false,
+        exhaustive: args.exhaustive,
     };
     if args.threads == Some(0) {
         return Err("--threads: must be at least 1".into());

@@ -220,6 +220,38 @@ fn an_unchanged_scene_is_rendered_once_over_three_frames() {
 }
 
 #[test]
+fn stats_report_the_plan_and_exhaustive_skips_nothing() {
+    let dir = out_dir("plan-stats");
+    let plan = |extra: &[&str]| {
+        let stats = dir.join("stats.json");
+        let png = dir.join("frame.png");
+        let mut args = vec!["render", "assets/scenes/many_lights.toml", "-o"];
+        args.push(png.to_str().unwrap());
+        args.extend(["--width", "96", "--height", "54", "--stats"]);
+        args.push(stats.to_str().unwrap());
+        args.extend(extra);
+        assert_success(&umbra(&args), &format!("{extra:?}"));
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+        json["plan"].clone()
+    };
+    let planned = plan(&[]);
+    assert_eq!(planned["exhaustive"], false);
+    let skipped = planned["light_object_pairs"]["skipped"].as_u64().unwrap();
+    assert!(
+        skipped > 0,
+        "short-reach lights are skipped for far objects: {planned}"
+    );
+    let all = plan(&["--exhaustive"]);
+    assert_eq!(all["exhaustive"], true);
+    assert_eq!(all["light_object_pairs"]["skipped"], 0);
+    assert_eq!(all["light_tile_pairs"]["skipped"], 0);
+    assert_eq!(all["objects"]["culled"], 0);
+    let evaluated = |p: &serde_json::Value| p["light_object_pairs"]["evaluated"].as_u64().unwrap();
+    assert!(evaluated(&all) > evaluated(&planned));
+}
+
+#[test]
 fn broken_files_exit_1_with_a_message_naming_the_file() {
     let dir = out_dir("bad");
     let mut files: Vec<PathBuf> =

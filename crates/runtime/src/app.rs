@@ -163,6 +163,7 @@ impl App {
         if let Some(shadows) = self.args.shadows {
             quality.shadows.quality = shadows.quality();
         }
+        quality.exhaustive |= self.args.exhaustive;
         if self.args.no_overlay {
             quality.overlay = false;
         }

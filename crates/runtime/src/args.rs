@@ -42,6 +42,10 @@ pub struct RunArgs {
     /// exit.
     #[arg(long, value_name = "PATH")]
     pub stats: Option<PathBuf>,
+    /// Skip nothing: no culling, no light or term skipping, and every frame
+    /// rendered even when nothing changed (to check or time the planner).
+    #[arg(long)]
+    pub exhaustive: bool,
     /// Start with the overlay hidden (F1 toggles it).
     #[arg(long)]
     pub no_overlay: bool,
@@ -63,6 +67,7 @@ impl Default for RunArgs {
             turntable: None,
             shadows: None,
             stats: None,
+            exhaustive: false,
             no_overlay: false,
             headless: false,
         }

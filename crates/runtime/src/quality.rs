@@ -36,6 +36,10 @@ pub struct Quality {
     pub threads: usize,
     /// Whether the statistics overlay is drawn.
     pub overlay: bool,
+    /// Nothing skipped: every object, light, term and frame is computed
+    /// ([`RenderOptions::exhaustive`]), and every frame is rendered even
+    /// when nothing changed.
+    pub exhaustive: bool,
 }
 
 /// What a key asked the runtime to do beyond changing [`Quality`].
@@ -60,6 +64,7 @@ impl Quality {
             shadows: ShadowOverrides::default(),
             threads: max_threads.max(1),
             overlay: true,
+            exhaustive: false,
         }
     }
 
@@ -128,7 +133,7 @@ impl Quality {
             background,
             threads: Some(self.threads),
             shadows: self.shadows,
-            exhaustive: false,
+            exhaustive: self.exhaustive,
         }
     }
 

@@ -34,6 +34,28 @@ pub fn frame_stats_json(stats: &FrameStats) -> Value {
         "fragments": { "shaded": stats.fragments_shaded() },
         "timings_ms": timings,
         "passes": passes,
+        "plan": {
+            "exhaustive": stats.plan.exhaustive,
+            "objects": {
+                "drawn": stats.plan.objects_drawn,
+                "culled": stats.plan.objects_culled,
+            },
+            "light_object_pairs": {
+                "evaluated": stats.plan.light_object_pairs_evaluated,
+                "skipped": stats.plan.light_object_pairs_skipped,
+            },
+            "light_tile_pairs": {
+                "evaluated": stats.plan.light_tile_pairs_evaluated,
+                "skipped": stats.plan.light_tile_pairs_skipped,
+            },
+            "draws_with_term": {
+                "ambient": stats.plan.terms.ambient,
+                "diffuse": stats.plan.terms.diffuse,
+                "specular": stats.plan.terms.specular,
+                "shadows": stats.plan.terms.shadows,
+            },
+            "skipped_light_budget": stats.plan.light_budget,
+        },
     })
 }
 

@@ -294,7 +294,8 @@ impl Session {
         let options = self.quality.render_options(self.settings.background);
         let encoding = self.quality.encoding(self.settings.encoding);
         self.inputs.capture(&self.world, &camera);
-        self.rendered_with == Some((options, encoding))
+        !options.exhaustive
+            && self.rendered_with == Some((options, encoding))
             && self.inputs == self.rendered_inputs
             && self.overlay_lines() == self.drawn_lines
     }
@@ -664,6 +665,16 @@ mod tests {
         assert_eq!(session.frames_rendered(), 1);
         assert!(session.is_current(64, 48));
         assert!(!session.is_current(65, 48), "a new size is a change");
+    }
+
+    #[test]
+    fn exhaustive_sessions_render_every_frame() {
+        let mut session = shadowed_scene(Vec::new());
+        session.quality.exhaustive = true;
+        for _ in 0..3 {
+            assert_eq!(session.render(64, 48).unwrap(), FrameOutcome::Rendered);
+        }
+        assert!(!session.is_current(64, 48));
     }
 
     #[test]
