@@ -241,8 +241,9 @@ impl Session {
         let options = self.quality.render_options(self.settings.background);
         let encoding = self.quality.encoding(self.settings.encoding);
         self.inputs.capture(&self.world, &self.camera);
-        let current =
-            self.rendered_with == Some((options, encoding)) && self.inputs == self.rendered_inputs;
+        let current = !options.exhaustive
+            && self.rendered_with == Some((options, encoding))
+            && self.inputs == self.rendered_inputs;
         let mut outcome = FrameOutcome::Unchanged;
         if !current {
             // Frame rate over consecutive rendered frames only: an idle
