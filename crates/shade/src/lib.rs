@@ -5,7 +5,9 @@
 //! hecs World ──gather──► LightSet (flat arrays, once per frame)
 //!     │            └──► ShadowMaps::update (phase 1 per shadowed light, maps kept between frames)
 //!     │
-//!     └─ (Transform, Mesh, Material[, Shading]) ──vertex stage──► world + clip space
+//!     ├─ FramePlan::build: visible objects, cull modes, per-object and per-tile light lists, terms
+//!     │
+//!     └─ planned (Transform, Mesh, Material[, Shading]) ──vertex stage──► world + clip space
 //!                                                     │
 //!                         Rasterizer::draw ◄──────────┘  with Flat/Gouraud/PhongShader
 //!                                │
@@ -21,6 +23,14 @@
 //!   ([`illuminate_shadowed`]); flat and Gouraud look shadows up at the
 //!   vertices ([`light_vertices_shadowed`]), so their shadow edges follow
 //!   the triangles.
+//! - The planner ([`FramePlan`]) decides before each frame what the image
+//!   depends on: frustum culling, back-face culling unless
+//!   [`DoubleSided`](umbra_scene::DoubleSided), per-object and per-tile
+//!   light lists under [`SKIP_BUDGET`] (a skipped light cannot move an
+//!   8-bit pixel by more than one level), and the terms each draw runs
+//!   ([`DrawTerms`]), each combination its own monomorphized inner loop.
+//!   [`RenderOptions::exhaustive`] turns every skip off; [`PlanStats`]
+//!   counts what was skipped.
 //! - [`Renderer`] draws a whole frame and reports [`FrameStats`];
 //!   [`RenderOptions`] override shading, pick the interpolation and a
 //!   debug [`View`].
@@ -30,7 +40,8 @@
 //! Invariants: lighting is computed in world coordinates only; no NaN or
 //! infinity reaches a pixel (every shader's output is made finite, lit
 //! colours by [`finite_rgb`]); the per-fragment code neither allocates nor
-//! queries the ECS; the image is bit-identical for any thread count.
+//! queries the ECS; the image is bit-identical for any thread count; the
+//! planned image is within one 8-bit level of the exhaustive one.
 #![warn(missing_docs)]
 
 mod encode;
