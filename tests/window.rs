@@ -82,14 +82,34 @@ fn run_bounded(mut command: Command, what: &str) -> Output {
     output
 }
 
-/// `program args…` inside a fresh virtual X server with a 24-bit screen
-/// (softbuffer needs 24-bit colour).
-fn under_xvfb(program: &Path, args: &[&str]) -> Command {
+/// `xvfb-run` starting its own virtual X server with a 24-bit screen
+/// (softbuffer needs 24-bit colour) for the test `test`.
+///
+/// `xvfb-run -a` picks the first free display from the one it is given;
+/// two runs starting at the same moment from the same number can pick the
+/// same one and one fails ("Failed to open connection to X server"). So
+/// each test starts its search from its own number, spread by the process
+/// id from other test runs on the machine.
+fn xvfb_run(test: &str) -> Command {
+    const TESTS: [&str; 7] = ["view", "xwd", "input", "orbit", "lights", "game", "shading"];
+    let slot = TESTS.iter().position(|&t| t == test).unwrap_or(TESTS.len()) as u32;
+    // Each test's search starts 8 displays after the previous one's.
+    let base = 200 + (std::process::id() % 100) * 64 + slot * 8;
     let mut command = Command::new("xvfb-run");
+    command.args([
+        "-a",
+        "-n",
+        &base.to_string(),
+        "-s",
+        "-screen 0 1280x1024x24",
+    ]);
     command
-        .args(["-a", "-s", "-screen 0 1280x1024x24"])
-        .arg(program)
-        .args(args);
+}
+
+/// `program args…` under [`xvfb_run`].
+fn under_xvfb(program: &Path, args: &[&str], test: &str) -> Command {
+    let mut command = xvfb_run(test);
+    command.arg(program).args(args);
     command
 }
 
@@ -155,7 +175,7 @@ fn window_matches_headless(program: &Path, extra: &[&str], test: &str) -> image:
     args.extend(frame_args(30, &windowed));
     let args_ref: Vec<&str> = args.iter().map(String::as_str).collect();
     run_bounded(
-        under_xvfb(program, &args_ref),
+        under_xvfb(program, &args_ref, test),
         &format!("{test} in a window"),
     );
 
@@ -232,9 +252,9 @@ fn the_x_window_holds_exactly_the_presented_frame() {
         xdotool windowclose "$wid"
         wait "$pid"
     "#;
-    let mut command = Command::new("xvfb-run");
+    let mut command = xvfb_run("xwd");
     command
-        .args(["-a", "-s", "-screen 0 1280x1024x24", "sh", "-c", script])
+        .args(["sh", "-c", script])
         .env("UMBRA", umbra())
         .env("SHOT", &screenshot)
         .env("GRAB", &grab);
@@ -300,9 +320,9 @@ fn the_window_answers_keys_drags_and_resizes() {
         xdotool key Escape
         wait "$pid"
     "#;
-    let mut command = Command::new("xvfb-run");
+    let mut command = xvfb_run("input");
     command
-        .args(["-a", "-s", "-screen 0 1280x1024x24", "sh", "-c", script])
+        .args(["sh", "-c", script])
         .env("UMBRA", umbra())
         .env("OUT", &dir);
     run_bounded(command, "view answering input");
