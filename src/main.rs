@@ -250,7 +250,7 @@ fn render(args: &RenderArgs) -> Result<(), String> {
     assets::write_png(&args.output, width, height, &rgba).map_err(|e| e.to_string())?;
     say(&format!("wrote {}", args.output.display()));
     if let Some(path) = &args.stats {
-        let json = stats_json(&stats);
+        let json = stats_json(&stats, &renderer, &scene.world);
         assets::write_text(path, &json).map_err(|e| e.to_string())?;
     }
     Ok(())
@@ -269,10 +269,41 @@ fn view(args: ViewArgs) -> Result<(), String> {
         .map_err(|e| e.to_string())
 }
 
-fn stats_json(stats: &FrameStats) -> String {
+fn stats_json(
+    stats: &FrameStats,
+    renderer: &Renderer,
+    world: &umbra::scene::hecs::World,
+) -> String {
     let mut value = umbra::runtime::frame_stats_json(stats);
     // A headless render always renders its one frame.
     value["frame"] = serde_json::json!("rendered");
+    // Per object: whether it was drawn, and which terms and how many
+    // lights its draw evaluated.
+    let plan = renderer.plan();
+    let draws: Vec<serde_json::Value> = plan
+        .draws()
+        .iter()
+        .map(|draw| {
+            let name = world
+                .get::<&umbra::scene::Name>(draw.entity)
+                .map(|n| n.to_string())
+                .unwrap_or_else(|_| format!("entity {}", draw.entity.id()));
+            let t = draw.terms;
+            serde_json::json!({
+                "object": name,
+                "drawn": draw.visible,
+                "shading": draw.shading.name(),
+                "lights": plan.lights_of(draw).len(),
+                "terms": {
+                    "ambient": t.ambient,
+                    "diffuse": t.diffuse,
+                    "specular": t.specular,
+                    "shadows": t.shadows,
+                },
+            })
+        })
+        .collect();
+    value["plan"]["draws"] = serde_json::json!(draws);
     serde_json::to_string_pretty(&value).expect("JSON values always serialize") + "\n"
 }
 

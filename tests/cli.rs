@@ -237,6 +237,22 @@ fn stats_report_the_plan_and_exhaustive_skips_nothing() {
     };
     let planned = plan(&[]);
     assert_eq!(planned["exhaustive"], false);
+    // Per object: the floor and 20 objects, each with its own light list.
+    let draws = planned["draws"].as_array().unwrap();
+    assert_eq!(draws.len(), 21);
+    let floor = draws.iter().find(|d| d["object"] == "floor").unwrap();
+    assert_eq!(floor["drawn"], true);
+    let fewest = draws
+        .iter()
+        .map(|d| d["lights"].as_u64().unwrap())
+        .min()
+        .unwrap();
+    let most = draws
+        .iter()
+        .map(|d| d["lights"].as_u64().unwrap())
+        .max()
+        .unwrap();
+    assert!(fewest < most, "lists differ per object: {fewest}..{most}");
     let skipped = planned["light_object_pairs"]["skipped"].as_u64().unwrap();
     assert!(
         skipped > 0,

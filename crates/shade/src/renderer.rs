@@ -240,6 +240,11 @@ impl Renderer {
         }
     }
 
+    /// The plan of the last frame: what each drawable entity evaluated.
+    pub fn plan(&self) -> &FramePlan {
+        &self.plan
+    }
+
     /// The lights of the last frame.
     pub fn lights(&self) -> &LightSet {
         &self.lights
