@@ -535,6 +535,19 @@ mod tests {
         }
     }
 
+    /// A 50° camera at `eye` looking at the origin.
+    fn camera_at(eye: Vec3) -> Camera {
+        Camera::new(
+            eye,
+            Vec3::ZERO,
+            Vec3::Y,
+            Projection::Perspective { fov_y_deg: 50.0 },
+            0.1,
+            20.0,
+        )
+        .unwrap()
+    }
+
     fn scene(systems: Vec<System>) -> Session {
         let mut world = World::new();
         world.spawn((
@@ -545,15 +558,7 @@ mod tests {
         world.spawn((AmbientLight::new(Vec3::splat(0.1)).unwrap(),));
         world.spawn((DirectionalLight::new(Vec3::new(-1.0, -2.0, -1.5), Vec3::ONE).unwrap(),));
         world.spawn((Presses(0),));
-        let camera = Camera::new(
-            Vec3::new(1.5, 1.2, 2.5),
-            Vec3::ZERO,
-            Vec3::Y,
-            Projection::Perspective { fov_y_deg: 50.0 },
-            0.1,
-            20.0,
-        )
-        .unwrap();
+        let camera = camera_at(Vec3::new(1.5, 1.2, 2.5));
         let mut quality = Quality::new(1);
         quality.overlay = false;
         Session::new(
@@ -721,15 +726,7 @@ mod tests {
             "idle text is stable"
         );
         // A new active camera (the session had only its starting one).
-        let camera = Camera::new(
-            Vec3::new(2.0, 1.0, 2.0),
-            Vec3::ZERO,
-            Vec3::Y,
-            Projection::Perspective { fov_y_deg: 50.0 },
-            0.1,
-            20.0,
-        )
-        .unwrap();
+        let camera = camera_at(Vec3::new(2.0, 1.0, 2.0));
         still.world.spawn((camera, crate::ActiveCamera));
         assert_eq!(
             still.render(64, 48).unwrap(),
