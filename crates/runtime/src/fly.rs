@@ -70,15 +70,9 @@ impl FlyController {
     /// `camera` moved to this controller's eye and direction.
     pub fn apply(&self, camera: &Camera) -> Camera {
         let distance = (camera.target() - camera.eye()).length().max(1.0);
-        Camera::new(
-            self.position,
-            self.position + self.forward() * distance,
-            Vec3::Y,
-            camera.projection(),
-            camera.near(),
-            camera.far(),
-        )
-        .unwrap_or(*camera)
+        camera
+            .looking(self.position, self.position + self.forward() * distance)
+            .unwrap_or(*camera)
     }
 }
 

@@ -71,15 +71,7 @@ impl OrbitController {
     /// planes kept). Falls back to `camera` itself if the result would be
     /// invalid.
     pub fn apply(&self, camera: &Camera) -> Camera {
-        Camera::new(
-            self.eye(),
-            self.target,
-            Vec3::Y,
-            camera.projection(),
-            camera.near(),
-            camera.far(),
-        )
-        .unwrap_or(*camera)
+        camera.looking(self.eye(), self.target).unwrap_or(*camera)
     }
 }
 

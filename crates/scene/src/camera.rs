@@ -88,6 +88,13 @@ impl Camera {
         })
     }
 
+    /// This camera moved to `eye`, looking at `target` with +y up, its
+    /// projection and planes kept (what camera controllers do each step).
+    /// Fails like [`Camera::new`] (e.g. `eye == target`).
+    pub fn looking(&self, eye: Vec3, target: Vec3) -> Result<Self, FieldError> {
+        Self::new(eye, target, Vec3::Y, self.projection, self.near, self.far)
+    }
+
     /// The eye position.
     pub fn eye(&self) -> Vec3 {
         self.eye
