@@ -10,14 +10,28 @@
 //! [`triangulate_polygon_3d`] (SPEC §2).
 //!
 //! This crate knows nothing of lights, materials or the ECS, and does no I/O.
+//!
+//! Modules, lowest layer first (each uses only those above it):
+//! - `error`, `state`, `stats`, `shader`, `depth`: errors, the draw state,
+//!   counters, the fragment-shader interface, depth tests — no dependency
+//!   inside the crate;
+//! - `framebuffer`: colour and depth, stored tile-major;
+//! - `clip`: homogeneous clipping;
+//! - `setup`: projection, snapping, edge functions, culling;
+//! - `assembly`: a draw's triangles clipped and set up, in order;
+//! - `bin`: triangles listed per 64×64 tile;
+//! - `scanline`: one tile's triangles, row by row;
+//! - `rasterizer`: a draw, end to end, over the thread pool;
+//! - `triangulate`: polygons to triangles (on its own: used by loaders).
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
+mod assembly;
 mod bin;
 mod clip;
 mod depth;
 mod error;
 mod framebuffer;
-mod prepare;
 mod rasterizer;
 mod scanline;
 mod setup;

@@ -4,12 +4,12 @@ use std::any::Any;
 
 use rayon::prelude::*;
 
+use crate::assembly::SetupContext;
 use crate::bin::Bins;
 use crate::clip::ClipVertex;
 use crate::depth::{Always, DepthCompare, Greater, GreaterEqual, Less, LessEqual};
 use crate::error::{DrawError, ThreadPoolError};
 use crate::framebuffer::Framebuffer;
-use crate::prepare::SetupContext;
 use crate::scanline::{DrawInputs, TileCounts, raster_tile};
 use crate::setup::Triangle;
 use crate::shader::FragmentShader;

@@ -139,14 +139,7 @@ impl Camera {
         if forward.cross(up).length() > 1e-4 {
             return up;
         }
-        let a = forward.abs();
-        if a.x <= a.y && a.x <= a.z {
-            Vec3::X
-        } else if a.y <= a.z {
-            Vec3::Y
-        } else {
-            Vec3::Z
-        }
+        least_aligned_axis(forward)
     }
 
     /// World → view matrix (right-handed, looking down −z).
@@ -177,6 +170,20 @@ impl Camera {
     /// World → clip matrix.
     pub fn view_projection(&self, aspect: f32) -> Mat4 {
         self.projection_matrix(aspect) * self.view()
+    }
+}
+
+/// The world axis (+x, +y or +z) least aligned with `direction`: an up
+/// vector for a view along `direction` that is never parallel to it, so
+/// that looking straight down (or along any axis) is no special case.
+pub fn least_aligned_axis(direction: Vec3) -> Vec3 {
+    let a = direction.abs();
+    if a.x <= a.y && a.x <= a.z {
+        Vec3::X
+    } else if a.y <= a.z {
+        Vec3::Y
+    } else {
+        Vec3::Z
     }
 }
 

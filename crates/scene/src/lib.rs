@@ -20,7 +20,7 @@ mod shading;
 pub mod shapes;
 mod transform;
 
-pub use camera::{Camera, Projection};
+pub use camera::{Camera, Projection, least_aligned_axis};
 pub use error::FieldError;
 pub use hecs;
 pub use light::{

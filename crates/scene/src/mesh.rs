@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use glam::{Vec2, Vec3};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 
 /// Why mesh data was refused.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -83,6 +83,24 @@ impl Aabb {
                 if i & 4 == 0 { self.min.z } else { self.max.z },
             )
         })
+    }
+
+    /// Whether the box may meet the view volume of `view_projection`:
+    /// false only when all eight corners lie outside one of the clip
+    /// planes the raster core clips against (`−w ≤ x, y ≤ w`,
+    /// `0 ≤ z ≤ w`). The planes are linear in homogeneous coordinates, so
+    /// a box whose corners are all outside one lies outside it entirely,
+    /// whatever the sign of w. The frame planner culls objects with it,
+    /// the shadow maps their receivers.
+    pub fn may_meet_clip_volume(&self, view_projection: Mat4) -> bool {
+        let corners = self.corners().map(|c| view_projection * c.extend(1.0));
+        let outside = |f: fn(Vec4) -> bool| corners.iter().all(|&c| f(c));
+        !(outside(|c| c.x < -c.w)
+            || outside(|c| c.x > c.w)
+            || outside(|c| c.y < -c.w)
+            || outside(|c| c.y > c.w)
+            || outside(|c| c.z < 0.0)
+            || outside(|c| c.z > c.w))
     }
 }
 

@@ -14,15 +14,14 @@
 //!                          Framebuffer (linear f32) ──encode──► 8-bit sRGB or linear
 //! ```
 //!
-//! - [`illumination`](illuminate) evaluates SPEC §6 at one point, in world
-//!   space, from a [`LightSet`] gathered once per frame.
+//! - The [`terms`](illuminate) of SPEC §6 at one point, in world space,
+//!   from a [`LightSet`] gathered once per frame.
 //! - The [`shaders`](FlatShader) are raster-core fragment shaders; flat and
 //!   Gouraud light the vertices before the draw, Phong lights every pixel.
 //! - Shadows (SPEC §8, `umbra-shadow`): Phong multiplies each shadowed
-//!   light's diffuse and specular terms by its visibility per pixel
-//!   ([`illuminate_shadowed`]); flat and Gouraud look shadows up at the
-//!   vertices ([`light_vertices_shadowed`]), so their shadow edges follow
-//!   the triangles.
+//!   light's diffuse and specular terms by its visibility per pixel; flat
+//!   and Gouraud look shadows up at the vertices, so their shadow edges
+//!   follow the triangles.
 //! - The planner ([`FramePlan`]) decides before each frame what the image
 //!   depends on: frustum culling, back-face culling unless
 //!   [`DoubleSided`](umbra_scene::DoubleSided), per-object and per-tile
@@ -42,17 +41,32 @@
 //! colours by [`finite_rgb`]); the per-fragment code neither allocates nor
 //! queries the ECS; the image is bit-identical for any thread count; the
 //! planned image is within one 8-bit level of the exhaustive one.
+//!
+//! Modules, lowest layer first (each uses only those above it in this
+//! list):
+//! - `options`, `stats`, `encode`: render options, frame statistics, the
+//!   output encoding — no dependency inside the crate;
+//! - `reads`: what a frame reads of a world (the one definition);
+//! - `frame_inputs`: the capture of those reads, to detect a change;
+//! - `lights`: the light set, its kinds, light lists and tile lists;
+//! - `terms`: material terms, the term functions of SPEC §6 and their sum;
+//! - `planner`: culling, light lists, tile lists and terms per draw;
+//! - `world_mesh`: a mesh's vertices and normals in world space;
+//! - `shaders`: the fragment shaders and vertex lighting;
+//! - `renderer`: the frame, end to end.
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
 mod encode;
 mod frame_inputs;
-mod illumination;
-mod light_set;
+mod lights;
 mod options;
 mod planner;
+mod reads;
 mod renderer;
 mod shaders;
 mod stats;
+mod terms;
 mod world_mesh;
 
 pub use encode::{
@@ -60,20 +74,26 @@ pub use encode::{
     encode_xrgb8888_into,
 };
 pub use frame_inputs::FrameInputs;
-pub use illumination::{
-    Eye, MaterialTerms, SurfacePoint, ambient_term, count_contributing_lights, diffuse_term,
-    finite_rgb, illuminate, illuminate_shadowed, shadow_visibility, specular_term,
+pub use lights::{
+    LIGHT_TILE_SIZE, LightList, LightSet, MIN_LIGHT_DISTANCE, TileLights, point_intensity,
+    spot_factor,
 };
-pub use light_set::{LightList, LightSet, MIN_LIGHT_DISTANCE, point_intensity, spot_factor};
 pub use options::{RenderOptions, ShadowOverrides, ShadowQuality, View};
 pub use planner::{
-    DrawTerms, FramePlan, PixelRect, PlanInput, PlannedDraw, SKIP_BUDGET, Sphere, TILE_SIZE,
-    TileLights, WorldBounds, box_in_view, light_budget, reach, screen_rect,
+    DrawTerms, FramePlan, PixelRect, PlanInput, PlannedDraw, SKIP_BUDGET, Sphere, WorldBounds,
+    light_budget, reach, screen_rect,
+};
+pub use reads::{
+    Drawn, DrawnQuery, LightSink, READ_COMPONENTS, for_each_drawn, read_lights, with_drawn,
 };
 pub use renderer::{Renderer, render};
 pub use shaders::{
     DepthShader, FlatShader, GOURAUD_ATTRS, GouraudShader, LightCountShader, NormalShader,
     OverdrawShader, PHONG_ATTRS, PhongShader, ShadowMaskShader, flat_triangle_colors,
-    gouraud_attrs, light_vertices, light_vertices_shadowed, phong_attrs,
+    gouraud_attrs, phong_attrs,
 };
 pub use stats::{FrameStats, PassStats, PlanStats, TermCounts};
+pub use terms::{
+    Eye, MaterialTerms, SurfacePoint, ambient_term, count_contributing_lights, diffuse_term,
+    finite_rgb, illuminate, shadow_visibility, specular_term,
+};

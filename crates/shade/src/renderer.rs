@@ -12,19 +12,20 @@ use hecs::World;
 use umbra_raster::{
     ClipVertex, CullMode, DepthTest, DrawState, DrawStats, FragmentShader, Framebuffer, Rasterizer,
 };
-use umbra_scene::{Camera, Material, Mesh, MeshData, Shading, Transform};
+use umbra_scene::{Camera, Material, MeshData, Shading, Transform};
 use umbra_shadow::{ShadowMaps, ShadowPassReport};
 
-use crate::illumination::{Eye, MaterialTerms};
-use crate::light_set::{LightList, LightSet};
+use crate::lights::{LightList, LightSet, TileLights};
 use crate::options::{RenderOptions, ShadowQuality, View};
-use crate::planner::{DrawTerms, FramePlan, PlanInput, PlannedDraw, TileLights};
+use crate::planner::{DrawTerms, FramePlan, PlanInput, PlannedDraw};
+use crate::reads::with_drawn;
 use crate::shaders::{
     DepthShader, FlatShader, GouraudShader, LightCountShader, NormalShader, OverdrawShader,
     PHONG_ATTRS, PhongShader, ShadowMaskShader, VertexInput, flat_triangle_colors, gouraud_attrs,
     light_vertices_planned, phong_attrs,
 };
 use crate::stats::{FrameStats, PassStats};
+use crate::terms::{Eye, MaterialTerms};
 use crate::world_mesh::WorldMesh;
 
 /// Renders frames of a world, keeping its working memory between frames.
@@ -195,20 +196,21 @@ impl Renderer {
             }
             // The plan was built from this very world a moment ago: the
             // entity and its components are there.
-            let mut components = world.query_one::<(&Transform, &Mesh, &Material)>(draw.entity);
-            let Ok((transform, mesh, material)) = components.get() else {
-                continue;
-            };
             let pipeline = Pipeline::new(options.view, draw.shading);
-            raster += self.draw_entity(
-                framebuffer,
-                &frame,
-                pipeline,
-                &draw,
-                (transform, &**mesh, material),
-                &mut times,
-            );
-            draws += 1;
+            let drawn = with_drawn(world, draw.entity, |drawn| {
+                self.draw_entity(
+                    framebuffer,
+                    &frame,
+                    pipeline,
+                    &draw,
+                    (drawn.transform, &**drawn.mesh, drawn.material),
+                    &mut times,
+                )
+            });
+            if let Some(stats) = drawn {
+                raster += stats;
+                draws += 1;
+            }
         }
 
         let mut passes = self.shadow_passes(
@@ -559,7 +561,7 @@ impl PhongDraw<'_> {
     fn shader<const D: bool, const S: bool, const SH: bool, const DS: bool>(
         &self,
     ) -> PhongShader<'_, D, S, SH, DS> {
-        PhongShader::<D, S, SH, DS>::planned(
+        PhongShader::<D, S, SH, DS>::new(
             self.lights,
             self.material,
             self.eye,

@@ -3,8 +3,8 @@
 use hecs::Entity;
 use umbra_scene::Transform;
 
+use crate::fitting::{MapProjection, SceneObject};
 use crate::light::LightShape;
-use crate::reach::{MapProjection, SceneObject};
 
 /// Everything a map's texels depend on: the light's shape, the map size,
 /// the fitted projection and every caster drawn (entity, transform, and

@@ -35,22 +35,34 @@
 //! Invariants: no NaN comes out of a lookup (every visibility is in
 //! [0, 1]); a point outside every map is lit; nothing here panics on a
 //! scene's content; the maps are bit-identical for any thread count.
+//!
+//! Modules, lowest layer first (each uses only those above it):
+//! - `light`: the part of a light shadowing needs;
+//! - `bias`, `filter`: the depth bias and the lookup filter settings;
+//! - `pyramid`, `taps`: a map's min/max pyramid, the tap stepping;
+//! - `fitting`: the casters in a light's reach of the visible receivers,
+//!   and the map projection fitted to them;
+//! - `cache`: the key that tells when a map must be re-rendered;
+//! - `render`: phase 1, drawing the casters' depth;
+//! - `map`: one map and its lookups (phase 2);
+//! - `maps`: every shadowed light's map, kept between frames.
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
 mod bias;
 mod cache;
 mod filter;
+mod fitting;
 mod light;
 mod map;
 mod maps;
 mod pyramid;
-mod reach;
 mod render;
 mod taps;
 
 pub use bias::ShadowBias;
 pub use filter::ShadowFilter;
+pub use fitting::{SceneObject, ShadowScene};
 pub use light::{LightShape, ShadowLight};
 pub use map::{MAX_PCSS_TEXELS, ShadowMap};
 pub use maps::{PassOutcome, ShadowLightEntry, ShadowMaps, ShadowPassReport};
-pub use reach::{SceneObject, ShadowScene};

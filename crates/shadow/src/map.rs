@@ -5,8 +5,8 @@ use glam::{Mat4, Vec3};
 use crate::bias::ShadowBias;
 use crate::cache::MapKey;
 use crate::filter::ShadowFilter;
+use crate::fitting::{MapProjection, cube_face};
 use crate::pyramid::DepthPyramid;
-use crate::reach::{MapProjection, cube_face};
 use crate::taps::TexelPlane;
 
 /// Widest PCSS filter, in texels either side of the receiver.

@@ -9,10 +9,10 @@ use umbra_scene::Camera;
 use crate::bias::ShadowBias;
 use crate::cache::MapKey;
 use crate::filter::ShadowFilter;
+use crate::fitting::{MapProjection, ShadowScene};
 use crate::light::{LightShape, ShadowLight};
 use crate::map::ShadowMap;
 use crate::pyramid::DepthPyramid;
-use crate::reach::{MapProjection, ShadowScene};
 use crate::render::DepthPass;
 
 /// One shadowed light of a frame, in the order the shaders number them

@@ -7,7 +7,7 @@ use umbra_raster::{
     FramebufferError, Interpolation, Rasterizer,
 };
 
-use crate::reach::SceneObject;
+use crate::fitting::SceneObject;
 
 /// The working memory of phase 1, kept between maps.
 #[derive(Debug, Default)]

@@ -1,7 +1,7 @@
 //! Frustum culling and screen footprints: whether an object's box can
 //! meet the view volume, and which pixels a box can cover.
 
-use glam::{Mat4, Vec3, Vec4};
+use glam::{Mat4, Vec3};
 use umbra_scene::{Aabb, Transform};
 
 use super::light_cull::Sphere;
@@ -29,22 +29,6 @@ impl WorldBounds {
         (aabb.min.is_finite() && aabb.max.is_finite() && sphere.radius.is_finite())
             .then_some(Self { aabb, sphere })
     }
-}
-
-/// Whether `aabb` may meet the view volume of `view_projection`: false
-/// only when all eight corners lie outside one of the clip planes the
-/// raster core clips against (`−w ≤ x, y ≤ w`, `0 ≤ z ≤ w`). The planes
-/// are linear in homogeneous coordinates, so a box whose corners are all
-/// outside one lies outside it entirely, whatever the sign of w.
-pub fn box_in_view(aabb: &Aabb, view_projection: Mat4) -> bool {
-    let corners = aabb.corners().map(|c| view_projection * c.extend(1.0));
-    let outside = |f: fn(Vec4) -> bool| corners.iter().all(|&c| f(c));
-    !(outside(|c| c.x < -c.w)
-        || outside(|c| c.x > c.w)
-        || outside(|c| c.y < -c.w)
-        || outside(|c| c.y > c.w)
-        || outside(|c| c.z < 0.0)
-        || outside(|c| c.z > c.w))
 }
 
 /// A rectangle of pixels, inclusive, or empty.
@@ -154,7 +138,7 @@ mod tests {
             (ortho, cube(Vec3::new(2.7, 0.0, 0.0), 0.6), false),
         ];
         for (i, (vp, aabb, expected)) in cases.into_iter().enumerate() {
-            assert_eq!(box_in_view(&aabb, vp), expected, "case {i}");
+            assert_eq!(aabb.may_meet_clip_volume(vp), expected, "case {i}");
         }
     }
 

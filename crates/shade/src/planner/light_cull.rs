@@ -4,8 +4,8 @@
 
 use glam::Vec3;
 
-use crate::illumination::MaterialTerms;
-use crate::light_set::{Point, Spot};
+use crate::lights::{Point, Spot};
+use crate::terms::MaterialTerms;
 
 /// The total linear light that may be left out of a pixel: a sum of
 /// skipped contributions below it changes no 8-bit output value by more

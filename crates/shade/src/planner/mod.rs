@@ -27,24 +27,25 @@ mod culling;
 mod light_cull;
 mod tiles;
 
-pub use culling::{PixelRect, WorldBounds, box_in_view, screen_rect};
+pub use culling::{PixelRect, WorldBounds, screen_rect};
 pub use light_cull::{
     SKIP_BUDGET, Sphere, light_budget, point_bound, reach, reflectance_bound, spot_bound,
 };
-pub use tiles::{TILE_SIZE, TileLights};
 
 use glam::{Mat4, Vec3};
 use hecs::{Entity, World};
 use umbra_raster::{CullMode, Interpolation};
-use umbra_scene::{Aabb, DoubleSided, Material, Mesh, Shading, ShadowFlags, Transform};
+use umbra_scene::{Aabb, Material, Shading};
 
-use crate::illumination::MaterialTerms;
-use crate::light_set::{LightList, LightSet};
+use crate::lights::{
+    LIGHT_TILE_SHIFT, LIGHT_TILE_SIZE, LightList, LightSet, ListRange, TileLights, TileRect,
+};
 use crate::options::{RenderOptions, View};
+use crate::reads::{Drawn, for_each_drawn};
 use crate::stats::PlanStats;
+use crate::terms::MaterialTerms;
 use light_cull::worth_evaluating;
-use tiles::{ListRange, ONE_TILE_SHIFT, TILE_SHIFT, visible_part};
-pub(crate) use tiles::{TileRect, list_of};
+use tiles::visible_part;
 
 /// Which terms of SPEC §6 one draw evaluates. The renderer picks a shader
 /// specialized for exactly these, so a term a draw lacks costs nothing per
@@ -133,28 +134,27 @@ impl FramePlan {
             light_budget: light_budget(input.lights.len()),
             ..PlanStats::default()
         };
-        let mut query = world.query::<(
-            Entity,
-            &Transform,
-            &Mesh,
-            &Material,
-            Option<&Shading>,
-            Option<&ShadowFlags>,
-            Option<&DoubleSided>,
-        )>();
-        for (entity, transform, mesh, material, shading, flags, double_sided) in query.iter() {
+        for_each_drawn(world, |drawn| {
+            let Drawn {
+                entity,
+                transform,
+                mesh,
+                material,
+                shading,
+                shadow_flags,
+                double_sided,
+            } = drawn;
             let bounds = mesh
                 .bounds()
                 .and_then(|local| WorldBounds::new(local, transform));
-            let visible =
-                exhaustive || bounds.is_none_or(|b| box_in_view(&b.aabb, input.view_projection));
+            let visible = exhaustive
+                || bounds.is_none_or(|b| b.aabb.may_meet_clip_volume(input.view_projection));
             let shading = input
                 .options
                 .shading
                 .or_else(|| shading.copied())
                 .unwrap_or_default();
-            let receives = flags.is_none_or(|f| f.receives) && input.shadows_ready;
-            let double_sided = double_sided.is_some();
+            let receives = shadow_flags.is_none_or(|f| f.receives) && input.shadows_ready;
             let mut draw = PlannedDraw {
                 entity,
                 visible,
@@ -167,11 +167,8 @@ impl FramePlan {
                 double_sided,
                 receives,
                 terms: DrawTerms::default(),
-                lights: [0; 4],
-                tiles: TileRect {
-                    shift: ONE_TILE_SHIFT,
-                    ..TileRect::default()
-                },
+                lights: ListRange::default(),
+                tiles: TileRect::whole_image(0),
             };
             if !visible {
                 self.stats.objects_culled += 1;
@@ -182,7 +179,7 @@ impl FramePlan {
                 }
             }
             self.draws.push(draw);
-        }
+        });
     }
 
     /// The light list, the tile lists and the terms of a drawn object in
@@ -223,9 +220,14 @@ impl FramePlan {
                 self.indices.push(i as u32);
             }
         }
-        draw.lights = [start, points_start, spots_start, self.indices.len() as u32];
+        draw.lights = ListRange {
+            start,
+            points: points_start,
+            spots: spots_start,
+            end: self.indices.len() as u32,
+        };
 
-        let listed = list_of(&self.indices, &draw.lights);
+        let listed = draw.lights.list(&self.indices);
         let evaluated = listed.len() as u64;
         self.stats.light_object_pairs_evaluated += evaluated;
         self.stats.light_object_pairs_skipped += lights.len() as u64 - evaluated;
@@ -264,11 +266,7 @@ impl FramePlan {
         match (tiled, bounds) {
             (true, Some(bounds)) => self.plan_tiles(draw, &bounds.aabb, reflectance, input),
             _ => {
-                draw.tiles = TileRect {
-                    shift: ONE_TILE_SHIFT,
-                    first_range: self.tile_ranges.len() as u32,
-                    ..TileRect::default()
-                };
+                draw.tiles = TileRect::whole_image(self.tile_ranges.len() as u32);
                 self.tile_ranges.push(draw.lights);
             }
         }
@@ -292,23 +290,29 @@ impl FramePlan {
             y1: height.saturating_sub(1),
         });
         let rect = TileRect {
-            shift: TILE_SHIFT,
-            x0: object.x0 >> TILE_SHIFT,
-            y0: object.y0 >> TILE_SHIFT,
-            x1: object.x1 >> TILE_SHIFT,
-            y1: object.y1 >> TILE_SHIFT,
+            shift: LIGHT_TILE_SHIFT,
+            x0: object.x0 >> LIGHT_TILE_SHIFT,
+            y0: object.y0 >> LIGHT_TILE_SHIFT,
+            x1: object.x1 >> LIGHT_TILE_SHIFT,
+            y1: object.y1 >> LIGHT_TILE_SHIFT,
             first_range: self.tile_ranges.len() as u32,
         };
         draw.tiles = rect;
 
         // The object's list, copied: the tile lists are appended behind it.
-        let [d0, p0, s0, end] = draw.lights.map(|i| i as usize);
+        let ListRange {
+            start: d0,
+            points: p0,
+            spots: s0,
+            end,
+        } = draw.lights;
+        let [d0, p0, s0, end] = [d0, p0, s0, end].map(|i| i as usize);
         self.scratch_indices.clear();
         self.scratch_indices
             .extend_from_slice(&self.indices[d0..end]);
         let (p0, s0, end) = (p0 - d0, s0 - d0, end - d0);
         let listed = end as u64;
-        let size = TILE_SIZE as f32;
+        let size = LIGHT_TILE_SIZE as f32;
         for ty in rect.y0..=rect.y1 {
             for tx in rect.x0..=rect.x1 {
                 // The tile, one pixel wider on each side against rounding.
@@ -345,8 +349,12 @@ impl FramePlan {
                     }
                 }
                 let tile_end = self.indices.len() as u32;
-                self.tile_ranges
-                    .push([start, points_start, spots_start, tile_end]);
+                self.tile_ranges.push(ListRange {
+                    start,
+                    points: points_start,
+                    spots: spots_start,
+                    end: tile_end,
+                });
                 let evaluated = u64::from(tile_end - start);
                 self.stats.light_tile_pairs_evaluated += evaluated;
                 self.stats.light_tile_pairs_skipped += listed - evaluated;
@@ -366,7 +374,7 @@ impl FramePlan {
 
     /// The lights `draw` evaluates (at every vertex, for flat and Gouraud).
     pub fn lights_of(&self, draw: &PlannedDraw) -> LightList<'_> {
-        list_of(&self.indices, &draw.lights)
+        draw.lights.list(&self.indices)
     }
 
     /// The per-tile lights of `draw` (what Phong evaluates per pixel).

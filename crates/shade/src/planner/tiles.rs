@@ -1,108 +1,12 @@
 //! Tiled light culling (as Forward+ renderers do): the screen is cut into
 //! square tiles, and per tile an object keeps only the lights whose reach
 //! can cover a pixel of it, so that a large floor under many short-reach
-//! lights evaluates at each pixel only the few that get there.
+//! lights evaluates at each pixel only the few that get there. This module
+//! finds the part of an object a tile can see; the lists themselves are
+//! [`TileLights`](crate::TileLights).
 
 use glam::{Mat4, Vec3};
 use umbra_scene::Aabb;
-
-use crate::light_set::LightList;
-
-/// log2 of the tile size: tiles of 32×32 pixels, small enough that a
-/// light reaching a few metres covers few of them at 1280×720, large
-/// enough that the lists of a frame stay short to build.
-pub const TILE_SHIFT: u32 = 5;
-
-/// Tile side in pixels.
-pub const TILE_SIZE: u32 = 1 << TILE_SHIFT;
-
-/// The shift of a grid with one tile for the whole image (any pixel
-/// coordinate below 2^31 shifts to 0).
-pub(crate) const ONE_TILE_SHIFT: u32 = 31;
-
-/// The tiles of one draw: an inclusive rectangle of tiles, one light list
-/// per tile in row-major order starting at `first_range` of the plan's
-/// tile ranges.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub(crate) struct TileRect {
-    pub shift: u32,
-    pub x0: u32,
-    pub y0: u32,
-    pub x1: u32,
-    pub y1: u32,
-    pub first_range: u32,
-}
-
-impl TileRect {
-    /// One tile for the whole image, its list the first range.
-    pub fn one() -> Self {
-        Self {
-            shift: ONE_TILE_SHIFT,
-            ..Self::default()
-        }
-    }
-
-    /// Number of tiles.
-    pub fn count(&self) -> usize {
-        self.columns() as usize * (self.y1 - self.y0 + 1) as usize
-    }
-
-    pub fn columns(&self) -> u32 {
-        self.x1 - self.x0 + 1
-    }
-}
-
-/// Boundaries of a light list inside the plan's index array: directional
-/// lights `[0]..[1]`, point lights `[1]..[2]`, spots `[2]..[3]`.
-pub(crate) type ListRange = [u32; 4];
-
-/// The list of `range` in `indices` (empty where out of range, which a
-/// plan never produces).
-#[inline(always)]
-pub(crate) fn list_of<'a>(indices: &'a [u32], range: &ListRange) -> LightList<'a> {
-    let part = |a: u32, b: u32| indices.get(a as usize..b as usize).unwrap_or(&[]);
-    LightList {
-        directionals: part(range[0], range[1]),
-        points: part(range[1], range[2]),
-        spots: part(range[2], range[3]),
-    }
-}
-
-/// The per-tile light lists of one draw, as its fragment shader reads
-/// them: a pixel finds its tile with two shifts, and its list in one
-/// lookup.
-#[derive(Debug, Clone, Copy)]
-pub struct TileLights<'a> {
-    rect: TileRect,
-    ranges: &'a [ListRange],
-    indices: &'a [u32],
-}
-
-impl<'a> TileLights<'a> {
-    pub(crate) fn new(rect: TileRect, ranges: &'a [ListRange], indices: &'a [u32]) -> Self {
-        let first = rect.first_range as usize;
-        let ranges = ranges.get(first..first + rect.count()).unwrap_or(&[]);
-        Self {
-            rect,
-            ranges,
-            indices,
-        }
-    }
-
-    /// The lights to evaluate at pixel (`x`, `y`). A pixel outside the
-    /// draw's rectangle (which the planner makes cover every pixel the
-    /// object can reach) takes the nearest tile's list.
-    #[inline(always)]
-    pub fn at(&self, x: u32, y: u32) -> LightList<'a> {
-        let r = &self.rect;
-        let column = (x >> r.shift).clamp(r.x0, r.x1) - r.x0;
-        let row = (y >> r.shift).clamp(r.y0, r.y1) - r.y0;
-        match self.ranges.get((row * r.columns() + column) as usize) {
-            Some(range) => list_of(self.indices, range),
-            None => LightList::default(),
-        }
-    }
-}
 
 /// The part of a world box that a rectangle of pixels can see: the
 /// bounding box of the box's intersection with the rectangle's view
@@ -223,6 +127,7 @@ fn clip_line(origin: Vec3, direction: Vec3, aabb: &Aabb) -> Option<(f32, f32)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lights::LIGHT_TILE_SIZE as TILE_SIZE;
     use umbra_scene::{Camera, Projection};
 
     /// The visible part of a floor under a tile must contain every floor

@@ -9,10 +9,8 @@ use super::phong::{PHONG_ATTRS, phong_surface};
 use super::{face_normal, renormalized};
 use umbra_shadow::ShadowMaps;
 
-use crate::illumination::{
-    Eye, MaterialTerms, count_contributing_lights, opaque, shadow_visibility,
-};
-use crate::light_set::LightSet;
+use crate::lights::LightSet;
+use crate::terms::{Eye, MaterialTerms, count_contributing_lights, opaque, shadow_visibility};
 
 /// Grey = the stored depth `z_clip / w_clip`. Umbra's depth is reversed-Z,
 /// so near surfaces are bright (the near plane is 1) and far ones dark

@@ -4,7 +4,7 @@
 use glam::{Vec3, Vec4};
 use umbra_raster::{Fragment, FragmentShader};
 
-use crate::illumination::opaque;
+use crate::terms::opaque;
 
 /// Fills each triangle with its precomputed colour, looked up by the
 /// fragment's primitive index: no attributes, no per-pixel lighting.

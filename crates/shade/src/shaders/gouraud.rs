@@ -4,7 +4,7 @@
 use glam::{Vec3, Vec4};
 use umbra_raster::{Fragment, FragmentShader};
 
-use crate::illumination::opaque;
+use crate::terms::opaque;
 
 /// Attributes of a Gouraud vertex: its lit linear RGB colour.
 pub const GOURAUD_ATTRS: usize = 3;

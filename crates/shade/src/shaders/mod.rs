@@ -21,68 +21,12 @@ use glam::Vec3;
 
 use umbra_shadow::ShadowMaps;
 
-use crate::illumination::{Eye, MaterialTerms, SurfacePoint, ambient_term, illuminate_planned};
-use crate::light_set::{LightList, LightSet};
+use crate::lights::{LightList, LightSet};
+use crate::terms::{Eye, MaterialTerms, SurfacePoint, ambient_term, illuminate_planned};
 
 /// Squared length below which an interpolated normal counts as cancelled
 /// out (opposite vertex normals) and the face normal is used instead.
 const MIN_NORMAL_LENGTH_SQUARED: f32 = 1e-12;
-
-/// Lights every vertex (SPEC §6) into `out`, one colour per vertex: the
-/// vertex colours of flat and Gouraud shading.
-pub fn light_vertices(
-    pos_world: &[Vec3],
-    normal_world: &[Vec3],
-    eye: &Eye,
-    material: &MaterialTerms,
-    lights: &LightSet,
-    out: &mut Vec<Vec3>,
-) {
-    let vertices = VertexInput {
-        pos_world,
-        normal_world,
-        double_sided: false,
-    };
-    light_vertices_planned::<true, true, false>(
-        &vertices,
-        eye,
-        material,
-        lights,
-        lights.all(),
-        None,
-        out,
-    );
-}
-
-/// Lights every vertex like [`light_vertices`], with shadows looked up at
-/// the vertex (SPEC §8): flat and Gouraud shading interpolate lit vertex
-/// colours, so their shadows are per vertex — an edge runs across whole
-/// triangles, and a shadow smaller than a triangle can be missed. Phong
-/// shading looks shadows up per pixel.
-pub fn light_vertices_shadowed(
-    pos_world: &[Vec3],
-    normal_world: &[Vec3],
-    eye: &Eye,
-    material: &MaterialTerms,
-    lights: &LightSet,
-    shadows: &ShadowMaps,
-    out: &mut Vec<Vec3>,
-) {
-    let vertices = VertexInput {
-        pos_world,
-        normal_world,
-        double_sided: false,
-    };
-    light_vertices_planned::<true, true, true>(
-        &vertices,
-        eye,
-        material,
-        lights,
-        lights.all(),
-        Some(shadows),
-        out,
-    );
-}
 
 /// The vertices of one draw, as vertex lighting reads them.
 pub(crate) struct VertexInput<'a> {
@@ -93,9 +37,15 @@ pub(crate) struct VertexInput<'a> {
     pub double_sided: bool,
 }
 
-/// Lights every vertex with the lights of `list` and the terms chosen at
-/// compile time (see [`PhongShader`]); shadows are looked up with the
-/// vertex normal where `SHADOWS` and `shadows` are given.
+/// Lights every vertex (SPEC §6) into `out`, one colour per vertex — the
+/// vertex colours of flat and Gouraud shading — with the lights of `list`
+/// and the terms chosen at compile time (see [`PhongShader`]).
+///
+/// Shadows are looked up at the vertex, with the vertex normal, where
+/// `SHADOWS` and `shadows` are given (SPEC §8): flat and Gouraud shading
+/// interpolate lit vertex colours, so their shadows are per vertex — an
+/// edge runs across whole triangles, and a shadow smaller than a triangle
+/// can be missed. Phong shading looks shadows up per pixel.
 pub(crate) fn light_vertices_planned<
     const DIFFUSE: bool,
     const SPECULAR: bool,

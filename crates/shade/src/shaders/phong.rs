@@ -7,9 +7,8 @@ use umbra_raster::{Fragment, FragmentShader};
 use super::{face_normal, renormalized};
 use umbra_shadow::ShadowMaps;
 
-use crate::illumination::{Eye, MaterialTerms, SurfacePoint, ambient_term, illuminate_planned};
-use crate::light_set::LightSet;
-use crate::planner::{TileLights, TileRect};
+use crate::lights::{LightSet, TileLights};
+use crate::terms::{Eye, MaterialTerms, SurfacePoint, ambient_term, illuminate_planned};
 
 /// Attributes of a Phong vertex: `normal_world` (x, y, z), then
 /// `pos_world` (x, y, z).
@@ -26,8 +25,7 @@ pub const PHONG_ATTRS: usize = 6;
 /// planner's [`DrawTerms`](crate::DrawTerms)), so each combination is its
 /// own inner loop: `DIFFUSE` and `SPECULAR` terms of SPEC §6, `SHADOWS`
 /// lookups (SPEC §8), and `DOUBLE_SIDED`, where a triangle seen from
-/// behind is lit with its normals turned towards the eye. The defaults
-/// (everything but double-sided) are the shader [`Self::new`] builds.
+/// behind is lit with its normals turned towards the eye.
 #[derive(Debug, Clone, Copy)]
 pub struct PhongShader<
     'a,
@@ -49,33 +47,12 @@ pub struct PhongShader<
     facing: &'a [f32],
 }
 
-impl<'a> PhongShader<'a> {
-    /// A shader lighting `material` with every light of `lights` seen from
-    /// `eye`; `face_normals[i]` is the world face normal of the draw's
-    /// triangle `i`.
-    pub fn new(
-        lights: &'a LightSet,
-        material: MaterialTerms,
-        eye: Eye,
-        face_normals: &'a [Vec3],
-    ) -> Self {
-        let (ranges, indices) = lights.all_as_tile();
-        Self::planned(
-            lights,
-            material,
-            eye,
-            face_normals,
-            TileLights::new(TileRect::one(), ranges, indices),
-        )
-    }
-}
-
 impl<'a, const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool, const DOUBLE_SIDED: bool>
     PhongShader<'a, DIFFUSE, SPECULAR, SHADOWS, DOUBLE_SIDED>
 {
     /// A shader evaluating, at each pixel, the lights `tiles` lists for
     /// the pixel's tile.
-    pub fn planned(
+    pub fn new(
         lights: &'a LightSet,
         material: MaterialTerms,
         eye: Eye,
@@ -94,10 +71,9 @@ impl<'a, const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool, const D
         }
     }
 
-    /// This shader with shadows: each fragment is lit with per pixel
-    /// visibility of each shadowed light
-    /// ([`illuminate_shadowed`](crate::illuminate_shadowed)); `None`
-    /// lights without shadows.
+    /// This shader with shadows: the diffuse and specular terms of each
+    /// shadowed light are multiplied by its visibility at the pixel
+    /// (SPEC §8); `None` lights without shadows.
     pub fn with_shadows(self, shadows: Option<&'a ShadowMaps>) -> Self {
         Self { shadows, ..self }
     }

@@ -3,24 +3,27 @@
 //!
 //! Gathering happens once per frame; the per-pixel loops only walk these
 //! arrays: no ECS query and no allocation per pixel.
+//!
+//! - [`kinds`]: the light kinds as the shaders hold them, attenuation and
+//!   the spot cone;
+//! - [`list`]: subsets of the lights (per object, per screen tile).
+
+mod kinds;
+mod list;
+
+pub(crate) use kinds::{Directional, Point, Spot, clamp_cos};
+pub use kinds::{MIN_LIGHT_DISTANCE, point_intensity, spot_factor};
+pub use list::{LIGHT_TILE_SHIFT, LIGHT_TILE_SIZE, LightList, TileLights};
+pub(crate) use list::{ListRange, TileRect};
 
 use glam::Vec3;
 use hecs::{Entity, World};
-use umbra_scene::{
-    AmbientLight, Attenuation, DirectionalLight, LightShadows, PointLight, SpotCone, SpotLight,
-};
+use umbra_scene::{AmbientLight, DirectionalLight, LightShadows, PointLight, SpotLight};
 use umbra_shadow::{ShadowLight, ShadowLightEntry};
 
 use crate::options::ShadowOverrides;
-
-/// Distance below which a point light or spot counts as sitting exactly at
-/// the lit point, in world units.
-///
-/// There the direction towards the light, L, is undefined. Such a light adds
-/// neither diffuse nor specular light: along the surface, the light lies in
-/// the tangent plane, where `N · L → 0`, so "no light" is the continuous
-/// choice (and it can never produce a NaN).
-pub const MIN_LIGHT_DISTANCE: f32 = 1e-12;
+use crate::reads::{LightSink, read_lights};
+use kinds::{directional_arriving, intensity, point_arriving, spot_arriving};
 
 /// Every light of a frame, in the form the shaders use.
 ///
@@ -41,65 +44,10 @@ pub struct LightSet {
     /// Applied to the lights being gathered; the default otherwise (so
     /// `push_*` take a light's settings as they are).
     overrides: ShadowOverrides,
-    /// The list of every light ([`Self::all`]): `0..directionals`, then
-    /// `0..points`, then `0..spots`, bounded by `all_range`.
-    all_indices: Vec<u32>,
-    all_range: [[u32; 4]; 1],
-}
-
-/// A directional light: L = −L_g everywhere.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Directional {
-    pub to_light: Vec3,
-    pub intensity: Vec3,
-    pub shadow: Option<u32>,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Point {
-    pub pos_world: Vec3,
-    pub intensity: Vec3,
-    pub attenuation: Attenuation,
-    pub shadow: Option<u32>,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Spot {
-    pub pos_world: Vec3,
-    pub axis: Vec3,
-    pub intensity: Vec3,
-    pub attenuation: Attenuation,
-    pub cos_cutoff: f32,
-    pub exponent: f32,
-    pub shadow: Option<u32>,
-}
-
-/// A subset of a frame's non-ambient lights: for each kind, ascending
-/// indices into that kind's lights (directional, point, spot, each in
-/// gathering order). The planner builds one per object and per screen
-/// tile; [`LightSet::for_each_arriving_in`] walks it.
-///
-/// Indices out of range are ignored, so a stale list cannot panic.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct LightList<'a> {
-    /// Indices of directional lights.
-    pub directionals: &'a [u32],
-    /// Indices of point lights.
-    pub points: &'a [u32],
-    /// Indices of spot lights.
-    pub spots: &'a [u32],
-}
-
-impl LightList<'_> {
-    /// Number of lights in the list.
-    pub fn len(&self) -> usize {
-        self.directionals.len() + self.points.len() + self.spots.len()
-    }
-
-    /// Whether the list holds no light.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
+    /// `0, 1, 2, …` as long as the largest kind: the list of every light
+    /// ([`Self::all`]) is its first `directionals`, `points` and `spots`
+    /// entries, so adding a light extends it by one at most.
+    counting: Vec<u32>,
 }
 
 impl LightSet {
@@ -123,18 +71,7 @@ impl LightSet {
     pub fn gather_with(&mut self, world: &World, overrides: &ShadowOverrides) {
         self.clear();
         self.overrides = *overrides;
-        for light in world.query::<&AmbientLight>().iter() {
-            self.push_ambient(light);
-        }
-        for (entity, light) in world.query::<(Entity, &DirectionalLight)>().iter() {
-            self.add_directional(Some(entity), light);
-        }
-        for (entity, light) in world.query::<(Entity, &PointLight)>().iter() {
-            self.add_point(Some(entity), light);
-        }
-        for (entity, light) in world.query::<(Entity, &SpotLight)>().iter() {
-            self.add_spot(Some(entity), light);
-        }
+        read_lights(world, &mut Gathering(self));
         self.overrides = ShadowOverrides::default();
     }
 
@@ -145,31 +82,27 @@ impl LightSet {
         self.points.clear();
         self.spots.clear();
         self.shadow_lights.clear();
-        self.list_all();
     }
 
-    /// Rebuilds the list of every light after a light was added.
-    fn list_all(&mut self) {
-        self.all_indices.clear();
-        let mut bounds = [0; 4];
-        for (k, count) in [self.directionals.len(), self.points.len(), self.spots.len()]
-            .into_iter()
-            .enumerate()
-        {
-            self.all_indices.extend(0..count as u32);
-            bounds[k + 1] = self.all_indices.len() as u32;
+    /// Extends [`Self::counting`] to the largest kind's count.
+    fn count_lights(&mut self) {
+        let largest = self
+            .directionals
+            .len()
+            .max(self.points.len())
+            .max(self.spots.len());
+        while self.counting.len() < largest {
+            self.counting.push(self.counting.len() as u32);
         }
-        self.all_range = [bounds];
     }
 
     /// Every non-ambient light, as a list.
     pub fn all(&self) -> LightList<'_> {
-        crate::planner::list_of(&self.all_indices, &self.all_range[0])
-    }
-
-    /// The list of every light as one tile: `(ranges, indices)`.
-    pub(crate) fn all_as_tile(&self) -> (&[[u32; 4]], &[u32]) {
-        (&self.all_range, &self.all_indices)
+        LightList {
+            directionals: &self.counting[..self.directionals.len()],
+            points: &self.counting[..self.points.len()],
+            spots: &self.counting[..self.spots.len()],
+        }
     }
 
     /// Adds an ambient light (its intensity adds to I_a).
@@ -203,7 +136,7 @@ impl LightSet {
                 intensity: intensity(light.intensity),
                 shadow,
             });
-            self.list_all();
+            self.count_lights();
         }
     }
 
@@ -217,7 +150,7 @@ impl LightSet {
                 attenuation: light.attenuation,
                 shadow,
             });
-            self.list_all();
+            self.count_lights();
         }
     }
 
@@ -234,7 +167,7 @@ impl LightSet {
                 exponent: light.cone.exponent(),
                 shadow,
             });
-            self.list_all();
+            self.count_lights();
         }
     }
 
@@ -370,98 +303,31 @@ impl LightSet {
     }
 }
 
-#[inline(always)]
-fn directional_arriving(light: &Directional, f: &mut impl FnMut(Vec3, Vec3, Option<u32>)) {
-    f(light.to_light, light.intensity, light.shadow);
-}
+/// [`LightSet::gather_with`]'s receiver of the world's lights.
+struct Gathering<'a>(&'a mut LightSet);
 
-#[inline(always)]
-fn point_arriving(light: &Point, pos_world: Vec3, f: &mut impl FnMut(Vec3, Vec3, Option<u32>)) {
-    if let Some((to_light, r)) = towards(pos_world, light.pos_world) {
-        f(
-            to_light,
-            point_intensity(light.intensity, &light.attenuation, r),
-            light.shadow,
-        );
+impl LightSink for Gathering<'_> {
+    fn ambient(&mut self, _: Entity, light: &AmbientLight) {
+        self.0.push_ambient(light);
     }
-}
 
-#[inline(always)]
-fn spot_arriving(light: &Spot, pos_world: Vec3, f: &mut impl FnMut(Vec3, Vec3, Option<u32>)) {
-    if let Some((to_light, r)) = towards(pos_world, light.pos_world) {
-        // θ is the angle between the axis and the ray from the light to
-        // the point, which is −L.
-        let cos_theta = -light.axis.dot(to_light);
-        let cone = spot_cone_factor(cos_theta, light.cos_cutoff, light.exponent);
-        if cone > 0.0 {
-            f(
-                to_light,
-                point_intensity(light.intensity, &light.attenuation, r) * cone,
-                light.shadow,
-            );
-        }
+    fn directional(&mut self, entity: Entity, light: &DirectionalLight) {
+        self.0.add_directional(Some(entity), light);
     }
-}
 
-/// The intensity of a point light (or spot, before its cone) at distance
-/// `r` (SPEC §4): `I(r) = I_0 / (C_1 + C_2 · r)`.
-#[inline(always)]
-pub fn point_intensity(intensity: Vec3, attenuation: &Attenuation, r: f32) -> Vec3 {
-    intensity * attenuation.factor(r)
-}
-
-/// The cone factor of a spot (SPEC §4): `cos(θ)^c` when `θ ≤ α`, else 0,
-/// where `cos_theta` is the cosine of the angle between the axis and the
-/// ray from the light to the point.
-///
-/// The cosine is clamped into [0, 1] before the power, so a rounding error
-/// above 1 or below 0 cannot give NaN or more than 1. Convention for c = 0:
-/// `0^0 = 1`, so an exponent of 0 lights the whole cone evenly, up to and
-/// including θ = α = 90°.
-#[inline]
-pub fn spot_factor(cone: &SpotCone, cos_theta: f32) -> f32 {
-    spot_cone_factor(cos_theta, cone.cos_cutoff(), cone.exponent())
-}
-
-#[inline(always)]
-fn spot_cone_factor(cos_theta: f32, cos_cutoff: f32, exponent: f32) -> f32 {
-    // θ ≤ α ⇔ cos θ ≥ cos α; written so that a NaN is outside.
-    if cos_theta >= cos_cutoff {
-        clamp_cos(cos_theta).powf(exponent)
-    } else {
-        0.0
+    fn point(&mut self, entity: Entity, light: &PointLight) {
+        self.0.add_point(Some(entity), light);
     }
-}
 
-/// A cosine clamped into [0, 1]; NaN becomes 0. Negative cosines count as 0
-/// (SPEC §6); values above 1 are rounding errors.
-#[inline(always)]
-pub(crate) fn clamp_cos(cos: f32) -> f32 {
-    if cos > 0.0 { cos.min(1.0) } else { 0.0 }
-}
-
-/// The unit vector from `from` towards `to` and the distance, or `None`
-/// when they are closer than [`MIN_LIGHT_DISTANCE`] (or the distance is not
-/// finite).
-#[inline(always)]
-fn towards(from: Vec3, to: Vec3) -> Option<(Vec3, f32)> {
-    let offset = to - from;
-    let r = offset.length();
-    (r >= MIN_LIGHT_DISTANCE && r.is_finite()).then(|| (offset / r, r))
-}
-
-/// An intensity made safe for lighting: finite and non-negative per channel.
-fn intensity(value: Vec3) -> Vec3 {
-    Vec3::from_array(
-        value
-            .to_array()
-            .map(|c| if c.is_finite() { c.max(0.0) } else { 0.0 }),
-    )
+    fn spot(&mut self, entity: Entity, light: &SpotLight) {
+        self.0.add_spot(Some(entity), light);
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use umbra_scene::{Attenuation, SpotCone};
 
     fn cone(cutoff_deg: f32, exponent: f32) -> SpotCone {
         SpotCone::new(cutoff_deg, exponent).unwrap()
@@ -585,5 +451,37 @@ mod tests {
         let mut seen = Vec::new();
         lights.for_each_arriving(Vec3::ZERO, |l, i| seen.push((l, i)));
         assert_eq!(seen, [(Vec3::Y, Vec3::new(0.0, 0.0, 2.0))]);
+    }
+
+    /// The list of every light holds each kind's lights in gathering
+    /// order, however the kinds were interleaved when they were added.
+    #[test]
+    fn the_list_of_every_light_counts_each_kind() {
+        let mut lights = LightSet::default();
+        let sun = DirectionalLight::new(Vec3::NEG_Y, Vec3::ONE).unwrap();
+        let lamp = PointLight::new(Vec3::Y, Vec3::ONE, Attenuation::NONE).unwrap();
+        let torch = SpotLight::new(
+            Vec3::Y,
+            Vec3::NEG_Y,
+            Vec3::ONE,
+            Attenuation::NONE,
+            cone(30.0, 1.0),
+        )
+        .unwrap();
+        for i in 0..7 {
+            lights.push_point(&lamp);
+            if i % 3 == 0 {
+                lights.push_directional(&sun);
+            }
+            if i % 2 == 0 {
+                lights.push_spot(&torch);
+            }
+        }
+        let all = lights.all();
+        assert_eq!(all.directionals, [0, 1, 2]);
+        assert_eq!(all.points, [0, 1, 2, 3, 4, 5, 6]);
+        assert_eq!(all.spots, [0, 1, 2, 3]);
+        lights.clear();
+        assert!(lights.all().is_empty());
     }
 }

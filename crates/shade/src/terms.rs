@@ -1,4 +1,5 @@
-//! The illumination of one surface point (SPEC §6), in world space.
+//! The terms of the illumination of one surface point (SPEC §6), in world
+//! space: a material's factors, each term's function, and their sum.
 //!
 //! ```text
 //! C     = C_a + Σ_i C_d,i + Σ_i C_s,i
@@ -25,7 +26,7 @@ use glam::{Vec3, Vec4};
 use umbra_scene::{Camera, Material, Projection};
 use umbra_shadow::ShadowMaps;
 
-use crate::light_set::{LightList, LightSet, clamp_cos};
+use crate::lights::{LightList, LightSet, clamp_cos};
 
 /// A point of a surface, in world space.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -164,47 +165,14 @@ pub fn illuminate(
     finite_rgb(color)
 }
 
-/// C at `point` like [`illuminate`], with shadows (SPEC §8): the diffuse
-/// and specular terms of each shadowed light are multiplied by its
-/// visibility at the point from `shadows` (1 = lit, 0 = in its shadow), so
-/// a point in the shadow of light i keeps ambient light and every other
-/// light. The map is only looked up where light i adds something, with
-/// `geometric_normal` (the triangle's own normal, or the vertex normal
-/// where there is none): biasing along the true surface rather than the
-/// interpolated normal keeps faceted meshes free of acne.
-#[inline]
-pub fn illuminate_shadowed(
-    point: &SurfacePoint,
-    geometric_normal: Vec3,
-    eye: &Eye,
-    material: &MaterialTerms,
-    lights: &LightSet,
-    shadows: &ShadowMaps,
-) -> Vec3 {
-    let normal = point.normal_world;
-    let to_eye = eye.direction_from(point.pos_world);
-    let mut color = ambient_term(material, lights.ambient());
-    lights.for_each_arriving_shadowed(point.pos_world, |to_light, intensity, slot| {
-        let added = diffuse_term(material, intensity, normal, to_light)
-            + specular_term(material, intensity, normal, to_light, to_eye);
-        color += match slot {
-            Some(slot) if added != Vec3::ZERO => {
-                added * shadows.visibility(slot as usize, point.pos_world, geometric_normal)
-            }
-            _ => added,
-        };
-    });
-    finite_rgb(color)
-}
-
 /// C at `point` (SPEC §6, §8) as the frame planner runs it: `ambient` is
 /// C_a, computed once per draw; only the lights of `list` are evaluated;
 /// and the terms are compile-time choices, so a draw without specular (or
 /// diffuse, or shadows) pays nothing for them per point.
 ///
-/// With every term on and a list of all lights this is [`illuminate`] (or
-/// [`illuminate_shadowed`] with `shadows`), bit for bit: the lights are
-/// visited and summed in the same order.
+/// With diffuse and specular on, no shadows, C_a of the whole light set
+/// and a list of all lights this is [`illuminate`], bit for bit: the
+/// lights are visited and summed in the same order (a test checks it).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // the hot path: one flat call, no bundling struct
 pub(crate) fn illuminate_planned<const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool>(
@@ -639,5 +607,76 @@ mod tests {
             count_contributing_lights(&UP, &Eye::At(Vec3::Y), &m, &lights),
             1
         );
+    }
+
+    /// The planned path with every term on and a list of all lights is
+    /// the reference [`illuminate`], bit for bit, at points and normals of
+    /// every kind (lit, grazing, behind, at a light, a zero normal), for
+    /// each light kind and a mix of them.
+    #[test]
+    fn the_planned_path_is_the_reference_bit_for_bit() {
+        let mut lights = LightSet::default();
+        lights.push_ambient(&umbra_scene::AmbientLight::new(Vec3::splat(0.2)).unwrap());
+        lights.push_directional(
+            &DirectionalLight::new(Vec3::new(0.3, -1.0, 0.2), Vec3::new(1.0, 0.9, 0.8)).unwrap(),
+        );
+        lights.push_point(
+            &PointLight::new(
+                Vec3::new(1.0, 2.0, -1.0),
+                Vec3::splat(3.0),
+                Attenuation::new(1.0, 0.7).unwrap(),
+            )
+            .unwrap(),
+        );
+        lights.push_spot(
+            &SpotLight::new(
+                Vec3::new(-1.0, 3.0, 0.5),
+                Vec3::new(0.2, -1.0, 0.0),
+                Vec3::new(2.0, 1.0, 0.5),
+                Attenuation::new(1.5, 0.25).unwrap(),
+                SpotCone::new(40.0, 6.0).unwrap(),
+            )
+            .unwrap(),
+        );
+        let s = std::f32::consts::FRAC_1_SQRT_2;
+        let points = [
+            (Vec3::ZERO, Vec3::Y),
+            (Vec3::new(0.4, 0.0, -0.3), Vec3::new(s, s, 0.0)),
+            (Vec3::new(-0.7, 0.1, 0.2), Vec3::new(0.0, 0.0, 1.0)), // grazing
+            (Vec3::new(0.1, -0.2, 0.3), Vec3::NEG_Y),              // facing away
+            (Vec3::new(1.0, 2.0, -1.0), Vec3::Y),                  // at the point light
+            (Vec3::new(0.3, 0.3, 0.3), Vec3::ZERO),                // no normal
+        ];
+        for (m, eye) in [
+            (
+                material(0.2, 0.5, 0.3, 12.0),
+                Eye::At(Vec3::new(0.5, 4.0, 6.0)),
+            ),
+            (material(0.0, 0.6, 0.4, 0.0), Eye::Infinite(Vec3::Y)),
+        ] {
+            let ambient = ambient_term(&m, lights.ambient());
+            for (pos_world, normal_world) in points {
+                let point = SurfacePoint {
+                    pos_world,
+                    normal_world,
+                };
+                let reference = illuminate(&point, &eye, &m, &lights);
+                let planned = illuminate_planned::<true, true, false>(
+                    &point,
+                    normal_world,
+                    &eye,
+                    &m,
+                    ambient,
+                    &lights,
+                    lights.all(),
+                    None,
+                );
+                assert_eq!(
+                    planned.to_array().map(f32::to_bits),
+                    reference.to_array().map(f32::to_bits),
+                    "at {pos_world} with normal {normal_world}"
+                );
+            }
+        }
     }
 }

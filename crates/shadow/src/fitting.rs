@@ -5,7 +5,9 @@ use std::sync::Arc;
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use hecs::{Entity, World};
-use umbra_scene::{Aabb, Camera, Material, Mesh, MeshData, ShadowFlags, Transform};
+use umbra_scene::{
+    Aabb, Camera, Material, Mesh, MeshData, ShadowFlags, Transform, least_aligned_axis,
+};
 
 use crate::light::{LightShape, ShadowLight};
 
@@ -125,7 +127,7 @@ impl ShadowScene {
                 bounds,
                 flat: extent.min_element() <= 0.0,
                 flags: flags.copied().unwrap_or_default(),
-                visible: box_in_view(&bounds, view_projection),
+                visible: bounds.may_meet_clip_volume(view_projection),
             });
         }
     }
@@ -171,7 +173,11 @@ impl ShadowScene {
                     let far = self.positional_reach(position, cone, casters)?;
                     let tan_half_fov = cutoff_deg.to_radians().tan() * (1.0 + 4.0 / size as f32);
                     let fov = 2.0 * tan_half_fov.atan();
-                    let view = Mat4::look_at_rh(position, position + direction, up_for(direction));
+                    let view = Mat4::look_at_rh(
+                        position,
+                        position + direction,
+                        least_aligned_axis(direction),
+                    );
                     let projection =
                         Mat4::perspective_rh(fov, 1.0, far, (far * NEAR_FRACTION).max(1e-6));
                     Some(MapProjection::Perspective {
@@ -255,7 +261,7 @@ impl ShadowScene {
         size: u32,
         casters: &mut Vec<usize>,
     ) -> Option<MapProjection> {
-        let view = Mat4::look_at_rh(Vec3::ZERO, direction, up_for(direction));
+        let view = Mat4::look_at_rh(Vec3::ZERO, direction, least_aligned_axis(direction));
         // Light space: x, y across the beam, depth = −z along it.
         let light_box = |b: &Aabb| {
             let mut min = Vec3::splat(f32::INFINITY);
@@ -354,19 +360,6 @@ pub(crate) fn cube_face(v: Vec3) -> usize {
     }
 }
 
-/// An up vector for a view along `direction`: the world axis least aligned
-/// with it, so straight down (or along any axis) is no special case.
-fn up_for(direction: Vec3) -> Vec3 {
-    let a = direction.abs();
-    if a.x <= a.y && a.x <= a.z {
-        Vec3::X
-    } else if a.y <= a.z {
-        Vec3::Y
-    } else {
-        Vec3::Z
-    }
-}
-
 /// `far` rounded up to the next of 8 steps per octave (2^(k/8)): the far
 /// plane of a positional light's map only bounds what it holds, so a
 /// slightly farther plane changes no lookup, while a plane that follows
@@ -398,19 +391,6 @@ fn sphere_in_cone(center: Vec3, radius: f32, apex: Vec3, axis: Vec3, half_angle:
     }
     let angle = (v.dot(axis) / dist).clamp(-1.0, 1.0).acos();
     angle <= half_angle + (radius / dist).clamp(0.0, 1.0).asin()
-}
-
-/// Whether `bounds` may meet the view volume of `view_projection`: false
-/// only when all eight corners lie outside one clip plane.
-fn box_in_view(bounds: &Aabb, view_projection: Mat4) -> bool {
-    let corners = bounds.corners().map(|c| view_projection * c.extend(1.0));
-    let outside = |f: &dyn Fn(Vec4) -> bool| corners.iter().all(|&c| f(c));
-    !(outside(&|c| c.x < -c.w)
-        || outside(&|c| c.x > c.w)
-        || outside(&|c| c.y < -c.w)
-        || outside(&|c| c.y > c.w)
-        || outside(&|c| c.z < 0.0)
-        || outside(&|c| c.z > c.w))
 }
 
 fn intersect(a: &Aabb, b: &Aabb) -> Option<Aabb> {
@@ -466,7 +446,10 @@ mod tests {
             Vec3::Z,
             Vec3::new(0.0, -1.0, 1e-7),
         ] {
-            assert!(d.normalize().cross(up_for(d)).length() > 0.5, "{d}");
+            assert!(
+                d.normalize().cross(least_aligned_axis(d)).length() > 0.5,
+                "{d}"
+            );
         }
     }
 }

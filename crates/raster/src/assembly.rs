@@ -1,5 +1,6 @@
-//! Preparation of a draw's triangle list: each triangle is checked,
-//! clipped, projected and set up, in submission order.
+//! Primitive assembly: a draw's triangle list turned into set-up
+//! triangles. Each triangle is checked, clipped, projected and set up, in
+//! submission order.
 
 use crate::clip::{ClipPoint, ClipVertex, ClipVolume, MAX_CLIPPED_VERTICES};
 use crate::framebuffer::Framebuffer;
