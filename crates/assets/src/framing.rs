@@ -110,6 +110,15 @@ pub fn spawn_default_rig(world: &mut World, bounds: &Aabb) {
     world.spawn((Name::new("default rig/fill"), fill));
 }
 
+/// The box a scene is framed around when no entity has mesh vertices to
+/// bound (a bare model whose every part was skipped, say): the cube from −1
+/// to 1, so the camera still looks at the origin from a sensible distance.
+/// One definition, so a bare model and a scene file frame nothing alike.
+pub(crate) const FALLBACK_BOUNDS: Aabb = Aabb {
+    min: Vec3::splat(-1.0),
+    max: Vec3::splat(1.0),
+};
+
 /// The world-space bounding box of every entity with a [`Transform`] and a
 /// [`Mesh`]; `None` when there is none with vertices.
 pub fn world_bounds(world: &World) -> Option<Aabb> {

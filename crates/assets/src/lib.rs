@@ -23,22 +23,53 @@
 //!
 //! The scene format, the MTL and glTF mappings and the path rules are
 //! described in `SCENE_FORMAT.md` beside this crate's manifest.
+//!
+//! Modules, lowest layer first; each uses only modules listed before it
+//! (a crate-root re-export counts as the module it comes from), so the
+//! imports run one way:
+//!
+//! - `options`: [`LoadOptions`], what a caller can ask of the loader.
+//! - `error`: [`AssetError`], [`Location`] and [`PathRefusal`].
+//! - `paths`: the path rules, and reading a file by its path.
+//! - `model`: what a model file holds, whatever its format, and placing
+//!   its parts in a world.
+//! - `names`: part names made unique within a model.
+//! - [`framing`]: the framing camera, the default light rig and the bounds
+//!   they are placed around.
+//! - `mtl`: checking MTL libraries and mapping their materials.
+//! - `obj`: the Wavefront OBJ reader.
+//! - `gltf_file`: the glTF 2.0 reader (GLB container, URIs, accessors,
+//!   materials, lights and cameras in modules of its own).
+//! - `format`: which reader a file goes to, by extension.
+//! - `loaded_scene`: [`LoadedScene`], what loading produces.
+//! - `scene_file`: the TOML scene file reader (its serde schema and error
+//!   messages in modules of their own).
+//! - `load`: the entry points [`load()`] and [`load_scene_str`].
+//! - `text`: writing text files ([`write_text`]).
+//! - `png`: writing PNG images ([`write_png`]).
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
 mod error;
+mod format;
 pub mod framing;
 mod gltf_file;
 mod load;
+mod loaded_scene;
 mod model;
 mod mtl;
+mod names;
 mod obj;
+mod options;
 mod paths;
 mod png;
 mod scene_file;
 mod text;
 
 pub use error::{AssetError, Location, PathRefusal};
-pub use load::{LoadOptions, LoadedScene, load, load_scene_str};
+pub use load::{load, load_scene_str};
+pub use loaded_scene::LoadedScene;
+pub use options::LoadOptions;
 pub use png::write_png;
 pub use text::write_text;
 

@@ -1,87 +1,17 @@
 //! Loading entry points: a scene file, or a bare model framed by a camera
 //! and lit by the default rig.
 
-use std::fmt;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use hecs::World;
-use umbra_scene::{Aabb, Camera, Name, RenderSettings, Shading, ShadowFlags, Transform};
+use umbra_scene::{Name, RenderSettings, Shading, ShadowFlags, Transform};
 
 use crate::error::AssetError;
+use crate::format::{self, Format};
+use crate::loaded_scene::LoadedScene;
 use crate::model::{self, Model};
-use crate::{framing, gltf_file, obj, scene_file};
-
-/// How paths inside files are treated.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct LoadOptions {
-    /// Allow paths inside scene and glTF files that are absolute or climb
-    /// out of the referencing file's folder (`../x` beyond it). Off by
-    /// default: a scene then reads only files beside or below it.
-    pub allow_outside_paths: bool,
-}
-
-/// A loaded scene, ready to render.
-///
-/// Objects are entities with ([`Name`], [`Transform`], [`Mesh`],
-/// [`Material`], [`Shading`], [`ShadowFlags`]); lights are entities with
-/// ([`Name`], one of [`AmbientLight`], [`DirectionalLight`],
-/// [`PointLight`], [`SpotLight`]).
-///
-/// [`Mesh`]: umbra_scene::Mesh
-/// [`Material`]: umbra_scene::Material
-/// [`AmbientLight`]: umbra_scene::AmbientLight
-/// [`DirectionalLight`]: umbra_scene::DirectionalLight
-/// [`PointLight`]: umbra_scene::PointLight
-/// [`SpotLight`]: umbra_scene::SpotLight
-pub struct LoadedScene {
-    /// The objects and lights.
-    pub world: World,
-    /// The camera: the scene's own, or one that frames the objects.
-    pub camera: Camera,
-    /// Image size, background and encoding.
-    pub settings: RenderSettings,
-    /// What was mapped, defaulted or skipped on the way, one line each,
-    /// each naming its file.
-    pub warnings: Vec<String>,
-    /// The file the scene came from (for [`load_scene_str`], its name
-    /// inside `base_dir`).
-    pub source: PathBuf,
-}
-
-impl fmt::Debug for LoadedScene {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("LoadedScene")
-            .field("entities", &self.world.len())
-            .field("camera", &self.camera)
-            .field("settings", &self.settings)
-            .field("warnings", &self.warnings)
-            .field("source", &self.source)
-            .finish()
-    }
-}
-
-/// The kinds of file [`load`] reads, by extension.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Format {
-    Scene,
-    Obj,
-    Gltf,
-}
-
-fn format_of(path: &Path) -> Result<Format, AssetError> {
-    let extension = path
-        .extension()
-        .map(|e| e.to_string_lossy().to_ascii_lowercase());
-    match extension.as_deref() {
-        Some("toml") => Ok(Format::Scene),
-        Some("obj") => Ok(Format::Obj),
-        Some("gltf" | "glb") => Ok(Format::Gltf),
-        _ => Err(AssetError::UnsupportedFormat {
-            file: path.to_owned(),
-            extension,
-        }),
-    }
-}
+use crate::options::LoadOptions;
+use crate::{framing, scene_file};
 
 /// Loads a scene file (`.toml`) or a bare model (`.obj`, `.gltf`, `.glb`).
 ///
@@ -92,10 +22,10 @@ fn format_of(path: &Path) -> Result<Format, AssetError> {
 /// (a framing camera when it has lights but no camera, the rig when it has
 /// a camera but no lights).
 pub fn load(path: &Path, options: &LoadOptions) -> Result<LoadedScene, AssetError> {
-    match format_of(path)? {
+    match Format::of(path)? {
         Format::Scene => scene_file::load_file(path, options),
         Format::Obj | Format::Gltf => {
-            let model = load_model(path, options)?;
+            let model = format::load_model(path, options)?;
             Ok(bare_model(path, model))
         }
     }
@@ -113,18 +43,6 @@ pub fn load_scene_str(
     let mut scene = scene_file::build(toml_text, Path::new(name), base_dir, options)?;
     scene.source = base_dir.join(name);
     Ok(scene)
-}
-
-/// Loads a model file by extension.
-pub(crate) fn load_model(path: &Path, options: &LoadOptions) -> Result<Model, AssetError> {
-    match format_of(path)? {
-        Format::Obj => obj::load(path, options),
-        Format::Gltf => gltf_file::load(path, options),
-        Format::Scene => Err(AssetError::UnsupportedFormat {
-            file: path.to_owned(),
-            extension: Some("toml".into()),
-        }),
-    }
 }
 
 /// A scene of one model: its parts, its lights or the rig, its camera or a
@@ -152,10 +70,7 @@ fn bare_model(path: &Path, model: Model) -> LoadedScene {
             )),
         }
     }
-    let bounds = framing::world_bounds(&world).unwrap_or(Aabb {
-        min: glam::Vec3::splat(-1.0),
-        max: glam::Vec3::splat(1.0),
-    });
+    let bounds = framing::world_bounds(&world).unwrap_or(framing::FALLBACK_BOUNDS);
     if model.lights.is_empty() {
         framing::spawn_default_rig(&mut world, &bounds);
     }

@@ -20,10 +20,11 @@ use std::path::Path;
 use glam::{Mat4, Vec2, Vec3};
 use umbra_scene::{Material, Mesh, MeshData};
 
-use crate::LoadOptions;
 use crate::error::{AssetError, Location};
 use crate::model::{Model, Part};
 use crate::mtl;
+use crate::names::make_names_unique;
+use crate::options::LoadOptions;
 use crate::paths::{self, Reference};
 
 /// One face of the file with at least three corners, in file order.
@@ -323,16 +324,6 @@ fn load_library(
     })
 }
 
-/// Triangulates one face with more than three corners. Production code uses
-/// the raster crate's ear clipping; unit tests fall back to a fan for convex
-/// faces while the raster crate's triangulation may still be a stub.
-fn triangulate_face(points: &[Vec3]) -> Result<Vec<[u32; 3]>, umbra_raster::TriangulateError> {
-    let result = umbra_raster::triangulate_polygon_3d(points);
-    #[cfg(test)]
-    let result = result.or_else(|e| tests::convex_fan(points).ok_or(e));
-    result
-}
-
 /// Loads an OBJ file and the MTL libraries it names.
 pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetError> {
     let text = paths::read_text(file)?;
@@ -442,15 +433,17 @@ pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetErr
                 .iter()
                 .map(|&i| positions.get(i as usize).copied().unwrap_or(Vec3::NAN))
                 .collect();
-            let mapped: Option<Vec<[u32; 3]>> = triangulate_face(&points).ok().and_then(|local| {
-                local
-                    .iter()
-                    .map(|t| {
-                        let [a, b, c] = t.map(|k| corners.get(k as usize).copied());
-                        Some([a?, b?, c?])
-                    })
-                    .collect()
-            });
+            let mapped: Option<Vec<[u32; 3]>> = umbra_raster::triangulate_polygon_3d(&points)
+                .ok()
+                .and_then(|local| {
+                    local
+                        .iter()
+                        .map(|t| {
+                            let [a, b, c] = t.map(|k| corners.get(k as usize).copied());
+                            Some([a?, b?, c?])
+                        })
+                        .collect()
+                });
             match mapped {
                 Some(mapped) => triangles.extend(mapped),
                 None => degenerate.extend(record.filter(|r| r.corners == arity)),
@@ -519,42 +512,9 @@ pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetErr
     })
 }
 
-/// Appends `#2`, `#3`, ... to repeated part names (an object that switches
-/// back to a material it used before).
-pub(crate) fn make_names_unique(parts: &mut [Part]) {
-    let mut seen = std::collections::HashMap::<String, usize>::new();
-    for part in parts.iter_mut() {
-        let count = seen.entry(part.name.clone()).or_insert(0);
-        *count += 1;
-        if *count > 1 {
-            part.name = format!("{}#{count}", part.name);
-        }
-    }
-}
-
 #[cfg(test)]
-pub(crate) mod tests {
+mod tests {
     use super::*;
-
-    /// A fan for faces that are convex in the plane of their Newell normal;
-    /// `None` otherwise. Only used by unit tests (see [`triangulate_face`]).
-    pub(crate) fn convex_fan(points: &[Vec3]) -> Option<Vec<[u32; 3]>> {
-        let n = points.len();
-        let mut normal = Vec3::ZERO;
-        for i in 0..n {
-            let (a, b) = (points[i], points[(i + 1) % n]);
-            normal += Vec3::new(
-                (a.y - b.y) * (a.z + b.z),
-                (a.z - b.z) * (a.x + b.x),
-                (a.x - b.x) * (a.y + b.y),
-            );
-        }
-        let convex = (0..n).all(|i| {
-            let (a, b, c) = (points[i], points[(i + 1) % n], points[(i + 2) % n]);
-            (b - a).cross(c - b).dot(normal) > 0.0
-        });
-        (convex && n >= 3).then(|| (1..n as u32 - 1).map(|i| [0, i, i + 1]).collect())
-    }
 
     #[test]
     fn the_checking_pass_names_the_line_and_face() {
@@ -615,15 +575,47 @@ pub(crate) mod tests {
     }
 
     #[test]
-    fn the_test_fan_handles_convex_faces_only() {
-        let square = [Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y];
-        assert_eq!(convex_fan(&square).unwrap().len(), 2);
-        let dart = [
-            Vec3::ZERO,
-            Vec3::new(2.0, 0.0, 0.0),
-            Vec3::new(1.0, 0.3, 0.0),
-            Vec3::new(1.0, 2.0, 0.0),
+    fn faces_of_more_than_three_corners_are_ear_clipped_or_skipped_with_a_warning() {
+        const SQUARE: &str = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
+        const L_SHAPE: &str = "v 0 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\nv 1 2 0\nv 0 2 0\n";
+        // (file text, triangles kept, their total area, the warning if any)
+        let cases = [
+            (format!("{SQUARE}f 1 2 3 4\n"), 2, 1.0, None),
+            // Concave: a fan from the first corner would cover the notch.
+            (format!("{L_SHAPE}f 1 2 3 4 5 6\n"), 4, 3.0, None),
+            // The second quad's corners lie on one line: nothing to clip.
+            (
+                format!("{SQUARE}v 2 0 0\nv 3 0 0\nf 1 2 3 4\nf 1 2 5 6\n"),
+                2,
+                1.0,
+                Some(
+                    ":8: skipped 1 face(s) that cannot be triangulated (zero area or fewer than three distinct corners); the first is face 2",
+                ),
+            ),
         ];
-        assert!(convex_fan(&dart).is_none());
+        let dir = crate::tests::scratch_dir("obj-polygons");
+        for (text, triangles, area, warning) in cases {
+            let file = dir.join("case.obj");
+            std::fs::write(&file, &text).unwrap();
+            let model = load(&file, &LoadOptions::default()).unwrap();
+            let mesh = &model.parts[0].mesh;
+            assert_eq!(mesh.triangles().len(), triangles, "{text}");
+            let p = mesh.positions();
+            let mut total = 0.0;
+            for &[a, b, c] in mesh.triangles() {
+                let (a, b, c) = (p[a as usize], p[b as usize], p[c as usize]);
+                let doubled = (b - a).cross(c - a);
+                // Every triangle keeps the face's counter-clockwise winding.
+                assert!(doubled.z > 0.0, "{text}: {a} {b} {c}");
+                total += 0.5 * doubled.length();
+            }
+            // Unsigned: triangles that overlapped would cover more.
+            assert!((total - area).abs() < 1e-6, "{text}: area {total}");
+            let expected: Vec<String> = warning
+                .map(|w| format!("{}{w}", file.display()))
+                .into_iter()
+                .collect();
+            assert_eq!(model.warnings, expected, "{text}");
+        }
     }
 }

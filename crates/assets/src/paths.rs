@@ -11,8 +11,8 @@
 
 use std::path::{Component, Path, PathBuf};
 
-use crate::LoadOptions;
 use crate::error::{AssetError, Location, PathRefusal};
+use crate::options::LoadOptions;
 
 /// Where a path written in a file is, for error messages.
 pub(crate) struct Reference<'a> {
@@ -92,13 +92,18 @@ pub(crate) fn folder_of(file: &Path) -> &Path {
     file.parent().unwrap_or(Path::new(""))
 }
 
-/// Reads a whole text file, refusing binary data.
-pub(crate) fn read_text(file: &Path) -> Result<String, AssetError> {
-    let bytes = std::fs::read(file).map_err(|error| AssetError::Io {
+/// Reads a whole file; the error names it.
+pub(crate) fn read_bytes(file: &Path) -> Result<Vec<u8>, AssetError> {
+    std::fs::read(file).map_err(|error| AssetError::Io {
         file: file.to_owned(),
         action: "read",
         error,
-    })?;
+    })
+}
+
+/// Reads a whole text file, refusing binary data.
+pub(crate) fn read_text(file: &Path) -> Result<String, AssetError> {
+    let bytes = read_bytes(file)?;
     String::from_utf8(bytes).map_err(|e| {
         let offset = e.utf8_error().valid_up_to();
         let text = String::from_utf8_lossy(&e.as_bytes()[..offset]).into_owned();

@@ -52,20 +52,6 @@ fn load_default(path: &Path) -> Result<LoadedScene, AssetError> {
     load(path, &LoadOptions::default())
 }
 
-/// Whether the raster crate's ear clipping is available (in a branch where
-/// it is still a stub, concave faces cannot be triangulated yet).
-fn ear_clipping_available() -> bool {
-    let l_shape = [
-        Vec3::ZERO,
-        Vec3::new(2.0, 0.0, 0.0),
-        Vec3::new(2.0, 1.0, 0.0),
-        Vec3::new(1.0, 1.0, 0.0),
-        Vec3::new(1.0, 2.0, 0.0),
-        Vec3::new(0.0, 2.0, 0.0),
-    ];
-    umbra_raster::triangulate_polygon_3d(&l_shape).is_ok()
-}
-
 fn names(scene: &LoadedScene) -> Vec<String> {
     let mut names: Vec<String> = scene
         .world
@@ -563,18 +549,7 @@ fn a_gltf_with_lights_but_no_camera_is_framed() {
 
 #[test]
 fn a_concave_obj_face_is_ear_clipped_to_its_area() {
-    // Needs the raster crate's triangulate_polygon_3d; with the stub it
-    // refuses every polygon and the face is reported as not triangulable.
-    let result = load_default(&data("models/concave.obj"));
-    if !ear_clipping_available() {
-        let message = result.unwrap_err().to_string();
-        assert!(
-            message.contains("concave.obj") && message.contains("degenerate"),
-            "{message}"
-        );
-        return;
-    }
-    let scene = result.unwrap();
+    let scene = load_default(&data("models/concave.obj")).unwrap();
     let mut meshes = scene.world.query::<&Mesh>();
     let mesh = meshes.iter().next().unwrap();
     assert_eq!(mesh.triangles().len(), 4);
@@ -613,13 +588,9 @@ fn the_sample_models_load() {
         .iter()
         .map(|m| m.triangles().len())
         .sum();
-    if ear_clipping_available() {
-        // Two 10-gon caps (8 triangles each) and ten quads.
-        assert_eq!(triangles, 2 * 8 + 10 * 2);
-        assert!(parts.contains(&"star/gold".to_owned()), "{parts:?}");
-    } else {
-        assert_eq!(triangles, 10 * 2);
-    }
+    // Two 10-gon caps (8 triangles each) and ten quads.
+    assert_eq!(triangles, 2 * 8 + 10 * 2);
+    assert!(parts.contains(&"star/gold".to_owned()), "{parts:?}");
 }
 
 #[test]

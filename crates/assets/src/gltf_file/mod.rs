@@ -26,18 +26,15 @@ use glam::{Mat4, Vec2, Vec3};
 use gltf::mesh::Mode;
 use umbra_scene::{Aabb, Material, Mesh, MeshData};
 
-use crate::LoadOptions;
 use crate::error::{AssetError, Location, PathRefusal};
 use crate::model::{Model, ModelLight, Part};
+use crate::names::make_names_unique;
+use crate::options::LoadOptions;
 use crate::paths::{self, Reference};
 
 /// Loads a `.gltf` or `.glb` file.
 pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetError> {
-    let data = std::fs::read(file).map_err(|error| AssetError::Io {
-        file: file.to_owned(),
-        action: "read",
-        error,
-    })?;
+    let data = paths::read_bytes(file)?;
     let syntax = |at: Option<Location>, message: String| AssetError::Syntax {
         file: file.to_owned(),
         at,
@@ -201,14 +198,7 @@ fn load_buffers(
                 .to_vec(),
             gltf::buffer::Source::Uri(uri) => match uri::decode_data_uri(uri) {
                 Some(decoded) => decoded.map_err(|m| entity_error(index, m))?,
-                None => {
-                    let path = external_path(file, uri, options)?;
-                    std::fs::read(&path).map_err(|error| AssetError::Io {
-                        file: path,
-                        action: "read",
-                        error,
-                    })?
-                }
+                None => paths::read_bytes(&external_path(file, uri, options)?)?,
             },
         };
         if bytes.len() < buffer.length() {
@@ -543,7 +533,7 @@ impl<'a> Loader<'a> {
                 });
             }
         }
-        crate::obj::make_names_unique(&mut parts);
+        make_names_unique(&mut parts);
 
         let bounds = Aabb::around(parts.iter().flat_map(|p| {
             p.mesh

@@ -23,9 +23,12 @@ use umbra_scene::{
 };
 
 use crate::error::{AssetError, Location};
+use crate::format::{self, Format};
+use crate::framing;
+use crate::loaded_scene::LoadedScene;
 use crate::model::{self, Model, Part};
+use crate::options::LoadOptions;
 use crate::paths::{self, Reference};
-use crate::{LoadOptions, LoadedScene, framing};
 use schema::*;
 
 #[cfg(test)]
@@ -93,10 +96,7 @@ pub(crate) fn build(
     let camera = match &doc.camera {
         Some(camera) => builder.camera(camera)?,
         None => framing::framing_camera(
-            &bounds.unwrap_or(umbra_scene::Aabb {
-                min: Vec3::splat(-1.0),
-                max: Vec3::splat(1.0),
-            }),
+            &bounds.unwrap_or(framing::FALLBACK_BOUNDS),
             settings.aspect(),
         ),
     };
@@ -134,6 +134,26 @@ fn toml_error(text: &str, file: &Path, error: &toml::de::Error) -> AssetError {
 /// The value of an optional spanned key.
 fn value<T: Copy>(key: &Option<S<T>>) -> Option<T> {
     key.as_ref().map(|k| *k.get_ref())
+}
+
+/// The optional keys of one table, each with its span when the file
+/// writes it: what kind-dependent checks look keys up in.
+type KeySpans<'k> = [(&'k str, Option<Range<usize>>)];
+
+/// Where the file writes `key`, if it does.
+fn written_span(keys: &KeySpans<'_>, key: &str) -> Option<Range<usize>> {
+    keys.iter()
+        .find(|(k, _)| *k == key)
+        .and_then(|(_, span)| span.clone())
+}
+
+/// The first written key that `allowed` does not list, with its span: a key
+/// that belongs to another kind of shape or light.
+fn foreign_key<'k>(keys: &KeySpans<'k>, allowed: &[&str]) -> Option<(&'k str, Range<usize>)> {
+    keys.iter().find_map(|(key, span)| match span {
+        Some(span) if !allowed.contains(key) => Some((*key, span.clone())),
+        _ => None,
+    })
 }
 
 /// State of one scene file's conversion.
@@ -226,10 +246,7 @@ impl Builder<'_> {
         if let Some(model) = self.models.get(&key) {
             return Ok(model.clone());
         }
-        let is_scene = path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
-        if is_scene {
+        if matches!(Format::of(&path), Ok(Format::Scene)) {
             return Err(self.entity_error(
                 span,
                 entity,
@@ -238,14 +255,13 @@ impl Builder<'_> {
                 ),
             ));
         }
-        let model = crate::load::load_model(&path, self.options).map_err(|inner| {
-            AssetError::Referenced {
+        let model =
+            format::load_model(&path, self.options).map_err(|inner| AssetError::Referenced {
                 file: self.file.to_owned(),
                 at: self.at(span.clone()),
                 entity: entity.clone(),
                 inner: Box::new(inner),
-            }
-        })?;
+            })?;
         self.warnings.extend(model.warnings.iter().cloned());
         if !model.lights.is_empty() || model.camera.is_some() {
             self.warnings.push(format!(
@@ -280,20 +296,16 @@ impl Builder<'_> {
             ("minor_radius", def.minor_radius.as_ref().map(S::span)),
             ("sides", def.sides.as_ref().map(S::span)),
         ];
-        for (key, key_span) in &given {
-            if let Some(key_span) = key_span {
-                if !allowed.contains(key) {
-                    return Err(self.entity_error(
-                        key_span.clone(),
-                        format!("{entity}.{key}"),
-                        format!(
-                            "not a parameter of a {} (it takes: {})",
-                            kind.name(),
-                            allowed.join(", ")
-                        ),
-                    ));
-                }
-            }
+        if let Some((key, key_span)) = foreign_key(&given, allowed) {
+            return Err(self.entity_error(
+                key_span,
+                format!("{entity}.{key}"),
+                format!(
+                    "not a parameter of a {} (it takes: {})",
+                    kind.name(),
+                    allowed.join(", ")
+                ),
+            ));
         }
         for (key, detail) in [
             ("segments", &def.segments),
@@ -350,10 +362,7 @@ impl Builder<'_> {
             ),
         }
         .map_err(|e| {
-            let key_span = given
-                .iter()
-                .find(|(key, _)| *key == e.field)
-                .and_then(|(_, s)| s.clone());
+            let key_span = written_span(&given, e.field);
             self.invalid(key_span.unwrap_or(span.clone()), entity.clone(), e)
         })?;
         Ok(Model {
@@ -577,24 +586,19 @@ impl Builder<'_> {
             ),
         };
         let allowed: Vec<&str> = own.iter().chain(&SHADOW_KEYS).copied().collect();
-        for (key, span) in &keys {
-            if let Some(span) = span {
-                if !allowed.contains(key) {
-                    return Err(self.entity_error(
-                        span.clone(),
-                        format!("{entity}.{key}"),
-                        format!(
-                            "not allowed for a {} light (it takes: name, kind, intensity, {})",
-                            kind.name(),
-                            allowed.join(", ")
-                        ),
-                    ));
-                }
-            }
+        if let Some((key, span)) = foreign_key(&keys, &allowed) {
+            return Err(self.entity_error(
+                span,
+                format!("{entity}.{key}"),
+                format!(
+                    "not allowed for a {} light (it takes: name, kind, intensity, {})",
+                    kind.name(),
+                    allowed.join(", ")
+                ),
+            ));
         }
         for (key, what) in required {
-            let present = keys.iter().any(|(k, s)| k == key && s.is_some());
-            if !present {
+            if written_span(&keys, key).is_none() {
                 return Err(self.entity_error(
                     light.span(),
                     format!("{entity}.{key}"),
@@ -607,9 +611,7 @@ impl Builder<'_> {
                 "C_1" | "C_2" => "attenuation",
                 other => other,
             };
-            keys.iter()
-                .find(|(k, _)| *k == key)
-                .and_then(|(_, s)| s.clone())
+            written_span(&keys, key)
                 .or_else(|| {
                     (key == "intensity")
                         .then(|| def.intensity.as_ref().map(S::span))
