@@ -81,7 +81,7 @@ pub use lights::{
 pub use options::{RenderOptions, ShadowOverrides, ShadowQuality, View};
 pub use planner::{
     DrawTerms, FramePlan, PixelRect, PlanInput, PlannedDraw, SKIP_BUDGET, Sphere, WorldBounds,
-    light_budget, reach, screen_rect,
+    light_budget, screen_rect,
 };
 pub use reads::{
     Drawn, DrawnQuery, LightSink, READ_COMPONENTS, for_each_drawn, read_lights, with_drawn,

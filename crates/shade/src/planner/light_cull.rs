@@ -88,19 +88,6 @@ fn cone_misses(light: &Spot, sphere: &Sphere) -> bool {
     to_center - angular_radius > cutoff + ANGLE_MARGIN_RAD
 }
 
-/// The distance from a point or spot light beyond which its bound falls
-/// below `budget`: `r > (max(I_0) · K / budget − C_1) / C_2` gives
-/// `max(I_0) · K / (C_1 + C_2 · r) < budget` (SPEC §4). Infinite when
-/// `C_2 = 0` (no fall-off); slightly enlarged against rounding.
-pub fn reach(intensity: Vec3, c1: f32, c2: f32, reflectance: f32, budget: f32) -> f32 {
-    let numerator = intensity.max_element() * reflectance / budget - c1;
-    if c2 > 0.0 && numerator.is_finite() {
-        (numerator.max(0.0) / c2) * (1.0 + 1e-4) + 1e-4
-    } else {
-        f32::INFINITY
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -164,16 +151,5 @@ mod tests {
             let bound = spot_bound(&spot(cutoff), &sphere, 1.0);
             assert_eq!(bound == 0.0, misses, "{cutoff}° {center} {radius}");
         }
-    }
-
-    #[test]
-    fn beyond_its_reach_a_light_is_below_the_budget() {
-        let budget = light_budget(16);
-        for (c2, k) in [(1.0, 0.9), (4.0, 0.5), (0.01, 1.0)] {
-            let r = reach(Vec3::splat(2.0), 1.0, c2, k, budget);
-            let beyond = 2.0 * k / (1.0 + c2 * r);
-            assert!(beyond < budget, "c2={c2}: reach {r}, {beyond}");
-        }
-        assert_eq!(reach(Vec3::ONE, 1.0, 0.0, 1.0, budget), f32::INFINITY);
     }
 }

@@ -29,7 +29,7 @@ mod tiles;
 
 pub use culling::{PixelRect, WorldBounds, screen_rect};
 pub use light_cull::{
-    SKIP_BUDGET, Sphere, light_budget, point_bound, reach, reflectance_bound, spot_bound,
+    SKIP_BUDGET, Sphere, light_budget, point_bound, reflectance_bound, spot_bound,
 };
 
 use glam::{Mat4, Vec3};
