@@ -1,5 +1,6 @@
 //! The `umbra` command: render a scene or model headless to PNG, or report
 //! what a file holds.
+#![forbid(unsafe_code)]
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -8,8 +9,9 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand, ValueEnum};
 use umbra::assets::{self, LoadOptions, LoadedScene};
 use umbra::raster::{Framebuffer, Interpolation};
+use umbra::runtime::{FrameOutcome, ShadowsArg, frame_record, frame_stats_json, view_encoding};
 use umbra::scene::{Encoding, Shading};
-use umbra::shade::{FrameStats, RenderOptions, Renderer, ShadowOverrides, ShadowQuality, View};
+use umbra::shade::{RenderOptions, Renderer, ShadowOverrides, View};
 
 /// The embedded showcase scene, rendered when no scene is given.
 const SHOWCASE: &str = include_str!("../assets/scenes/showcase.toml");
@@ -127,15 +129,6 @@ enum ViewArg {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
-enum ShadowsArg {
-    Scene,
-    Off,
-    Hard,
-    Pcf,
-    Soft,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
 enum EncodingArg {
     Srgb,
     Linear,
@@ -223,13 +216,7 @@ fn render(args: &RenderArgs) -> Result<(), String> {
         background: scene.settings.background,
         threads: args.threads,
         shadows: ShadowOverrides {
-            quality: match args.shadows {
-                ShadowsArg::Scene => ShadowQuality::Scene,
-                ShadowsArg::Off => ShadowQuality::Off,
-                ShadowsArg::Hard => ShadowQuality::Hard,
-                ShadowsArg::Pcf => ShadowQuality::Pcf,
-                ShadowsArg::Soft => ShadowQuality::Soft,
-            },
+            quality: args.shadows.quality(),
             map_size: args.shadow_map_size,
         },
         exhaustive: args.exhaustive,
@@ -240,18 +227,21 @@ fn render(args: &RenderArgs) -> Result<(), String> {
     let mut renderer = Renderer::default();
     say(&format!("rendering {width}x{height}"));
     let stats = renderer.render(&scene.world, &scene.camera, &mut framebuffer, &options);
-    let encoding = match (args.encoding, view) {
-        (Some(EncodingArg::Srgb), _) => Encoding::Srgb,
-        (Some(EncodingArg::Linear), _) => Encoding::Linear,
-        (None, View::Overdraw) => Encoding::Linear,
-        (None, _) => scene.settings.encoding,
+    let encoding = match args.encoding {
+        Some(EncodingArg::Srgb) => Encoding::Srgb,
+        Some(EncodingArg::Linear) => Encoding::Linear,
+        None => view_encoding(view, scene.settings.encoding),
     };
     let rgba = umbra::shade::encode_rgba8(&framebuffer, encoding);
     assets::write_png(&args.output, width, height, &rgba).map_err(|e| e.to_string())?;
     say(&format!("wrote {}", args.output.display()));
     if let Some(path) = &args.stats {
-        let json = stats_json(&stats, &renderer, &scene.world);
-        assets::write_text(path, &json).map_err(|e| e.to_string())?;
+        // The one frame's record, as `view --stats` writes each frame's.
+        let record = frame_record(0, FrameOutcome::Rendered, || {
+            frame_stats_json(&stats, renderer.plan(), &scene.world)
+        });
+        let json = serde_json::to_string_pretty(&record).expect("JSON values always serialize");
+        assets::write_text(path, &(json + "\n")).map_err(|e| e.to_string())?;
     }
     Ok(())
 }
@@ -267,44 +257,6 @@ fn view(args: ViewArgs) -> Result<(), String> {
         .args(args.run)
         .run()
         .map_err(|e| e.to_string())
-}
-
-fn stats_json(
-    stats: &FrameStats,
-    renderer: &Renderer,
-    world: &umbra::scene::hecs::World,
-) -> String {
-    let mut value = umbra::runtime::frame_stats_json(stats);
-    // A headless render always renders its one frame.
-    value["frame"] = serde_json::json!("rendered");
-    // Per object: whether it was drawn, and which terms and how many
-    // lights its draw evaluated.
-    let plan = renderer.plan();
-    let draws: Vec<serde_json::Value> = plan
-        .draws()
-        .iter()
-        .map(|draw| {
-            let name = world
-                .get::<&umbra::scene::Name>(draw.entity)
-                .map(|n| n.to_string())
-                .unwrap_or_else(|_| format!("entity {}", draw.entity.id()));
-            let t = draw.terms;
-            serde_json::json!({
-                "object": name,
-                "drawn": draw.visible,
-                "shading": draw.shading.name(),
-                "lights": plan.lights_of(draw).len(),
-                "terms": {
-                    "ambient": t.ambient,
-                    "diffuse": t.diffuse,
-                    "specular": t.specular,
-                    "shadows": t.shadows,
-                },
-            })
-        })
-        .collect();
-    value["plan"]["draws"] = serde_json::json!(draws);
-    serde_json::to_string_pretty(&value).expect("JSON values always serialize") + "\n"
 }
 
 fn info(args: &InfoArgs) -> Result<(), String> {

@@ -62,8 +62,12 @@ fn render_without_a_scene_draws_the_showcase() {
     ]);
     assert_success(&output, "umbra render");
     assert_eq!(png_summary(&png), (320, 180, true));
-    let json: serde_json::Value =
+    let record: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).expect("valid JSON");
+    // The record of one rendered frame, as `view --stats` writes each frame's.
+    assert_eq!(record["frame"], 0);
+    assert_eq!(record["outcome"], "rendered");
+    let json = &record["stats"];
     assert_eq!(json["width"], 320);
     assert_eq!(json["height"], 180);
     for key in ["submitted", "culled", "clipped", "rasterized"] {
@@ -158,7 +162,7 @@ fn shadow_overrides_reach_the_frame() {
         assert_success(&umbra(&args), &format!("{extra:?}"));
         let json: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
-        json["passes"].as_array().unwrap().clone()
+        json["stats"]["passes"].as_array().unwrap().clone()
     };
     let ran = |passes: &[serde_json::Value]| {
         passes
@@ -204,11 +208,9 @@ fn an_unchanged_scene_is_rendered_once_over_three_frames() {
         .iter()
         .map(|f| f["outcome"].as_str().unwrap())
         .collect();
-    assert_eq!(outcomes, ["rendered", "re-presented", "re-presented"]);
-    assert_eq!(
-        (json["rendered"].as_u64(), json["re_presented"].as_u64()),
-        (Some(1), Some(2))
-    );
+    assert_eq!(outcomes, ["rendered", "unchanged", "unchanged"]);
+    let counts = ["rendered", "overlay_redrawn", "unchanged"].map(|name| json[name].as_u64());
+    assert_eq!(counts, [Some(1), Some(0), Some(2)]);
     // The showcase's three shadow maps were rendered in the one rendered frame.
     let rendered_maps = json["frames"][0]["stats"]["passes"]
         .as_array()
@@ -217,6 +219,9 @@ fn an_unchanged_scene_is_rendered_once_over_three_frames() {
         .filter(|p| p["name"].as_str().unwrap().starts_with("shadow:") && p["reason"] == "rendered")
         .count();
     assert_eq!(rendered_maps, 3);
+    // The same schema as `umbra render --stats`: the plan per object too.
+    let draws = json["frames"][0]["stats"]["plan"]["draws"].as_array();
+    assert_eq!(draws.map(Vec::len), Some(5), "the showcase's five objects");
 }
 
 #[test]
@@ -233,7 +238,7 @@ fn stats_report_the_plan_and_exhaustive_skips_nothing() {
         assert_success(&umbra(&args), &format!("{extra:?}"));
         let json: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
-        json["plan"].clone()
+        json["stats"]["plan"].clone()
     };
     let planned = plan(&[]);
     assert_eq!(planned["exhaustive"], false);

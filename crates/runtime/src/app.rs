@@ -33,7 +33,7 @@ use crate::context::System;
 use crate::error::RuntimeError;
 use crate::fly::FlyController;
 use crate::orbit::OrbitController;
-use crate::quality::Quality;
+use crate::quality::{Quality, available_threads};
 use crate::session::Session;
 
 /// A scene, its systems and how to run them; [`App::run`] opens the window
@@ -155,8 +155,9 @@ impl App {
             CameraControl::Scripted => {}
         }
         systems.extend(self.systems);
-        let max_threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-        let mut quality = self.quality.unwrap_or_else(|| Quality::new(max_threads));
+        let mut quality = self
+            .quality
+            .unwrap_or_else(|| Quality::new(available_threads()));
         if let Some(threads) = self.args.threads {
             quality.threads = threads as usize;
         }

@@ -37,9 +37,9 @@ pub struct RunArgs {
     /// (F4 cycles them live).
     #[arg(long, value_enum, value_name = "QUALITY")]
     pub shadows: Option<ShadowsArg>,
-    /// Write every frame's statistics (rendered or re-presented, and the
-    /// rendered frames' counts, timings and passes) as JSON to this file on
-    /// exit.
+    /// Write every frame's record (rendered, overlay_redrawn or unchanged,
+    /// and the rendered frames' counts, timings, passes and plan) as JSON
+    /// to this file on exit.
     #[arg(long, value_name = "PATH")]
     pub stats: Option<PathBuf>,
     /// Skip nothing: no culling, no light or term skipping, and every frame
@@ -74,7 +74,7 @@ impl Default for RunArgs {
     }
 }
 
-/// The `--shadows` choices.
+/// The `--shadows` choices (of `umbra render` too).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum ShadowsArg {
     /// Each light's own settings.

@@ -78,22 +78,14 @@ pub fn fly_camera(world: &mut World, ctx: &Context) {
 #[cfg(test)]
 mod tests {
     use glam::{Vec2, Vec3};
-    use umbra_scene::Projection;
 
     use super::*;
     use crate::context::Time;
     use crate::input::{Input, KeyCode, MouseButton};
+    use crate::test_camera::camera_at;
 
     fn camera() -> Camera {
-        Camera::new(
-            Vec3::new(0.0, 0.0, 5.0),
-            Vec3::ZERO,
-            Vec3::Y,
-            Projection::Perspective { fov_y_deg: 50.0 },
-            0.1,
-            100.0,
-        )
-        .unwrap()
+        camera_at(Vec3::new(0.0, 0.0, 5.0))
     }
 
     fn step(world: &mut World, input: &Input, system: fn(&mut World, &Context)) {

@@ -78,19 +78,7 @@ impl OrbitController {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use umbra_scene::Projection;
-
-    fn camera(eye: Vec3) -> Camera {
-        Camera::new(
-            eye,
-            Vec3::ZERO,
-            Vec3::Y,
-            Projection::Perspective { fov_y_deg: 50.0 },
-            0.1,
-            100.0,
-        )
-        .unwrap()
-    }
+    use crate::test_camera::camera_at;
 
     #[test]
     fn starting_from_a_camera_reproduces_its_eye() {
@@ -99,7 +87,7 @@ mod tests {
             Vec3::new(3.0, 2.0, -4.0),
             Vec3::new(-1.0, 6.0, 0.5),
         ] {
-            let orbit = OrbitController::from_camera(&camera(eye));
+            let orbit = OrbitController::from_camera(&camera_at(eye));
             assert!(
                 (orbit.eye() - eye).length() < 1e-4,
                 "{eye} became {}",
@@ -110,7 +98,7 @@ mod tests {
 
     #[test]
     fn dragging_turns_at_constant_distance_and_the_wheel_zooms() {
-        let mut orbit = OrbitController::from_camera(&camera(Vec3::new(0.0, 0.0, 5.0)));
+        let mut orbit = OrbitController::from_camera(&camera_at(Vec3::new(0.0, 0.0, 5.0)));
         let mut input = Input::default();
         input.button_down(MouseButton::Left);
         input.mouse_moved(glam::Vec2::new(-100.0, 0.0));
@@ -129,20 +117,20 @@ mod tests {
 
     #[test]
     fn pitch_stops_short_of_the_poles() {
-        let mut orbit = OrbitController::from_camera(&camera(Vec3::new(0.0, 0.0, 5.0)));
+        let mut orbit = OrbitController::from_camera(&camera_at(Vec3::new(0.0, 0.0, 5.0)));
         let mut input = Input::default();
         input.button_down(MouseButton::Left);
         input.mouse_moved(glam::Vec2::new(0.0, 1e6));
         orbit.update(&input);
         assert!(orbit.pitch_rad <= MAX_PITCH_RAD);
-        let moved = orbit.apply(&camera(Vec3::new(0.0, 0.0, 5.0)));
+        let moved = orbit.apply(&camera_at(Vec3::new(0.0, 0.0, 5.0)));
         assert!(moved.view().is_finite());
         assert!(moved.eye().y > 4.9);
     }
 
     #[test]
     fn a_motionless_frame_changes_nothing() {
-        let before = OrbitController::from_camera(&camera(Vec3::new(1.0, 2.0, 3.0)));
+        let before = OrbitController::from_camera(&camera_at(Vec3::new(1.0, 2.0, 3.0)));
         let mut after = before;
         after.update(&Input::default());
         assert_eq!(before, after);

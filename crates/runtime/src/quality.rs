@@ -21,6 +21,23 @@ use umbra_shade::{RenderOptions, ShadowOverrides, ShadowQuality, View};
 
 use crate::input::KeyCode;
 
+/// The encoding `view` is written in when the scene's is `scene`: the
+/// scene's, except the overdraw view, whose grey levels are counts and so
+/// are written linearly. `umbra render` (without `--encoding`) and the
+/// window both follow it.
+pub fn view_encoding(view: View, scene: Encoding) -> Encoding {
+    match view {
+        View::Overdraw => Encoding::Linear,
+        _ => scene,
+    }
+}
+
+/// Threads this machine runs at once (1 if it cannot tell): the default
+/// render thread count, and the most F8 goes to.
+pub fn available_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
 /// The live quality settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Quality {
@@ -137,13 +154,9 @@ impl Quality {
         }
     }
 
-    /// The encoding to present with: the scene's, except the overdraw view,
-    /// whose grey levels are counts and so are shown linearly.
+    /// The encoding to present with: [`view_encoding`] of the view.
     pub fn encoding(&self, scene: Encoding) -> Encoding {
-        match self.view {
-            View::Overdraw => Encoding::Linear,
-            _ => scene,
-        }
+        view_encoding(self.view, scene)
     }
 
     /// The settings as overlay items, each with its key.

@@ -284,7 +284,7 @@ impl ApplicationHandler for Driver<'_> {
             // Idle: the window keeps showing the last frame.
             self.session.skip_frame();
             self.count_frame(event_loop);
-            let step = Duration::from_secs_f64(1.0 / crate::session::STEP_RATE_HZ);
+            let step = self.session.step_length();
             event_loop.set_control_flow(ControlFlow::WaitUntil(now + step));
         } else {
             presenter.window.request_redraw();

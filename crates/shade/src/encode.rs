@@ -44,26 +44,19 @@ pub fn encode_rgb8_into(framebuffer: &Framebuffer, encoding: Encoding, out: &mut
 
 /// The framebuffer's colours as `0x00RRGGBB` words (the "0RGB" format of
 /// window surfaces such as softbuffer's), row-major, top row first, RGB in
-/// `encoding`; alpha is dropped. `out` must hold exactly `width · height`
-/// words; returns `false` (writing nothing) when it does not.
-pub fn encode_xrgb8888_into(
-    framebuffer: &Framebuffer,
-    encoding: Encoding,
-    out: &mut [u32],
-) -> bool {
-    let width = framebuffer.width() as usize;
-    if out.len() != width * framebuffer.height() as usize {
-        return false;
-    }
-    fn words(framebuffer: &Framebuffer, out: &mut [u32], byte: impl Fn(f32) -> u8) {
-        for_each_row(framebuffer, |y, row| {
-            let out_row = &mut out[y * row.len()..(y + 1) * row.len()];
-            for (word, color) in out_row.iter_mut().zip(row) {
+/// `encoding`; alpha is dropped. Replaces the contents of `out` (keeping
+/// its memory), so it always holds exactly `width · height` words.
+pub fn encode_xrgb8888_into(framebuffer: &Framebuffer, encoding: Encoding, out: &mut Vec<u32>) {
+    fn words(framebuffer: &Framebuffer, out: &mut Vec<u32>, byte: impl Fn(f32) -> u8) {
+        for_each_row(framebuffer, |row| {
+            out.extend(row.iter().map(|color| {
                 let [r, g, b] = [color.x, color.y, color.z].map(|c| u32::from(byte(c)));
-                *word = (r << 16) | (g << 8) | b;
-            }
+                (r << 16) | (g << 8) | b
+            }));
         });
     }
+    out.clear();
+    out.reserve(framebuffer.width() as usize * framebuffer.height() as usize);
     match encoding {
         Encoding::Srgb => {
             let table = srgb_table();
@@ -71,7 +64,6 @@ pub fn encode_xrgb8888_into(
         }
         Encoding::Linear => words(framebuffer, out, linear_byte),
     }
-    true
 }
 
 /// One linear colour channel as an 8-bit value in `encoding`.
@@ -83,13 +75,13 @@ pub fn encode_channel(linear: f32, encoding: Encoding) -> u8 {
     }
 }
 
-/// Calls `f(y, row)` with every row of colours, top first.
-fn for_each_row(framebuffer: &Framebuffer, mut f: impl FnMut(usize, &[Vec4])) {
+/// Calls `f(row)` with every row of colours, top first.
+fn for_each_row(framebuffer: &Framebuffer, mut f: impl FnMut(&[Vec4])) {
     let mut row = vec![Vec4::ZERO; framebuffer.width() as usize];
     for y in 0..framebuffer.height() {
         // The row has the framebuffer's width and y is inside: always read.
         framebuffer.read_color_row(y, &mut row);
-        f(y as usize, &row);
+        f(&row);
     }
 }
 
@@ -104,7 +96,7 @@ fn encode_bytes<const CHANNELS: usize>(
         out: &mut Vec<u8>,
         byte: impl Fn(f32) -> u8,
     ) {
-        for_each_row(framebuffer, |_, row| {
+        for_each_row(framebuffer, |row| {
             out.extend(row.iter().flat_map(|color| {
                 let channels = color.to_array();
                 std::array::from_fn::<u8, CHANNELS, _>(|c| {
@@ -336,19 +328,12 @@ mod tests {
     fn xrgb_words_match_the_rgba_bytes() {
         let mut framebuffer = Framebuffer::new(70, 3).unwrap();
         framebuffer.clear_color(Vec4::new(0.5, 2.0, 0.001, 0.25));
-        let mut words = vec![0u32; 70 * 3];
-        assert!(encode_xrgb8888_into(
-            &framebuffer,
-            Encoding::Srgb,
-            &mut words
-        ));
-        assert!(words.iter().all(|&w| w == (188 << 16) | (255 << 8) | 3));
-        let mut short = vec![7u32; 70 * 3 - 1];
-        assert!(!encode_xrgb8888_into(
-            &framebuffer,
-            Encoding::Srgb,
-            &mut short
-        ));
-        assert!(short.iter().all(|&w| w == 7));
+        // Too short and too long both come out at the framebuffer's size.
+        for start in [70 * 3 - 1, 70 * 3 + 5] {
+            let mut words = vec![7u32; start];
+            encode_xrgb8888_into(&framebuffer, Encoding::Srgb, &mut words);
+            assert_eq!(words.len(), 70 * 3);
+            assert!(words.iter().all(|&w| w == (188 << 16) | (255 << 8) | 3));
+        }
     }
 }

@@ -76,4 +76,4 @@ pub use shaders::{
     OverdrawShader, PHONG_ATTRS, PhongShader, ShadowMaskShader, flat_triangle_colors,
     gouraud_attrs, light_vertices, light_vertices_shadowed, phong_attrs,
 };
-pub use stats::{FrameStats, PassStats, PlanStats, TermCounts};
+pub use stats::{FrameStats, Pass, PassStats, PlanStats, Stage, StageTimings, TermCounts};

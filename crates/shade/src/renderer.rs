@@ -24,7 +24,7 @@ use crate::shaders::{
     PHONG_ATTRS, PhongShader, ShadowMaskShader, VertexInput, flat_triangle_colors, gouraud_attrs,
     light_vertices_planned, phong_attrs,
 };
-use crate::stats::{FrameStats, PassStats};
+use crate::stats::{FrameStats, Pass, PassStats, Stage, StageTimings};
 use crate::world_mesh::WorldMesh;
 
 /// Renders frames of a world, keeping its working memory between frames.
@@ -217,7 +217,7 @@ impl Renderer {
             &shadow_reports,
         );
         passes.push(PassStats::new(
-            "main",
+            Pass::Main,
             true,
             format!("{} view", options.view.name()),
         ));
@@ -227,14 +227,16 @@ impl Renderer {
             threads: self.rasterizer.threads(),
             draws,
             raster,
-            timings_ms: vec![
-                ("gather", milliseconds(gather)),
-                ("clear", milliseconds(clear)),
-                ("shadow", milliseconds(shadow)),
-                ("plan", milliseconds(plan)),
-                ("vertex", milliseconds(times.vertex)),
-                ("raster+shade", milliseconds(times.raster)),
-            ],
+            timings_ms: StageTimings::from_fn(|stage| {
+                milliseconds(match stage {
+                    Stage::Gather => gather,
+                    Stage::Clear => clear,
+                    Stage::Shadow => shadow,
+                    Stage::Plan => plan,
+                    Stage::Vertex => times.vertex,
+                    Stage::RasterShade => times.raster,
+                })
+            }),
             passes,
             plan: *self.plan.stats(),
         }
@@ -286,17 +288,17 @@ impl Renderer {
                 count(umbra_shadow::PassOutcome::NoCastersInReach)
             )
         };
-        let mut passes = vec![PassStats::new("shadow", rendered > 0, summary)];
+        let mut passes = vec![PassStats::new(Pass::Shadow, rendered > 0, summary)];
         for (index, slot) in self.lights.shadow_slots().enumerate() {
-            let name = format!("shadow:light[{index}]");
+            let pass = Pass::ShadowMap(index);
             passes.push(match slot.and_then(|s| reports.get(s as usize)) {
                 Some(report) => PassStats::new(
-                    name,
+                    pass,
                     report.outcome == umbra_shadow::PassOutcome::Rendered,
                     report.outcome.reason(),
                 ),
-                None if slot.is_some() => PassStats::new(name, false, "not needed for this view"),
-                None => PassStats::new(name, false, "shadows off"),
+                None if slot.is_some() => PassStats::new(pass, false, "not needed for this view"),
+                None => PassStats::new(pass, false, "shadows off"),
             });
         }
         passes
