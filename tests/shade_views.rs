@@ -216,7 +216,11 @@ fn frame_stats_describe_the_frame() {
     // above, in front); the floor is seen from above.
     assert_eq!(stats.raster.culled, 8);
     assert!(stats.fragments_shaded() > 0);
-    let stages: Vec<&str> = stats.timings_ms.iter().map(|(name, _)| *name).collect();
+    let stages: Vec<&str> = stats
+        .timings_ms
+        .iter()
+        .map(|(stage, _)| stage.name())
+        .collect();
     assert_eq!(
         stages,
         [
@@ -232,7 +236,7 @@ fn frame_stats_describe_the_frame() {
         stats
             .timings_ms
             .iter()
-            .all(|(_, ms)| ms.is_finite() && *ms >= 0.0)
+            .all(|(_, ms)| ms.is_finite() && ms >= 0.0)
     );
     let passes: Vec<(&str, bool, &str)> = stats
         .passes

@@ -92,7 +92,7 @@ pub use shaders::{
     OverdrawShader, PHONG_ATTRS, PhongShader, ShadowMaskShader, flat_triangle_colors,
     gouraud_attrs, phong_attrs,
 };
-pub use stats::{FrameStats, PassStats, PlanStats, TermCounts};
+pub use stats::{FrameStats, Pass, PassStats, PlanStats, Stage, StageTimings, TermCounts};
 pub use terms::{
     Eye, MaterialTerms, SurfacePoint, ambient_term, count_contributing_lights, diffuse_term,
     finite_rgb, illuminate, shadow_visibility, specular_term,
