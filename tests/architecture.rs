@@ -122,7 +122,7 @@ fn root_names(code: &str, depth: usize) -> BTreeSet<String> {
 
 /// A crate's layers as its `lib.rs` lists them: one set of module names
 /// per `- ` item after the line "Modules, lowest layer first", the names
-/// in backquotes before the item's first colon.
+/// in backquotes before the item's first colon or dash.
 fn layers(lib: &str) -> Vec<Vec<String>> {
     let mut layers = Vec::new();
     let mut in_list = false;
@@ -137,7 +137,7 @@ fn layers(lib: &str) -> Vec<Vec<String>> {
         if doc.starts_with("Modules, lowest layer first") {
             in_list = true;
         } else if in_list && let Some(item) = doc.strip_prefix("- ") {
-            let head = item.split(':').next().unwrap_or("");
+            let head = item.split([':', '—']).next().unwrap_or("");
             let names: Vec<String> = head
                 .split('`')
                 .skip(1)

@@ -318,7 +318,9 @@ struct NextFrame {
 #[cfg(test)]
 mod tests {
     use glam::{Quat, Vec3};
-    use umbra_scene::{AmbientLight, DirectionalLight, Material, Mesh, Transform, shapes};
+    use umbra_scene::{
+        AmbientLight, DirectionalLight, DoubleSided, Material, Mesh, Transform, shapes,
+    };
 
     use super::*;
     use crate::camera::ActiveCamera;
@@ -338,6 +340,23 @@ mod tests {
     fn spin(world: &mut World, ctx: &Context) {
         for transform in world.query_mut::<&mut Transform>() {
             transform.rotation = Quat::from_rotation_y(ctx.time.dt) * transform.rotation;
+        }
+    }
+
+    /// Makes every mesh double-sided on one step and single-sided again
+    /// on the next.
+    fn toggle_double_sided(world: &mut World, _: &Context) {
+        let meshes: Vec<(hecs::Entity, bool)> = world
+            .query::<(hecs::Entity, &Mesh, Option<&DoubleSided>)>()
+            .iter()
+            .map(|(entity, _, double_sided)| (entity, double_sided.is_some()))
+            .collect();
+        for (entity, double_sided) in meshes {
+            if double_sided {
+                world.remove_one::<DoubleSided>(entity).unwrap();
+            } else {
+                world.insert_one(entity, DoubleSided).unwrap();
+            }
         }
     }
 
@@ -490,6 +509,29 @@ mod tests {
         fresh.update(dt);
         assert_eq!(fresh.render(64, 48).unwrap(), FrameOutcome::Rendered);
         assert_eq!(idle.pixels().0, fresh.pixels().0);
+    }
+
+    /// A system that adds or removes `DoubleSided` changes what the
+    /// planner draws (the cull mode), so each step it runs re-renders.
+    #[test]
+    fn a_system_toggling_double_sided_re_renders() {
+        let dt = Duration::from_nanos(15_625_000);
+        let mut session = scene(vec![toggle_double_sided]);
+        let mut outcomes = Vec::new();
+        for _ in 0..3 {
+            session.update(dt);
+            outcomes.push(session.render(64, 48).unwrap());
+        }
+        use FrameOutcome::*;
+        assert_eq!(outcomes, [Rendered, Rendered, Rendered]);
+        // Without the system, the same scene is unchanged after its first
+        // frame.
+        let mut still = scene(Vec::new());
+        for _ in 0..2 {
+            still.update(dt);
+            still.render(64, 48).unwrap();
+        }
+        assert_eq!(still.frames_rendered(), 1);
     }
 
     #[test]
