@@ -67,7 +67,7 @@ fn render_without_a_scene_draws_the_showcase() {
     // The record of one rendered frame, as `view --stats` writes each frame's.
     assert_eq!(record["frame"], 0);
     assert_eq!(record["outcome"], "rendered");
-    let json = &record["stats"];
+    let json = &record;
     assert_eq!(json["width"], 320);
     assert_eq!(json["height"], 180);
     for key in ["submitted", "culled", "clipped", "rasterized"] {
@@ -162,7 +162,7 @@ fn shadow_overrides_reach_the_frame() {
         assert_success(&umbra(&args), &format!("{extra:?}"));
         let json: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
-        json["stats"]["passes"].as_array().unwrap().clone()
+        json["passes"].as_array().unwrap().clone()
     };
     let ran = |passes: &[serde_json::Value]| {
         passes
@@ -212,7 +212,7 @@ fn an_unchanged_scene_is_rendered_once_over_three_frames() {
     let counts = ["rendered", "overlay_redrawn", "unchanged"].map(|name| json[name].as_u64());
     assert_eq!(counts, [Some(1), Some(0), Some(2)]);
     // The showcase's three shadow maps were rendered in the one rendered frame.
-    let rendered_maps = json["frames"][0]["stats"]["passes"]
+    let rendered_maps = json["frames"][0]["passes"]
         .as_array()
         .unwrap()
         .iter()
@@ -220,7 +220,7 @@ fn an_unchanged_scene_is_rendered_once_over_three_frames() {
         .count();
     assert_eq!(rendered_maps, 3);
     // The same schema as `umbra render --stats`: the plan per object too.
-    let draws = json["frames"][0]["stats"]["plan"]["draws"].as_array();
+    let draws = json["frames"][0]["plan"]["draws"].as_array();
     assert_eq!(draws.map(Vec::len), Some(5), "the showcase's five objects");
 }
 
@@ -238,7 +238,7 @@ fn stats_report_the_plan_and_exhaustive_skips_nothing() {
         assert_success(&umbra(&args), &format!("{extra:?}"));
         let json: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
-        json["stats"]["plan"].clone()
+        json["plan"].clone()
     };
     let planned = plan(&[]);
     assert_eq!(planned["exhaustive"], false);

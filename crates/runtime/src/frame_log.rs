@@ -82,7 +82,7 @@ mod tests {
         assert_eq!(json["rendered"], 1);
         assert_eq!(json["overlay_redrawn"], 1);
         assert_eq!(json["unchanged"], 2);
-        assert_eq!(json["frames"][0]["stats"]["width"], 4);
+        assert_eq!(json["frames"][0]["width"], 4);
         assert!(json["frames"][1].get("stats").is_none());
         assert_eq!(json["frames"][3]["frame"], 3);
         assert_eq!(json["frames"][3]["outcome"], "unchanged");

@@ -3,9 +3,12 @@
 //! frame of the run (the frame log); both build them here, so the same
 //! figure has the same field in both.
 //!
-//! A frame record is `{ "frame": index, "outcome": name, "stats": {…} }`,
-//! `outcome` one of the [`FrameOutcome`] names, and `stats` present for
-//! rendered frames only (an unchanged frame has no statistics of its own).
+//! A frame record is `{ "frame": index, "outcome": name, … }`, `outcome`
+//! one of the [`FrameOutcome`] names, and the statistics' fields
+//! ([`frame_stats_json`]: `width`, `timings_ms`, `passes`, `plan`, …) beside
+//! them for rendered frames only (an unchanged frame has no statistics of
+//! its own). The fields stay at the top level of the record, where scripts
+//! read `umbra render --stats` output (`timings_ms` above all).
 
 use hecs::World;
 use serde_json::{Value, json};
@@ -19,8 +22,10 @@ use crate::outcome::FrameOutcome;
 /// ([`frame_stats_json`]).
 pub fn frame_record(index: u64, outcome: FrameOutcome, stats: impl FnOnce() -> Value) -> Value {
     let mut record = json!({ "frame": index, "outcome": outcome.name() });
-    if outcome == FrameOutcome::Rendered {
-        record["stats"] = stats();
+    if outcome == FrameOutcome::Rendered
+        && let (Value::Object(fields), Value::Object(stats)) = (&mut record, stats())
+    {
+        fields.extend(stats);
     }
     record
 }
@@ -125,18 +130,14 @@ mod tests {
         });
         assert_eq!(rendered["frame"], 7);
         assert_eq!(rendered["outcome"], "rendered");
-        assert_eq!(rendered["stats"]["width"], 4);
-        assert_eq!(rendered["stats"]["plan"]["draws"], json!([]));
-        let names: Vec<&String> = rendered["stats"]["timings_ms"]
-            .as_object()
-            .unwrap()
-            .keys()
-            .collect();
+        assert_eq!(rendered["width"], 4);
+        assert_eq!(rendered["plan"]["draws"], json!([]));
+        let names: Vec<&String> = rendered["timings_ms"].as_object().unwrap().keys().collect();
         assert_eq!(names.len(), umbra_shade::Stage::ALL.len());
         for outcome in [FrameOutcome::OverlayRedrawn, FrameOutcome::Unchanged] {
             let record = frame_record(8, outcome, || unreachable!("no stats for {outcome:?}"));
             assert_eq!(record["outcome"], outcome.name());
-            assert!(record.get("stats").is_none());
+            assert!(record.get("timings_ms").is_none());
         }
     }
 }
