@@ -1,13 +1,14 @@
 //! The frame planner proves itself: every scene renders the same, within
-//! one 8-bit level per channel, with the planner on and with
-//! `RenderOptions::exhaustive`; and the counters show what was skipped.
+//! `SKIP_BUDGET` in linear light and so within one 8-bit level per
+//! channel, with the planner on and with `RenderOptions::exhaustive`; and
+//! the counters show what was skipped.
 
 use std::path::Path;
 
 use umbra::assets::{LoadOptions, LoadedScene, load, load_scene_str};
 use umbra::raster::Framebuffer;
 use umbra::scene::{Camera, Encoding, Projection, Shading};
-use umbra::shade::{FrameStats, RenderOptions, Renderer, encode_rgb8};
+use umbra::shade::{FrameStats, RenderOptions, Renderer, SKIP_BUDGET, encode_rgb8};
 
 /// Width and height of the test renders: small enough for debug builds,
 /// large enough for many 32-pixel tiles.
@@ -26,18 +27,40 @@ fn scene_text(text: &str) -> LoadedScene {
         .unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// The image (8-bit sRGB) and stats of `scene` seen by `camera`.
-fn render(scene: &LoadedScene, camera: &Camera, options: &RenderOptions) -> (Vec<u8>, FrameStats) {
+/// The linear frame and stats of `scene` seen by `camera`.
+fn frame(
+    scene: &LoadedScene,
+    camera: &Camera,
+    options: &RenderOptions,
+) -> (Framebuffer, FrameStats) {
     let mut framebuffer = Framebuffer::new(WIDTH, HEIGHT).unwrap();
     let stats = Renderer::default().render(&scene.world, camera, &mut framebuffer, options);
+    (framebuffer, stats)
+}
+
+/// The image (8-bit sRGB) and stats of `scene` seen by `camera`.
+fn render(scene: &LoadedScene, camera: &Camera, options: &RenderOptions) -> (Vec<u8>, FrameStats) {
+    let (framebuffer, stats) = frame(scene, camera, options);
     (encode_rgb8(&framebuffer, Encoding::Srgb), stats)
 }
 
-/// Renders planned and exhaustive and returns the largest difference of
-/// a channel, in levels, with the planned frame's stats.
-fn compare(scene: &LoadedScene, camera: &Camera, options: RenderOptions) -> (u8, FrameStats) {
-    let (planned, stats) = render(scene, camera, &options);
-    let (exhaustive, reference) = render(
+/// How far a planned frame lies from the exhaustive one.
+struct Difference {
+    /// The largest difference of a linear colour channel.
+    linear: f32,
+    /// The largest difference of an 8-bit sRGB channel, in levels.
+    levels: u8,
+}
+
+/// Renders planned and exhaustive and returns their difference, with the
+/// planned frame's stats.
+fn compare(
+    scene: &LoadedScene,
+    camera: &Camera,
+    options: RenderOptions,
+) -> (Difference, FrameStats) {
+    let (planned, stats) = frame(scene, camera, &options);
+    let (exhaustive, reference) = frame(
         scene,
         camera,
         &RenderOptions {
@@ -48,13 +71,19 @@ fn compare(scene: &LoadedScene, camera: &Camera, options: RenderOptions) -> (u8,
     assert!(!stats.plan.exhaustive && reference.plan.exhaustive);
     assert_eq!(reference.plan.objects_culled, 0);
     assert_eq!(reference.plan.light_object_pairs_skipped, 0);
-    let max = planned
+    let linear = planned
+        .color_rows()
         .iter()
-        .zip(&exhaustive)
-        .map(|(a, b)| a.abs_diff(*b))
+        .zip(exhaustive.color_rows())
+        .map(|(a, b)| (*a - b).abs().max_element())
+        .fold(0.0, f32::max);
+    let levels = encode_rgb8(&planned, Encoding::Srgb)
+        .iter()
+        .zip(encode_rgb8(&exhaustive, Encoding::Srgb))
+        .map(|(a, b)| a.abs_diff(b))
         .max()
         .unwrap_or(0);
-    (max, stats)
+    (Difference { linear, levels }, stats)
 }
 
 const DOUBLE_SIDED: &str = r#"
@@ -173,9 +202,13 @@ fn orthographic(camera: &Camera, height: f32) -> Camera {
     .unwrap()
 }
 
-/// Every scene, planned vs exhaustive: at most one level per channel.
+/// Every scene, planned vs exhaustive: what the planner leaves out stays
+/// below `SKIP_BUDGET` in linear light, the budget that bounds the output
+/// to one level per channel. Measured: the planned frames equal the
+/// exhaustive ones exactly in all eleven cases. The bound stays the budget
+/// rather than a margin on that zero: the planner may leave out up to it.
 #[test]
-fn planned_frames_match_exhaustive_ones_within_one_level() {
+fn planned_frames_match_exhaustive_ones_within_the_skip_budget() {
     let showcase = scene_file("showcase.toml");
     let many = scene_file("many_lights.toml");
     let double_sided = scene_text(DOUBLE_SIDED);
@@ -251,11 +284,13 @@ fn planned_frames_match_exhaustive_ones_within_one_level() {
     ];
     let mut report = Vec::new();
     for (name, scene, camera, options) in cases {
-        let (max, stats) = compare(scene, &camera, options);
+        let (difference, stats) = compare(scene, &camera, options);
         let plan = stats.plan;
+        let Difference { linear, levels } = difference;
         report.push(format!(
-            "{name}: max difference {max}/255; {} drawn, {} culled; light-object pairs \
-             {} evaluated, {} skipped; light-tile pairs {} evaluated, {} skipped",
+            "{name}: max difference {linear:.2e} linear, {levels}/255; {} drawn, {} culled; \
+             light-object pairs {} evaluated, {} skipped; light-tile pairs {} evaluated, \
+             {} skipped",
             plan.objects_drawn,
             plan.objects_culled,
             plan.light_object_pairs_evaluated,
@@ -264,8 +299,8 @@ fn planned_frames_match_exhaustive_ones_within_one_level() {
             plan.light_tile_pairs_skipped,
         ));
         assert!(
-            max <= 1,
-            "{name}: planned and exhaustive differ by {max} levels"
+            linear < SKIP_BUDGET && levels <= 1,
+            "{name}: planned and exhaustive differ by {linear:e} (linear), {levels} levels"
         );
     }
     println!("{}", report.join("\n"));

@@ -18,7 +18,7 @@ use umbra::raster::Framebuffer;
 use umbra::scene::hecs::World;
 use umbra::scene::{
     AmbientLight, Attenuation, Camera, DirectionalLight, Material, MaterialParams, Mesh,
-    PointLight, Projection, Shading, SpotCone, SpotLight, Transform, shapes,
+    PointLight, Shading, SpotCone, SpotLight, Transform, shapes,
 };
 use umbra::shade::{RenderOptions, render};
 
@@ -26,8 +26,10 @@ const SIZE: u32 = 200;
 /// Segments around the sphere's equator (half as many rings).
 const SEGMENTS: u32 = 384;
 /// Largest allowed error per channel, in linear units (1/255 is one 8-bit
-/// level of linear output). Measured: about 0.03 levels with 384 segments
-/// (1.0–1.5 levels with 48: the error falls as 1/segments²).
+/// level of linear output). Measured with 384 segments: 0.022 to 0.038
+/// levels (the worst, 1.49e-4, orthographic under the spot); 0.1 levels is
+/// a 2.6× margin. With 48 segments it is 1.0 to 1.5 levels: the error falls
+/// roughly as 1/segments².
 const MAX_ERROR: f64 = 0.1 / 255.0;
 
 const KA: f64 = 0.1;
@@ -157,15 +159,15 @@ enum Lens {
 const EYE: DVec3 = DVec3::new(0.4, 0.9, 3.6);
 
 fn camera(lens: Lens) -> Camera {
-    let projection = match lens {
-        Lens::Perspective { fov_y_deg } => Projection::Perspective {
-            fov_y_deg: fov_y_deg as f32,
-        },
-        Lens::Orthographic { height } => Projection::Orthographic {
-            height: height as f32,
-        },
+    let camera = match lens {
+        Lens::Perspective { fov_y_deg } => {
+            Camera::perspective(EYE.as_vec3(), Vec3::ZERO, fov_y_deg as f32, 0.1, 100.0)
+        }
+        Lens::Orthographic { height } => {
+            Camera::orthographic(EYE.as_vec3(), Vec3::ZERO, height as f32, 0.1, 100.0)
+        }
     };
-    Camera::new(EYE.as_vec3(), Vec3::ZERO, Vec3::Y, projection, 0.1, 100.0).unwrap()
+    camera.unwrap()
 }
 
 /// The ray through the centre of pixel (i, j): origin and unit direction.

@@ -20,7 +20,7 @@ use umbra::raster::Framebuffer;
 use umbra::scene::hecs::World;
 use umbra::scene::{
     AmbientLight, Attenuation, Camera, DirectionalLight, Encoding, Material, MaterialParams, Mesh,
-    PointLight, Projection, Shading, SpotCone, SpotLight, Transform, shapes,
+    PointLight, Shading, SpotCone, SpotLight, Transform, shapes,
 };
 use umbra::shade::{RenderOptions, encode_rgb8, render};
 
@@ -145,15 +145,8 @@ fn scene(lights: Lights, coarse: bool) -> World {
 }
 
 fn camera() -> Camera {
-    Camera::new(
-        Vec3::new(0.0, 2.6, 5.2),
-        Vec3::new(0.0, 0.5, 0.0),
-        Vec3::Y,
-        Projection::Perspective { fov_y_deg: 40.0 },
-        0.1,
-        100.0,
-    )
-    .unwrap()
+    let (eye, target) = (Vec3::new(0.0, 2.6, 5.2), Vec3::new(0.0, 0.5, 0.0));
+    Camera::perspective(eye, target, 40.0, 0.1, 100.0).unwrap()
 }
 
 #[test]

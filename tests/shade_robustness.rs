@@ -23,16 +23,11 @@ fn material(shininess: f32) -> Material {
     .unwrap()
 }
 
+/// The test lens (60°, infinite far plane) from `eye` towards `target`,
+/// `up` as given.
 fn perspective(eye: Vec3, target: Vec3, up: Vec3) -> Camera {
-    Camera::new(
-        eye,
-        target,
-        up,
-        Projection::Perspective { fov_y_deg: 60.0 },
-        0.05,
-        f32::INFINITY,
-    )
-    .unwrap()
+    let lens = Projection::Perspective { fov_y_deg: 60.0 };
+    Camera::new(eye, target, up, lens, 0.05, f32::INFINITY).unwrap()
 }
 
 fn default_camera() -> Camera {

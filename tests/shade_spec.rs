@@ -7,7 +7,7 @@ use umbra::raster::{Framebuffer, Interpolation};
 use umbra::scene::hecs::World;
 use umbra::scene::{
     Attenuation, Camera, DirectionalLight, Encoding, Material, MaterialParams, Mesh, MeshData,
-    PointLight, Projection, Shading, Transform, shapes,
+    PointLight, Shading, Transform, shapes,
 };
 use umbra::shade::{RenderOptions, encode_rgb8, render};
 
@@ -64,13 +64,10 @@ fn lighting_uses_world_space_not_screen_space() {
         Attenuation::new(C1 as f32, C2 as f32).unwrap(),
     )
     .unwrap(),));
-    let camera = Camera::new(
+    let camera = Camera::perspective(
         EYE.as_vec3(),
         TARGET.as_vec3(),
-        Vec3::Y,
-        Projection::Perspective {
-            fov_y_deg: FOV_Y_DEG as f32,
-        },
+        FOV_Y_DEG as f32,
         0.05,
         200.0,
     )
@@ -149,6 +146,7 @@ fn lighting_uses_world_space_not_screen_space() {
         "only {floor_pixels} pixels on the floor"
     );
     assert!(samples > 300, "only {samples} lit pixels");
+    // Measured 7.0e-5; 3× margin.
     assert!(worst_world < 2e-4, "world-space error {worst_world}");
     assert!(
         unlike_ndc * 10 > samples * 9,
@@ -185,15 +183,8 @@ fn flat_shading_fills_with_the_mean_of_the_lit_vertices() {
         Shading::Flat,
     ));
     world.spawn((DirectionalLight::new(Vec3::NEG_Z, Vec3::ONE).unwrap(),));
-    let camera = Camera::new(
-        Vec3::new(0.0, 0.0, 3.0),
-        Vec3::ZERO,
-        Vec3::Y,
-        Projection::Orthographic { height: 2.5 },
-        0.1,
-        10.0,
-    )
-    .unwrap();
+    let camera =
+        Camera::orthographic(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO, 2.5, 0.1, 10.0).unwrap();
     let mut framebuffer = Framebuffer::new(48, 48).unwrap();
     let options = RenderOptions {
         background: Vec3::ZERO,

@@ -6,7 +6,7 @@ use umbra::raster::Framebuffer;
 use umbra::scene::hecs::World;
 use umbra::scene::{
     AmbientLight, Attenuation, Camera, DirectionalLight, Encoding, LightShadows, Material, Mesh,
-    MeshData, PointLight, Projection, Transform, shapes,
+    MeshData, PointLight, Transform, shapes,
 };
 use umbra::shade::{FrameStats, RenderOptions, View, encode_rgb8, render};
 
@@ -14,28 +14,12 @@ const SIZE: u32 = 64;
 
 /// An orthographic camera looking straight down −z at the origin.
 fn front_camera() -> Camera {
-    Camera::new(
-        Vec3::new(0.0, 0.0, 5.0),
-        Vec3::ZERO,
-        Vec3::Y,
-        Projection::Orthographic { height: 4.0 },
-        0.1,
-        20.0,
-    )
-    .unwrap()
+    Camera::orthographic(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, 4.0, 0.1, 20.0).unwrap()
 }
 
 /// A camera above a floor, looking down at it at an angle.
 fn floor_camera() -> Camera {
-    Camera::new(
-        Vec3::new(0.0, 3.0, 3.0),
-        Vec3::ZERO,
-        Vec3::Y,
-        Projection::Perspective { fov_y_deg: 50.0 },
-        0.1,
-        50.0,
-    )
-    .unwrap()
+    Camera::perspective(Vec3::new(0.0, 3.0, 3.0), Vec3::ZERO, 50.0, 0.1, 50.0).unwrap()
 }
 
 /// A quad in the plane z = `z` from x0 to x1 (y from −1 to 1), facing +z

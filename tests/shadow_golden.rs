@@ -16,7 +16,7 @@ use umbra::raster::Framebuffer;
 use umbra::scene::hecs::World;
 use umbra::scene::{
     AmbientLight, Attenuation, Camera, DirectionalLight, Encoding, LightShadows, Material,
-    MaterialParams, Mesh, PointLight, Projection, SpotCone, SpotLight, Transform, shapes,
+    MaterialParams, Mesh, PointLight, SpotCone, SpotLight, Transform, shapes,
 };
 use umbra::shade::{RenderOptions, encode_rgb8, render};
 
@@ -121,15 +121,8 @@ fn scene(kind: Kind, soft: bool) -> World {
 }
 
 fn camera() -> Camera {
-    Camera::new(
-        Vec3::new(0.0, 3.2, 5.0),
-        Vec3::new(0.0, 0.4, 0.0),
-        Vec3::Y,
-        Projection::Perspective { fov_y_deg: 45.0 },
-        0.1,
-        100.0,
-    )
-    .unwrap()
+    let (eye, target) = (Vec3::new(0.0, 3.2, 5.0), Vec3::new(0.0, 0.4, 0.0));
+    Camera::perspective(eye, target, 45.0, 0.1, 100.0).unwrap()
 }
 
 #[test]

@@ -10,7 +10,7 @@
 
 use glam::{Quat, Vec3};
 use umbra::raster::Framebuffer;
-use umbra::scene::hecs::{Entity, World};
+use umbra::scene::hecs::{Component, Entity, World};
 use umbra::scene::{
     AmbientLight, Attenuation, Camera, DirectionalLight, LightShadows, Material, MaterialParams,
     Mesh, PointLight, Projection, ShadowFlags, SpotCone, SpotLight, Transform, shapes,
@@ -18,7 +18,14 @@ use umbra::scene::{
 use umbra::shade::{FrameStats, RenderOptions, Renderer, View};
 
 /// Adds a light to a world: a case of a table of light kinds.
-type AddLight<'a> = Box<dyn Fn(&mut World) + 'a>;
+type AddLight = Box<dyn Fn(&mut World)>;
+
+/// The case that adds `light`.
+fn adds(light: impl Component + Copy) -> AddLight {
+    Box::new(move |world: &mut World| {
+        world.spawn((light,));
+    })
+}
 
 fn matte() -> Material {
     Material::new(MaterialParams {
@@ -60,15 +67,15 @@ fn cube_at(world: &mut World, center: Vec3, size: f32) -> Entity {
 }
 
 fn camera(eye: Vec3, target: Vec3) -> Camera {
-    Camera::new(
-        eye,
-        target,
-        Vec3::Y,
-        Projection::Perspective { fov_y_deg: 60.0 },
-        0.05,
-        100.0,
-    )
-    .unwrap()
+    Camera::perspective(eye, target, 60.0, 0.05, 100.0).unwrap()
+}
+
+/// Straight down at the origin from 10 units up, `height` world units
+/// across: x to the right, z down the image.
+fn top_down(height: f32) -> Camera {
+    let lens = Projection::Orthographic { height };
+    let eye = Vec3::new(0.0, 10.0, 0.0);
+    Camera::new(eye, Vec3::ZERO, Vec3::NEG_Z, lens, 0.1, 20.0).unwrap()
 }
 
 fn overview() -> Camera {
@@ -134,18 +141,8 @@ fn grazing_light_gives_no_acne() {
     ];
     for (filter, settings) in filters {
         let lights: [(&str, AddLight); 2] = [
-            (
-                "directional",
-                Box::new(move |w: &mut World| {
-                    w.spawn((directional(travel, settings),));
-                }),
-            ),
-            (
-                "spot",
-                Box::new(move |w: &mut World| {
-                    w.spawn((spot(-12.0 * travel, travel, 20.0, settings),));
-                }),
-            ),
+            ("directional", adds(directional(travel, settings))),
+            ("spot", adds(spot(-12.0 * travel, travel, 20.0, settings))),
         ];
         for (kind, add_light) in lights {
             let mut world = World::new();
@@ -174,48 +171,25 @@ fn grazing_light_gives_no_acne() {
 }
 
 /// A unit box on a plane, lit at 45°: the shadow starts at the box's base
-/// (no peter-panning beyond one texel) and ends where the top edge's
-/// shadow falls, for the three light kinds.
+/// (no peter-panning) and ends where the top edge's shadow falls, at
+/// x = 1.5, for the three light kinds. Measured: it starts at the base
+/// itself and ends 0.36–0.38 texel short of x = 1.5; a quarter texel is
+/// allowed at the base and one texel at the far edge.
 #[test]
 fn a_box_on_a_plane_casts_a_shadow_that_touches_its_base() {
     let travel = Vec3::new(1.0, -1.0, 0.0).normalize();
-    let lights: [(&str, AddLight, f32); 4] = [
-        (
-            "directional",
-            Box::new(|w: &mut World| {
-                w.spawn((directional(travel, hard()),));
-            }),
-            1.5,
-        ),
-        // Positional lights 6 units up the same ray through the box's
-        // top-right edge (0.5, 1): the far edge falls at x = 1.5 too.
-        (
-            "spot",
-            Box::new(|w: &mut World| {
-                let at = Vec3::new(0.5, 1.0, 0.0) - 6.0 * travel;
-                w.spawn((spot(at, travel, 40.0, hard()),));
-            }),
-            1.5,
-        ),
-        (
-            "point",
-            Box::new(|w: &mut World| {
-                let at = Vec3::new(0.5, 1.0, 0.0) - 6.0 * travel;
-                w.spawn((point(at, hard()),));
-            }),
-            1.5,
-        ),
+    // Positional lights 6 units up the same ray through the box's
+    // top-right edge (0.5, 1): the far edge falls at x = 1.5 too.
+    let at = Vec3::new(0.5, 1.0, 0.0) - 6.0 * travel;
+    let far_edge = 1.5;
+    let lights: [(&str, AddLight); 4] = [
+        ("directional", adds(directional(travel, hard()))),
+        ("spot", adds(spot(at, travel, 40.0, hard()))),
+        ("point", adds(point(at, hard()))),
         // Wider than 60°: a cube map, like a point light.
-        (
-            "wide spot",
-            Box::new(|w: &mut World| {
-                let at = Vec3::new(0.5, 1.0, 0.0) - 6.0 * travel;
-                w.spawn((spot(at, travel, 80.0, hard()),));
-            }),
-            1.5,
-        ),
+        ("wide spot", adds(spot(at, travel, 80.0, hard()))),
     ];
-    for (kind, add_light, far_edge) in lights {
+    for (kind, add_light) in lights {
         let mut world = World::new();
         floor(&mut world, 8.0);
         cube_at(&mut world, Vec3::new(0.0, 0.5, 0.0), 1.0);
@@ -226,19 +200,23 @@ fn a_box_on_a_plane_casts_a_shadow_that_touches_its_base() {
         let base = Vec3::new(0.5, 0.0, 0.0);
         let t = map.texel_size(base).unwrap();
         let v = |x: f32| maps.visibility(0, Vec3::new(x, 0.0, 0.0), Vec3::Y);
-        let gap = (0..1000)
-            .map(|i| 0.5 + i as f32 * 0.01 * t)
-            .find(|&x| v(x) == 0.0)
-            .map_or(f32::INFINITY, |x| (x - 0.5) / t);
-        println!("{kind}: shadow starts {gap:.2} texels from the base (texel {t:.5})");
-        assert_eq!(
-            v(0.5 + 1.0 * t),
-            0.0,
-            "{kind}: peter-panning at the base (texel {t})"
+        // The first x at or after `from`, in hundredths of a texel, with
+        // visibility `visible`, in texels from `from` (∞ if none).
+        let first = |from: f32, visible: f32| {
+            (0..1000)
+                .map(|i| from + i as f32 * 0.01 * t)
+                .find(|&x| v(x) == visible)
+                .map_or(f32::INFINITY, |x| (x - from) / t)
+        };
+        let start = first(0.5, 0.0);
+        let end = first(far_edge - 2.0 * t, 1.0) - 2.0;
+        println!(
+            "{kind}: shadow from {start:.2} texels past the base to {end:+.2} texels from \
+             x = {far_edge} (texel {t:.5})"
         );
-        assert_eq!(v(far_edge - 2.0 * t), 0.0, "{kind}: shadow too short");
-        assert_eq!(v(far_edge + 2.0 * t), 1.0, "{kind}: shadow too long");
-        assert_eq!(v(-0.5 - 2.0 * t), 1.0, "{kind}: lit side");
+        assert!(start <= 0.25, "{kind}: peter-panning of {start} texels");
+        assert!(end.abs() <= 1.0, "{kind}: shadow ends {end} texels off");
+        assert_eq!(v(-0.5 - 0.25 * t), 1.0, "{kind}: lit side");
     }
 }
 
@@ -371,18 +349,8 @@ fn degenerate_directional_directions_are_defined() {
 fn lights_inside_casters_casters_behind_lights_and_points_outside_maps() {
     let inside = Vec3::new(0.0, 1.0, 0.0);
     let boxed: [(&str, AddLight); 2] = [
-        (
-            "point",
-            Box::new(move |w: &mut World| {
-                w.spawn((point(inside, hard()),));
-            }),
-        ),
-        (
-            "spot",
-            Box::new(move |w: &mut World| {
-                w.spawn((spot(inside, Vec3::NEG_Y, 50.0, hard()),));
-            }),
-        ),
+        ("point", adds(point(inside, hard()))),
+        ("spot", adds(spot(inside, Vec3::NEG_Y, 50.0, hard()))),
     ];
     for (kind, add_light) in boxed {
         let mut world = World::new();
@@ -401,18 +369,8 @@ fn lights_inside_casters_casters_behind_lights_and_points_outside_maps() {
     // Casters above (behind) a spot pointing down, and above a point
     // light: the floor stays lit.
     let behind: [(&str, AddLight); 2] = [
-        (
-            "spot",
-            Box::new(move |w: &mut World| {
-                w.spawn((spot(inside, Vec3::NEG_Y, 50.0, hard()),));
-            }),
-        ),
-        (
-            "point",
-            Box::new(move |w: &mut World| {
-                w.spawn((point(inside, hard()),));
-            }),
-        ),
+        ("spot", adds(spot(inside, Vec3::NEG_Y, 50.0, hard()))),
+        ("point", adds(point(inside, hard()))),
     ];
     for (kind, add_light) in behind {
         let mut world = World::new();
@@ -484,7 +442,7 @@ fn edge_width(renderer: &Renderer) -> f32 {
 /// an occluder at height h (covering x < 0): the penumbra on the floor is
 /// `w = R · (d_receiver − d_blocker) / d_blocker = R · h / (H − h)` wide,
 /// so its 10–90 % width is 0.8 w for a box filter. Measured against that
-/// for growing gaps and radii.
+/// for growing gaps and radii: 2 % to 9.2 % wider, so 15 % is allowed.
 #[test]
 fn penumbra_width_follows_similar_triangles() {
     let height = 4.0;
@@ -513,7 +471,7 @@ fn penumbra_width_follows_similar_triangles() {
             "R={radius} h={gap}: measured {measured:.4}, formula {expected:.4}"
         ));
         assert!(
-            (measured / expected - 1.0).abs() < 0.25,
+            (measured / expected - 1.0).abs() < 0.15,
             "R={radius} h={gap}: measured {measured}, expected {expected}\n{}",
             report.join("\n")
         );
@@ -523,8 +481,9 @@ fn penumbra_width_follows_similar_triangles() {
 
 /// A point light at height H above a square occluder of side a at height
 /// h, parallel to the floor: the hard shadow is the square scaled by
-/// H / (H − h). Rendered top-down in the shadow-mask view, its edges lie
-/// within one pixel of that.
+/// H / (H − h). Rendered top-down in the shadow-mask view, each edge
+/// falls on the pixel nearest to that: measured 0.33 px off on both sides,
+/// so half a pixel (no pixel wrong) is allowed.
 #[test]
 fn a_square_occluder_casts_the_analytic_hard_shadow() {
     let (height, gap, side) = (4.0f32, 1.0f32, 1.0f32);
@@ -538,22 +497,14 @@ fn a_square_occluder_casts_the_analytic_hard_shadow() {
     world.spawn((point(Vec3::new(0.0, height, 0.0), hard()),));
     let size = 160u32;
     let extent = 4.0f32; // world units across the image
-    let top_down = Camera::new(
-        Vec3::new(0.0, 10.0, 0.0),
-        Vec3::ZERO,
-        Vec3::NEG_Z,
-        Projection::Orthographic { height: extent },
-        0.1,
-        20.0,
-    )
-    .unwrap();
+    let overhead = top_down(extent);
     let mut renderer = Renderer::default();
     let mut framebuffer = Framebuffer::new(size, size).unwrap();
     let options = RenderOptions {
         view: View::ShadowMask,
         ..RenderOptions::default()
     };
-    renderer.render(&world, &top_down, &mut framebuffer, &options);
+    renderer.render(&world, &overhead, &mut framebuffer, &options);
     let pixel = extent / size as f32;
     let half_shadow = 0.5 * side * height / (height - gap);
     let row = size / 2;
@@ -568,7 +519,7 @@ fn a_square_occluder_casts_the_analytic_hard_shadow() {
         "analytic shadow edge: measured {edge_px} px, expected {expected_px} px, error {error} px"
     );
     assert!(
-        error <= 1.0,
+        error <= 0.5,
         "edge at {edge_px} px, expected {expected_px} px"
     );
     // And leftwards.
@@ -576,7 +527,7 @@ fn a_square_occluder_casts_the_analytic_hard_shadow() {
     let first_lit = (0..start).rev().find(|&x| lit(x)).expect("lit floor");
     let edge_px = size as f32 / 2.0 - (first_lit as f32 + 1.0);
     assert!(
-        (edge_px - expected_px).abs() <= 1.0,
+        (edge_px - expected_px).abs() <= 0.5,
         "left edge at {edge_px} px, expected {expected_px}"
     );
 }
@@ -603,15 +554,7 @@ fn every_shading_mode_takes_shadows_and_receives_false_opts_out() {
         world.spawn((directional(Vec3::new(1.0, -1.0, 0.0), hard()),));
         world
     };
-    let top_down = Camera::new(
-        Vec3::new(0.0, 10.0, 0.0),
-        Vec3::ZERO,
-        Vec3::NEG_Z,
-        Projection::Orthographic { height: 8.0 },
-        0.1,
-        20.0,
-    )
-    .unwrap();
+    let overhead = top_down(8.0);
     for shading in Shading::ALL {
         for receives in [true, false] {
             let mut framebuffer = Framebuffer::new(64, 64).unwrap();
@@ -619,7 +562,7 @@ fn every_shading_mode_takes_shadows_and_receives_false_opts_out() {
                 shading: Some(shading),
                 ..RenderOptions::default()
             };
-            Renderer::default().render(&build(receives), &top_down, &mut framebuffer, &options);
+            Renderer::default().render(&build(receives), &overhead, &mut framebuffer, &options);
             // 8 pixels per unit, x to the right, z down: (x, z) = (2, 0) is
             // in the shadow, (2, 2) is not.
             let shadowed = framebuffer.color(48, 32).unwrap();

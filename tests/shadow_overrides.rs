@@ -6,22 +6,15 @@ use glam::{Vec3, Vec4};
 use umbra::raster::Framebuffer;
 use umbra::scene::hecs::World;
 use umbra::scene::{
-    Attenuation, Camera, DirectionalLight, LightShadows, Material, Mesh, PointLight, Projection,
-    SpotCone, SpotLight, Transform, shapes,
+    Attenuation, Camera, DirectionalLight, LightShadows, Material, Mesh, PointLight, SpotCone,
+    SpotLight, Transform, shapes,
 };
 use umbra::shade::{FrameStats, RenderOptions, Renderer, ShadowOverrides, ShadowQuality};
 use umbra::shadow::ShadowFilter;
 
 fn camera() -> Camera {
-    Camera::new(
-        Vec3::new(0.0, 4.0, 6.0),
-        Vec3::new(0.0, 0.5, 0.0),
-        Vec3::Y,
-        Projection::Perspective { fov_y_deg: 50.0 },
-        0.1,
-        50.0,
-    )
-    .unwrap()
+    let (eye, target) = (Vec3::new(0.0, 4.0, 6.0), Vec3::new(0.0, 0.5, 0.0));
+    Camera::perspective(eye, target, 50.0, 0.1, 50.0).unwrap()
 }
 
 /// A floor, a sphere and a cube lit by a sun, a lamp and a spot, every

@@ -6,21 +6,24 @@ use glam::Vec3;
 use umbra::raster::Framebuffer;
 use umbra::scene::hecs::World;
 use umbra::scene::{
-    Camera, DirectionalLight, LightShadows, Material, Mesh, PointLight, Projection, ShadowFlags,
-    Transform, shapes,
+    Camera, DirectionalLight, LightShadows, Material, Mesh, PointLight, ShadowFlags, Transform,
+    shapes,
 };
 use umbra::shade::{RenderOptions, Renderer, View};
 
 fn camera() -> Camera {
-    Camera::new(
-        Vec3::new(0.0, 5.0, 7.0),
-        Vec3::ZERO,
-        Vec3::Y,
-        Projection::Perspective { fov_y_deg: 50.0 },
-        0.1,
-        50.0,
-    )
-    .unwrap()
+    Camera::perspective(Vec3::new(0.0, 5.0, 7.0), Vec3::ZERO, 50.0, 0.1, 50.0).unwrap()
+}
+
+/// A world with an 8 × 8 floor (which, flat, cannot shadow itself).
+fn floor_world() -> World {
+    let mut world = World::new();
+    world.spawn((
+        Transform::default(),
+        Mesh::new(shapes::plane(8.0, 2).unwrap()),
+        Material::default(),
+    ));
+    world
 }
 
 /// The (name, ran, reason) of every shadow pass of a frame.
@@ -45,12 +48,7 @@ fn reasons(list: &[(String, bool, String)]) -> Vec<&str> {
 
 #[test]
 fn maps_are_reused_until_their_light_or_a_caster_in_reach_changes() {
-    let mut world = World::new();
-    world.spawn((
-        Transform::default(),
-        Mesh::new(shapes::plane(8.0, 2).unwrap()),
-        Material::default(),
-    ));
+    let mut world = floor_world();
     let cube_mesh = Mesh::new(shapes::cube(1.0).unwrap());
     let cube = world.spawn((
         Transform::from_translation(Vec3::new(0.0, 0.5, 0.0)),
@@ -157,12 +155,7 @@ fn maps_are_reused_until_their_light_or_a_caster_in_reach_changes() {
 
 #[test]
 fn a_caster_out_of_every_lights_reach_runs_no_pass() {
-    let mut world = World::new();
-    world.spawn((
-        Transform::default(),
-        Mesh::new(shapes::plane(8.0, 2).unwrap()),
-        Material::default(),
-    ));
+    let mut world = floor_world();
     // Far below the floor, behind it as the sun sees it: cannot shadow it
     // (and receives nothing itself, or the floor would shadow it).
     world.spawn((

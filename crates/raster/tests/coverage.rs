@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{Camera, Rng, coverage_counts, screen_vertex};
+use common::{Camera, Rng, assert_coverage_matches, coverage_counts, screen_vertex};
 use glam::{DVec3, Vec3, Vec4};
 use proptest::prelude::*;
 use umbra_raster::CullMode;
@@ -259,29 +259,7 @@ fn a_floor_clipped_by_the_near_plane_stays_watertight() {
         let p: DVec3 = origin + dir * (-origin.y / dir.y);
         (x_range[0]..=x_range[1]).contains(&p.x) && (z_range[0]..=z_range[1]).contains(&p.z)
     };
-    let mut checked = 0;
-    for y in 0..h {
-        for x in 0..w {
-            let count = counts[(y * w + x) as usize];
-            assert!(count <= 1, "pixel ({x}, {y}) covered {count} times");
-            let (cx, cy) = (f64::from(x) + 0.5, f64::from(y) + 0.5);
-            let samples = [
-                (0.0, 0.0),
-                (0.05, 0.0),
-                (-0.05, 0.0),
-                (0.0, 0.05),
-                (0.0, -0.05),
-            ];
-            let hits: Vec<bool> = samples
-                .iter()
-                .map(|(dx, dy)| hits_floor(cx + dx, cy + dy))
-                .collect();
-            if hits.iter().all(|&h| h == hits[0]) {
-                assert_eq!(count, u32::from(hits[0]), "pixel ({x}, {y})");
-                checked += 1;
-            }
-        }
-    }
+    let checked = assert_coverage_matches(&counts, w, h, hits_floor, 0.05, "floor");
     assert!(checked > (w * h) as usize * 9 / 10);
 }
 

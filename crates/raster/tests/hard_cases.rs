@@ -5,49 +5,11 @@
 mod common;
 
 use common::{
-    Camera, CountFragments, Rng, counting_state, coverage_counts, ray_triangle, screen_vertex,
+    Camera, CountFragments, Rng, assert_coverage_matches, counting_state, coverage_counts,
+    ray_triangle, screen_vertex,
 };
 use glam::{DVec2, DVec3, Vec3, Vec4};
 use umbra_raster::{ClipVertex, CullMode, DrawState, Framebuffer, Rasterizer};
-
-/// Samples around a pixel centre used to decide whether the expected
-/// coverage is unambiguous (all agree) or too close to an edge to call.
-const NEAR_CENTRE: [(f64, f64); 5] = [
-    (0.0, 0.0),
-    (0.02, 0.0),
-    (-0.02, 0.0),
-    (0.0, 0.02),
-    (0.0, -0.02),
-];
-
-/// Compares the rasterized coverage of one triangle with `expected(x, y)`
-/// (a point-in-triangle oracle in f64) at every pixel whose neighbourhood is
-/// unambiguous; returns how many pixels were checked.
-fn assert_coverage_matches(
-    counts: &[u32],
-    width: u32,
-    height: u32,
-    expected: impl Fn(f64, f64) -> bool,
-    case: &str,
-) -> usize {
-    let mut checked = 0;
-    for y in 0..height {
-        for x in 0..width {
-            let (cx, cy) = (f64::from(x) + 0.5, f64::from(y) + 0.5);
-            let inside: Vec<bool> = NEAR_CENTRE
-                .iter()
-                .map(|(dx, dy)| expected(cx + dx, cy + dy))
-                .collect();
-            let count = counts[(y * width + x) as usize];
-            assert!(count <= 1, "{case}: pixel ({x}, {y}) covered {count} times");
-            if inside.iter().all(|&i| i == inside[0]) {
-                assert_eq!(count, u32::from(inside[0]), "{case}: pixel ({x}, {y})");
-                checked += 1;
-            }
-        }
-    }
-    checked
-}
 
 /// 3D triangles around a perspective camera, with vertices in front of,
 /// behind and exactly beside the eye (on the eye plane, where w = 0): the
@@ -141,7 +103,7 @@ fn triangles_crossing_the_eye_plane_cover_what_a_ray_caster_sees() {
                 -hit.z >= near
             })
         };
-        let checked = assert_coverage_matches(&counts, w, h, expected, name);
+        let checked = assert_coverage_matches(&counts, w, h, expected, 0.02, name);
         assert!(
             checked > (w * h) as usize * 8 / 10,
             "{name}: only {checked} pixels unambiguous"
@@ -190,6 +152,7 @@ fn vertices_a_million_pixels_away_cover_exactly_the_right_pixels() {
                 w,
                 h,
                 |x, y| inside_2d(screen, DVec2::new(x, y)),
+                0.02,
                 name,
             );
         }
@@ -496,6 +459,7 @@ fn orthographic_projections_cover_and_clip_correctly() {
                 w,
                 h,
                 |x, y| visible && inside_2d(screen, DVec2::new(x, y)),
+                0.02,
                 &case,
             );
         }

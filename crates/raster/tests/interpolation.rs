@@ -16,6 +16,15 @@ use umbra_raster::{
 const W: u32 = 120;
 const H: u32 = 90;
 
+/// Worst perspective-correct attribute error allowed (relative to the
+/// largest vertex value). Measured 1.42e-7 (the README's figure), a little
+/// over one `f32` ulp; 4× margin.
+const MAX_ATTRIBUTE_ERROR: f64 = 6e-7;
+
+/// Worst depth (`z_clip / w_clip`) error allowed. Measured 1.23e-7; 4×
+/// margin.
+const MAX_DEPTH_ERROR: f64 = 5e-7;
+
 /// One test triangle: screen positions on the sub-pixel grid, clip w (the
 /// view depth), depth z/w and three attributes per vertex.
 #[derive(Debug, Clone)]
@@ -40,6 +49,22 @@ impl Tri {
             depth,
             attrs,
         }
+    }
+
+    /// A fresh framebuffer with this triangle drawn in `state`, its
+    /// corners taken in the order `winding`.
+    fn draw(&self, state: DrawState, winding: [u32; 3]) -> Framebuffer {
+        let mut fb = Framebuffer::new(W, H).unwrap();
+        Rasterizer::default()
+            .draw(
+                &mut fb,
+                &self.vertices(),
+                &[winding],
+                &state,
+                &AttributesAsColor,
+            )
+            .unwrap();
+        fb
     }
 
     fn vertices(&self) -> Vec<ClipVertex<3>> {
@@ -84,20 +109,11 @@ impl Tri {
 /// The largest error of interpolated attributes (relative to the largest
 /// vertex attribute) and of depth, over all fragments of `tri`.
 fn interpolation_errors(tri: &Tri, interpolation: Interpolation) -> (f64, f64, usize) {
-    let mut fb = Framebuffer::new(W, H).unwrap();
     let state = DrawState {
         interpolation,
         ..counting_state()
     };
-    Rasterizer::default()
-        .draw(
-            &mut fb,
-            &tri.vertices(),
-            &[[0, 1, 2]],
-            &state,
-            &AttributesAsColor,
-        )
-        .unwrap();
+    let fb = tri.draw(state, [0, 1, 2]);
     let colors = fb.color_rows();
     let depths = fb.depth_rows();
     let scale = tri
@@ -141,8 +157,9 @@ fn depth_writing_state() -> DrawState {
     }
 }
 
-/// Perspective-correct attributes match the f64 ray cast to 1e-4 relative
-/// on random triangles whose vertices lie at depths 0.1 to 4 apart.
+/// Perspective-correct attributes and depth match the f64 ray cast to
+/// [`MAX_ATTRIBUTE_ERROR`] (relative) and [`MAX_DEPTH_ERROR`] on random
+/// triangles whose vertices lie at depths 0.1 to 4 apart.
 #[test]
 fn perspective_correct_attributes_match_an_f64_ray_cast() {
     let mut rng = Rng::new(21);
@@ -150,18 +167,9 @@ fn perspective_correct_attributes_match_an_f64_ray_cast() {
     let mut total = 0;
     for _ in 0..60 {
         let tri = Tri::random(&mut rng, (0.1, 4.0));
-        let mut fb = Framebuffer::new(W, H).unwrap();
         let (attr_err, _, fragments) = interpolation_errors(&tri, Interpolation::Perspective);
         // Depth needs the depth buffer written: a second pass.
-        Rasterizer::default()
-            .draw(
-                &mut fb,
-                &tri.vertices(),
-                &[[0, 1, 2]],
-                &depth_writing_state(),
-                &AttributesAsColor,
-            )
-            .unwrap();
+        let fb = tri.draw(depth_writing_state(), [0, 1, 2]);
         let depth_err = max_depth_error(&tri, &fb);
         worst = (worst.0.max(attr_err), worst.1.max(depth_err));
         total += fragments;
@@ -171,8 +179,12 @@ fn perspective_correct_attributes_match_an_f64_ray_cast() {
         worst.0, worst.1
     );
     assert!(total > 10_000, "only {total} fragments checked");
-    assert!(worst.0 < 1e-4, "attribute error {:e}", worst.0);
-    assert!(worst.1 < 1e-5, "depth error {:e}", worst.1);
+    assert!(
+        worst.0 < MAX_ATTRIBUTE_ERROR,
+        "attribute error {:e}",
+        worst.0
+    );
+    assert!(worst.1 < MAX_DEPTH_ERROR, "depth error {:e}", worst.1);
 }
 
 fn max_depth_error(tri: &Tri, fb: &Framebuffer) -> f64 {
@@ -200,10 +212,15 @@ fn max_depth_error(tri: &Tri, fb: &Framebuffer) -> f64 {
 #[test]
 fn affine_interpolation_is_exact_only_without_perspective() {
     let mut rng = Rng::new(22);
+    // (case, vertex w range, worst error allowed: low, high). With equal w
+    // the error is rounding alone: measured 1.32e-7, 4× margin. Otherwise
+    // it is affine interpolation's own, fixed by the seeded triangles
+    // (rounding moves it by far less than the ±10 % allowed): measured
+    // 9.68e-2 and 6.17e-1.
     let cases = [
-        ("equal w (orthographic)", (1.0, 1.0), 0.0, 1e-5),
-        ("w in [1, 1.25]", (1.0, 1.25), 1e-3, 0.2),
-        ("w in [0.1, 4]", (0.1, 4.0), 0.05, 2.0),
+        ("equal w (orthographic)", (1.0, 1.0), 0.0, 5e-7),
+        ("w in [1, 1.25]", (1.0, 1.25), 0.087, 0.107),
+        ("w in [0.1, 4]", (0.1, 4.0), 0.555, 0.678),
     ];
     for (name, w_range, min_err, max_err) in cases {
         let mut worst = 0.0f64;
@@ -212,7 +229,10 @@ fn affine_interpolation_is_exact_only_without_perspective() {
             let (err, _, _) = interpolation_errors(&tri, Interpolation::Affine);
             worst = worst.max(err);
             let (exact_err, _, _) = interpolation_errors(&tri, Interpolation::Perspective);
-            assert!(exact_err < 1e-4, "{name}: perspective error {exact_err:e}");
+            assert!(
+                exact_err < MAX_ATTRIBUTE_ERROR,
+                "{name}: perspective error {exact_err:e}"
+            );
         }
         eprintln!("affine, {name}: worst attribute error {worst:.3e} (relative)");
         assert!(
@@ -245,20 +265,11 @@ fn vertices_on_pixel_centres_reproduce_their_attributes_exactly() {
                     depth: [0.5; 3],
                     attrs,
                 };
-                let mut fb = Framebuffer::new(W, H).unwrap();
                 let state = DrawState {
                     interpolation,
                     ..counting_state()
                 };
-                Rasterizer::default()
-                    .draw(
-                        &mut fb,
-                        &tri.vertices(),
-                        &[winding],
-                        &state,
-                        &AttributesAsColor,
-                    )
-                    .unwrap();
+                let fb = tri.draw(state, winding);
                 for (v, [x, y]) in screen.iter().enumerate() {
                     let color = fb.color(*x as u32, *y as u32).unwrap();
                     if color == Vec4::ZERO {
@@ -291,9 +302,7 @@ proptest! {
         let mut tri = Tri::random(&mut rng, (0.1, 4.0));
         tri.attrs = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
         let interpolation = if perspective { Interpolation::Perspective } else { Interpolation::Affine };
-        let mut fb = Framebuffer::new(W, H).unwrap();
-        let state = DrawState { interpolation, ..depth_writing_state() };
-        Rasterizer::default().draw(&mut fb, &tri.vertices(), &[[0, 1, 2]], &state, &AttributesAsColor).unwrap();
+        let fb = tri.draw(DrawState { interpolation, ..depth_writing_state() }, [0, 1, 2]);
         for (c, d) in fb.color_rows().iter().zip(fb.depth_rows()) {
             if d == 0.0 {
                 continue;

@@ -26,10 +26,22 @@ fn full_screen(z: f64) -> Vec<ClipVertex<0>> {
         .collect()
 }
 
+const RED: Vec4 = Vec4::new(1.0, 0.0, 0.0, 1.0);
+const GREEN: Vec4 = Vec4::new(0.0, 1.0, 0.0, 1.0);
+
+/// Fills the screen red at depth `red_z`, then green at `green_z`, both in
+/// `state`, with one rasterizer.
+fn red_then_green(fb: &mut Framebuffer, state: &DrawState, red_z: f64, green_z: f64) {
+    let mut rasterizer = Rasterizer::default();
+    for (z, color) in [(red_z, RED), (green_z, GREEN)] {
+        rasterizer
+            .draw(fb, &full_screen(z), &[[0, 1, 2]], state, &Solid(color))
+            .unwrap();
+    }
+}
+
 #[test]
 fn depth_test_and_write_combine_as_documented() {
-    let red = Vec4::new(1.0, 0.0, 0.0, 1.0);
-    let green = Vec4::new(0.0, 1.0, 0.0, 1.0);
     // First red at depth 0.25, then green at 0.75 (reversed-Z: green is nearer).
     struct Case {
         test: DepthTest,
@@ -41,38 +53,38 @@ fn depth_test_and_write_combine_as_documented() {
         Case {
             test: DepthTest::Greater,
             write: true,
-            color: green,
+            color: GREEN,
             depth: 0.75,
         },
         Case {
             test: DepthTest::GreaterEqual,
             write: true,
-            color: green,
+            color: GREEN,
             depth: 0.75,
         },
         Case {
             test: DepthTest::Less,
             write: true,
-            color: red,
+            color: RED,
             depth: 0.25,
         },
         Case {
             test: DepthTest::LessEqual,
             write: true,
-            color: red,
+            color: RED,
             depth: 0.25,
         },
         Case {
             test: DepthTest::Off,
             write: true,
-            color: green,
+            color: GREEN,
             depth: 0.75,
         },
         // Without writes the cleared depth (0) stays, so both pass Greater.
         Case {
             test: DepthTest::Greater,
             write: false,
-            color: green,
+            color: GREEN,
             depth: 0.0,
         },
         // Less against the cleared 0 rejects everything.
@@ -85,7 +97,7 @@ fn depth_test_and_write_combine_as_documented() {
         Case {
             test: DepthTest::Off,
             write: false,
-            color: green,
+            color: GREEN,
             depth: 0.0,
         },
     ];
@@ -100,25 +112,7 @@ fn depth_test_and_write_combine_as_documented() {
             cull: CullMode::None,
             ..DrawState::default()
         };
-        let mut rasterizer = Rasterizer::default();
-        rasterizer
-            .draw(
-                &mut fb,
-                &full_screen(0.25),
-                &[[0, 1, 2]],
-                &state,
-                &Solid(red),
-            )
-            .unwrap();
-        rasterizer
-            .draw(
-                &mut fb,
-                &full_screen(0.75),
-                &[[0, 1, 2]],
-                &state,
-                &Solid(green),
-            )
-            .unwrap();
+        red_then_green(&mut fb, &state, 0.25, 0.75);
         for y in 0..16 {
             for x in 0..16 {
                 assert_eq!(
@@ -142,34 +136,14 @@ fn depth_test_and_write_combine_as_documented() {
 
 #[test]
 fn equal_depth_ties_follow_the_comparison() {
-    let red = Vec4::new(1.0, 0.0, 0.0, 1.0);
-    let green = Vec4::new(0.0, 1.0, 0.0, 1.0);
-    for (test, expected) in [(DepthTest::Greater, red), (DepthTest::GreaterEqual, green)] {
+    for (test, expected) in [(DepthTest::Greater, RED), (DepthTest::GreaterEqual, GREEN)] {
         let mut fb = Framebuffer::new(16, 16).unwrap();
         let state = DrawState {
             depth_test: test,
             cull: CullMode::None,
             ..DrawState::default()
         };
-        let mut rasterizer = Rasterizer::default();
-        rasterizer
-            .draw(
-                &mut fb,
-                &full_screen(0.5),
-                &[[0, 1, 2]],
-                &state,
-                &Solid(red),
-            )
-            .unwrap();
-        rasterizer
-            .draw(
-                &mut fb,
-                &full_screen(0.5),
-                &[[0, 1, 2]],
-                &state,
-                &Solid(green),
-            )
-            .unwrap();
+        red_then_green(&mut fb, &state, 0.5, 0.5);
         assert_eq!(fb.color(7, 7), Some(expected), "{test:?}");
     }
 }

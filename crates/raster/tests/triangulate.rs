@@ -1,237 +1,20 @@
 //! Triangulation (SPEC §2) through the public API: tables of polygons, each
-//! with the property it must keep, checked by one assertion helper.
+//! with the property it must keep, checked by one assertion helper. The
+//! polygon generators live in `common/polygons.rs`, shared with the
+//! benchmark.
+
+mod common;
 
 use std::collections::HashMap;
 use std::f64::consts::TAU;
 
+use common::polygons::{
+    SplitMix, comb, jittered, maze, pts, random_monotone, random_points, random_star, regular,
+    reversed, spiral, star, star_polygon, without_straight_runs,
+};
 use glam::{DQuat, DVec2, DVec3, Vec3};
 use proptest::prelude::*;
 use umbra_raster::{TriangulateError, triangulate_polygon_2d, triangulate_polygon_3d};
-
-// ---------------------------------------------------------------------------
-// Shapes
-// ---------------------------------------------------------------------------
-
-/// SplitMix64: a tiny deterministic generator, so every table is fixed.
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1).
-    fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn range(&mut self, low: f64, high: f64) -> f64 {
-        low + (high - low) * self.unit()
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        (self.next_u64() % n as u64) as usize
-    }
-}
-
-fn pts(coords: &[(f64, f64)]) -> Vec<DVec2> {
-    coords.iter().map(|&(x, y)| DVec2::new(x, y)).collect()
-}
-
-fn reversed(mut points: Vec<DVec2>) -> Vec<DVec2> {
-    points.reverse();
-    points
-}
-
-fn regular(n: usize, radius: f64, center: DVec2) -> Vec<DVec2> {
-    (0..n)
-        .map(|k| {
-            let angle = TAU * k as f64 / n as f64;
-            center + radius * DVec2::new(angle.cos(), angle.sin())
-        })
-        .collect()
-}
-
-/// A star with `tips` points, alternating outer and inner radius.
-fn star(tips: usize, outer: f64, inner: f64) -> Vec<DVec2> {
-    (0..2 * tips)
-        .map(|k| {
-            let angle = TAU * k as f64 / (2 * tips) as f64;
-            let radius = if k % 2 == 0 { outer } else { inner };
-            radius * DVec2::new(angle.cos(), angle.sin())
-        })
-        .collect()
-}
-
-/// A comb: a base bar with `teeth` teeth standing on it, counter-clockwise.
-fn comb(teeth: usize) -> Vec<DVec2> {
-    let (tooth_width, gap, base, top) = (1.0, 0.5, 1.0, 10.0);
-    let width = teeth as f64 * (tooth_width + gap) - gap;
-    let left = |i: usize| i as f64 * (tooth_width + gap);
-    let mut points = vec![DVec2::new(0.0, 0.0), DVec2::new(width, 0.0)];
-    for i in (0..teeth).rev() {
-        points.push(DVec2::new(left(i) + tooth_width, top));
-        points.push(DVec2::new(left(i), top));
-        if i > 0 {
-            points.push(DVec2::new(left(i), base));
-            points.push(DVec2::new(left(i - 1) + tooth_width, base));
-        }
-    }
-    points
-}
-
-/// A band wound into a spiral: out along the outer wall, back along the inner.
-fn spiral(turns: f64, segments_per_turn: usize) -> Vec<DVec2> {
-    let (start_radius, pitch, width) = (1.0, 1.0, 0.5);
-    let steps = (turns * segments_per_turn as f64) as usize;
-    let wall = |k: usize, offset: f64| {
-        let angle = TAU * k as f64 / segments_per_turn as f64;
-        let radius = start_radius + pitch * angle / TAU + offset;
-        radius * DVec2::new(angle.cos(), angle.sin())
-    };
-    let mut points: Vec<DVec2> = (0..=steps).map(|k| wall(k, width / 2.0)).collect();
-    points.extend((0..=steps).rev().map(|k| wall(k, -width / 2.0)));
-    points
-}
-
-/// A star-shaped polygon: sorted random angles, random radii.
-fn random_star(n: usize, rng: &mut Rng) -> Vec<DVec2> {
-    let mut angles: Vec<f64> = (0..n).map(|_| rng.range(0.0, TAU)).collect();
-    angles.sort_by(f64::total_cmp);
-    angles.dedup();
-    angles
-        .iter()
-        .map(|&angle| rng.range(0.2, 1.0) * DVec2::new(angle.cos(), angle.sin()))
-        .collect()
-}
-
-/// A random x-monotone polygon: lower chain left to right, upper chain back.
-fn random_monotone(n: usize, rng: &mut Rng) -> Vec<DVec2> {
-    let mut xs: Vec<f64> = (0..n).map(|_| rng.range(0.0, 100.0)).collect();
-    xs.sort_by(f64::total_cmp);
-    xs.dedup();
-    let (first, last) = (xs[0], xs[xs.len() - 1]);
-    let mut lower = vec![DVec2::new(first, 0.0)];
-    let mut upper = vec![];
-    for &x in &xs[1..xs.len() - 1] {
-        if rng.below(2) == 0 {
-            lower.push(DVec2::new(x, rng.range(-10.0, -0.1)));
-        } else {
-            upper.push(DVec2::new(x, rng.range(0.1, 10.0)));
-        }
-    }
-    lower.push(DVec2::new(last, 0.0));
-    lower.extend(upper.into_iter().rev());
-    lower
-}
-
-/// The boundary of a random tree-shaped maze on a `k × k` lattice of unit
-/// cells: rooms at odd cells, corridors between them. Rectilinear, with every
-/// unit step a vertex, so it is full of collinear runs; deeply non-convex and
-/// not star-shaped.
-fn maze(k: usize, rng: &mut Rng) -> Vec<DVec2> {
-    let size = 2 * k + 1;
-    let mut filled = vec![false; size * size];
-    let cell = |x: usize, y: usize| y * size + x;
-    // Randomised depth-first spanning tree.
-    let mut visited = vec![false; k * k];
-    let mut stack = vec![(0usize, 0usize)];
-    visited[0] = true;
-    filled[cell(1, 1)] = true;
-    while let Some(&(i, j)) = stack.last() {
-        let mut options = vec![];
-        if i > 0 && !visited[j * k + i - 1] {
-            options.push((i - 1, j));
-        }
-        if i + 1 < k && !visited[j * k + i + 1] {
-            options.push((i + 1, j));
-        }
-        if j > 0 && !visited[(j - 1) * k + i] {
-            options.push((i, j - 1));
-        }
-        if j + 1 < k && !visited[(j + 1) * k + i] {
-            options.push((i, j + 1));
-        }
-        if options.is_empty() {
-            stack.pop();
-            continue;
-        }
-        let (ni, nj) = options[rng.below(options.len())];
-        visited[nj * k + ni] = true;
-        filled[cell(2 * ni + 1, 2 * nj + 1)] = true;
-        filled[cell(i + ni + 1, j + nj + 1)] = true;
-        stack.push((ni, nj));
-    }
-    // Directed boundary edges with the filled side on the left.
-    let is_filled = |x: i64, y: i64| {
-        x >= 0
-            && y >= 0
-            && (x as usize) < size
-            && (y as usize) < size
-            && filled[cell(x as usize, y as usize)]
-    };
-    let mut next_corner: HashMap<(i64, i64), (i64, i64)> = HashMap::new();
-    for y in 0..size as i64 {
-        for x in 0..size as i64 {
-            if !is_filled(x, y) {
-                continue;
-            }
-            if !is_filled(x, y - 1) {
-                next_corner.insert((x, y), (x + 1, y));
-            }
-            if !is_filled(x + 1, y) {
-                next_corner.insert((x + 1, y), (x + 1, y + 1));
-            }
-            if !is_filled(x, y + 1) {
-                next_corner.insert((x + 1, y + 1), (x, y + 1));
-            }
-            if !is_filled(x - 1, y) {
-                next_corner.insert((x, y + 1), (x, y));
-            }
-        }
-    }
-    let start = (1, 1);
-    let mut corner = start;
-    let mut points = vec![];
-    loop {
-        points.push(DVec2::new(corner.0 as f64, corner.1 as f64));
-        corner = next_corner[&corner];
-        if corner == start {
-            return points;
-        }
-    }
-}
-
-/// `points` without the vertices inside straight runs.
-fn without_straight_runs(points: &[DVec2]) -> Vec<DVec2> {
-    let n = points.len();
-    (0..n)
-        .filter(|&i| {
-            let (a, b, c) = (points[(i + n - 1) % n], points[i], points[(i + 1) % n]);
-            (b - a).perp_dot(c - b) != 0.0
-        })
-        .map(|i| points[i])
-        .collect()
-}
-
-/// Every vertex moved by up to `amount` in x and y: general position.
-fn jittered(points: &[DVec2], amount: f64, rng: &mut Rng) -> Vec<DVec2> {
-    points
-        .iter()
-        .map(|&p| p + DVec2::new(rng.range(-amount, amount), rng.range(-amount, amount)))
-        .collect()
-}
-
-/// Random points: heavily self-intersecting.
-fn random_points(n: usize, rng: &mut Rng) -> Vec<DVec2> {
-    (0..n)
-        .map(|_| DVec2::new(rng.range(0.0, 1.0), rng.range(0.0, 1.0)))
-        .collect()
-}
 
 // ---------------------------------------------------------------------------
 // The assertion helper
@@ -465,7 +248,7 @@ fn simple_polygons() -> Vec<(String, Vec<DVec2>, Expect)> {
     let huge: Vec<DVec2> = u_shape.iter().map(|&p| p * 1e150).collect();
     let tiny: Vec<DVec2> = u_shape.iter().map(|&p| p * 1e-150).collect();
 
-    let mut rng = Rng(7);
+    let mut rng = SplitMix(7);
     let maze_points = maze(12, &mut rng);
     let mut cases: Vec<(String, Vec<DVec2>, Expect)> = vec![
         (
@@ -622,7 +405,7 @@ fn convex_polygons_fan_from_the_first_vertex() {
 /// products of coordinates overflow or underflow.
 #[test]
 fn scaling_by_powers_of_two_changes_nothing() {
-    let mut rng = Rng(11);
+    let mut rng = SplitMix(11);
     let shapes = [
         comb(5),
         spiral(2.0, 12),
@@ -713,7 +496,7 @@ fn spikes_are_dropped() {
 /// Thousands of vertices: must be correct and fast (no O(n²) blow-up).
 #[test]
 fn large_polygons_are_tiled() {
-    let mut rng = Rng(2024);
+    let mut rng = SplitMix(2024);
     let maze_points = maze(50, &mut rng);
     let maze_corners = without_straight_runs(&maze(90, &mut rng));
     let cases: Vec<(&str, Vec<DVec2>)> = vec![
@@ -824,7 +607,7 @@ fn degenerate_inputs_are_errors() {
 /// most n − 2 triangles.
 #[test]
 fn self_intersecting_input_is_survived() {
-    let mut rng = Rng(99);
+    let mut rng = SplitMix(99);
     let cases: Vec<(&str, Vec<DVec2>)> = vec![
         (
             "bow tie",
@@ -834,24 +617,8 @@ fn self_intersecting_input_is_survived() {
             "lopsided bow tie",
             pts(&[(0.0, 0.0), (3.0, 2.0), (3.0, 0.0), (0.0, 1.0)]),
         ),
-        (
-            "pentagram",
-            (0..5)
-                .map(|k| {
-                    let angle = TAU * (2 * k) as f64 / 5.0;
-                    DVec2::new(angle.cos(), angle.sin())
-                })
-                .collect(),
-        ),
-        (
-            "star polygon {7/3}",
-            (0..7)
-                .map(|k| {
-                    let angle = TAU * (3 * k) as f64 / 7.0;
-                    DVec2::new(angle.cos(), angle.sin())
-                })
-                .collect(),
-        ),
+        ("pentagram", star_polygon(5, 2)),
+        ("star polygon {7/3}", star_polygon(7, 3)),
         (
             "doubly wound square",
             pts(&[
@@ -991,7 +758,7 @@ fn our_area(points: &[DVec2]) -> f64 {
 /// the same area (and both match the shoelace area).
 #[test]
 fn earcut_covers_the_same_area() {
-    let mut rng = Rng(31337);
+    let mut rng = SplitMix(31337);
     let mut polygons: Vec<(String, Vec<DVec2>)> = vec![
         ("comb 200".into(), comb(200)),
         ("spiral".into(), spiral(8.0, 64)),
@@ -1110,7 +877,7 @@ fn concave_hexagon() -> Vec<DVec3> {
 
 #[test]
 fn rotated_concave_hexagons_keep_their_winding() {
-    let mut rng = Rng(5);
+    let mut rng = SplitMix(5);
     let mut rotations = vec![
         DQuat::IDENTITY,
         DQuat::from_rotation_x(TAU / 4.0),

@@ -88,6 +88,35 @@ impl Camera {
         })
     }
 
+    /// A perspective camera from `eye` towards `target` with +y up, a
+    /// vertical field of view of `fov_y_deg` and its planes at `near` and
+    /// `far` (which may be infinite): [`Camera::new`] for the usual case.
+    /// Fails like [`Camera::new`].
+    pub fn perspective(
+        eye: Vec3,
+        target: Vec3,
+        fov_y_deg: f32,
+        near: f32,
+        far: f32,
+    ) -> Result<Self, FieldError> {
+        let projection = Projection::Perspective { fov_y_deg };
+        Self::new(eye, target, Vec3::Y, projection, near, far)
+    }
+
+    /// An orthographic camera from `eye` towards `target` with +y up,
+    /// `height` world units visible vertically, its planes at `near` and
+    /// `far` (finite). Fails like [`Camera::new`].
+    pub fn orthographic(
+        eye: Vec3,
+        target: Vec3,
+        height: f32,
+        near: f32,
+        far: f32,
+    ) -> Result<Self, FieldError> {
+        let projection = Projection::Orthographic { height };
+        Self::new(eye, target, Vec3::Y, projection, near, far)
+    }
+
     /// This camera moved to `eye`, looking at `target` with +y up, its
     /// projection and planes kept (what camera controllers do each step).
     /// Fails like [`Camera::new`] (e.g. `eye == target`).
@@ -131,22 +160,15 @@ impl Camera {
     }
 
     /// The up direction actually used: `up`, unless it is (nearly) parallel
-    /// to the view direction, in which case the world axis least aligned
-    /// with the view direction.
+    /// to the view direction, in which case [`least_aligned_axis`] of the
+    /// view direction.
     pub fn effective_up(&self) -> Vec3 {
         let forward = self.forward();
         let up = self.up.normalize();
         if forward.cross(up).length() > 1e-4 {
             return up;
         }
-        let a = forward.abs();
-        if a.x <= a.y && a.x <= a.z {
-            Vec3::X
-        } else if a.y <= a.z {
-            Vec3::Y
-        } else {
-            Vec3::Z
-        }
+        least_aligned_axis(forward)
     }
 
     /// World → view matrix (right-handed, looking down −z).
@@ -180,35 +202,46 @@ impl Camera {
     }
 }
 
+/// The world axis (+x, +y or +z) least aligned with `direction`: an up
+/// vector for a view along `direction` that is never parallel to it, so a
+/// view straight down (or along any axis) is no special case. Ties go to
+/// x, then y.
+pub fn least_aligned_axis(direction: Vec3) -> Vec3 {
+    let a = direction.abs();
+    if a.x <= a.y && a.x <= a.z {
+        Vec3::X
+    } else if a.y <= a.z {
+        Vec3::Y
+    } else {
+        Vec3::Z
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn perspective(eye: Vec3, target: Vec3, up: Vec3) -> Camera {
-        Camera::new(
-            eye,
-            target,
-            up,
-            Projection::Perspective { fov_y_deg: 60.0 },
-            0.1,
-            100.0,
-        )
-        .unwrap()
+    const PERSPECTIVE: Projection = Projection::Perspective { fov_y_deg: 60.0 };
+
+    #[test]
+    fn perspective_and_orthographic_are_new_with_y_up() {
+        let (eye, target) = (Vec3::new(1.0, 2.0, 3.0), Vec3::new(0.0, 0.5, -1.0));
+        assert_eq!(
+            Camera::perspective(eye, target, 60.0, 0.1, f32::INFINITY),
+            Camera::new(eye, target, Vec3::Y, PERSPECTIVE, 0.1, f32::INFINITY)
+        );
+        let orthographic = Projection::Orthographic { height: 4.0 };
+        assert_eq!(
+            Camera::orthographic(eye, target, 4.0, 0.5, 20.0),
+            Camera::new(eye, target, Vec3::Y, orthographic, 0.5, 20.0)
+        );
     }
 
     #[test]
     fn depth_is_reversed_one_at_near_zero_at_far() {
         let cameras = [
-            perspective(Vec3::ZERO, Vec3::NEG_Z, Vec3::Y),
-            Camera::new(
-                Vec3::ZERO,
-                Vec3::NEG_Z,
-                Vec3::Y,
-                Projection::Orthographic { height: 2.0 },
-                0.1,
-                100.0,
-            )
-            .unwrap(),
+            Camera::perspective(Vec3::ZERO, Vec3::NEG_Z, 60.0, 0.1, 100.0).unwrap(),
+            Camera::orthographic(Vec3::ZERO, Vec3::NEG_Z, 2.0, 0.1, 100.0).unwrap(),
         ];
         for camera in cameras {
             let m = camera.view_projection(1.5);
@@ -225,7 +258,9 @@ mod tests {
     #[test]
     fn looking_straight_down_the_up_vector_still_gives_a_valid_view() {
         for up in [Vec3::Y, Vec3::NEG_Y] {
-            let camera = perspective(Vec3::new(0.0, 10.0, 0.0), Vec3::ZERO, up);
+            let eye = Vec3::new(0.0, 10.0, 0.0);
+            let camera = Camera::new(eye, Vec3::ZERO, up, PERSPECTIVE, 0.1, 100.0).unwrap();
+            assert_eq!(camera.effective_up(), Vec3::X);
             let view = camera.view();
             assert!(view.is_finite(), "{view}");
             let target_view = view.transform_point3(Vec3::ZERO);
@@ -237,8 +272,27 @@ mod tests {
     }
 
     #[test]
+    fn the_least_aligned_axis_is_never_parallel_to_the_direction() {
+        let cases = [
+            (Vec3::NEG_Y, Vec3::X),
+            (Vec3::X, Vec3::Y),
+            (Vec3::Z, Vec3::X),
+            (Vec3::new(0.0, 1.0, 1.0), Vec3::X),
+            (Vec3::new(3.0, -0.1, 2.0), Vec3::Y),
+            (Vec3::new(1.0, 1.0, 0.2), Vec3::Z),
+            (Vec3::ONE, Vec3::X),
+        ];
+        for (direction, axis) in cases {
+            assert_eq!(least_aligned_axis(direction), axis, "{direction}");
+            let sin = direction.normalize().cross(axis).length();
+            // The least aligned axis is at least acos(1/√3) ≈ 54.7° away.
+            assert!(sin >= (2.0f32 / 3.0).sqrt() - 1e-6, "{direction}: {sin}");
+        }
+    }
+
+    #[test]
     fn invalid_cameras_name_the_field() {
-        let p = Projection::Perspective { fov_y_deg: 60.0 };
+        let p = PERSPECTIVE;
         let cases = [
             (
                 Camera::new(Vec3::ONE, Vec3::ONE, Vec3::Y, p, 0.1, 10.0),
@@ -249,26 +303,16 @@ mod tests {
                 "up",
             ),
             (
-                Camera::new(
-                    Vec3::ZERO,
-                    Vec3::X,
-                    Vec3::Y,
-                    Projection::Perspective { fov_y_deg: 180.0 },
-                    0.1,
-                    10.0,
-                ),
+                Camera::perspective(Vec3::ZERO, Vec3::X, 180.0, 0.1, 10.0),
                 "fov_y_deg",
             ),
             (
-                Camera::new(
-                    Vec3::ZERO,
-                    Vec3::X,
-                    Vec3::Y,
-                    Projection::Orthographic { height: 0.0 },
-                    0.1,
-                    10.0,
-                ),
+                Camera::orthographic(Vec3::ZERO, Vec3::X, 0.0, 0.1, 10.0),
                 "height",
+            ),
+            (
+                Camera::orthographic(Vec3::ZERO, Vec3::X, 2.0, 0.1, f32::INFINITY),
+                "far",
             ),
             (
                 Camera::new(Vec3::ZERO, Vec3::X, Vec3::Y, p, 0.0, 10.0),
@@ -286,6 +330,6 @@ mod tests {
         for (result, field) in cases {
             assert_eq!(result.unwrap_err().field, field);
         }
-        assert!(Camera::new(Vec3::ZERO, Vec3::X, Vec3::Y, p, 0.1, f32::INFINITY).is_ok());
+        assert!(Camera::perspective(Vec3::ZERO, Vec3::X, 60.0, 0.1, f32::INFINITY).is_ok());
     }
 }

@@ -7,6 +7,7 @@
 //! [`PointLight`] or [`SpotLight`] is a light (SPEC §4). Constrained values
 //! are validated when they are built, and a [`FieldError`] names the field
 //! at fault; wrap it with the entity's [`Name`] to report it.
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 mod camera;
@@ -20,7 +21,7 @@ mod shading;
 pub mod shapes;
 mod transform;
 
-pub use camera::{Camera, Projection};
+pub use camera::{Camera, Projection, least_aligned_axis};
 pub use error::FieldError;
 pub use hecs;
 pub use light::{

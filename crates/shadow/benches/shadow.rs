@@ -8,89 +8,43 @@
 
 use std::time::Duration;
 
-use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, BenchmarkId, Criterion, criterion_group, criterion_main};
 use glam::Vec3;
-use hecs::{Entity, World};
 use umbra_raster::Rasterizer;
-use umbra_scene::{
-    Attenuation, Camera, DirectionalLight, LightShadows, Material, Mesh, PointLight, Projection,
-    SpotCone, SpotLight, Transform, shapes,
-};
-use umbra_shadow::{ShadowLight, ShadowLightEntry, ShadowMaps};
+use umbra_scene::{LightShadows, Transform};
+use umbra_shadow::ShadowMaps;
 
-/// A floor with a sphere, a cube and a torus (≈ 7 000 triangles), and the
-/// cube's entity (moved a hair each iteration so the map is re-rendered).
-fn scene() -> (World, Entity) {
-    let mut world = World::new();
-    world.spawn((
-        Transform::default(),
-        Mesh::new(shapes::plane(8.0, 8).unwrap()),
-        Material::default(),
-    ));
-    world.spawn((
-        Transform::from_translation(Vec3::new(-1.3, 0.6, 0.3)),
-        Mesh::new(shapes::sphere(0.6, 48).unwrap()),
-        Material::default(),
-    ));
-    world.spawn((
-        Transform::from_translation(Vec3::new(0.0, 0.8, -0.5)),
-        Mesh::new(shapes::torus(0.5, 0.2, 48, 24).unwrap()),
-        Material::default(),
-    ));
-    let cube = world.spawn((
-        Transform::from_translation(Vec3::new(1.2, 0.5, 0.2)),
-        Mesh::new(shapes::cube(1.0).unwrap()),
-        Material::default(),
-    ));
-    (world, cube)
-}
+/// The scene, lights, camera and filters of `tests/lookup.rs`.
+#[path = "../tests/common/mod.rs"]
+mod common;
 
-fn camera() -> Camera {
-    Camera::new(
-        Vec3::new(0.0, 3.2, 5.0),
-        Vec3::new(0.0, 0.4, 0.0),
-        Vec3::Y,
-        Projection::Perspective { fov_y_deg: 45.0 },
-        0.1,
-        100.0,
-    )
-    .unwrap()
-}
+use common::{ASPECT, FILTERS, KINDS, camera, filtered, one_light, rendered_maps, scene};
 
-fn light(kind: &str, settings: LightShadows) -> ShadowLight {
-    let mut light = match kind {
-        "directional" => ShadowLight::directional(
-            &DirectionalLight::new(Vec3::new(-0.9, -1.0, 0.1), Vec3::ONE).unwrap(),
-        ),
-        "spot" => ShadowLight::spot(
-            &SpotLight::new(
-                Vec3::new(3.0, 5.0, 1.6),
-                Vec3::new(-3.3, -5.0, -0.8),
-                Vec3::ONE,
-                Attenuation::NONE,
-                SpotCone::new(40.0, 2.0).unwrap(),
-            )
-            .unwrap(),
-        ),
-        _ => ShadowLight::point(
-            &PointLight::new(Vec3::new(1.6, 3.4, 1.6), Vec3::ONE, Attenuation::NONE).unwrap(),
-        ),
-    }
-    .expect("valid light");
-    light.settings = settings;
-    light
-}
+/// Sphere and torus segments: a scene of ≈ 7 000 triangles, whose cube is
+/// moved a hair each iteration of phase 1 so the map is re-rendered.
+const SEGMENTS: u32 = 48;
 
-fn phase_one(c: &mut Criterion) {
-    let mut group = c.benchmark_group("shadow_map_render");
+/// A brief benchmark group: ten samples after a short warm-up.
+fn brief_group<'a>(
+    c: &'a mut Criterion,
+    name: &str,
+    measurement: Duration,
+) -> BenchmarkGroup<'a, WallTime> {
+    let mut group = c.benchmark_group(name);
     group
         .sample_size(10)
         .warm_up_time(Duration::from_millis(300))
-        .measurement_time(Duration::from_secs(2));
-    let (world, cube) = scene();
+        .measurement_time(measurement);
+    group
+}
+
+fn phase_one(c: &mut Criterion) {
+    let mut group = brief_group(c, "shadow_map_render", Duration::from_secs(2));
+    let (world, cube) = scene(SEGMENTS);
     let camera = camera();
     let mut rasterizer = Rasterizer::default();
-    for kind in ["directional", "spot", "point"] {
+    for kind in KINDS {
         for size in [512u32, 1024, 2048, 4096] {
             if kind == "point" && size == 4096 {
                 continue; // six 4096² faces: 400 MB of map, too slow to sample briefly
@@ -99,17 +53,14 @@ fn phase_one(c: &mut Criterion) {
                 .unwrap()
                 .with_map_size(size)
                 .unwrap();
-            let lights = [ShadowLightEntry {
-                entity: None,
-                light: light(kind, settings),
-            }];
+            let lights = one_light(kind, settings);
             let mut maps = ShadowMaps::default();
             let mut nudge = 0.0f32;
             group.bench_with_input(BenchmarkId::new(kind, size), &size, |b, _| {
                 b.iter(|| {
                     nudge = if nudge == 0.0 { 1e-4 } else { 0.0 };
                     world.get::<&mut Transform>(cube).unwrap().translation.x = 1.2 + nudge;
-                    maps.update(&world, &camera, 4.0 / 3.0, &lights, &mut rasterizer)
+                    maps.update(&world, &camera, ASPECT, &lights, &mut rasterizer)
                 })
             });
         }
@@ -118,13 +69,8 @@ fn phase_one(c: &mut Criterion) {
 }
 
 fn phase_two(c: &mut Criterion) {
-    let mut group = c.benchmark_group("shadow_lookup_64x64");
-    group
-        .sample_size(10)
-        .warm_up_time(Duration::from_millis(300))
-        .measurement_time(Duration::from_secs(1));
-    let (world, _) = scene();
-    let camera = camera();
+    let mut group = brief_group(c, "shadow_lookup_64x64", Duration::from_secs(1));
+    let (world, _) = scene(SEGMENTS);
     let mut rasterizer = Rasterizer::default();
     let points: Vec<Vec3> = (0..64 * 64)
         .map(|i| {
@@ -135,24 +81,10 @@ fn phase_two(c: &mut Criterion) {
             )
         })
         .collect();
-    for kind in ["directional", "spot", "point"] {
-        let filters = [
-            ("hard", 0.0, false, 1),
-            ("pcf3", 0.0, false, 3),
-            ("pcf7", 0.0, false, 7),
-            ("pcss", 0.15, true, 3),
-        ];
-        for (name, radius, soft, kernel) in filters {
-            let settings = LightShadows::new(true, radius)
-                .unwrap()
-                .with_filter(soft, kernel)
-                .unwrap();
-            let lights = [ShadowLightEntry {
-                entity: None,
-                light: light(kind, settings),
-            }];
-            let mut maps = ShadowMaps::default();
-            maps.update(&world, &camera, 4.0 / 3.0, &lights, &mut rasterizer);
+    for kind in KINDS {
+        for (name, radius, soft, kernel) in FILTERS {
+            let settings = filtered(radius, soft, kernel);
+            let maps = rendered_maps(&world, kind, settings, &mut rasterizer);
             let map = maps.map(0).expect("casters are in reach");
             group.bench_function(BenchmarkId::new(kind, format!("{name}/fast")), |b| {
                 b.iter(|| {

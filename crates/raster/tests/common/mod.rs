@@ -1,6 +1,8 @@
 //! Shared helpers of the raster core's integration tests.
 #![allow(dead_code)] // each test binary uses a different subset
 
+pub mod polygons;
+
 use glam::{DVec3, Mat4, Vec3, Vec4};
 use umbra_raster::{
     ClipVertex, CullMode, DepthTest, DrawState, DrawStats, Fragment, FragmentShader, Framebuffer,
@@ -79,6 +81,43 @@ pub fn coverage_counts(
         .map(|c| c.x as u32)
         .collect();
     (counts, stats)
+}
+
+/// Compares fragment counts (row-major, `width` × `height`) with
+/// `expected(x, y)`, an f64 oracle of what covers screen point (x, y): no
+/// pixel is covered twice, and every pixel whose centre and the four points
+/// `jitter` pixels beside it agree (far enough from an edge to call) is
+/// covered exactly when the oracle says so. Returns how many pixels were
+/// checked.
+pub fn assert_coverage_matches(
+    counts: &[u32],
+    width: u32,
+    height: u32,
+    expected: impl Fn(f64, f64) -> bool,
+    jitter: f64,
+    case: &str,
+) -> usize {
+    let near_centre = [
+        (0.0, 0.0),
+        (jitter, 0.0),
+        (-jitter, 0.0),
+        (0.0, jitter),
+        (0.0, -jitter),
+    ];
+    let mut checked = 0;
+    for y in 0..height {
+        for x in 0..width {
+            let (cx, cy) = (f64::from(x) + 0.5, f64::from(y) + 0.5);
+            let inside = near_centre.map(|(dx, dy)| expected(cx + dx, cy + dy));
+            let count = counts[(y * width + x) as usize];
+            assert!(count <= 1, "{case}: pixel ({x}, {y}) covered {count} times");
+            if inside.iter().all(|&i| i == inside[0]) {
+                assert_eq!(count, u32::from(inside[0]), "{case}: pixel ({x}, {y})");
+                checked += 1;
+            }
+        }
+    }
+    checked
 }
 
 /// A small deterministic PRNG (xorshift64*), so tests need no `rand`.
