@@ -436,7 +436,7 @@ fn mtl_colours_map_onto_spec_5_materials_with_one_warning() {
     let warnings: Vec<&String> = scene
         .warnings
         .iter()
-        .filter(|w| w.contains("SPEC §5"))
+        .filter(|w| w.contains("docs/MODEL.md §5"))
         .collect();
     assert_eq!(warnings.len(), 1, "{:#?}", scene.warnings);
     assert!(

@@ -1,4 +1,4 @@
-//! Row-by-row traversal of one tile (SPEC §3): for each pixel row, the
+//! Row-by-row traversal of one tile (docs/MODEL.md §3): for each pixel row, the
 //! covered span is found exactly from the edges, then walked left to right
 //! with the depth test, attribute interpolation and the fragment shader.
 

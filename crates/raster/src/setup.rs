@@ -3,8 +3,8 @@
 //!
 //! Screen space has its origin at the top-left corner of the image, x to the
 //! right, y down, in pixels; pixel (i, j) has its centre at (i + ½, j + ½)
-//! (SPEC §1). Vertices are snapped to a grid of 1/256 pixel
-//! ([`SUBPIXEL_BITS`] = 8, SPEC §3), and coverage is decided on that grid in
+//! (docs/MODEL.md §1). Vertices are snapped to a grid of 1/256 pixel
+//! ([`SUBPIXEL_BITS`] = 8, docs/MODEL.md §3), and coverage is decided on that grid in
 //! exact integer arithmetic, which is what makes shared edges watertight.
 //!
 //! Range: clipping keeps every vertex inside the guard band, so a
@@ -300,7 +300,7 @@ impl Triangle {
         i64::from(self.b[k])
     }
 
-    /// The top-left rule (SPEC §1, §3) as a bias: 0 for a top or left edge,
+    /// The top-left rule (docs/MODEL.md §1, §3) as a bias: 0 for a top or left edge,
     /// −1 otherwise, so that `E_k + bias_k ≥ 0` means inside. With positive
     /// area on the y-down screen, edge k runs along (b_k, −a_k): a top edge
     /// is horizontal and runs right (a = 0, b > 0), a left edge runs up

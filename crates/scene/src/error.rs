@@ -4,7 +4,7 @@
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{field} = {value} is invalid: {rule}")]
 pub struct FieldError {
-    /// The field, named as in SPEC.md and the scene format (`k_d`, `c_1`).
+    /// The field, named as in docs/MODEL.md and the scene format (`k_d`, `c_1`).
     pub field: &'static str,
     /// The offending value, formatted.
     pub value: String,

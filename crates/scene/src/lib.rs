@@ -4,9 +4,17 @@
 //! A scene is a [`hecs::World`]: an entity with a [`Transform`], a [`Mesh`]
 //! and a [`Material`] (and optionally [`Shading`] and [`ShadowFlags`]) is a
 //! visible object; an entity with an [`AmbientLight`], [`DirectionalLight`],
-//! [`PointLight`] or [`SpotLight`] is a light (SPEC §4). Constrained values
+//! [`PointLight`] or [`SpotLight`] is a light (docs/MODEL.md §4). Constrained values
 //! are validated when they are built, and a [`FieldError`] names the field
 //! at fault; wrap it with the entity's [`Name`] to report it.
+//!
+//! Modules, lowest layer first (each uses only those above it):
+//! - `error`, `name`, `transform`, `shading`, `mesh`: [`FieldError`],
+//!   names, placement, shading and shadow flags, mesh data and its box —
+//!   no dependency inside the crate;
+//! - `camera`, `light`, `material`, `settings`: validated components;
+//! - [`shapes`]: built-in meshes.
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 mod camera;

@@ -1,11 +1,11 @@
-//! Surface materials (SPEC §5).
+//! Surface materials (docs/MODEL.md §5).
 
 use glam::Vec3;
 
 use crate::error::{FieldError, finite, non_negative3};
 
 /// How a surface reflects light: the reflection coefficients and colours of
-/// SPEC §5. Always valid: `0 ≤ k_a, k_d, k_s ≤ 1`, `k_a + k_d + k_s ≤ 1`,
+/// docs/MODEL.md §5. Always valid: `0 ≤ k_a, k_d, k_s ≤ 1`, `k_a + k_d + k_s ≤ 1`,
 /// colours in `[0, 1]`, shininess `≥ 0`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Material {

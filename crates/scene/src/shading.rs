@@ -1,7 +1,7 @@
 //! Per-entity choices of how a surface is shaded and how it takes part in
 //! shadowing.
 
-/// The shading algorithm of SPEC §7.
+/// The shading algorithm of docs/MODEL.md §7.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Shading {
     /// The mean of the three lit vertices fills the triangle.
@@ -27,7 +27,7 @@ impl Shading {
     }
 }
 
-/// How an entity takes part in shadowing (SPEC §8). Both default to true.
+/// How an entity takes part in shadowing (docs/MODEL.md §8). Both default to true.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct ShadowFlags {
     /// It blocks light for other surfaces.

@@ -1,5 +1,5 @@
-//! Umbra's shading: the illumination model of SPEC §6, flat, Gouraud and
-//! Phong shading (SPEC §7) and the frame renderer.
+//! Umbra's shading: the illumination model of docs/MODEL.md §6, flat, Gouraud and
+//! Phong shading (docs/MODEL.md §7) and the frame renderer.
 //!
 //! ```text
 //! hecs World ──gather──► LightSet (flat arrays, once per frame)
@@ -14,11 +14,11 @@
 //!                          Framebuffer (linear f32) ──encode──► 8-bit sRGB or linear
 //! ```
 //!
-//! - The [`terms`](illuminate) of SPEC §6 at one point, in world space,
+//! - The [`terms`](illuminate) of docs/MODEL.md §6 at one point, in world space,
 //!   from a [`LightSet`] gathered once per frame.
 //! - The [`shaders`](FlatShader) are raster-core fragment shaders; flat and
 //!   Gouraud light the vertices before the draw, Phong lights every pixel.
-//! - Shadows (SPEC §8, `umbra-shadow`): Phong multiplies each shadowed
+//! - Shadows (docs/MODEL.md §8, `umbra-shadow`): Phong multiplies each shadowed
 //!   light's diffuse and specular terms by its visibility per pixel; flat
 //!   and Gouraud look shadows up at the vertices, so their shadow edges
 //!   follow the triangles.
@@ -33,7 +33,7 @@
 //! - [`Renderer`] draws a whole frame and reports [`FrameStats`];
 //!   [`RenderOptions`] override shading, pick the interpolation and a
 //!   debug [`View`].
-//! - [`encode_rgba8`] and friends write the framebuffer out (SPEC §6's
+//! - [`encode_rgba8`] and friends write the framebuffer out (docs/MODEL.md §6's
 //!   clamp happens there).
 //!
 //! Invariants: lighting is computed in world coordinates only; no NaN or
@@ -49,7 +49,7 @@
 //! - `reads`: what a frame reads of a world (the one definition);
 //! - `frame_inputs`: the capture of those reads, to detect a change;
 //! - `lights`: the light set, its kinds, light lists and tile lists;
-//! - `terms`: material terms, the term functions of SPEC §6 and their sum;
+//! - `terms`: material terms, the term functions of docs/MODEL.md §6 and their sum;
 //! - `planner`: culling, light lists, tile lists and terms per draw;
 //! - `world_mesh`: a mesh's vertices and normals in world space;
 //! - `shaders`: the fragment shaders and vertex lighting;

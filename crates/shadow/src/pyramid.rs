@@ -1,6 +1,6 @@
 //! The nearest and farthest stored distance over square blocks of a map,
 //! so that a lookup can tell that none (or all) of its taps are occluded
-//! without taking them (SPEC §8, phase 2).
+//! without taking them (docs/MODEL.md §8, phase 2).
 
 /// Per face, levels 1, 2, … of a min/max pyramid: level k holds, per
 /// block of 2^k × 2^k texels, the smallest and largest stored distance

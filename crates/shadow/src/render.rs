@@ -1,4 +1,4 @@
-//! Phase 1 (SPEC §8): the casters' distances from the light, rendered by
+//! Phase 1 (docs/MODEL.md §8): the casters' distances from the light, rendered by
 //! the raster core into a shadow map.
 
 use glam::{Mat4, Vec3, Vec4};

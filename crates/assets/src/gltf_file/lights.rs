@@ -4,13 +4,13 @@
 //!
 //! glTF gives photometric units: lux (lm/m²) for directional lights,
 //! candela (lm/sr) for point and spot lights, with inverse-square fall-off.
-//! Umbra's intensities are unitless (SPEC §4; 1 is "full white" on a
+//! Umbra's intensities are unitless (docs/MODEL.md §4; 1 is "full white" on a
 //! surface facing the light) and fall off as `1 / (C_1 + C_2 · r)`. The
 //! mapping, with `color` the light's colour and `E`/`I_v` its intensity:
 //!
 //! - **Directional**: `I_g = color · E / E_ref` with `E_ref = 1 lux` (the
 //!   convention of three.js and Babylon.js); direction: the node's −Z axis.
-//! - **Point and spot**: the inverse square cannot be expressed in SPEC §4's
+//! - **Point and spot**: the inverse square cannot be expressed in docs/MODEL.md §4's
 //!   linear model, so it is matched at a reference distance `d_ref`: the
 //!   distance from the light to the centre of the model's bounds, at most
 //!   `range / 2` when the light has a `range`, and the bounds' radius (or 1)
@@ -18,10 +18,10 @@
 //!   `I_0 = color · I_v · 5 / d_ref²`, the light delivers exactly
 //!   `color · I_v / d_ref²` at `d_ref` (like glTF), falls off like `1/r`
 //!   beyond it and saturates at `I_0` close to the light. `range` is
-//!   otherwise ignored (SPEC §4 has no cut-off distance).
+//!   otherwise ignored (docs/MODEL.md §4 has no cut-off distance).
 //! - **Spot cone**: the cut-off α is the outer cone angle. glTF fades from
 //!   full intensity at the inner angle to none at the outer one, as the
-//!   square of a linear ramp in cos θ; SPEC §4 uses `cos(θ)^c`. The exponent
+//!   square of a linear ramp in cos θ; docs/MODEL.md §4 uses `cos(θ)^c`. The exponent
 //!   `c = ln(1/4) / ln(cos_m)`, `cos_m = (cos θ_inner + cos θ_outer) / 2`,
 //!   makes both equal (1/4) halfway through the fade, clamped to `[0, 10⁴]`.
 //!   (Inner 0°, outer 45° gives c ≈ 8.8.)

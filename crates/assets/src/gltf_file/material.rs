@@ -1,4 +1,4 @@
-//! glTF's metallic-roughness materials mapped onto SPEC §5's Phong
+//! glTF's metallic-roughness materials mapped onto docs/MODEL.md §5's Phong
 //! materials.
 //!
 //! # The mapping
@@ -51,7 +51,7 @@ pub(crate) fn map_pbr(base_colour: [f32; 4], metallic: f32, roughness: f32) -> M
         specular: Vec3::ONE.lerp(base, m),
         shininess,
     })
-    .expect("the mapping stays inside SPEC §5's ranges")
+    .expect("the mapping stays inside docs/MODEL.md §5's ranges")
 }
 
 /// The Umbra material of a glTF material.

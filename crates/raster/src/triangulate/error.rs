@@ -1,8 +1,8 @@
-//! The one error type of triangulation (SPEC §2: "a clear error, never a panic").
+//! The one error type of triangulation (docs/MODEL.md §2: "a clear error, never a panic").
 
 use std::fmt;
 
-/// Why a polygon could not be triangulated (SPEC §2).
+/// Why a polygon could not be triangulated (docs/MODEL.md §2).
 ///
 /// Every variant names what is wrong with the input; none of them is ever
 /// replaced by a panic.

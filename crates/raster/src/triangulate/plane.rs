@@ -1,4 +1,4 @@
-//! Faces in 3D: the plane of the Newell normal (SPEC §2).
+//! Faces in 3D: the plane of the Newell normal (docs/MODEL.md §2).
 //!
 //! The Newell normal of a face is the sum of the cross products of its
 //! consecutive corners, twice the face's vector area. It is defined for any

@@ -1,5 +1,5 @@
 //! The working ring: the caller's points cleaned up into a counter-clockwise
-//! doubly linked ring that ear clipping cuts down (SPEC §2).
+//! doubly linked ring that ear clipping cuts down (docs/MODEL.md §2).
 //!
 //! Cleaning up means: consecutive repeats (and a last point repeating the
 //! first) are merged, zero-width spikes are removed, coordinates are scaled by
@@ -307,7 +307,7 @@ impl Ring {
     }
 
     /// Fans the ring from [`Ring::start`], the first distinct input point
-    /// (SPEC §2: convex polygons fan from the first vertex). Only valid for
+    /// (docs/MODEL.md §2: convex polygons fan from the first vertex). Only valid for
     /// [`Shape::StrictlyConvex`]; every triangle keeps the ring's winding.
     pub(crate) fn fan(&self, triangles: &mut Vec<[u32; 3]>) {
         let apex = self.start;

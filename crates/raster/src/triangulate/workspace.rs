@@ -1,4 +1,4 @@
-//! Working memory kept per thread between triangulations (SPEC §2).
+//! Working memory kept per thread between triangulations (docs/MODEL.md §2).
 //!
 //! Ear clipping needs a few arrays proportional to the polygon: the ring, the
 //! blocker grid, the candidate queue. Allocated afresh on every call, they

@@ -1,5 +1,5 @@
 //! The lights of one frame, gathered from the world into flat arrays, and
-//! the light each of them sends to a point (SPEC §4).
+//! the light each of them sends to a point (docs/MODEL.md §4).
 //!
 //! Gathering happens once per frame; the per-pixel loops only walk these
 //! arrays: no ECS query and no allocation per pixel.
@@ -246,7 +246,7 @@ impl LightSet {
 
     /// Calls `f(L_i, I_e,i)` for each non-ambient light, in the order
     /// directional, point, spot: L_i the unit vector from `pos_world`
-    /// towards the light, I_e,i the intensity arriving there (SPEC §4).
+    /// towards the light, I_e,i the intensity arriving there (docs/MODEL.md §4).
     ///
     /// Lights that send nothing to the point are skipped: a spot whose cone
     /// does not contain it, and a point or spot light closer than

@@ -1,6 +1,6 @@
 //! Which lights can change an object's pixels: the threshold below which a
 //! light's contribution cannot move an 8-bit output value, and the bounds
-//! of what a light sends to a bounding sphere (SPEC §4, §6).
+//! of what a light sends to a bounding sphere (docs/MODEL.md §4, §6).
 
 use glam::Vec3;
 
@@ -11,7 +11,7 @@ use crate::terms::MaterialTerms;
 /// skipped contributions below it changes no 8-bit output value by more
 /// than one level.
 ///
-/// Derivation: the output is `round(255 · encode(clamp(C)))` (SPEC §6
+/// Derivation: the output is `round(255 · encode(clamp(C)))` (docs/MODEL.md §6
 /// clamps when writing out). The clamp never increases a difference, and
 /// the sRGB curve is steepest at 0, where it is the line `12.92 · C`
 /// (the power segment's slope is below that everywhere), so a change ΔC
@@ -44,14 +44,14 @@ pub struct Sphere {
 }
 
 /// The most light of unit intensity a material reflects towards the eye,
-/// per channel: `max(k_d · O_d) + max(k_s · O_s)` (SPEC §6; both cosines
+/// per channel: `max(k_d · O_d) + max(k_s · O_s)` (docs/MODEL.md §6; both cosines
 /// are at most 1).
 pub fn reflectance_bound(material: &MaterialTerms) -> f32 {
     material.diffuse.max_element() + material.specular.max_element()
 }
 
 /// An upper bound of the diffuse plus specular light a point light sends
-/// to any point of `sphere` (SPEC §4, §6): `max(I_0) · K / (C_1 + C_2 ·
+/// to any point of `sphere` (docs/MODEL.md §4, §6): `max(I_0) · K / (C_1 + C_2 ·
 /// r_min)`, with r_min the distance from the light to the sphere (0
 /// inside) and K the [`reflectance_bound`].
 pub fn point_bound(light: &Point, sphere: &Sphere, reflectance: f32) -> f32 {
@@ -61,8 +61,8 @@ pub fn point_bound(light: &Point, sphere: &Sphere, reflectance: f32) -> f32 {
 
 /// [`point_bound`] for a spot (its cone factor is at most 1), or 0 when its
 /// cone misses `sphere` entirely: the angle between the axis and the
-/// centre minus the sphere's angular radius exceeds the cut-off α (SPEC
-/// §4: no light outside the cone).
+/// centre minus the sphere's angular radius exceeds the cut-off α
+/// (docs/MODEL.md §4: no light outside the cone).
 pub fn spot_bound(light: &Spot, sphere: &Sphere, reflectance: f32) -> f32 {
     if cone_misses(light, sphere) {
         return 0.0;

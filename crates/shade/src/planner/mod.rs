@@ -12,7 +12,7 @@
 //!   the part of the object the tile sees: the same bound, at the sphere
 //!   around the object's box clipped to the tile's view frustum slice
 //!   ([`tiles`]);
-//! - which terms of SPEC §6 run ([`DrawTerms`]): no diffuse work where
+//! - which terms of docs/MODEL.md §6 run ([`DrawTerms`]): no diffuse work where
 //!   k_d · O_d = 0, no specular where k_s · O_s = 0, no ambient where
 //!   k_a · O_d · I_a = 0, shadow lookups only for a receiver with a listed
 //!   shadowed light.
@@ -47,7 +47,7 @@ use crate::terms::MaterialTerms;
 use light_cull::worth_evaluating;
 use tiles::visible_part;
 
-/// Which terms of SPEC §6 one draw evaluates. The renderer picks a shader
+/// Which terms of docs/MODEL.md §6 one draw evaluates. The renderer picks a shader
 /// specialized for exactly these, so a term a draw lacks costs nothing per
 /// pixel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -58,7 +58,7 @@ pub struct DrawTerms {
     pub diffuse: bool,
     /// C_s,i.
     pub specular: bool,
-    /// Shadow lookups (SPEC §8) for the listed shadowed lights.
+    /// Shadow lookups (docs/MODEL.md §8) for the listed shadowed lights.
     pub shadows: bool,
 }
 

@@ -124,7 +124,7 @@ impl FragmentShader<PHONG_ATTRS> for LightCountShader<'_> {
 
 /// The visibility of the shadowed lights: grey = the mean over the
 /// shadowed lights of their visibility at the fragment, 1 (white) = lit by
-/// all, 0 = in the shadow of all (SPEC §8); white without shadowed lights
+/// all, 0 = in the shadow of all (docs/MODEL.md §8); white without shadowed lights
 /// or for an entity that does not receive shadows. Attributes as
 /// [`PhongShader`](super::PhongShader)'s.
 #[derive(Debug, Clone, Copy)]

@@ -1,4 +1,4 @@
-//! The fragment shaders: flat, Gouraud and Phong shading (SPEC §7) and the
+//! The fragment shaders: flat, Gouraud and Phong shading (docs/MODEL.md §7) and the
 //! debug views.
 //!
 //! Each is a [`FragmentShader`](umbra_raster::FragmentShader) of the raster
@@ -37,12 +37,12 @@ pub(crate) struct VertexInput<'a> {
     pub double_sided: bool,
 }
 
-/// Lights every vertex (SPEC §6) into `out`, one colour per vertex — the
+/// Lights every vertex (docs/MODEL.md §6) into `out`, one colour per vertex — the
 /// vertex colours of flat and Gouraud shading — with the lights of `list`
 /// and the terms chosen at compile time (see [`PhongShader`]).
 ///
 /// Shadows are looked up at the vertex, with the vertex normal, where
-/// `SHADOWS` and `shadows` are given (SPEC §8): flat and Gouraud shading
+/// `SHADOWS` and `shadows` are given (docs/MODEL.md §8): flat and Gouraud shading
 /// interpolate lit vertex colours, so their shadows are per vertex — an
 /// edge runs across whole triangles, and a shadow smaller than a triangle
 /// can be missed. Phong shading looks shadows up per pixel.

@@ -1,5 +1,5 @@
-//! Phong shading (SPEC §7): world normal and world position interpolated,
-//! the normal renormalized, SPEC §6 evaluated per pixel.
+//! Phong shading (docs/MODEL.md §7): world normal and world position interpolated,
+//! the normal renormalized, docs/MODEL.md §6 evaluated per pixel.
 
 use glam::{Vec3, Vec4};
 use umbra_raster::{Fragment, FragmentShader};
@@ -23,8 +23,8 @@ pub const PHONG_ATTRS: usize = 6;
 ///
 /// The const parameters are the terms the draw evaluates (the frame
 /// planner's [`DrawTerms`](crate::DrawTerms)), so each combination is its
-/// own inner loop: `DIFFUSE` and `SPECULAR` terms of SPEC §6, `SHADOWS`
-/// lookups (SPEC §8), and `DOUBLE_SIDED`, where a triangle seen from
+/// own inner loop: `DIFFUSE` and `SPECULAR` terms of docs/MODEL.md §6, `SHADOWS`
+/// lookups (docs/MODEL.md §8), and `DOUBLE_SIDED`, where a triangle seen from
 /// behind is lit with its normals turned towards the eye.
 #[derive(Debug, Clone, Copy)]
 pub struct PhongShader<
@@ -73,7 +73,7 @@ impl<'a, const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool, const D
 
     /// This shader with shadows: the diffuse and specular terms of each
     /// shadowed light are multiplied by its visibility at the pixel
-    /// (SPEC §8); `None` lights without shadows.
+    /// (docs/MODEL.md §8); `None` lights without shadows.
     pub fn with_shadows(self, shadows: Option<&'a ShadowMaps>) -> Self {
         Self { shadows, ..self }
     }
