@@ -3,7 +3,6 @@
 //! submission order.
 
 use crate::clip::{ClipPoint, ClipVertex, ClipVolume, MAX_CLIPPED_VERTICES};
-use crate::framebuffer::Framebuffer;
 use crate::setup::{ScreenVertex, Setup, Triangle, Viewport, setup_triangle};
 use crate::state::{CullMode, DrawState};
 use crate::stats::DrawStats;
@@ -17,8 +16,8 @@ pub(crate) struct SetupContext {
 }
 
 impl SetupContext {
-    pub fn new(framebuffer: &Framebuffer, state: &DrawState) -> Self {
-        let (width, height) = (framebuffer.width(), framebuffer.height());
+    /// The context of a draw with `state` into a `width × height` target.
+    pub fn new(width: u32, height: u32, state: &DrawState) -> Self {
         Self {
             volume: ClipVolume::new(width, height),
             viewport: Viewport { width, height },

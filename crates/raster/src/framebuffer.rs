@@ -41,6 +41,14 @@ pub enum FramebufferError {
         /// Bytes that were requested.
         bytes: usize,
     },
+    /// Storage handed to a [`DepthTarget`](crate::DepthTarget) does not
+    /// hold exactly one depth per pixel.
+    StorageLength {
+        /// Pixels of the target.
+        expected: usize,
+        /// Length of the storage.
+        actual: usize,
+    },
 }
 
 impl std::fmt::Display for FramebufferError {
@@ -57,6 +65,10 @@ impl std::fmt::Display for FramebufferError {
             Self::OutOfMemory { bytes } => {
                 write!(f, "could not allocate {bytes} bytes for the framebuffer")
             }
+            Self::StorageLength { expected, actual } => write!(
+                f,
+                "a depth target of {expected} pixels was given storage of {actual} values"
+            ),
         }
     }
 }

@@ -16,6 +16,7 @@
 //!   counters, the fragment-shader interface, depth tests — no dependency
 //!   inside the crate;
 //! - `framebuffer`: colour and depth, stored tile-major;
+//! - `depth_target`: a depth-only target over borrowed row-major storage;
 //! - `clip`: homogeneous clipping;
 //! - `setup`: projection, snapping, edge functions, culling;
 //! - `assembly`: a draw's triangles clipped and set up, in order;
@@ -30,6 +31,7 @@ mod assembly;
 mod bin;
 mod clip;
 mod depth;
+mod depth_target;
 mod error;
 mod framebuffer;
 mod rasterizer;
@@ -41,6 +43,7 @@ mod stats;
 mod triangulate;
 
 pub use clip::ClipVertex;
+pub use depth_target::DepthTarget;
 pub use error::{DrawError, ThreadPoolError};
 pub use framebuffer::{Framebuffer, FramebufferError, MAX_FRAMEBUFFER_SIZE, TILE_SIZE};
 pub use rasterizer::Rasterizer;

@@ -9,8 +9,9 @@ use crate::bin::Bins;
 use crate::clip::ClipVertex;
 use crate::depth::{Always, DepthCompare, Greater, GreaterEqual, Less, LessEqual};
 use crate::error::{DrawError, ThreadPoolError};
-use crate::framebuffer::Framebuffer;
-use crate::scanline::{DrawInputs, TileCounts, raster_tile};
+use crate::depth_target::DepthTarget;
+use crate::framebuffer::{Framebuffer, TILE_SIZE};
+use crate::scanline::{DrawInputs, TileCounts, raster_depth_tile, raster_tile};
 use crate::setup::Triangle;
 use crate::shader::FragmentShader;
 use crate::state::{DepthTest, DrawState, Interpolation};
@@ -70,6 +71,17 @@ impl Rasterizer {
         }
     }
 
+    /// Runs `work` on the rasterizer's threads: its own pool when it has
+    /// one, else rayon's global pool. Work that goes with the draws (a
+    /// shadow map's conversion pass, say) then uses as many threads as
+    /// they do.
+    pub fn install<R: Send>(&self, work: impl FnOnce() -> R + Send) -> R {
+        match &self.pool {
+            Some(pool) => pool.install(work),
+            None => work(),
+        }
+    }
+
     /// Draws `triangles` (indices into `vertices`) with `state`, calling
     /// `shader` for every fragment that passes the depth test.
     pub fn draw<const N: usize, S: FragmentShader<N>>(
@@ -92,6 +104,35 @@ impl Rasterizer {
         scratch.attrs = Some(Box::new(store));
         Ok(stats)
     }
+
+    /// Draws `triangles` (indices into `vertices`) into a depth-only
+    /// `target` with `state`: clipping, setup, culling and the depth test
+    /// as [`Self::draw`] does them — the same fragments pass — but no
+    /// attributes, no shader and no colour. Every fragment that passes
+    /// writes its depth (`state.depth_write` is implied);
+    /// `state.interpolation` is irrelevant.
+    ///
+    /// Rows of tiles run in parallel; each tile replays its triangles in
+    /// submission order, so the result is the same for any thread count.
+    pub fn draw_depth(
+        &mut self,
+        target: &mut DepthTarget<'_>,
+        vertices: &[ClipVertex<0>],
+        triangles: &[[u32; 3]],
+        state: &DrawState,
+    ) -> Result<DrawStats, DrawError> {
+        validate_indices(vertices.len(), triangles)?;
+        let scratch = &mut self.scratch;
+        let mut store = scratch.take_attr_store::<0>();
+        let stats = match &self.pool {
+            Some(pool) => {
+                pool.install(|| scratch.draw_depth(target, vertices, triangles, state, &mut store))
+            }
+            None => scratch.draw_depth(target, vertices, triangles, state, &mut store),
+        };
+        scratch.attrs = Some(Box::new(store));
+        Ok(stats)
+    }
 }
 
 impl Scratch {
@@ -104,7 +145,8 @@ impl Scratch {
         shader: &S,
         store: &mut AttrStore<N>,
     ) -> DrawStats {
-        let mut stats = self.set_up(framebuffer, vertices, triangles, state, store);
+        let (width, height) = (framebuffer.width(), framebuffer.height());
+        let mut stats = self.set_up((width, height), vertices, triangles, state, store);
         self.bins
             .reset(framebuffer.tiles_x(), framebuffer.tiles_y());
         for (index, tri) in self.triangles.iter().enumerate() {
@@ -121,13 +163,71 @@ impl Scratch {
         stats
     }
 
+    fn draw_depth(
+        &mut self,
+        target: &mut DepthTarget<'_>,
+        vertices: &[ClipVertex<0>],
+        triangles: &[[u32; 3]],
+        state: &DrawState,
+        store: &mut AttrStore<0>,
+    ) -> DrawStats {
+        let (width, height) = (target.width(), target.height());
+        let mut stats = self.set_up((width, height), vertices, triangles, state, store);
+        let (tiles_x, tiles_y) = (width.div_ceil(TILE_SIZE), height.div_ceil(TILE_SIZE));
+        self.bins.reset(tiles_x, tiles_y);
+        for (index, tri) in self.triangles.iter().enumerate() {
+            self.bins.insert(index as u32, tri);
+        }
+        let counts = match state.depth_test {
+            DepthTest::Off => self.raster_depth::<Always>(target),
+            DepthTest::Less => self.raster_depth::<Less>(target),
+            DepthTest::LessEqual => self.raster_depth::<LessEqual>(target),
+            DepthTest::Greater => self.raster_depth::<Greater>(target),
+            DepthTest::GreaterEqual => self.raster_depth::<GreaterEqual>(target),
+        };
+        stats.fragments_covered = counts.covered;
+        stats.fragments_shaded = counts.shaded;
+        stats
+    }
+
+    /// The binned triangles into `target`, one row of tiles (a band of
+    /// contiguous rows of the row-major storage) per task.
+    fn raster_depth<D: DepthCompare>(&self, target: &mut DepthTarget<'_>) -> TileCounts {
+        let (width, height) = (target.width(), target.height());
+        let tiles_x = width.div_ceil(TILE_SIZE);
+        let stride = width as usize;
+        let lists = self.bins.lists();
+        let triangles = &self.triangles;
+        target
+            .depth_mut()
+            .par_chunks_mut(stride * TILE_SIZE as usize)
+            .enumerate()
+            .map(|(ty, band)| {
+                let y0 = ty as u32 * TILE_SIZE;
+                let y1 = (y0 + TILE_SIZE).min(height);
+                let mut counts = TileCounts::default();
+                for tx in 0..tiles_x {
+                    let bin = &lists[(ty as u32 * tiles_x + tx) as usize];
+                    if bin.is_empty() {
+                        continue;
+                    }
+                    let x0 = tx * TILE_SIZE;
+                    let x1 = (x0 + TILE_SIZE).min(width);
+                    counts = counts
+                        + raster_depth_tile::<D>(band, stride, y0, (x0, y0, x1, y1), bin, triangles);
+                }
+                counts
+            })
+            .reduce(TileCounts::default, |a, b| a + b)
+    }
+
     /// Sets up every triangle into `self.triangles` and `store.attrs`, in
     /// submission order. Large draws are cut into fixed-size chunks set up
     /// in parallel and concatenated in order, so the result does not depend
     /// on the thread count.
     fn set_up<const N: usize>(
         &mut self,
-        framebuffer: &Framebuffer,
+        (width, height): (u32, u32),
         vertices: &[ClipVertex<N>],
         triangles: &[[u32; 3]],
         state: &DrawState,
@@ -139,7 +239,7 @@ impl Scratch {
         };
         self.triangles.clear();
         store.attrs.clear();
-        let setup = SetupContext::new(framebuffer, state);
+        let setup = SetupContext::new(width, height, state);
         let chunk_count = triangles.len().div_ceil(SETUP_CHUNK);
         if chunk_count <= 1 {
             setup.run(

@@ -149,6 +149,63 @@ fn raster_triangle<
     counts
 }
 
+/// Rasterizes the triangles listed in `bin` into one tile of a depth-only
+/// target, in list order: depth test and depth write, nothing else.
+/// `band` holds the target's rows `band_y0..`, `stride` depths each; the
+/// tile is columns `x0..x1` and rows `y0..y1` (exclusive ends).
+///
+/// The depth at a pixel is computed exactly as [`raster_tile`] computes
+/// it, so a depth-only draw keeps the very fragments a full draw keeps.
+#[allow(clippy::too_many_arguments)] // one flat call per tile, in the hot path
+pub(crate) fn raster_depth_tile<D: DepthCompare>(
+    band: &mut [f32],
+    stride: usize,
+    band_y0: u32,
+    (x0, y0, x1, y1): (u32, u32, u32, u32),
+    bin: &[u32],
+    triangles: &[Triangle],
+) -> TileCounts {
+    let mut counts = TileCounts::default();
+    for &index in bin {
+        let tri = &triangles[index as usize];
+        let (px_min, px_max) = (tri.px_min(), tri.px_max());
+        let row_first = px_min[1].max(y0);
+        let row_last = px_max[1].min(y1 - 1);
+        let col_lo = px_min[0].max(x0);
+        let col_hi = px_max[0].min(x1 - 1);
+        if row_first > row_last || col_lo > col_hi {
+            continue;
+        }
+        let depth_dx = tri.depth_dx as f32;
+        let covers_all = tri.covers_all(col_lo, row_first, col_hi, row_last);
+        for row in row_first..=row_last {
+            let span = if covers_all {
+                Some((col_lo, col_hi))
+            } else {
+                tri.row_span(row, col_lo, col_hi)
+            };
+            let Some((first, last)) = span else {
+                continue;
+            };
+            counts.covered += u64::from(last - first + 1);
+            let start = (row - band_y0) as usize * stride + first as usize;
+            let row_depths = &mut band[start..=start + (last - first) as usize];
+            let depth_first = (tri.depth_origin
+                + tri.depth_dx * f64::from(first)
+                + tri.depth_dy * f64::from(row)) as f32;
+            let mut passed = 0;
+            for (k, stored) in row_depths.iter_mut().enumerate() {
+                let depth = depth_first + depth_dx * k as f32;
+                let pass = D::passes(depth, *stored);
+                *stored = if pass { depth } else { *stored };
+                passed += u64::from(pass);
+            }
+            counts.shaded += passed;
+        }
+    }
+    counts
+}
+
 /// The vertex weights at a pixel with edge values `edges`: screen-space
 /// barycentrics `λ_k = E_k / area`, or, in perspective mode,
 /// `μ_k = (λ_k / w_k) / Σ_j (λ_j / w_j)`, where the area cancels. Computed in

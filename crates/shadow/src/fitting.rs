@@ -69,13 +69,93 @@ pub(crate) enum MapProjection {
         view_projection: Mat4,
         position: Vec3,
         tan_half_fov: f32,
+        radial: RadialDepth,
     },
     /// Six 90° faces (+x, −x, +y, −y, +z, −z). Stored: distance from
     /// `position`.
-    Cube { faces: [Mat4; 6], position: Vec3 },
+    Cube {
+        faces: [Mat4; 6],
+        position: Vec3,
+        radial: RadialDepth,
+    },
+}
+
+/// How a perspective map's depth becomes the distance from the light
+/// (SPEC §8): at a texel centre with NDC `(x, y)` and stored depth `z`,
+/// the point lies `D = k1 / (z + k2)` along the view axis and at
+/// `D · √(1 + (x · sx)² + (y · sy)²)` from the light. Exact for the
+/// projections `Mat4::perspective_rh` builds (`z = (r · z_v + r · n) / −z_v`
+/// with `r`, `r · n` its third and fourth columns' z).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RadialDepth {
+    pub k1: f32,
+    pub k2: f32,
+    pub sx: f32,
+    pub sy: f32,
+}
+
+impl RadialDepth {
+    /// The conversion of the depths `projection` (view → clip) writes.
+    pub fn of(projection: &Mat4) -> Self {
+        Self {
+            k1: projection.w_axis.z,
+            k2: projection.z_axis.z,
+            sx: 1.0 / projection.x_axis.x,
+            sy: 1.0 / projection.y_axis.y,
+        }
+    }
+}
+
+/// How one face's stored depth becomes the distance the map stores.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum DistanceFromDepth {
+    /// Orthographic: `distance = b + a · z`, along the light's direction.
+    Along { a: f32, b: f32 },
+    /// Perspective: from the light, see [`RadialDepth`].
+    Radial(RadialDepth),
 }
 
 impl MapProjection {
+    /// Each face's view-projection and how its depth becomes the stored
+    /// distance, in face order.
+    pub fn face_views(&self) -> impl Iterator<Item = (Mat4, DistanceFromDepth)> + '_ {
+        let (faces, conversion): (&[Mat4], DistanceFromDepth) = match self {
+            MapProjection::Ortho {
+                view_projection,
+                direction,
+                ..
+            } => {
+                // Depth is affine along the view axis: two points on it give
+                // the line, in f64 so that a and b are the nearest f32.
+                let inverse = view_projection.as_dmat4().inverse();
+                let along = |z: f64| {
+                    let p = inverse.project_point3(glam::DVec3::new(0.0, 0.0, z));
+                    p.dot(direction.as_dvec3())
+                };
+                let (d0, d1) = (along(0.0), along(1.0));
+                (
+                    std::slice::from_ref(view_projection),
+                    DistanceFromDepth::Along {
+                        a: (d1 - d0) as f32,
+                        b: d0 as f32,
+                    },
+                )
+            }
+            MapProjection::Perspective {
+                view_projection,
+                radial,
+                ..
+            } => (
+                std::slice::from_ref(view_projection),
+                DistanceFromDepth::Radial(*radial),
+            ),
+            MapProjection::Cube { faces, radial, .. } => {
+                (faces.as_slice(), DistanceFromDepth::Radial(*radial))
+            }
+        };
+        faces.iter().map(move |&face| (face, conversion))
+    }
+
     /// Number of faces (square images) the map has.
     pub fn faces(&self) -> usize {
         match self {
@@ -184,6 +264,7 @@ impl ShadowScene {
                         view_projection: projection * view,
                         position,
                         tan_half_fov,
+                        radial: RadialDepth::of(&projection),
                     })
                 } else {
                     self.fit_cube(position, cone, casters)
@@ -208,7 +289,11 @@ impl ShadowScene {
         );
         let faces = CUBE_FACES
             .map(|(axis, up)| projection * Mat4::look_at_rh(position, position + axis, up));
-        Some(MapProjection::Cube { faces, position })
+        Some(MapProjection::Cube {
+            faces,
+            position,
+            radial: RadialDepth::of(&projection),
+        })
     }
 
     /// For a light at `position` (within `cone`, axis and half-angle in

@@ -163,7 +163,9 @@ impl ShadowMap {
             | MapProjection::Perspective {
                 view_projection, ..
             } => (view_projection, 0, false),
-            MapProjection::Cube { faces, position } => {
+            MapProjection::Cube {
+                faces, position, ..
+            } => {
                 let face = cube_face(r.pos - position);
                 (faces[face], face, true)
             }
@@ -255,7 +257,9 @@ impl ShadowMap {
             | MapProjection::Perspective {
                 view_projection, ..
             } => self.sample_face(view_projection, 0, pos, false),
-            MapProjection::Cube { faces, position } => {
+            MapProjection::Cube {
+                faces, position, ..
+            } => {
                 let face = cube_face(pos - position);
                 self.sample_face(faces[face], face, pos, true)
             }

@@ -1,7 +1,7 @@
 //! The shadow maps of a frame: which lights need a phase-1 pass, which
 //! maps can be reused, and the lookups the shaders call.
 
-use glam::{Mat4, Vec3};
+use glam::Vec3;
 use hecs::{Entity, World};
 use umbra_raster::{FramebufferError, Rasterizer};
 use umbra_scene::Camera;
@@ -239,46 +239,34 @@ impl ShadowMaps {
         map.size = size;
         let face_len = size as usize * size as usize;
         let len = projection.faces() * face_len;
-        map.texels.clear();
-        map.texels
-            .try_reserve_exact(len)
-            .map_err(|_| FramebufferError::OutOfMemory { bytes: len * 4 })?;
-        map.texels.resize(len, f32::INFINITY);
-        let views: Vec<(Mat4, Vec3, Option<Vec3>)> = match projection {
-            MapProjection::Ortho {
-                view_projection,
-                direction,
-                ..
-            } => vec![(view_projection, Vec3::ZERO, Some(direction))],
-            MapProjection::Perspective {
-                view_projection,
-                position,
-                ..
-            } => vec![(view_projection, position, None)],
-            MapProjection::Cube { faces, position } => {
-                faces.iter().map(|&f| (f, position, None)).collect()
-            }
-        };
-        for (face, (view_projection, origin, axis)) in views.into_iter().enumerate() {
-            self.pass.render(
-                rasterizer,
-                size,
-                view_projection,
-                origin,
-                axis,
-                &self.scene.objects,
-                &self.casters,
-                &mut map.texels[face * face_len..(face + 1) * face_len],
-            )?;
+        if map.texels.len() != len {
+            map.texels.clear();
+            map.texels
+                .try_reserve_exact(len)
+                .map_err(|_| FramebufferError::OutOfMemory { bytes: len * 4 })?;
+            // Every texel is written by the pass below; the fill only
+            // sizes the vector (and is the one first touch of its pages).
+            map.texels.resize(len, 0.0);
         }
-        map.nearest = map
-            .texels
-            .iter()
-            .copied()
-            .filter(|d| d.is_finite())
-            .fold(f32::INFINITY, f32::min);
-        map.pyramid
-            .build(&map.texels, size as usize, projection.faces());
+        self.pass.render(
+            rasterizer,
+            size,
+            projection.face_views(),
+            &self.scene.objects,
+            &self.casters,
+            &mut map.texels,
+        )?;
+        let ShadowMap {
+            texels, pyramid, ..
+        } = map;
+        rasterizer.install(|| pyramid.build(texels, size as usize, projection.faces()));
+        map.nearest = map.pyramid.nearest().unwrap_or_else(|| {
+            map.texels
+                .iter()
+                .copied()
+                .filter(|d| d.is_finite())
+                .fold(f32::INFINITY, f32::min)
+        });
         Ok(())
     }
 

@@ -2,14 +2,24 @@
 //! so that a lookup can tell that none (or all) of its taps are occluded
 //! without taking them (SPEC §8, phase 2).
 
-/// Per face, levels 1, 2, … of a min/max pyramid: level k holds, per
+use rayon::prelude::*;
+
+/// log2 of the side of the finest level's blocks: 8×8 texels. Finer
+/// levels cost memory and build time (half the map's size per side would
+/// be a third of the map again, twice) and tell little more: a lookup's
+/// rectangle of taps spans a few texels, and an 8×8 block around it is
+/// as often all lit or all occluded as a smaller one, except along
+/// shadow edges, where the taps are taken anyway.
+const FINEST_SHIFT: usize = 3;
+
+/// Per face, levels 3, 4, … of a min/max pyramid: level k holds, per
 /// block of 2^k × 2^k texels, the smallest and largest stored distance
 /// (a block at the map's edge covers what is left); the last level is
 /// one block per face.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct DepthPyramid {
-    /// (start in `min`/`max` of face 0, side in blocks) per level k ≥ 1
-    /// (index k − 1); face f starts `f · side²` later.
+    /// (start in `min`/`max` of face 0, side in blocks) per level k ≥ 3
+    /// (index k − 3); face f starts `f · side²` later.
     levels: Vec<(usize, usize)>,
     faces: usize,
     min: Vec<f32>,
@@ -18,41 +28,70 @@ pub(crate) struct DepthPyramid {
 
 impl DepthPyramid {
     /// Rebuilds the pyramid of `faces` faces of `size`² `texels`; leaves
-    /// it empty (no early-outs) when its memory cannot be had.
+    /// it empty (no early-outs) when its memory cannot be had. The finest
+    /// level is built in parallel, one row of blocks per task.
     pub fn build(&mut self, texels: &[f32], size: usize, faces: usize) {
         self.levels.clear();
-        self.min.clear();
-        self.max.clear();
         self.faces = faces;
         let mut len = 0;
-        let mut side = size;
-        while side > 1 {
-            side = side.div_ceil(2);
+        let mut side = size.div_ceil(1 << FINEST_SHIFT);
+        loop {
             self.levels.push((len, side));
             len += faces * side * side;
+            if side == 1 {
+                break;
+            }
+            side = side.div_ceil(2);
         }
-        if self.min.try_reserve_exact(len).is_err() || self.max.try_reserve_exact(len).is_err() {
+        if len > self.min.capacity()
+            && (self.min.try_reserve_exact(len - self.min.len()).is_err()
+                || self.max.try_reserve_exact(len - self.max.len()).is_err())
+        {
             self.levels.clear();
             return;
         }
+        // Every entry is written below; the fill only sizes the vectors.
         self.min.resize(len, f32::INFINITY);
         self.max.resize(len, f32::NEG_INFINITY);
-        let mut source_side = size;
-        for level in 0..self.levels.len() {
-            let (start, side) = self.levels[level];
-            let (lower, upper) = (self.min.split_at_mut(start), self.max.split_at_mut(start));
-            let (source_min, source_max): (&[f32], &[f32]) = match level {
-                0 => (texels, texels),
-                _ => {
-                    let (source_start, _) = self.levels[level - 1];
-                    (&lower.0[source_start..], &upper.0[source_start..])
+
+        // The finest level from the texels.
+        let block = 1 << FINEST_SHIFT;
+        let (_, side) = self.levels[0];
+        let finest = faces * side * side;
+        self.min[..finest]
+            .par_chunks_mut(side)
+            .zip(self.max[..finest].par_chunks_mut(side))
+            .enumerate()
+            .for_each(|(row, (row_min, row_max))| {
+                let (face, by) = (row / side, row % side);
+                let face_texels = &texels[face * size * size..(face + 1) * size * size];
+                row_min.fill(f32::INFINITY);
+                row_max.fill(f32::NEG_INFINITY);
+                for y in by * block..((by + 1) * block).min(size) {
+                    let texel_row = &face_texels[y * size..(y + 1) * size];
+                    for (bx, chunk) in texel_row.chunks(block).enumerate() {
+                        let (lo, hi) = chunk
+                            .iter()
+                            .fold((row_min[bx], row_max[bx]), |(lo, hi), &d| {
+                                (lo.min(d), hi.max(d))
+                            });
+                        row_min[bx] = lo;
+                        row_max[bx] = hi;
+                    }
                 }
-            };
+            });
+
+        // Each coarser block reads its (up to) 2×2 sources directly.
+        let mut source_side = side;
+        for level in 1..self.levels.len() {
+            let (start, side) = self.levels[level];
+            let (source_start, _) = self.levels[level - 1];
+            let (lower, upper) = (self.min.split_at_mut(start), self.max.split_at_mut(start));
+            let (source_min, source_max) = (&lower.0[source_start..], &upper.0[source_start..]);
             let (dst_min, dst_max) = (
                 &mut lower.1[..faces * side * side],
                 &mut upper.1[..faces * side * side],
             );
-            // Each block reads its (up to) 2×2 sources directly.
             for face in 0..faces {
                 let face_source = face * source_side * source_side;
                 for by in 0..side {
@@ -77,6 +116,18 @@ impl DepthPyramid {
         }
     }
 
+    /// The smallest stored distance of every face (+∞ when nothing is
+    /// stored), or `None` when the pyramid is empty.
+    pub fn nearest(&self) -> Option<f32> {
+        let &(start, side) = self.levels.last()?;
+        debug_assert_eq!(side, 1);
+        Some(
+            self.min[start..start + self.faces]
+                .iter()
+                .fold(f32::INFINITY, |a, &b| a.min(b)),
+        )
+    }
+
     /// The smallest and largest stored distance over the texels
     /// `x0..=x1` × `y0..=y1` of `face` (and possibly a few more around
     /// them); (−∞, +∞) when the pyramid is empty.
@@ -88,13 +139,13 @@ impl DepthPyramid {
         // The first level where the rectangle spans at most 2×2 blocks.
         let mut level = 0;
         while level + 1 < self.levels.len()
-            && ((x1 >> (level + 1)) - (x0 >> (level + 1)) > 1
-                || (y1 >> (level + 1)) - (y0 >> (level + 1)) > 1)
+            && ((x1 >> (level + FINEST_SHIFT)) - (x0 >> (level + FINEST_SHIFT)) > 1
+                || (y1 >> (level + FINEST_SHIFT)) - (y0 >> (level + FINEST_SHIFT)) > 1)
         {
             level += 1;
         }
         let (start, side) = self.levels[level];
-        let shift = level + 1;
+        let shift = level + FINEST_SHIFT;
         let (bx0, by0) = ((x0 >> shift).min(side - 1), (y0 >> shift).min(side - 1));
         let (bx1, by1) = ((x1 >> shift).min(side - 1), (y1 >> shift).min(side - 1));
         let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);

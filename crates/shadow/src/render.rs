@@ -1,103 +1,219 @@
 //! Phase 1 (SPEC §8): the casters' distances from the light, rendered by
-//! the raster core into a shadow map.
+//! the raster core's depth-only path straight into a shadow map's texels.
+//!
+//! Per face: the texels are cleared to depth 0 (the reversed-Z far plane:
+//! a plain fill), every caster whose box meets the face's view volume is
+//! drawn depth only — no colour plane, no attributes, no shader — and then
+//! each texel's depth becomes the distance the lookups compare against
+//! (along the light's direction, or from the light), once per texel rather
+//! than once per fragment. The depth test keeps the nearest surface per
+//! texel, so converting the kept depth gives its distance.
 
-use glam::{Mat4, Vec3, Vec4};
+use glam::{Mat4, Vec3};
+use rayon::prelude::*;
 use umbra_raster::{
-    ClipVertex, CullMode, DepthTest, DrawState, Fragment, FragmentShader, Framebuffer,
-    FramebufferError, Interpolation, Rasterizer,
+    ClipVertex, CullMode, DepthTarget, DepthTest, DrawState, FramebufferError, Interpolation,
+    Rasterizer,
 };
 
-use crate::fitting::SceneObject;
+use crate::fitting::{DistanceFromDepth, SceneObject};
 
 /// The working memory of phase 1, kept between maps.
 #[derive(Debug, Default)]
 pub(crate) struct DepthPass {
-    framebuffer: Option<Framebuffer>,
-    vertices: Vec<ClipVertex<3>>,
-    row: Vec<Vec4>,
-}
-
-/// Writes the fragment's distance from the light into the red channel:
-/// along `axis` (a directional light: the position attributes are world
-/// positions) or from the light (attributes relative to it). The raster
-/// core's depth test keeps the nearest fragment per texel, so its distance
-/// is what remains.
-struct LightDistanceShader {
-    axis: Option<Vec3>,
-}
-
-impl FragmentShader<3> for LightDistanceShader {
-    #[inline(always)]
-    fn shade(&self, fragment: &Fragment<3>) -> Vec4 {
-        let relative = Vec3::from_array(fragment.attrs);
-        let distance = match self.axis {
-            Some(axis) => relative.dot(axis),
-            None => relative.length(),
-        };
-        Vec4::new(distance, 0.0, 0.0, 1.0)
-    }
+    /// World positions of every caster's vertices, caster after caster:
+    /// transformed once per map, projected once per face.
+    pos_world: Vec<Vec3>,
+    /// Where each caster's positions start in `pos_world`.
+    starts: Vec<usize>,
+    /// Clip-space positions of one caster for one face.
+    vertices: Vec<ClipVertex<0>>,
+    /// `(x_ndc · sx)²` per column of a radial face.
+    column_terms: Vec<f32>,
 }
 
 impl DepthPass {
-    /// Renders `casters` of `objects` with `view_projection` into `out`
-    /// (`size`² distances, row-major): distances along `axis`, or from
-    /// `origin` when `axis` is `None`; +∞ where nothing was drawn. Both
-    /// faces are drawn (open meshes such as planes cast too).
-    #[allow(clippy::too_many_arguments)]
+    /// Renders `casters` of `objects` into `out`, one `size`² face after
+    /// another (row-major), as `faces` project them; +∞ where nothing was
+    /// drawn. Both sides of every triangle are drawn (open meshes such as
+    /// planes cast too).
     pub fn render(
         &mut self,
         rasterizer: &mut Rasterizer,
         size: u32,
-        view_projection: Mat4,
-        origin: Vec3,
-        axis: Option<Vec3>,
+        faces: impl Iterator<Item = (Mat4, DistanceFromDepth)>,
         objects: &[SceneObject],
         casters: &[usize],
         out: &mut [f32],
     ) -> Result<(), FramebufferError> {
-        let framebuffer = match &mut self.framebuffer {
-            Some(fb) if fb.width() == size && fb.height() == size => fb,
-            slot => slot.insert(Framebuffer::new(size, size)?),
-        };
-        framebuffer.clear_color(Vec4::new(f32::INFINITY, 0.0, 0.0, 1.0));
-        framebuffer.clear_depth(0.0);
+        self.pos_world.clear();
+        self.starts.clear();
+        for &c in casters {
+            let object = &objects[c];
+            let model = object.transform.matrix();
+            self.starts.push(self.pos_world.len());
+            self.pos_world.extend(
+                object
+                    .mesh
+                    .positions()
+                    .iter()
+                    .map(|&p| model.transform_point3(p)),
+            );
+        }
+        self.starts.push(self.pos_world.len());
+
         let state = DrawState {
             cull: CullMode::None,
             depth_test: DepthTest::Greater,
             depth_write: true,
             interpolation: Interpolation::Perspective,
         };
-        let shader = LightDistanceShader { axis };
-        for &c in casters {
-            let object = &objects[c];
-            let model = object.transform.matrix();
-            self.vertices.clear();
-            self.vertices
-                .extend(object.mesh.positions().iter().map(|&p| {
-                    let world = model.transform_point3(p);
-                    ClipVertex::new(
-                        view_projection * world.extend(1.0),
-                        (world - origin).to_array(),
-                    )
-                }));
-            // Indices come from validated mesh data: a draw error cannot
-            // happen, and would only leave this caster out.
-            let _ = rasterizer.draw(
-                framebuffer,
-                &self.vertices,
-                object.mesh.triangles(),
-                &state,
-                &shader,
-            );
-        }
-        let width = size as usize;
-        self.row.resize(width, Vec4::ZERO);
-        for (y, out_row) in out.chunks_exact_mut(width).enumerate() {
-            framebuffer.read_color_row(y as u32, &mut self.row);
-            for (texel, color) in out_row.iter_mut().zip(&self.row) {
-                *texel = color.x;
+        let face_len = size as usize * size as usize;
+        for ((view_projection, conversion), texels) in faces.zip(out.chunks_exact_mut(face_len)) {
+            let mut target = DepthTarget::new(size, size, texels)?;
+            target.clear(0.0);
+            for (k, &c) in casters.iter().enumerate() {
+                let object = &objects[c];
+                if !object.bounds.may_meet_clip_volume(view_projection) {
+                    continue;
+                }
+                let world = &self.pos_world[self.starts[k]..self.starts[k + 1]];
+                self.vertices.clear();
+                self.vertices.extend(
+                    world
+                        .iter()
+                        .map(|&p| ClipVertex::new(view_projection * p.extend(1.0), [])),
+                );
+                // Indices come from validated mesh data: a draw error cannot
+                // happen, and would only leave this caster out.
+                let _ = rasterizer.draw_depth(
+                    &mut target,
+                    &self.vertices,
+                    object.mesh.triangles(),
+                    &state,
+                );
             }
+            let columns = &mut self.column_terms;
+            rasterizer.install(|| depth_to_distance(size, conversion, texels, columns));
         }
         Ok(())
+    }
+}
+
+/// Turns one face's depths into distances in place: +∞ where the depth is
+/// still the clear value 0 (nothing drawn). `column_terms` is scratch
+/// memory. Written as a plain map over each row, so that it compiles to
+/// vector code.
+fn depth_to_distance(
+    size: u32,
+    conversion: DistanceFromDepth,
+    texels: &mut [f32],
+    column_terms: &mut Vec<f32>,
+) {
+    let ndc = |i: usize| (i as f32 + 0.5) * 2.0 / size as f32 - 1.0;
+    let rows = texels.par_chunks_mut(size as usize).enumerate();
+    match conversion {
+        DistanceFromDepth::Along { a, b } => rows.for_each(|(_, row)| {
+            for texel in row {
+                let depth = *texel;
+                *texel = if depth > 0.0 {
+                    b + a * depth
+                } else {
+                    f32::INFINITY
+                };
+            }
+        }),
+        DistanceFromDepth::Radial(radial) => {
+            column_terms.clear();
+            column_terms
+                .extend((0..size as usize).map(|i| (ndc(i) * radial.sx) * (ndc(i) * radial.sx)));
+            let columns = &*column_terms;
+            rows.for_each(|(j, row)| {
+                // NDC y runs up while rows run down; squared, the sign
+                // does not matter.
+                let y = ndc(j) * radial.sy;
+                let row_term = 1.0 + y * y;
+                for (texel, column_term) in row.iter_mut().zip(columns) {
+                    let depth = *texel;
+                    let distance =
+                        radial.k1 / (depth + radial.k2) * (row_term + column_term).sqrt();
+                    *texel = if depth > 0.0 { distance } else { f32::INFINITY };
+                }
+            });
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fitting::RadialDepth;
+
+    /// A point's depth, converted, is its distance: along the axis for an
+    /// orthographic map, from the light for a perspective one, at texel
+    /// centres all over the face.
+    #[test]
+    fn converted_depths_are_the_distances_of_the_points_they_came_from() {
+        let size = 64u32;
+        let position = Vec3::new(0.5, 3.0, -1.0);
+        let projection = Mat4::perspective_rh(std::f32::consts::FRAC_PI_2, 1.0, 40.0, 0.004);
+        let view = Mat4::look_at_rh(position, position + Vec3::NEG_Y, Vec3::Z);
+        let perspective = (
+            projection * view,
+            DistanceFromDepth::Radial(RadialDepth::of(&projection)),
+            Some(position),
+        );
+        let direction = Vec3::new(0.3, -1.0, 0.2).normalize();
+        let ortho_view = Mat4::look_at_rh(Vec3::ZERO, direction, Vec3::X);
+        let ortho_projection = Mat4::orthographic_rh(-5.0, 5.0, -5.0, 5.0, 20.0, -20.0);
+        let vp = ortho_projection * ortho_view;
+        let inverse = vp.as_dmat4().inverse();
+        let along = |z: f64| {
+            inverse
+                .project_point3(glam::DVec3::new(0.0, 0.0, z))
+                .dot(direction.as_dvec3())
+        };
+        let ortho = (
+            vp,
+            DistanceFromDepth::Along {
+                a: (along(1.0) - along(0.0)) as f32,
+                b: along(0.0) as f32,
+            },
+            None,
+        );
+        let mut columns = Vec::new();
+        for (view_projection, conversion, light) in [perspective, ortho] {
+            let inverse = view_projection.inverse();
+            let mut texels = vec![0.0; (size * size) as usize];
+            let mut expected = vec![f32::INFINITY; texels.len()];
+            // A point on the ray of every third texel, at several depths.
+            for j in (0..size as usize).step_by(3) {
+                for i in (0..size as usize).step_by(3) {
+                    let x = (i as f32 + 0.5) * 2.0 / size as f32 - 1.0;
+                    let y = 1.0 - (j as f32 + 0.5) * 2.0 / size as f32;
+                    let z = 0.05 + 0.9 * ((i + j) % 7) as f32 / 7.0;
+                    let p = inverse.project_point3(Vec3::new(x, y, z));
+                    let c = view_projection * p.extend(1.0);
+                    texels[j * size as usize + i] = c.z / c.w;
+                    expected[j * size as usize + i] = match light {
+                        Some(light) => (p - light).length(),
+                        None => p.dot(direction),
+                    };
+                }
+            }
+            depth_to_distance(size, conversion, &mut texels, &mut columns);
+            let mut worst = 0.0f32;
+            for (got, want) in texels.iter().zip(&expected) {
+                if want.is_finite() {
+                    worst = worst.max((got - want).abs() / want.abs().max(1.0));
+                } else {
+                    assert_eq!(*got, f32::INFINITY);
+                }
+            }
+            // Measured: 4.1e-7 (radial) and 6.5e-7 (along) relative to
+            // max(distance, 1): f32 rounding of the depth and the
+            // conversion. 3× margin.
+            assert!(worst <= 2e-6, "{conversion:?}: worst {worst:e}");
+        }
     }
 }

@@ -1,0 +1,136 @@
+//! The depth-only path against the full one: `Rasterizer::draw_depth`
+//! must keep exactly the depths `Rasterizer::draw` keeps — same clipping,
+//! setup, fill rule and depth test — bit for bit, for any thread count.
+
+use glam::Vec4;
+use umbra_raster::{
+    ClipVertex, CullMode, DepthTarget, DepthTest, DrawState, Fragment, FragmentShader,
+    Framebuffer, FramebufferError, Interpolation, Rasterizer,
+};
+
+/// A shader that shades nothing (the full path needs one).
+struct Nothing;
+
+impl FragmentShader<0> for Nothing {
+    fn shade(&self, _: &Fragment<0>) -> Vec4 {
+        Vec4::ONE
+    }
+}
+
+/// xorshift64*: small, seeded, deterministic.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f32 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let bits = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 40;
+        bits as f32 / (1u64 << 24) as f32
+    }
+
+    /// Uniform in [lo, hi).
+    fn range(&mut self, lo: f32, hi: f32) -> f32 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+/// Random triangles in clip space: many inside, some crossing the near
+/// and far planes and the sides, some behind the eye, a few slivers
+/// sharing edges.
+fn scene(seed: u64, count: usize) -> (Vec<ClipVertex<0>>, Vec<[u32; 3]>) {
+    let mut rng = Rng(seed);
+    let mut vertices = Vec::new();
+    let mut triangles = Vec::new();
+    for i in 0..count {
+        let base = vertices.len() as u32;
+        for _ in 0..3 {
+            let w = rng.range(-0.2, 3.0);
+            let position = Vec4::new(
+                rng.range(-1.4, 1.4) * w.abs().max(0.1),
+                rng.range(-1.4, 1.4) * w.abs().max(0.1),
+                rng.range(-0.2, 1.1) * w,
+                w,
+            );
+            vertices.push(ClipVertex::new(position, []));
+        }
+        triangles.push([base, base + 1, base + 2]);
+        // Every eighth triangle gets a sliver neighbour on a shared edge.
+        if i % 8 == 0 {
+            let far = vertices[base as usize].pos_clip * 1.0001;
+            vertices.push(ClipVertex::new(far, []));
+            triangles.push([base + 1, base, base + 3]);
+        }
+    }
+    (vertices, triangles)
+}
+
+#[test]
+fn the_depth_only_path_keeps_the_depths_of_the_full_path() {
+    let (width, height) = (203, 131); // not a multiple of the 64-pixel tile
+    for (seed, depth_test, cull) in [
+        (1, DepthTest::Greater, CullMode::None),
+        (2, DepthTest::Greater, CullMode::Back),
+        (3, DepthTest::Less, CullMode::None),
+        (4, DepthTest::GreaterEqual, CullMode::Front),
+    ] {
+        let (vertices, triangles) = scene(seed, 400);
+        let state = DrawState {
+            cull,
+            depth_test,
+            depth_write: true,
+            interpolation: Interpolation::Perspective,
+        };
+        let clear = if depth_test == DepthTest::Less { 1.0 } else { 0.0 };
+
+        let mut framebuffer = Framebuffer::new(width, height).unwrap();
+        framebuffer.clear_depth(clear);
+        let full = Rasterizer::with_threads(1)
+            .unwrap()
+            .draw(&mut framebuffer, &vertices, &triangles, &state, &Nothing)
+            .unwrap();
+        let mut expected = vec![0.0; width as usize * height as usize];
+        for (y, row) in expected.chunks_exact_mut(width as usize).enumerate() {
+            assert!(framebuffer.read_depth_row(y as u32, row));
+        }
+
+        for threads in [1, 2, 3] {
+            let mut storage = vec![f32::NAN; width as usize * height as usize];
+            let mut target = DepthTarget::new(width, height, &mut storage).unwrap();
+            target.clear(clear);
+            let depth_only = Rasterizer::with_threads(threads)
+                .unwrap()
+                .draw_depth(&mut target, &vertices, &triangles, &state)
+                .unwrap();
+            assert!(full.fragments_shaded > 1000, "seed {seed}: a real test");
+            assert_eq!(depth_only, full, "seed {seed}, {threads} threads: counts");
+            let differing = storage
+                .iter()
+                .zip(&expected)
+                .filter(|(a, b)| a.to_bits() != b.to_bits())
+                .count();
+            assert_eq!(differing, 0, "seed {seed}, {threads} threads: depths");
+        }
+    }
+}
+
+#[test]
+fn a_depth_target_needs_one_depth_per_pixel() {
+    let mut storage = vec![0.0; 12];
+    assert!(DepthTarget::new(4, 3, &mut storage).is_ok());
+    assert_eq!(
+        DepthTarget::new(4, 4, &mut storage).unwrap_err(),
+        FramebufferError::StorageLength {
+            expected: 16,
+            actual: 12
+        }
+    );
+    assert!(matches!(
+        DepthTarget::new(0, 3, &mut storage),
+        Err(FramebufferError::ZeroSize { .. })
+    ));
+    assert!(matches!(
+        DepthTarget::new(9000, 1, &mut storage),
+        Err(FramebufferError::TooLarge { .. })
+    ));
+}
