@@ -1,4 +1,4 @@
-//! The renderer against two promises of SPEC.md: lighting happens in world
+//! The renderer against two promises of docs/MODEL.md: lighting happens in world
 //! space (§1), and flat shading fills a triangle with the mean of its lit
 //! vertices (§7, with the worked example).
 
@@ -7,7 +7,7 @@ use umbra::raster::{Framebuffer, Interpolation};
 use umbra::scene::hecs::World;
 use umbra::scene::{
     Attenuation, Camera, DirectionalLight, Encoding, Material, MaterialParams, Mesh, MeshData,
-    PointLight, Projection, Shading, Transform, shapes,
+    PointLight, Shading, Transform, shapes,
 };
 use umbra::shade::{RenderOptions, encode_rgb8, render};
 
@@ -43,11 +43,11 @@ fn diffuse(p: DVec3, light: DVec3, normal: DVec3) -> f64 {
 
 /// A large floor seen at a grazing angle through a wide lens, lit by a
 /// strongly attenuated point light close to it. Each pixel is compared
-/// with SPEC §6 evaluated at the exact world point the pixel shows, and
+/// with docs/MODEL.md §6 evaluated at the exact world point the pixel shows, and
 /// with the same formula evaluated on normalized-device coordinates (the
 /// light, the point and the floor's normal all projected): the renderer
 /// must match the first and not the second. With affine interpolation of
-/// the world position (SPEC §7's screen-space weights) it must not match
+/// the world position (docs/MODEL.md §7's screen-space weights) it must not match
 /// either, on triangles this large.
 #[test]
 fn lighting_uses_world_space_not_screen_space() {
@@ -64,13 +64,10 @@ fn lighting_uses_world_space_not_screen_space() {
         Attenuation::new(C1 as f32, C2 as f32).unwrap(),
     )
     .unwrap(),));
-    let camera = Camera::new(
+    let camera = Camera::perspective(
         EYE.as_vec3(),
         TARGET.as_vec3(),
-        Vec3::Y,
-        Projection::Perspective {
-            fov_y_deg: FOV_Y_DEG as f32,
-        },
+        FOV_Y_DEG as f32,
         0.05,
         200.0,
     )
@@ -149,6 +146,7 @@ fn lighting_uses_world_space_not_screen_space() {
         "only {floor_pixels} pixels on the floor"
     );
     assert!(samples > 300, "only {samples} lit pixels");
+    // Measured 7.0e-5; 3× margin.
     assert!(worst_world < 2e-4, "world-space error {worst_world}");
     assert!(
         unlike_ndc * 10 > samples * 9,
@@ -157,7 +155,7 @@ fn lighting_uses_world_space_not_screen_space() {
     assert!(worst_affine > 0.05, "affine error only {worst_affine}");
 }
 
-/// SPEC §7's example through the whole renderer: a triangle whose vertices
+/// docs/MODEL.md §7's example through the whole renderer: a triangle whose vertices
 /// light to [240, 24, 24], [200, 20, 20] and [160, 16, 16] (linear, /255)
 /// is filled with [200, 20, 20], written out linearly.
 ///
@@ -185,15 +183,8 @@ fn flat_shading_fills_with_the_mean_of_the_lit_vertices() {
         Shading::Flat,
     ));
     world.spawn((DirectionalLight::new(Vec3::NEG_Z, Vec3::ONE).unwrap(),));
-    let camera = Camera::new(
-        Vec3::new(0.0, 0.0, 3.0),
-        Vec3::ZERO,
-        Vec3::Y,
-        Projection::Orthographic { height: 2.5 },
-        0.1,
-        10.0,
-    )
-    .unwrap();
+    let camera =
+        Camera::orthographic(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO, 2.5, 0.1, 10.0).unwrap();
     let mut framebuffer = Framebuffer::new(48, 48).unwrap();
     let options = RenderOptions {
         background: Vec3::ZERO,

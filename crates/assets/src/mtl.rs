@@ -1,10 +1,10 @@
 //! MTL material libraries: checked before tobj parses them, then mapped onto
-//! SPEC §5's materials.
+//! docs/MODEL.md §5's materials.
 //!
 //! # The mapping
 //!
 //! MTL's illumination model 2 computes `Ka·I_a + Kd·I·cos + Ks·I·cos^Ns`;
-//! SPEC §6 computes `k_a·I_a·O_d + k_d·I·O_d·cos + k_s·I·O_s·cos^O_e`. Each
+//! docs/MODEL.md §6 computes `k_a·I_a·O_d + k_d·I·O_d·cos + k_s·I·O_s·cos^O_e`. Each
 //! MTL colour `K` is split into a magnitude `m(K) = max(K_r, K_g, K_b)` and a
 //! hue `K / m(K)` (white when `m(K) = 0`), so that `k·O = K`:
 //!
@@ -129,7 +129,7 @@ impl MappingReport {
         if !self.scaled.is_empty() {
             let names: Vec<String> = self.scaled.iter().map(|n| format!("\"{n}\"")).collect();
             warnings.push(format!(
-                "{}: k_a + k_d + k_s (from Ka, Kd, Ks) of {} material{} ({}) exceeded 1 or left [0, 1] and {} mapped into range (SPEC §5)",
+                "{}: k_a + k_d + k_s (from Ka, Kd, Ks) of {} material{} ({}) exceeded 1 or left [0, 1] and {} mapped into range (docs/MODEL.md §5)",
                 file.display(),
                 names.len(),
                 if names.len() == 1 { "" } else { "s" },

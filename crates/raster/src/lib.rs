@@ -5,9 +5,9 @@
 //! [`Rasterizer`] clips in homogeneous space, divides by w, maps to the
 //! viewport, snaps to 1/256 pixel, culls, bins triangles into 64×64 tiles and
 //! rasterizes the tiles in parallel, each row by row with exact integer edge
-//! functions and the top-left fill rule (SPEC §1, §3). Polygons become
+//! functions and the top-left fill rule (docs/MODEL.md §1, §3). Polygons become
 //! triangles through [`triangulate_polygon_2d`] and
-//! [`triangulate_polygon_3d`] (SPEC §2).
+//! [`triangulate_polygon_3d`] (docs/MODEL.md §2).
 //!
 //! This crate knows nothing of lights, materials or the ECS, and does no I/O.
 //!

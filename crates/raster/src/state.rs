@@ -41,8 +41,8 @@ pub enum Interpolation {
     /// linear over the triangle in 3D.
     #[default]
     Perspective,
-    /// Screen-space (affine) weights, as the seed's Gouraud formulas
-    /// (SPEC §7): cheaper, and wrong wherever depth varies across a
+    /// Screen-space (affine) weights, as the classic Gouraud formulas
+    /// (docs/MODEL.md §7): cheaper, and wrong wherever depth varies across a
     /// triangle.
     Affine,
 }

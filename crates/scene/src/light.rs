@@ -1,4 +1,4 @@
-//! Light sources (SPEC §4). Intensities are linear RGB.
+//! Light sources (docs/MODEL.md §4). Intensities are linear RGB.
 //!
 //! Positions, directions and intensities are plain fields, so systems can
 //! animate them; the constrained parameters (attenuation, spot cone) are
@@ -24,7 +24,7 @@ impl AmbientLight {
     }
 }
 
-/// Whether, and how finely, a light casts shadows (SPEC §8; used by the
+/// Whether, and how finely, a light casts shadows (docs/MODEL.md §8; used by the
 /// shadow system).
 ///
 /// The filter is chosen by `soft` and `pcf_kernel`: with `soft` and a
@@ -143,7 +143,7 @@ impl DirectionalLight {
     }
 }
 
-/// The distance fall-off `I(r) = I_0 / (C_1 + C_2 · r)` (SPEC §4).
+/// The distance fall-off `I(r) = I_0 / (C_1 + C_2 · r)` (docs/MODEL.md §4).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Attenuation {
     c1: f32,

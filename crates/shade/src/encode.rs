@@ -1,6 +1,6 @@
 //! Writing out: the linear `f32` framebuffer as 8-bit pixels.
 //!
-//! SPEC §6 clamps the colour to [0, 1] per channel only here. Overbright
+//! docs/MODEL.md §6 clamps the colour to [0, 1] per channel only here. Overbright
 //! values clamp to 255 (never wrap) and NaN becomes 0 (though the shaders
 //! never produce one). Alpha is always written linearly; RGB follows the
 //! [`Encoding`]:

@@ -8,7 +8,7 @@ use umbra_scene::{LightShadows, Shading};
 /// What the renderer shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum View {
-    /// The lit image (SPEC §6, §7), on [`RenderOptions::background`].
+    /// The lit image (docs/MODEL.md §6, §7), on [`RenderOptions::background`].
     #[default]
     Color,
     /// Grey = stored depth, reversed-Z: near surfaces bright, far ones dark,
@@ -26,7 +26,7 @@ pub enum View {
     /// light at the pixel (a non-zero diffuse or specular term), total the
     /// frame's number of non-ambient lights; black without any.
     LightCount,
-    /// Visibility of the shadowed lights (SPEC §8): grey = the mean over
+    /// Visibility of the shadowed lights (docs/MODEL.md §8): grey = the mean over
     /// the shadowed lights of how much of each reaches the pixel, white =
     /// lit by all (also without shadowed lights, and on entities that do
     /// not receive shadows), black = in the shadow of all; a surface
@@ -67,7 +67,7 @@ pub struct RenderOptions {
     /// Shading for every entity; `None` uses each entity's [`Shading`]
     /// component, Phong where it has none.
     pub shading: Option<Shading>,
-    /// How attributes are interpolated: perspective-correct, or SPEC §7's
+    /// How attributes are interpolated: perspective-correct, or docs/MODEL.md §7's
     /// screen-space (affine) weights.
     pub interpolation: Interpolation,
     /// What to show.
@@ -82,7 +82,7 @@ pub struct RenderOptions {
     pub shadows: ShadowOverrides,
     /// Disables every skip of the frame planner: every entity is drawn
     /// (no frustum culling), every light evaluated at every pixel, every
-    /// term of SPEC §6 computed. The image differs from the planned one by
+    /// term of docs/MODEL.md §6 computed. The image differs from the planned one by
     /// at most one 8-bit level per channel; this is the reference the
     /// planner is tested against. Back faces are still culled (except on
     /// double-sided entities): that is what the image shows, not a skip.
@@ -116,12 +116,12 @@ pub enum ShadowQuality {
     /// No shadows at all: no shadow pass, no lookup; the image is that of
     /// the scene with every light's `shadows.enabled = false`.
     Off,
-    /// One tap per lookup (SPEC §8's two-pass test, no filtering), on
+    /// One tap per lookup (docs/MODEL.md §8's two-pass test, no filtering), on
     /// every light whose shadows are enabled.
     Hard,
     /// PCF with each light's `pcf_kernel`, or 3×3 where it is 1.
     Pcf,
-    /// PCSS umbra and penumbra (SPEC §8) with each light's radius, or
+    /// PCSS umbra and penumbra (docs/MODEL.md §8) with each light's radius, or
     /// [`ShadowOverrides::DEFAULT_RADIUS`] (directional:
     /// [`ShadowOverrides::DEFAULT_DIRECTIONAL_RADIUS`]) where it is 0.
     Soft,

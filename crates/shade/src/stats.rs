@@ -54,14 +54,14 @@ pub struct PlanStats {
     /// Over the tiles of the tiled draws, the (light, tile) pairs of the
     /// object's list skipped for the tile.
     pub light_tile_pairs_skipped: u64,
-    /// How many draws evaluated each term of SPEC §6.
+    /// How many draws evaluated each term of docs/MODEL.md §6.
     pub terms: TermCounts,
     /// The largest contribution (linear light, per channel) a skipped
     /// light may have at a pixel: `SKIP_BUDGET / lights`.
     pub light_budget: f32,
 }
 
-/// Numbers of draws that evaluated each term of SPEC §6 (debug views
+/// Numbers of draws that evaluated each term of docs/MODEL.md §6 (debug views
 /// evaluate none).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub struct TermCounts {
@@ -71,7 +71,7 @@ pub struct TermCounts {
     pub diffuse: u32,
     /// Draws with specular terms C_s,i.
     pub specular: u32,
-    /// Draws that look shadows up (SPEC §8).
+    /// Draws that look shadows up (docs/MODEL.md §8).
     pub shadows: u32,
 }
 
@@ -96,7 +96,7 @@ pub enum Stage {
     Gather,
     /// Clearing the framebuffer.
     Clear,
-    /// Phase 1 of SPEC §8: fitting, rendering or reusing the shadow maps
+    /// Phase 1 of docs/MODEL.md §8: fitting, rendering or reusing the shadow maps
     /// (the lookups of phase 2 are part of shading).
     Shadow,
     /// The frame planner: culling, light lists, tile lists.
@@ -166,7 +166,7 @@ impl StageTimings {
 /// its name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Pass {
-    /// The summary of phase 1 of SPEC §8 (every light's shadow map).
+    /// The summary of phase 1 of docs/MODEL.md §8 (every light's shadow map).
     Shadow,
     /// Phase 1 for the light of this index, in the order of
     /// [`LightSet::for_each_arriving`](crate::LightSet::for_each_arriving).

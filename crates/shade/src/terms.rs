@@ -1,4 +1,4 @@
-//! The terms of the illumination of one surface point (SPEC §6), in world
+//! The terms of the illumination of one surface point (docs/MODEL.md §6), in world
 //! space: a material's factors, each term's function, and their sum.
 //!
 //! ```text
@@ -10,7 +10,7 @@
 //!
 //! Everything here is in world coordinates: the perspective projection
 //! distorts distances and angles, so attenuation and the cosines would be
-//! wrong in screen or clip space (SPEC §1).
+//! wrong in screen or clip space (docs/MODEL.md §1).
 //!
 //! Hard cases, all finite by construction:
 //! - a zero normal (a degenerate triangle, a flattened mesh) has `N · L = 0`
@@ -37,7 +37,7 @@ pub struct SurfacePoint {
     pub normal_world: Vec3,
 }
 
-/// Where the viewer is, for the vector A of SPEC §6.
+/// Where the viewer is, for the vector A of docs/MODEL.md §6.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Eye {
     /// A viewer at a point (a perspective camera): A = (eye − P) / |eye − P|.
@@ -68,7 +68,7 @@ impl Eye {
     }
 }
 
-/// A material's factors of SPEC §6, multiplied out once per draw.
+/// A material's factors of docs/MODEL.md §6, multiplied out once per draw.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MaterialTerms {
     /// k_a · O_d.
@@ -99,13 +99,13 @@ impl From<&Material> for MaterialTerms {
     }
 }
 
-/// C_a = k_a · I_a · O_d (SPEC §6).
+/// C_a = k_a · I_a · O_d (docs/MODEL.md §6).
 #[inline(always)]
 pub fn ambient_term(material: &MaterialTerms, ambient_intensity: Vec3) -> Vec3 {
     material.ambient * ambient_intensity
 }
 
-/// C_d = k_d · I_e · O_d · cos(L, N) (SPEC §6), zero when `N · L ≤ 0`.
+/// C_d = k_d · I_e · O_d · cos(L, N) (docs/MODEL.md §6), zero when `N · L ≤ 0`.
 ///
 /// `normal` and `to_light` are unit vectors (or a zero normal).
 #[inline(always)]
@@ -123,7 +123,7 @@ pub fn diffuse_term(
     }
 }
 
-/// C_s = k_s · I_e · O_s · cos(R, A)^O_e with R = 2 (N · L) N − L (SPEC §6,
+/// C_s = k_s · I_e · O_s · cos(R, A)^O_e with R = 2 (N · L) N − L (docs/MODEL.md §6,
 /// classic Phong reflection), zero when `N · L ≤ 0`.
 ///
 /// The cosine is clamped into [0, 1] before the power (negative cosines
@@ -146,8 +146,8 @@ pub fn specular_term(
     }
 }
 
-/// C = C_a + Σ C_d,i + Σ C_s,i at `point` (SPEC §6), in linear RGB, not
-/// clamped (SPEC §6 clamps only when writing out). Always finite.
+/// C = C_a + Σ C_d,i + Σ C_s,i at `point` (docs/MODEL.md §6), in linear RGB, not
+/// clamped (docs/MODEL.md §6 clamps only when writing out). Always finite.
 #[inline]
 pub fn illuminate(
     point: &SurfacePoint,
@@ -165,7 +165,7 @@ pub fn illuminate(
     finite_rgb(color)
 }
 
-/// C at `point` (SPEC §6, §8) as the frame planner runs it: `ambient` is
+/// C at `point` (docs/MODEL.md §6, §8) as the frame planner runs it: `ambient` is
 /// C_a, computed once per draw; only the lights of `list` are evaluated;
 /// and the terms are compile-time choices, so a draw without specular (or
 /// diffuse, or shadows) pays nothing for them per point.
@@ -217,7 +217,7 @@ pub(crate) fn illuminate_planned<const DIFFUSE: bool, const SPECULAR: bool, cons
     finite_rgb(color)
 }
 
-/// The mean visibility (SPEC §8) of the shadowed lights at `point`, in
+/// The mean visibility (docs/MODEL.md §8) of the shadowed lights at `point`, in
 /// [0, 1]: 1 where every shadowed light reaches it unblocked (or there is
 /// none); a light the surface faces away from counts as 0 (the surface's
 /// own shadow). `point.normal_world` should be the geometric normal.
@@ -317,7 +317,7 @@ mod tests {
         normal_world: Vec3::Y,
     };
 
-    /// Each term of SPEC §6 on its own, against numbers worked out by hand
+    /// Each term of docs/MODEL.md §6 on its own, against numbers worked out by hand
     /// (O_d = (1, 0.5, 0.25), O_s = 1, N = +y, point at the origin).
     #[test]
     fn each_term_matches_the_formula_worked_by_hand() {

@@ -81,7 +81,7 @@ pub(crate) enum MapProjection {
 }
 
 /// How a perspective map's depth becomes the distance from the light
-/// (SPEC §8): at a texel centre with NDC `(x, y)` and stored depth `z`,
+/// (docs/MODEL.md §8): at a texel centre with NDC `(x, y)` and stored depth `z`,
 /// the point lies `D = k1 / (z + k2)` along the view axis and at
 /// `D · √(1 + (x · sx)² + (y · sy)²)` from the light. Exact for the
 /// projections `Mat4::perspective_rh` builds (`z = (r · z_v + r · n) / −z_v`

@@ -1,4 +1,4 @@
-//! Umbra's shadow system: two-pass shadow maps (SPEC §8) with umbra and
+//! Umbra's shadow system: two-pass shadow maps (docs/MODEL.md §8) with umbra and
 //! penumbra, for directional, spot and point lights.
 //!
 //! ```text

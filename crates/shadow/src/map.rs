@@ -1,4 +1,4 @@
-//! One light's shadow map and its lookups (SPEC §8, phase 2).
+//! One light's shadow map and its lookups (docs/MODEL.md §8, phase 2).
 
 use glam::{Mat4, Vec3};
 

@@ -1,4 +1,4 @@
-//! Phase 1 (SPEC §8): the casters' distances from the light, rendered by
+//! Phase 1 (docs/MODEL.md §8): the casters' distances from the light, rendered by
 //! the raster core's depth-only path straight into a shadow map's texels.
 //!
 //! Per face: the texels are cleared to depth 0 (the reversed-Z far plane:

@@ -1,5 +1,5 @@
 //! A receiver's filter taps in a map's texel space, without a matrix per
-//! tap (SPEC §8, phase 2).
+//! tap (docs/MODEL.md §8, phase 2).
 //!
 //! The taps of one lookup lie on the receiver's tangent plane, at
 //! `p + o1 · s1 + o2 · s2` (offsets `o1`, `o2` in texels along the steps

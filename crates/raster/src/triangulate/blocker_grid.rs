@@ -1,4 +1,4 @@
-//! A uniform grid over the vertices that can block an ear (SPEC §2).
+//! A uniform grid over the vertices that can block an ear (docs/MODEL.md §2).
 //!
 //! An ear test asks: does any reflex vertex lie in this triangle?
 //! Scanning every such vertex makes ear clipping O(n²); the grid answers from

@@ -1,4 +1,4 @@
-//! Ear clipping for concave polygons (SPEC §2).
+//! Ear clipping for concave polygons (docs/MODEL.md §2).
 //!
 //! An ear is a convex corner `b` whose triangle `(a, b, c)` with its two
 //! neighbours contains no other vertex; cutting it off leaves a polygon with

@@ -1,4 +1,4 @@
-//! Polygon triangulation (SPEC §2): fans for convex polygons, ear clipping for
+//! Polygon triangulation (docs/MODEL.md §2): fans for convex polygons, ear clipping for
 //! concave ones, and 3D faces triangulated in the plane of their Newell normal.
 //!
 //! # Pipeline
@@ -39,7 +39,7 @@
 //!   with collinear runs still gives n − 2 triangles, all with area, and the
 //!   mesh has no T-junction at that point: a neighbouring face that shares
 //!   it shares the triangle edges ending there, which keeps the scanline
-//!   fill watertight (SPEC §3).
+//!   fill watertight (docs/MODEL.md §3).
 //! * A zero-width spike (the boundary goes out along a line and comes back
 //!   along it) encloses nothing; its tip is dropped.
 //!
@@ -72,7 +72,7 @@ use plane::NewellProjection;
 use ring::{Ring, Shape};
 use workspace::{Workspace, with_workspace};
 
-/// Triangulates a polygon in the plane (SPEC §2).
+/// Triangulates a polygon in the plane (docs/MODEL.md §2).
 ///
 /// `points` is the boundary in order, clockwise or counter-clockwise; it may
 /// repeat its first point at the end, repeat points consecutively and contain
@@ -136,7 +136,7 @@ pub fn triangulate_polygon_2d(points: &[DVec2]) -> Result<Vec<[u32; 3]>, Triangu
 }
 
 /// Triangulates a polygon in 3D, such as an OBJ face with more than three
-/// corners, in the plane of its Newell normal (SPEC §2).
+/// corners, in the plane of its Newell normal (docs/MODEL.md §2).
 ///
 /// The face is projected along the axis where its Newell normal is largest
 /// and triangulated there as by [`triangulate_polygon_2d`]. Every output

@@ -2,7 +2,7 @@
 //!
 //! Ear clipping decides everything (convex or reflex corner, is a vertex inside
 //! an ear) from the sign of one determinant. Plain `f64` evaluation gets that
-//! sign wrong for nearly collinear points, and the collinear runs SPEC §2 asks
+//! sign wrong for nearly collinear points, and the collinear runs docs/MODEL.md §2 asks
 //! for are exactly the case where the true value is zero. So the determinant is
 //! evaluated in `f64` with Shewchuk's error bound ("Adaptive Precision
 //! Floating-Point Arithmetic and Fast Robust Geometric Predicates", 1997), and

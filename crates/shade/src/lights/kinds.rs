@@ -1,5 +1,5 @@
 //! The light kinds as the shaders hold them, and what each sends to a
-//! point (SPEC §4): direction towards the light, attenuation, spot cone.
+//! point (docs/MODEL.md §4): direction towards the light, attenuation, spot cone.
 
 use glam::Vec3;
 use umbra_scene::{Attenuation, SpotCone};
@@ -87,13 +87,13 @@ pub(crate) fn spot_arriving(
 }
 
 /// The intensity of a point light (or spot, before its cone) at distance
-/// `r` (SPEC §4): `I(r) = I_0 / (C_1 + C_2 · r)`.
+/// `r` (docs/MODEL.md §4): `I(r) = I_0 / (C_1 + C_2 · r)`.
 #[inline(always)]
 pub fn point_intensity(intensity: Vec3, attenuation: &Attenuation, r: f32) -> Vec3 {
     intensity * attenuation.factor(r)
 }
 
-/// The cone factor of a spot (SPEC §4): `cos(θ)^c` when `θ ≤ α`, else 0,
+/// The cone factor of a spot (docs/MODEL.md §4): `cos(θ)^c` when `θ ≤ α`, else 0,
 /// where `cos_theta` is the cosine of the angle between the axis and the
 /// ray from the light to the point.
 ///
@@ -117,7 +117,7 @@ fn spot_cone_factor(cos_theta: f32, cos_cutoff: f32, exponent: f32) -> f32 {
 }
 
 /// A cosine clamped into [0, 1]; NaN becomes 0. Negative cosines count as 0
-/// (SPEC §6); values above 1 are rounding errors.
+/// (docs/MODEL.md §6); values above 1 are rounding errors.
 #[inline(always)]
 pub(crate) fn clamp_cos(cos: f32) -> f32 {
     if cos > 0.0 { cos.min(1.0) } else { 0.0 }

@@ -1,4 +1,4 @@
-//! Flat shading (SPEC §7): one colour per triangle, the mean of its three
+//! Flat shading (docs/MODEL.md §7): one colour per triangle, the mean of its three
 //! lit vertices.
 
 use glam::{Vec3, Vec4};
@@ -31,7 +31,7 @@ impl FragmentShader<0> for FlatShader<'_> {
     }
 }
 
-/// The colour of each triangle, `C = (C_A + C_B + C_C) / 3` (SPEC §7), from
+/// The colour of each triangle, `C = (C_A + C_B + C_C) / 3` (docs/MODEL.md §7), from
 /// the colours of its lit vertices, into `out` (opaque, finite).
 ///
 /// The vertices are lit with their own normals, so these are the very
@@ -53,7 +53,7 @@ mod tests {
 
     use crate::encode::encode_rgb8;
 
-    /// SPEC §7's example: vertex colours [240, 24, 24], [200, 20, 20] and
+    /// docs/MODEL.md §7's example: vertex colours [240, 24, 24], [200, 20, 20] and
     /// [160, 16, 16] (as linear values /255) give [200, 20, 20] in every
     /// pixel of the triangle, written out linearly.
     #[test]

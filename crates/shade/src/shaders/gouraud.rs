@@ -1,4 +1,4 @@
-//! Gouraud shading (SPEC §7): lit vertices, colours interpolated across the
+//! Gouraud shading (docs/MODEL.md §7): lit vertices, colours interpolated across the
 //! triangle.
 
 use glam::{Vec3, Vec4};
@@ -12,7 +12,7 @@ pub const GOURAUD_ATTRS: usize = 3;
 /// Writes out the interpolated vertex colour.
 ///
 /// With [`Interpolation::Affine`](umbra_raster::Interpolation) the weights
-/// are SPEC §7's screen-space formulas (down the edges by y, across the
+/// are docs/MODEL.md §7's screen-space formulas (down the edges by y, across the
 /// span by x); with `Perspective` (the default) they are
 /// perspective-correct.
 #[derive(Debug, Clone, Copy, Default)]
