@@ -8,8 +8,8 @@ use crate::assembly::SetupContext;
 use crate::bin::Bins;
 use crate::clip::ClipVertex;
 use crate::depth::{Always, DepthCompare, Greater, GreaterEqual, Less, LessEqual};
-use crate::error::{DrawError, ThreadPoolError};
 use crate::depth_target::DepthTarget;
+use crate::error::{DrawError, ThreadPoolError};
 use crate::framebuffer::{Framebuffer, TILE_SIZE};
 use crate::scanline::{DrawInputs, TileCounts, raster_depth_tile, raster_tile};
 use crate::setup::Triangle;
@@ -214,7 +214,14 @@ impl Scratch {
                     let x0 = tx * TILE_SIZE;
                     let x1 = (x0 + TILE_SIZE).min(width);
                     counts = counts
-                        + raster_depth_tile::<D>(band, stride, y0, (x0, y0, x1, y1), bin, triangles);
+                        + raster_depth_tile::<D>(
+                            band,
+                            stride,
+                            y0,
+                            (x0, y0, x1, y1),
+                            bin,
+                            triangles,
+                        );
                 }
                 counts
             })

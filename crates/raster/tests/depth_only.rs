@@ -4,8 +4,8 @@
 
 use glam::Vec4;
 use umbra_raster::{
-    ClipVertex, CullMode, DepthTarget, DepthTest, DrawState, Fragment, FragmentShader,
-    Framebuffer, FramebufferError, Interpolation, Rasterizer,
+    ClipVertex, CullMode, DepthTarget, DepthTest, DrawState, Fragment, FragmentShader, Framebuffer,
+    FramebufferError, Interpolation, Rasterizer,
 };
 
 /// A shader that shades nothing (the full path needs one).
@@ -81,7 +81,11 @@ fn the_depth_only_path_keeps_the_depths_of_the_full_path() {
             depth_write: true,
             interpolation: Interpolation::Perspective,
         };
-        let clear = if depth_test == DepthTest::Less { 1.0 } else { 0.0 };
+        let clear = if depth_test == DepthTest::Less {
+            1.0
+        } else {
+            0.0
+        };
 
         let mut framebuffer = Framebuffer::new(width, height).unwrap();
         framebuffer.clear_depth(clear);
