@@ -1,6 +1,8 @@
-//! The `umbra` command: render a scene or model headless to PNG, or report
-//! what a file holds.
+//! The `umbra` command: render a scene or model headless to PNG, view it
+//! in a window, time its frames, or report what a file holds.
 #![forbid(unsafe_code)]
+
+mod bench;
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -9,8 +11,11 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand, ValueEnum};
 use umbra::assets::{self, LoadOptions, LoadedScene};
 use umbra::raster::{Framebuffer, Interpolation};
-use umbra::runtime::{FrameOutcome, ShadowsArg, frame_record, frame_stats_json, view_encoding};
-use umbra::scene::{Encoding, Shading};
+use umbra::runtime::{
+    FrameOutcome, OrbitController, ShadowsArg, frame_record, frame_stats_json, parse_size,
+    parse_turntable, view_encoding,
+};
+use umbra::scene::{Encoding, RenderSettings, Shading};
 use umbra::shade::{RenderOptions, Renderer, ShadowOverrides, View};
 
 /// The embedded showcase scene, rendered when no scene is given.
@@ -33,8 +38,91 @@ enum Command {
     Render(RenderArgs),
     /// Open a scene file or a model in a window with the orbit camera.
     View(ViewArgs),
+    /// Time frames of a scene file or a model: median, minimum and maximum
+    /// per stage and per frame.
+    Bench(BenchArgs),
     /// Print what a scene or model file holds.
     Info(InfoArgs),
+}
+
+/// The renderer's settings that `render` and `bench` both take.
+#[derive(clap::Args)]
+struct RenderFlags {
+    /// Shading for every object (overrides each object's own).
+    #[arg(long, value_enum)]
+    shading: Option<ShadingArg>,
+    /// Worker threads (default: one per core).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=256))]
+    threads: Option<u64>,
+    /// Shadows for every light (overrides the scene's; `scene` keeps them).
+    #[arg(long, value_enum, default_value_t = ShadowsArg::Scene)]
+    shadows: ShadowsArg,
+    /// Texels per side of every shadow map (overrides the scene's; 16 to 4096).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(16..=4096))]
+    shadow_map_size: Option<u32>,
+    /// Skip nothing: no culling, no light or term skipping (to check or time
+    /// the planner).
+    #[arg(long)]
+    exhaustive: bool,
+}
+
+impl RenderFlags {
+    /// The renderer's options for `view` with `interpolation` on the
+    /// background of `settings`.
+    fn options(
+        &self,
+        view: View,
+        interpolation: Interpolation,
+        settings: &RenderSettings,
+    ) -> RenderOptions {
+        RenderOptions {
+            shading: self.shading.map(|s| match s {
+                ShadingArg::Flat => Shading::Flat,
+                ShadingArg::Gouraud => Shading::Gouraud,
+                ShadingArg::Phong => Shading::Phong,
+            }),
+            interpolation,
+            view,
+            background: settings.background,
+            // At most 256 (the parser's range): the cast cannot truncate.
+            threads: self.threads.map(|n| n as usize),
+            shadows: ShadowOverrides {
+                quality: self.shadows.quality(),
+                map_size: self.shadow_map_size,
+            },
+            exhaustive: self.exhaustive,
+        }
+    }
+}
+
+#[derive(clap::Args)]
+struct BenchArgs {
+    /// Scene (.toml) or model (.obj, .gltf, .glb); the built-in showcase
+    /// scene when omitted.
+    scene: Option<PathBuf>,
+    /// Timed frames (after the untimed warm-up frames).
+    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    frames: u64,
+    /// Render every shadow map every frame, as renderers without a shadow
+    /// cache do (by default maps are reused while their light and casters
+    /// are unchanged, as in the window).
+    #[arg(long)]
+    cold: bool,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    json: bool,
+    /// Image size in pixels, WIDTHxHEIGHT.
+    #[arg(long, value_name = "WxH", value_parser = parse_size, default_value = "1280x720")]
+    size: (u32, u32),
+    /// Turn the camera about its target at this many degrees per second,
+    /// frames 1/30 s apart, so that every frame differs.
+    #[arg(long, value_name = "DEG_PER_S", allow_negative_numbers = true, value_parser = parse_turntable)]
+    turntable: Option<f32>,
+    #[command(flatten)]
+    render: RenderFlags,
+    /// Allow paths in scene files that are absolute or leave the file's folder.
+    #[arg(long)]
+    allow_outside_paths: bool,
 }
 
 #[derive(clap::Args)]
@@ -63,9 +151,6 @@ struct RenderArgs {
     /// Image height in pixels (overrides the scene's).
     #[arg(long)]
     height: Option<u32>,
-    /// Shading for every object (overrides each object's own).
-    #[arg(long, value_enum)]
-    shading: Option<ShadingArg>,
     /// Attribute interpolation.
     #[arg(long, value_enum, default_value_t = InterpolationArg::Perspective)]
     interpolation: InterpolationArg,
@@ -75,19 +160,8 @@ struct RenderArgs {
     /// Output encoding (overrides the scene's; `overdraw` defaults to linear).
     #[arg(long, value_enum)]
     encoding: Option<EncodingArg>,
-    /// Worker threads (default: one per core).
-    #[arg(long)]
-    threads: Option<usize>,
-    /// Shadows for every light (overrides the scene's; `scene` keeps them).
-    #[arg(long, value_enum, default_value_t = ShadowsArg::Scene)]
-    shadows: ShadowsArg,
-    /// Texels per side of every shadow map (overrides the scene's; 16 to 4096).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(16..=4096))]
-    shadow_map_size: Option<u32>,
-    /// Skip nothing: no culling, no light or term skipping (to check or time
-    /// the planner).
-    #[arg(long)]
-    exhaustive: bool,
+    #[command(flatten)]
+    render: RenderFlags,
     /// Write frame statistics as JSON to this file.
     #[arg(long)]
     stats: Option<PathBuf>,
@@ -139,20 +213,29 @@ fn main() -> ExitCode {
     // default is 2); `--help` and `--version` print and exit 0.
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
-        Err(error) => {
-            let code = if error.use_stderr() {
-                ExitCode::FAILURE
-            } else {
-                ExitCode::SUCCESS
-            };
+        Err(error) if error.use_stderr() => {
+            // One line, like every other error: clap's first paragraph
+            // names the flag, the value and the choices; the usage hint
+            // after it is what `--help` shows anyway.
+            let rendered = error.render().to_string();
+            let paragraph: Vec<&str> = rendered
+                .lines()
+                .map(str::trim)
+                .take_while(|line| !line.is_empty())
+                .collect();
+            eprintln!("umbra: {}", paragraph.join(" "));
+            return ExitCode::FAILURE;
+        }
+        Err(help) => {
             // Printing to a closed pipe is not worth a panic.
-            let _ = error.print();
-            return code;
+            let _ = help.print();
+            return ExitCode::SUCCESS;
         }
     };
     let result = match cli.command {
         Command::Render(args) => render(&args),
         Command::View(args) => view(args),
+        Command::Bench(args) => bench(&args),
         Command::Info(args) => info(&args),
     };
     match result {
@@ -202,28 +285,11 @@ fn render(args: &RenderArgs) -> Result<(), String> {
         ViewArg::ShadowMask => View::ShadowMask,
         ViewArg::LightCount => View::LightCount,
     };
-    let options = RenderOptions {
-        shading: args.shading.map(|s| match s {
-            ShadingArg::Flat => Shading::Flat,
-            ShadingArg::Gouraud => Shading::Gouraud,
-            ShadingArg::Phong => Shading::Phong,
-        }),
-        interpolation: match args.interpolation {
-            InterpolationArg::Perspective => Interpolation::Perspective,
-            InterpolationArg::Affine => Interpolation::Affine,
-        },
-        view,
-        background: scene.settings.background,
-        threads: args.threads,
-        shadows: ShadowOverrides {
-            quality: args.shadows.quality(),
-            map_size: args.shadow_map_size,
-        },
-        exhaustive: args.exhaustive,
+    let interpolation = match args.interpolation {
+        InterpolationArg::Perspective => Interpolation::Perspective,
+        InterpolationArg::Affine => Interpolation::Affine,
     };
-    if args.threads == Some(0) {
-        return Err("--threads: must be at least 1".into());
-    }
+    let options = args.render.options(view, interpolation, &scene.settings);
     let mut renderer = Renderer::default();
     say(&format!("rendering {width}x{height}"));
     let stats = renderer.render(&scene.world, &scene.camera, &mut framebuffer, &options);
@@ -257,6 +323,67 @@ fn view(args: ViewArgs) -> Result<(), String> {
         .args(args.run)
         .run()
         .map_err(|e| e.to_string())
+}
+
+/// Frames rendered before the timed ones, so that the thread pool, the
+/// buffers and (unless `--cold`) the shadow maps are ready as in a window
+/// that has been open a moment.
+const WARM_UP_FRAMES: u64 = 2;
+
+/// The simulated time between two frames of a `--turntable` run.
+const BENCH_FRAME_SECONDS: f32 = 1.0 / 30.0;
+
+fn bench(args: &BenchArgs) -> Result<(), String> {
+    let scene = load(args.scene.as_deref(), args.allow_outside_paths)?;
+    for warning in &scene.warnings {
+        eprintln!("umbra: warning: {warning}");
+    }
+    let (width, height) = args.size;
+    let mut framebuffer = Framebuffer::new(width, height).map_err(|e| format!("--size: {e}"))?;
+    let options = args
+        .render
+        .options(View::Color, Interpolation::Perspective, &scene.settings);
+    // The same controller `view --turntable` turns, so both orbit alike.
+    let mut orbit = OrbitController::from_camera(&scene.camera);
+    let mut renderer = Renderer::default();
+    let mut samples = Vec::with_capacity(args.frames as usize);
+    let mut threads = 0;
+    for frame in 0..WARM_UP_FRAMES + args.frames {
+        let camera = match args.turntable {
+            Some(deg_per_s) => {
+                orbit.yaw_rad += (deg_per_s * BENCH_FRAME_SECONDS).to_radians();
+                orbit.apply(&scene.camera)
+            }
+            None => scene.camera,
+        };
+        if args.cold {
+            renderer.forget_shadow_maps();
+        }
+        let stats = renderer.render(&scene.world, &camera, &mut framebuffer, &options);
+        threads = stats.threads;
+        if frame >= WARM_UP_FRAMES {
+            samples.push(bench::FrameSample::new(&stats));
+        }
+    }
+    let setup = bench::BenchSetup {
+        scene: match &args.scene {
+            Some(path) => path.display().to_string(),
+            None => "showcase".to_owned(),
+        },
+        width,
+        height,
+        threads,
+        cold: args.cold,
+        warm_up: WARM_UP_FRAMES,
+    };
+    let report = bench::BenchReport::new(setup, &samples)
+        .ok_or("no frame was timed (a stage's time was not a number)")?;
+    if args.json {
+        println!("{}", report.json());
+    } else {
+        print!("{}", report.table());
+    }
+    Ok(())
 }
 
 fn info(args: &InfoArgs) -> Result<(), String> {

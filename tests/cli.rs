@@ -332,12 +332,154 @@ fn bad_flags_exit_1_and_help_exits_0() {
     for args in [
         &["--help"][..],
         &["render", "--help"],
+        &["bench", "--help"],
         &["info", "--help"],
         &["--version"],
     ] {
         let output = umbra(args);
         assert_success(&output, &format!("{args:?}"));
         assert!(!output.stdout.is_empty(), "{args:?} prints something");
+    }
+}
+
+/// `umbra bench … --json`'s object, after checking it exited 0 and that
+/// every figure is present and finite.
+fn bench_json(args: &[&str]) -> serde_json::Value {
+    let output = umbra(&[&["bench", "--size", "64x48", "--json"][..], args].concat());
+    assert_success(&output, &format!("umbra bench {args:?}"));
+    let json: serde_json::Value =
+        serde_json::from_str(&text(&output.stdout)).expect("one JSON object");
+    let finite = |value: &serde_json::Value, what: &str| {
+        let figure = value.as_f64().unwrap_or(f64::NAN);
+        assert!(
+            figure.is_finite() && figure >= 0.0,
+            "{args:?} {what}: {value}"
+        );
+    };
+    let spread = |value: &serde_json::Value, what: &str| {
+        for key in ["median", "min", "max"] {
+            finite(&value[key], &format!("{what}.{key}"));
+        }
+        assert!(value["min"].as_f64() <= value["median"].as_f64(), "{what}");
+        assert!(value["median"].as_f64() <= value["max"].as_f64(), "{what}");
+    };
+    for stage in [
+        "gather",
+        "clear",
+        "shadow",
+        "plan",
+        "vertex",
+        "raster+shade",
+    ] {
+        spread(&json["stages_ms"][stage], stage);
+    }
+    spread(&json["frame_ms"], "frame_ms");
+    spread(&json["shadow_maps_rendered_per_frame"], "shadow maps");
+    for key in [
+        "fragments_shaded_median",
+        "ns_per_fragment_median",
+        "threads",
+    ] {
+        finite(&json[key], key);
+    }
+    assert!(
+        json["fragments_shaded_median"].as_f64() > Some(0.0),
+        "{args:?}"
+    );
+    assert!(
+        json["scene"].is_string() && json["cold"].is_boolean(),
+        "{json}"
+    );
+    assert_eq!(
+        (json["width"].as_u64(), json["height"].as_u64()),
+        (Some(64), Some(48))
+    );
+    json
+}
+
+#[test]
+fn bench_reports_every_stage_of_the_showcase_and_a_small_model() {
+    let showcase = bench_json(&["--frames", "3"]);
+    assert_eq!(showcase["scene"], "showcase");
+    assert_eq!(showcase["frames"], 3);
+    assert_eq!(showcase["cold"], false);
+    let model = bench_json(&[
+        "assets/models/star_prism.obj",
+        "--frames",
+        "3",
+        "--turntable",
+        "90",
+        "--shadows",
+        "hard",
+        "--shading",
+        "gouraud",
+        "--threads",
+        "1",
+        "--shadow-map-size",
+        "128",
+        "--exhaustive",
+    ]);
+    assert_eq!(model["threads"], 1);
+    // The table has a row per stage and one for the frame.
+    let output = umbra(&["bench", "--frames", "2", "--size", "32x24"]);
+    assert_success(&output, "umbra bench (table)");
+    let table = text(&output.stdout);
+    for row in [
+        "gather",
+        "shadow",
+        "raster+shade",
+        "frame",
+        "ns per fragment",
+    ] {
+        assert!(table.contains(row), "no {row:?} in:\n{table}");
+    }
+}
+
+#[test]
+fn bench_cold_renders_every_shadow_map_every_frame() {
+    // The showcase's sun, point light and spot light are all shadowed.
+    let shadowed_lights = 3.0;
+    let cold = bench_json(&["--frames", "3", "--cold"]);
+    assert_eq!(cold["cold"], true);
+    let rendered = &cold["shadow_maps_rendered_per_frame"];
+    assert_eq!(
+        rendered["min"].as_f64(),
+        Some(shadowed_lights),
+        "{rendered}"
+    );
+    assert_eq!(
+        rendered["max"].as_f64(),
+        Some(shadowed_lights),
+        "{rendered}"
+    );
+    // Without it, a still scene keeps the maps of the warm-up frames.
+    let cached = bench_json(&["--frames", "3"]);
+    assert_eq!(
+        cached["shadow_maps_rendered_per_frame"]["max"].as_f64(),
+        Some(0.0)
+    );
+}
+
+#[test]
+fn bench_refuses_bad_flags_with_one_line() {
+    for args in [
+        &["bench", "--frames", "0"][..],
+        &["bench", "--frames", "many"],
+        &["bench", "--size", "0x48"],
+        &["bench", "--size", "64"],
+        &["bench", "--threads", "0"],
+        &["bench", "--shadows", "blurry"],
+        &["bench", "--shadow-map-size", "8"],
+        &["bench", "--turntable", "nan"],
+        &["bench", "--shading", "toon"],
+        &["bench", "--bogus"],
+        &["bench", "no/such/scene.toml"],
+    ] {
+        let output = umbra(args);
+        let stderr = text(&output.stderr);
+        assert_eq!(output.status.code(), Some(1), "{args:?}: {stderr}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
+        assert!(stderr.starts_with("umbra: error: "), "{args:?}: {stderr}");
     }
 }
 

@@ -137,8 +137,9 @@ fn parse_seconds(text: &str) -> Result<Duration, String> {
     Ok(Duration::from_secs_f64(seconds))
 }
 
-/// A finite rate of at most 3600 degrees per second either way.
-fn parse_turntable(text: &str) -> Result<f32, String> {
+/// A finite rate of at most 3600 degrees per second either way: the
+/// `--turntable` parser, shared with `umbra bench`.
+pub fn parse_turntable(text: &str) -> Result<f32, String> {
     match text.parse::<f32>() {
         Ok(v) if v.is_finite() && v.abs() <= 3600.0 => Ok(v),
         _ => Err(format!(
@@ -147,8 +148,9 @@ fn parse_turntable(text: &str) -> Result<f32, String> {
     }
 }
 
-/// `WIDTHxHEIGHT`, each in 1..=8192 (the framebuffer's limits).
-fn parse_size(text: &str) -> Result<(u32, u32), String> {
+/// `WIDTHxHEIGHT`, each in 1..=8192 (the framebuffer's limits): the
+/// `--size` parser, shared with `umbra bench`.
+pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
     let (w, h) = text
         .split_once(['x', 'X'])
         .ok_or_else(|| format!("{text:?} is not WIDTHxHEIGHT"))?;

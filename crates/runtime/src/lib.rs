@@ -65,7 +65,7 @@ mod test_camera;
 mod window;
 
 pub use app::App;
-pub use args::{RunArgs, ShadowsArg};
+pub use args::{RunArgs, ShadowsArg, parse_size, parse_turntable};
 pub use camera::{
     ActiveCamera, CameraControl, Turntable, active_camera, fly_camera, orbit_camera, turn_table,
 };

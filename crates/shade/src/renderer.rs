@@ -259,6 +259,14 @@ impl Renderer {
         &self.shadows
     }
 
+    /// Makes the next frame render every shadow map again instead of
+    /// reusing those whose light and casters did not change, as renderers
+    /// without a shadow cache do every frame (`umbra bench --cold`). The
+    /// maps' memory is kept.
+    pub fn forget_shadow_maps(&mut self) {
+        self.shadows.forget();
+    }
+
     /// The shadow passes of a frame: first a summary named `"shadow"`,
     /// then one record per non-ambient light, `"shadow:light[i]"` in the
     /// order of [`LightSet::for_each_arriving`], whose reason is
@@ -637,4 +645,55 @@ pub fn render(
     options: &RenderOptions,
 ) -> FrameStats {
     Renderer::default().render(world, camera, framebuffer, options)
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+    use umbra_scene::{LightShadows, Mesh, PointLight, shapes};
+
+    use super::*;
+
+    /// The reasons of a frame's per-light shadow passes.
+    fn shadow_reasons(renderer: &mut Renderer, world: &World) -> Vec<String> {
+        let camera =
+            Camera::perspective(Vec3::new(0.0, 4.0, 6.0), Vec3::ZERO, 50.0, 0.1, 50.0).unwrap();
+        let mut framebuffer = Framebuffer::new(32, 24).unwrap();
+        let stats = renderer.render(world, &camera, &mut framebuffer, &RenderOptions::default());
+        stats
+            .passes
+            .into_iter()
+            .filter(|p| p.name.starts_with("shadow:"))
+            .map(|p| p.reason)
+            .collect()
+    }
+
+    #[test]
+    fn forgotten_shadow_maps_are_rendered_again() {
+        let mut world = World::new();
+        world.spawn((
+            Transform::default(),
+            Mesh::new(shapes::plane(6.0, 2).unwrap()),
+            Material::default(),
+        ));
+        world.spawn((
+            Transform::from_translation(Vec3::new(0.0, 0.5, 0.0)),
+            Mesh::new(shapes::cube(1.0).unwrap()),
+            Material::default(),
+        ));
+        for x in [-1.0, 1.0] {
+            let mut lamp =
+                PointLight::new(Vec3::new(x, 3.0, 1.0), Vec3::ONE, Default::default()).unwrap();
+            lamp.shadows = LightShadows::new(true, 0.0).unwrap();
+            world.spawn((lamp,));
+        }
+        let mut renderer = Renderer::default();
+        assert_eq!(shadow_reasons(&mut renderer, &world), ["rendered"; 2]);
+        assert_eq!(shadow_reasons(&mut renderer, &world), ["cached"; 2]);
+        for _ in 0..2 {
+            renderer.forget_shadow_maps();
+            assert_eq!(shadow_reasons(&mut renderer, &world), ["rendered"; 2]);
+        }
+        assert_eq!(shadow_reasons(&mut renderer, &world), ["cached"; 2]);
+    }
 }

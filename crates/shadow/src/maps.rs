@@ -118,6 +118,16 @@ impl ShadowMaps {
         self.spare.extend(self.maps.drain(..).flatten());
     }
 
+    /// Makes the next [`ShadowMaps::update`] render every map again, as a
+    /// renderer without a cache does each frame, while keeping the maps'
+    /// memory for reuse (so a cold frame costs the passes, not allocation).
+    pub fn forget(&mut self) {
+        for owned in self.maps.iter_mut().flatten().chain(&mut self.spare) {
+            // A key with no light is never equal to a fitted map's key.
+            owned.map.key.shape = None;
+        }
+    }
+
     /// Phase 1 for a frame of `world` seen by `camera` on an image of
     /// `aspect` (width / height): one map per entry of `lights` (slot =
     /// index), rendered, reused or skipped. Returns one report per light.
