@@ -2,7 +2,7 @@
 //! must keep exactly the depths `Rasterizer::draw` keeps — same clipping,
 //! setup, fill rule and depth test — bit for bit, for any thread count.
 
-use glam::Vec4;
+use glam::{Vec2, Vec4};
 use umbra_raster::{
     ClipVertex, CullMode, DepthTarget, DepthTest, DrawState, Fragment, FragmentShader, Framebuffer,
     FramebufferError, Interpolation, Rasterizer,
@@ -60,6 +60,48 @@ fn scene(seed: u64, count: usize) -> (Vec<ClipVertex<0>>, Vec<[u32; 3]>) {
             let far = vertices[base as usize].pos_clip * 1.0001;
             vertices.push(ClipVertex::new(far, []));
             triangles.push([base + 1, base, base + 3]);
+        }
+    }
+    // A dense patch of tiny triangles (a few pixels each), as a
+    // tessellated mesh gives: the small-box path of the depth-only loop.
+    for _ in 0..count {
+        let base = vertices.len() as u32;
+        let (cx, cy, z) = (
+            rng.range(-0.9, 0.9),
+            rng.range(-0.9, 0.9),
+            rng.range(0.1, 0.9),
+        );
+        for _ in 0..3 {
+            let position = Vec4::new(
+                cx + rng.range(-0.04, 0.04),
+                cy + rng.range(-0.04, 0.04),
+                z + rng.range(-0.05, 0.05),
+                1.0,
+            );
+            vertices.push(ClipVertex::new(position, []));
+        }
+        triangles.push([base, base + 1, base + 2]);
+    }
+    // A regular grid of cells 3 pixels wide, two triangles each, with
+    // every vertex on a pixel centre: many centres lie exactly on shared
+    // edges, where only the fill rule decides.
+    let (width, height) = (203.0, 131.0);
+    let centre = |i: u32, j: u32| {
+        Vec2::new(
+            (i as f32 + 0.5) * 2.0 / width - 1.0,
+            1.0 - (j as f32 + 0.5) * 2.0 / height,
+        )
+    };
+    let z = rng.range(0.2, 0.8);
+    for j in (10..40).step_by(3) {
+        for i in (20..80).step_by(3) {
+            let base = vertices.len() as u32;
+            for (di, dj) in [(0, 0), (3, 0), (0, 3), (3, 3)] {
+                let p = centre(i + di, j + dj);
+                vertices.push(ClipVertex::new(Vec4::new(p.x, p.y, z, 1.0), []));
+            }
+            triangles.push([base, base + 2, base + 1]);
+            triangles.push([base + 1, base + 2, base + 3]);
         }
     }
     (vertices, triangles)

@@ -12,6 +12,13 @@ use rayon::prelude::*;
 /// shadow edges, where the taps are taken anyway.
 const FINEST_SHIFT: usize = 3;
 
+/// Side of the finest level's blocks, in texels.
+const BLOCK: usize = 1 << FINEST_SHIFT;
+
+/// Columns of texels reduced together when the finest level is built: a
+/// whole number of blocks, small enough for the stack.
+const STRIP: usize = 64;
+
 /// Per face, levels 3, 4, … of a min/max pyramid: level k holds, per
 /// block of 2^k × 2^k texels, the smallest and largest stored distance
 /// (a block at the map's edge covers what is left); the last level is
@@ -54,8 +61,9 @@ impl DepthPyramid {
         self.min.resize(len, f32::INFINITY);
         self.max.resize(len, f32::NEG_INFINITY);
 
-        // The finest level from the texels.
-        let block = 1 << FINEST_SHIFT;
+        // The finest level from the texels: per row of blocks, the rows'
+        // element-wise minimum and maximum over a strip of columns (vector
+        // code: no reduction across lanes), then each block's 8 columns.
         let (_, side) = self.levels[0];
         let finest = faces * side * side;
         self.min[..finest]
@@ -65,18 +73,25 @@ impl DepthPyramid {
             .for_each(|(row, (row_min, row_max))| {
                 let (face, by) = (row / side, row % side);
                 let face_texels = &texels[face * size * size..(face + 1) * size * size];
-                row_min.fill(f32::INFINITY);
-                row_max.fill(f32::NEG_INFINITY);
-                for y in by * block..((by + 1) * block).min(size) {
-                    let texel_row = &face_texels[y * size..(y + 1) * size];
-                    for (bx, chunk) in texel_row.chunks(block).enumerate() {
-                        let (lo, hi) = chunk
+                let rows = by * BLOCK..((by + 1) * BLOCK).min(size);
+                for (strip, x0) in (0..size).step_by(STRIP).enumerate() {
+                    let width = STRIP.min(size - x0);
+                    let (mut lo, mut hi) = ([f32::INFINITY; STRIP], [f32::NEG_INFINITY; STRIP]);
+                    for y in rows.clone() {
+                        let texel_row = &face_texels[y * size + x0..y * size + x0 + width];
+                        for ((lo, hi), &d) in lo.iter_mut().zip(hi.iter_mut()).zip(texel_row) {
+                            *lo = lo.min(d);
+                            *hi = hi.max(d);
+                        }
+                    }
+                    let blocks = width.div_ceil(BLOCK);
+                    for b in 0..blocks {
+                        let columns = b * BLOCK..((b + 1) * BLOCK).min(width);
+                        let bx = strip * (STRIP / BLOCK) + b;
+                        row_min[bx] = lo[columns.clone()]
                             .iter()
-                            .fold((row_min[bx], row_max[bx]), |(lo, hi), &d| {
-                                (lo.min(d), hi.max(d))
-                            });
-                        row_min[bx] = lo;
-                        row_max[bx] = hi;
+                            .fold(f32::INFINITY, |a, &d| a.min(d));
+                        row_max[bx] = hi[columns].iter().fold(f32::NEG_INFINITY, |a, &d| a.max(d));
                     }
                 }
             });

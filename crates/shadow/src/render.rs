@@ -28,6 +28,10 @@ pub(crate) struct DepthPass {
     starts: Vec<usize>,
     /// Clip-space positions of one caster for one face.
     vertices: Vec<ClipVertex<0>>,
+    /// Their [`side_outcode`]s.
+    outcodes: Vec<u8>,
+    /// The caster's triangles that can reach the face.
+    face_triangles: Vec<[u32; 3]>,
     /// `(x_ndc · sx)²` per column of a radial face.
     column_terms: Vec<f32>,
 }
@@ -79,17 +83,29 @@ impl DepthPass {
                 }
                 let world = &self.pos_world[self.starts[k]..self.starts[k + 1]];
                 self.vertices.clear();
-                self.vertices.extend(
-                    world
-                        .iter()
-                        .map(|&p| ClipVertex::new(view_projection * p.extend(1.0), [])),
-                );
+                self.outcodes.clear();
+                for &p in world {
+                    let clip = view_projection * p.extend(1.0);
+                    self.vertices.push(ClipVertex::new(clip, []));
+                    self.outcodes.push(side_outcode(clip));
+                }
+                // Only the triangles that can reach this face: one with all
+                // three corners beyond the same side plane covers no texel
+                // (the raster core would set it up and bin it for nothing:
+                // its guard band lies far outside the map).
+                self.face_triangles.clear();
+                let codes = &self.outcodes;
+                self.face_triangles
+                    .extend(object.mesh.triangles().iter().filter(|t| {
+                        let [a, b, c] = t.map(|i| codes.get(i as usize).copied().unwrap_or(0));
+                        a & b & c == 0
+                    }));
                 // Indices come from validated mesh data: a draw error cannot
                 // happen, and would only leave this caster out.
                 let _ = rasterizer.draw_depth(
                     &mut target,
                     &self.vertices,
-                    object.mesh.triangles(),
+                    &self.face_triangles,
                     &state,
                 );
             }
@@ -98,6 +114,20 @@ impl DepthPass {
         }
         Ok(())
     }
+}
+
+/// Which of the four side planes of the clip volume (`−w ≤ x, y ≤ w`) a
+/// clip-space point lies beyond, one bit each. The planes are linear in
+/// homogeneous coordinates, so a triangle whose corners share a bit lies
+/// beyond that plane entirely, whatever the signs of w. A NaN compares
+/// false: no bit, so such a triangle is left to the raster core (which
+/// rejects it).
+#[inline(always)]
+fn side_outcode(clip: glam::Vec4) -> u8 {
+    u8::from(clip.x > clip.w)
+        | u8::from(clip.x < -clip.w) << 1
+        | u8::from(clip.y > clip.w) << 2
+        | u8::from(clip.y < -clip.w) << 3
 }
 
 /// Turns one face's depths into distances in place: +∞ where the depth is
