@@ -1,44 +1,62 @@
-//! A depth-only render target: one `f32` per pixel, row-major, in storage
-//! the caller owns — no colour plane, so a shadow map is rendered straight
-//! into its own texels.
+//! A depth-only render target: one `f32` per pixel, no colour plane.
+//!
+//! Stored tile-major like the [`Framebuffer`](crate::Framebuffer)'s depth
+//! plane, so a tile is one contiguous 16 KiB chunk: a triangle's rows in a
+//! tile stay within a few pages (row-major storage 2048 texels wide put
+//! every row of a tile on another page, and the depth loop waited on the
+//! memory). [`DepthTarget::resolve_into`] hands the depths out row-major,
+//! through a conversion, and clears them for the next use in the same
+//! pass, so a target that is always resolved never needs a clear of its
+//! own.
 
-use crate::framebuffer::{FramebufferError, MAX_FRAMEBUFFER_SIZE};
+use rayon::prelude::*;
 
-/// `width × height` depths, row-major, over borrowed storage.
+use crate::framebuffer::{FramebufferError, MAX_FRAMEBUFFER_SIZE, TILE_AREA, TILE_SIZE};
+
+/// `width × height` depths, tile-major.
 ///
 /// Same depth convention as [`Framebuffer`](crate::Framebuffer): the
 /// stored value is `z_clip / w_clip`.
 /// [`Rasterizer::draw_depth`](crate::Rasterizer::draw_depth) depth-tests
 /// and writes it and nothing else.
-#[derive(Debug)]
-pub struct DepthTarget<'a> {
+#[derive(Debug, Clone, Default)]
+pub struct DepthTarget {
     width: u32,
     height: u32,
-    depth: &'a mut [f32],
+    tiles_x: u32,
+    depth: Vec<f32>,
 }
 
-impl<'a> DepthTarget<'a> {
-    /// A target of `width × height` pixels over `depth` (row-major, its
-    /// length exactly `width · height`); the contents are kept.
-    pub fn new(width: u32, height: u32, depth: &'a mut [f32]) -> Result<Self, FramebufferError> {
+impl DepthTarget {
+    /// A target of `width × height` pixels, every depth `clear`.
+    pub fn new(width: u32, height: u32, clear: f32) -> Result<Self, FramebufferError> {
+        let mut target = Self::default();
+        target.resize(width, height, clear)?;
+        Ok(target)
+    }
+
+    /// Makes the target `width × height` pixels, keeping its memory when
+    /// the size is unchanged (the depths are then kept too); a new size
+    /// clears every depth to `clear`.
+    pub fn resize(&mut self, width: u32, height: u32, clear: f32) -> Result<(), FramebufferError> {
         if width == 0 || height == 0 {
             return Err(FramebufferError::ZeroSize { width, height });
         }
         if width > MAX_FRAMEBUFFER_SIZE || height > MAX_FRAMEBUFFER_SIZE {
             return Err(FramebufferError::TooLarge { width, height });
         }
-        let expected = width as usize * height as usize;
-        if depth.len() != expected {
-            return Err(FramebufferError::StorageLength {
-                expected,
-                actual: depth.len(),
-            });
+        if (width, height) == (self.width, self.height) {
+            return Ok(());
         }
-        Ok(Self {
-            width,
-            height,
-            depth,
-        })
+        let tiles_x = width.div_ceil(TILE_SIZE);
+        let len = tiles_x as usize * height.div_ceil(TILE_SIZE) as usize * TILE_AREA;
+        self.depth.clear();
+        self.depth
+            .try_reserve_exact(len)
+            .map_err(|_| FramebufferError::OutOfMemory { bytes: len * 4 })?;
+        self.depth.resize(len, clear);
+        (self.width, self.height, self.tiles_x) = (width, height, tiles_x);
+        Ok(())
     }
 
     /// Width in pixels.
@@ -51,19 +69,94 @@ impl<'a> DepthTarget<'a> {
         self.height
     }
 
-    /// Sets every depth to `value` (0 is the reversed-Z far plane): a
-    /// plain fill of the storage.
+    /// Sets every depth to `value` (0 is the reversed-Z far plane).
     pub fn clear(&mut self, value: f32) {
         self.depth.fill(value);
     }
 
-    /// The depths, row-major.
-    pub fn depth(&self) -> &[f32] {
-        self.depth
+    /// The depth of pixel (`x`, `y`), `None` outside the target.
+    pub fn depth(&self, x: u32, y: u32) -> Option<f32> {
+        (x < self.width && y < self.height).then(|| self.depth[self.index(x, y)])
     }
 
-    /// The depths, row-major, to change in place.
-    pub fn depth_mut(&mut self) -> &mut [f32] {
+    /// Sets the depth of pixel (`x`, `y`); false (and nothing written)
+    /// outside the target.
+    pub fn set_depth(&mut self, x: u32, y: u32, depth: f32) -> bool {
+        let inside = x < self.width && y < self.height;
+        if inside {
+            let index = self.index(x, y);
+            self.depth[index] = depth;
+        }
+        inside
+    }
+
+    /// Writes every depth out row-major into `out` (`width · height`
+    /// values) through `convert`, and sets it to `clear` for the next
+    /// draw, in one pass over the target, in parallel on the current rayon
+    /// pool. `convert(row, first_column, depths, out)` gets one tile's part
+    /// of a row: `depths[i]` is pixel (`first_column + i`, `row`) and is
+    /// written to `out[i]`. Which thread converts which part does not
+    /// change the result.
+    pub fn resolve_into(
+        &mut self,
+        out: &mut [f32],
+        clear: f32,
+        convert: impl Fn(u32, u32, &[f32], &mut [f32]) + Sync,
+    ) -> Result<(), FramebufferError> {
+        let (width, height) = (self.width as usize, self.height as usize);
+        if out.len() != width * height {
+            return Err(FramebufferError::StorageLength {
+                expected: width * height,
+                actual: out.len(),
+            });
+        }
+        let tile = TILE_SIZE as usize;
+        let band_tiles = self.tiles_x as usize * TILE_AREA;
+        out.par_chunks_mut(tile * width)
+            .zip(self.depth.par_chunks_mut(band_tiles))
+            .enumerate()
+            .for_each(|(ty, (out_band, depth_band))| {
+                let rows = (height - ty * tile).min(tile);
+                for (tx, tile_depths) in depth_band.chunks_exact_mut(TILE_AREA).enumerate() {
+                    let x0 = tx * tile;
+                    let columns = (width - x0).min(tile);
+                    for r in 0..rows {
+                        let depths = &mut tile_depths[r * tile..r * tile + columns];
+                        let out_row = &mut out_band[r * width + x0..r * width + x0 + columns];
+                        convert((ty * tile + r) as u32, x0 as u32, depths, out_row);
+                        depths.fill(clear);
+                    }
+                }
+            });
+        Ok(())
+    }
+
+    /// Tile-major index of pixel (`x`, `y`).
+    fn index(&self, x: u32, y: u32) -> usize {
+        let (tx, ty) = (x / TILE_SIZE, y / TILE_SIZE);
+        let tile = (ty * self.tiles_x + tx) as usize;
+        tile * TILE_AREA + ((y % TILE_SIZE) * TILE_SIZE + x % TILE_SIZE) as usize
+    }
+
+    /// The tiles as disjoint mutable chunks, with their pixel rectangles
+    /// `(x0, y0, x1, y1)` (ends exclusive, clipped to the image).
+    pub(crate) fn tiles_mut(
+        &mut self,
+    ) -> impl IndexedParallelIterator<Item = (usize, (u32, u32, u32, u32), &mut [f32])> {
+        let (width, height, tiles_x) = (self.width, self.height, self.tiles_x);
         self.depth
+            .par_chunks_mut(TILE_AREA)
+            .enumerate()
+            .map(move |(index, depth)| {
+                let (tx, ty) = (index as u32 % tiles_x, index as u32 / tiles_x);
+                let (x0, y0) = (tx * TILE_SIZE, ty * TILE_SIZE);
+                let rect = (
+                    x0,
+                    y0,
+                    (x0 + TILE_SIZE).min(width),
+                    (y0 + TILE_SIZE).min(height),
+                );
+                (index, rect, depth)
+            })
     }
 }

@@ -16,7 +16,7 @@
 //!   counters, the fragment-shader interface, depth tests — no dependency
 //!   inside the crate;
 //! - `framebuffer`: colour and depth, stored tile-major;
-//! - `depth_target`: a depth-only target over borrowed row-major storage;
+//! - `depth_target`: a depth-only target, tile-major, resolved row-major;
 //! - `clip`: homogeneous clipping;
 //! - `setup`: projection, snapping, edge functions, culling;
 //! - `assembly`: a draw's triangles clipped and set up, in order;

@@ -116,7 +116,7 @@ impl Rasterizer {
     /// submission order, so the result is the same for any thread count.
     pub fn draw_depth(
         &mut self,
-        target: &mut DepthTarget<'_>,
+        target: &mut DepthTarget,
         vertices: &[ClipVertex<0>],
         triangles: &[[u32; 3]],
         state: &DrawState,
@@ -165,7 +165,7 @@ impl Scratch {
 
     fn draw_depth(
         &mut self,
-        target: &mut DepthTarget<'_>,
+        target: &mut DepthTarget,
         vertices: &[ClipVertex<0>],
         triangles: &[[u32; 3]],
         state: &DrawState,
@@ -190,40 +190,15 @@ impl Scratch {
         stats
     }
 
-    /// The binned triangles into `target`, one row of tiles (a band of
-    /// contiguous rows of the row-major storage) per task.
-    fn raster_depth<D: DepthCompare>(&self, target: &mut DepthTarget<'_>) -> TileCounts {
-        let (width, height) = (target.width(), target.height());
-        let tiles_x = width.div_ceil(TILE_SIZE);
-        let stride = width as usize;
+    /// The binned triangles into `target`, its tiles in parallel.
+    fn raster_depth<D: DepthCompare>(&self, target: &mut DepthTarget) -> TileCounts {
         let lists = self.bins.lists();
         let triangles = &self.triangles;
         target
-            .depth_mut()
-            .par_chunks_mut(stride * TILE_SIZE as usize)
-            .enumerate()
-            .map(|(ty, band)| {
-                let y0 = ty as u32 * TILE_SIZE;
-                let y1 = (y0 + TILE_SIZE).min(height);
-                let mut counts = TileCounts::default();
-                for tx in 0..tiles_x {
-                    let bin = &lists[(ty as u32 * tiles_x + tx) as usize];
-                    if bin.is_empty() {
-                        continue;
-                    }
-                    let x0 = tx * TILE_SIZE;
-                    let x1 = (x0 + TILE_SIZE).min(width);
-                    counts = counts
-                        + raster_depth_tile::<D>(
-                            band,
-                            stride,
-                            y0,
-                            (x0, y0, x1, y1),
-                            bin,
-                            triangles,
-                        );
-                }
-                counts
+            .tiles_mut()
+            .filter(|(index, _, _)| !lists[*index].is_empty())
+            .map(|(index, rect, depth)| {
+                raster_depth_tile::<D>(depth, rect, &lists[index], triangles)
             })
             .reduce(TileCounts::default, |a, b| a + b)
     }

@@ -151,16 +151,13 @@ fn raster_triangle<
 
 /// Rasterizes the triangles listed in `bin` into one tile of a depth-only
 /// target, in list order: depth test and depth write, nothing else.
-/// `band` holds the target's rows `band_y0..`, `stride` depths each; the
-/// tile is columns `x0..x1` and rows `y0..y1` (exclusive ends).
+/// `depth` is the tile (row-major inside it, row stride [`TILE_SIZE`]);
+/// the tile is columns `x0..x1` and rows `y0..y1` (exclusive ends).
 ///
 /// The depth at a pixel is computed exactly as [`raster_tile`] computes
 /// it, so a depth-only draw keeps the very fragments a full draw keeps.
-#[allow(clippy::too_many_arguments)] // one flat call per tile, in the hot path
 pub(crate) fn raster_depth_tile<D: DepthCompare>(
-    band: &mut [f32],
-    stride: usize,
-    band_y0: u32,
+    depth: &mut [f32],
     (x0, y0, x1, y1): (u32, u32, u32, u32),
     bin: &[u32],
     triangles: &[Triangle],
@@ -188,8 +185,8 @@ pub(crate) fn raster_depth_tile<D: DepthCompare>(
                 continue;
             };
             counts.covered += u64::from(last - first + 1);
-            let start = (row - band_y0) as usize * stride + first as usize;
-            let row_depths = &mut band[start..=start + (last - first) as usize];
+            let start = ((row - y0) * TILE_SIZE + (first - x0)) as usize;
+            let row_depths = &mut depth[start..=start + (last - first) as usize];
             let depth_first = (tri.depth_origin
                 + tri.depth_dx * f64::from(first)
                 + tri.depth_dy * f64::from(row)) as f32;

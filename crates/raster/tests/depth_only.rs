@@ -141,13 +141,23 @@ fn the_depth_only_path_keeps_the_depths_of_the_full_path() {
         }
 
         for threads in [1, 2, 3] {
-            let mut storage = vec![f32::NAN; width as usize * height as usize];
-            let mut target = DepthTarget::new(width, height, &mut storage).unwrap();
+            let mut target = DepthTarget::new(width, height, f32::NAN).unwrap();
             target.clear(clear);
             let depth_only = Rasterizer::with_threads(threads)
                 .unwrap()
                 .draw_depth(&mut target, &vertices, &triangles, &state)
                 .unwrap();
+            let mut storage = vec![f32::NAN; width as usize * height as usize];
+            target
+                .resolve_into(&mut storage, clear, |_, _, depths, out| {
+                    out.copy_from_slice(depths)
+                })
+                .unwrap();
+            assert_eq!(
+                target.depth(width - 1, height - 1),
+                Some(clear),
+                "cleared by the resolve"
+            );
             assert!(full.fragments_shaded > 1000, "seed {seed}: a real test");
             assert_eq!(depth_only, full, "seed {seed}, {threads} threads: counts");
             let differing = storage
@@ -161,22 +171,35 @@ fn the_depth_only_path_keeps_the_depths_of_the_full_path() {
 }
 
 #[test]
-fn a_depth_target_needs_one_depth_per_pixel() {
-    let mut storage = vec![0.0; 12];
-    assert!(DepthTarget::new(4, 3, &mut storage).is_ok());
+fn a_depth_target_resolves_row_major_through_the_conversion() {
+    let (width, height) = (70, 3); // two tiles across, the second partly outside
+    let mut target = DepthTarget::new(width, height, 0.25).unwrap();
+    let mut out = vec![0.0; (width * height) as usize];
+    // Each texel becomes its own position, so the layout is checked.
+    target
+        .resolve_into(&mut out, 0.0, |row, first, depths, out| {
+            for (i, (depth, out)) in depths.iter().zip(out).enumerate() {
+                *out = *depth + (row * width + first + i as u32) as f32;
+            }
+        })
+        .unwrap();
+    let expected: Vec<f32> = (0..width * height).map(|i| i as f32 + 0.25).collect();
+    assert_eq!(out, expected);
+    assert_eq!(target.depth(69, 2), Some(0.0));
+    assert_eq!(target.depth(70, 2), None);
     assert_eq!(
-        DepthTarget::new(4, 4, &mut storage).unwrap_err(),
-        FramebufferError::StorageLength {
-            expected: 16,
-            actual: 12
-        }
+        target.resolve_into(&mut out[1..], 0.0, |_, _, _, _| {}),
+        Err(FramebufferError::StorageLength {
+            expected: 210,
+            actual: 209
+        })
     );
     assert!(matches!(
-        DepthTarget::new(0, 3, &mut storage),
+        DepthTarget::new(0, 3, 0.0),
         Err(FramebufferError::ZeroSize { .. })
     ));
     assert!(matches!(
-        DepthTarget::new(9000, 1, &mut storage),
+        DepthTarget::new(9000, 1, 0.0),
         Err(FramebufferError::TooLarge { .. })
     ));
 }

@@ -10,7 +10,6 @@
 //! texel, so converting the kept depth gives its distance.
 
 use glam::{Mat4, Vec3};
-use rayon::prelude::*;
 use umbra_raster::{
     ClipVertex, CullMode, DepthTarget, DepthTest, DrawState, FramebufferError, Interpolation,
     Rasterizer,
@@ -34,6 +33,9 @@ pub(crate) struct DepthPass {
     face_triangles: Vec<[u32; 3]>,
     /// `(x_ndc · sx)²` per column of a radial face.
     column_terms: Vec<f32>,
+    /// The depth of one face, kept (and left cleared) between faces and
+    /// maps.
+    target: DepthTarget,
 }
 
 impl DepthPass {
@@ -73,9 +75,9 @@ impl DepthPass {
             interpolation: Interpolation::Perspective,
         };
         let face_len = size as usize * size as usize;
+        self.target.resize(size, size, 0.0)?;
         for ((view_projection, conversion), texels) in faces.zip(out.chunks_exact_mut(face_len)) {
-            let mut target = DepthTarget::new(size, size, texels)?;
-            target.clear(0.0);
+            let target = &mut self.target;
             for (k, &c) in casters.iter().enumerate() {
                 let object = &objects[c];
                 if !object.bounds.may_meet_clip_volume(view_projection) {
@@ -102,15 +104,10 @@ impl DepthPass {
                     }));
                 // Indices come from validated mesh data: a draw error cannot
                 // happen, and would only leave this caster out.
-                let _ = rasterizer.draw_depth(
-                    &mut target,
-                    &self.vertices,
-                    &self.face_triangles,
-                    &state,
-                );
+                let _ = rasterizer.draw_depth(target, &self.vertices, &self.face_triangles, &state);
             }
             let columns = &mut self.column_terms;
-            rasterizer.install(|| depth_to_distance(size, conversion, texels, columns));
+            rasterizer.install(|| depth_to_distance(size, conversion, target, texels, columns))?;
         }
         Ok(())
     }
@@ -130,46 +127,47 @@ fn side_outcode(clip: glam::Vec4) -> u8 {
         | u8::from(clip.y < -clip.w) << 3
 }
 
-/// Turns one face's depths into distances in place: +∞ where the depth is
-/// still the clear value 0 (nothing drawn). `column_terms` is scratch
-/// memory. Written as a plain map over each row, so that it compiles to
-/// vector code.
+/// Writes one face's depths out as distances (+∞ where the depth is the
+/// clear value 0: nothing drawn) and leaves `target` cleared for the next
+/// face. `column_terms` is scratch memory. Each row part is a plain map,
+/// so that it compiles to vector code.
 fn depth_to_distance(
     size: u32,
     conversion: DistanceFromDepth,
+    target: &mut DepthTarget,
     texels: &mut [f32],
     column_terms: &mut Vec<f32>,
-) {
+) -> Result<(), FramebufferError> {
     let ndc = |i: usize| (i as f32 + 0.5) * 2.0 / size as f32 - 1.0;
-    let rows = texels.par_chunks_mut(size as usize).enumerate();
     match conversion {
-        DistanceFromDepth::Along { a, b } => rows.for_each(|(_, row)| {
-            for texel in row {
-                let depth = *texel;
-                *texel = if depth > 0.0 {
-                    b + a * depth
-                } else {
-                    f32::INFINITY
-                };
-            }
-        }),
+        DistanceFromDepth::Along { a, b } => {
+            target.resolve_into(texels, 0.0, |_, _, depths, out| {
+                for (out, &depth) in out.iter_mut().zip(depths) {
+                    *out = if depth > 0.0 {
+                        b + a * depth
+                    } else {
+                        f32::INFINITY
+                    };
+                }
+            })
+        }
         DistanceFromDepth::Radial(radial) => {
             column_terms.clear();
             column_terms
                 .extend((0..size as usize).map(|i| (ndc(i) * radial.sx) * (ndc(i) * radial.sx)));
             let columns = &*column_terms;
-            rows.for_each(|(j, row)| {
+            target.resolve_into(texels, 0.0, |row, first, depths, out| {
                 // NDC y runs up while rows run down; squared, the sign
                 // does not matter.
-                let y = ndc(j) * radial.sy;
+                let y = ndc(row as usize) * radial.sy;
                 let row_term = 1.0 + y * y;
-                for (texel, column_term) in row.iter_mut().zip(columns) {
-                    let depth = *texel;
+                let columns = &columns[first as usize..first as usize + depths.len()];
+                for ((out, &depth), column_term) in out.iter_mut().zip(depths).zip(columns) {
                     let distance =
                         radial.k1 / (depth + radial.k2) * (row_term + column_term).sqrt();
-                    *texel = if depth > 0.0 { distance } else { f32::INFINITY };
+                    *out = if depth > 0.0 { distance } else { f32::INFINITY };
                 }
-            });
+            })
         }
     }
 }
@@ -214,7 +212,8 @@ mod tests {
         let mut columns = Vec::new();
         for (view_projection, conversion, light) in [perspective, ortho] {
             let inverse = view_projection.inverse();
-            let mut texels = vec![0.0; (size * size) as usize];
+            let mut target = DepthTarget::new(size, size, 0.0).unwrap();
+            let mut texels = vec![f32::NAN; (size * size) as usize];
             let mut expected = vec![f32::INFINITY; texels.len()];
             // A point on the ray of every third texel, at several depths.
             for j in (0..size as usize).step_by(3) {
@@ -224,14 +223,14 @@ mod tests {
                     let z = 0.05 + 0.9 * ((i + j) % 7) as f32 / 7.0;
                     let p = inverse.project_point3(Vec3::new(x, y, z));
                     let c = view_projection * p.extend(1.0);
-                    texels[j * size as usize + i] = c.z / c.w;
+                    assert!(target.set_depth(i as u32, j as u32, c.z / c.w));
                     expected[j * size as usize + i] = match light {
                         Some(light) => (p - light).length(),
                         None => p.dot(direction),
                     };
                 }
             }
-            depth_to_distance(size, conversion, &mut texels, &mut columns);
+            depth_to_distance(size, conversion, &mut target, &mut texels, &mut columns).unwrap();
             let mut worst = 0.0f32;
             for (got, want) in texels.iter().zip(&expected) {
                 if want.is_finite() {
