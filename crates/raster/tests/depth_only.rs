@@ -2,7 +2,7 @@
 //! must keep exactly the depths `Rasterizer::draw` keeps — same clipping,
 //! setup, fill rule and depth test — bit for bit, for any thread count.
 
-use glam::Vec4;
+use glam::{Vec2, Vec4};
 use umbra_raster::{
     ClipVertex, CullMode, DepthTarget, DepthTest, DrawState, Fragment, FragmentShader, Framebuffer,
     FramebufferError, Interpolation, Rasterizer,
@@ -62,6 +62,48 @@ fn scene(seed: u64, count: usize) -> (Vec<ClipVertex<0>>, Vec<[u32; 3]>) {
             triangles.push([base + 1, base, base + 3]);
         }
     }
+    // A dense patch of tiny triangles (a few pixels each), as a
+    // tessellated mesh gives: the small-box path of the depth-only loop.
+    for _ in 0..count {
+        let base = vertices.len() as u32;
+        let (cx, cy, z) = (
+            rng.range(-0.9, 0.9),
+            rng.range(-0.9, 0.9),
+            rng.range(0.1, 0.9),
+        );
+        for _ in 0..3 {
+            let position = Vec4::new(
+                cx + rng.range(-0.04, 0.04),
+                cy + rng.range(-0.04, 0.04),
+                z + rng.range(-0.05, 0.05),
+                1.0,
+            );
+            vertices.push(ClipVertex::new(position, []));
+        }
+        triangles.push([base, base + 1, base + 2]);
+    }
+    // A regular grid of cells 3 pixels wide, two triangles each, with
+    // every vertex on a pixel centre: many centres lie exactly on shared
+    // edges, where only the fill rule decides.
+    let (width, height) = (203.0, 131.0);
+    let centre = |i: u32, j: u32| {
+        Vec2::new(
+            (i as f32 + 0.5) * 2.0 / width - 1.0,
+            1.0 - (j as f32 + 0.5) * 2.0 / height,
+        )
+    };
+    let z = rng.range(0.2, 0.8);
+    for j in (10..40).step_by(3) {
+        for i in (20..80).step_by(3) {
+            let base = vertices.len() as u32;
+            for (di, dj) in [(0, 0), (3, 0), (0, 3), (3, 3)] {
+                let p = centre(i + di, j + dj);
+                vertices.push(ClipVertex::new(Vec4::new(p.x, p.y, z, 1.0), []));
+            }
+            triangles.push([base, base + 2, base + 1]);
+            triangles.push([base + 1, base + 2, base + 3]);
+        }
+    }
     (vertices, triangles)
 }
 
@@ -99,13 +141,23 @@ fn the_depth_only_path_keeps_the_depths_of_the_full_path() {
         }
 
         for threads in [1, 2, 3] {
-            let mut storage = vec![f32::NAN; width as usize * height as usize];
-            let mut target = DepthTarget::new(width, height, &mut storage).unwrap();
+            let mut target = DepthTarget::new(width, height, f32::NAN).unwrap();
             target.clear(clear);
             let depth_only = Rasterizer::with_threads(threads)
                 .unwrap()
                 .draw_depth(&mut target, &vertices, &triangles, &state)
                 .unwrap();
+            let mut storage = vec![f32::NAN; width as usize * height as usize];
+            target
+                .resolve_into(&mut storage, clear, |_, _, depths, out| {
+                    out.copy_from_slice(depths)
+                })
+                .unwrap();
+            assert_eq!(
+                target.depth(width - 1, height - 1),
+                Some(clear),
+                "cleared by the resolve"
+            );
             assert!(full.fragments_shaded > 1000, "seed {seed}: a real test");
             assert_eq!(depth_only, full, "seed {seed}, {threads} threads: counts");
             let differing = storage
@@ -119,22 +171,35 @@ fn the_depth_only_path_keeps_the_depths_of_the_full_path() {
 }
 
 #[test]
-fn a_depth_target_needs_one_depth_per_pixel() {
-    let mut storage = vec![0.0; 12];
-    assert!(DepthTarget::new(4, 3, &mut storage).is_ok());
+fn a_depth_target_resolves_row_major_through_the_conversion() {
+    let (width, height) = (70, 3); // two tiles across, the second partly outside
+    let mut target = DepthTarget::new(width, height, 0.25).unwrap();
+    let mut out = vec![0.0; (width * height) as usize];
+    // Each texel becomes its own position, so the layout is checked.
+    target
+        .resolve_into(&mut out, 0.0, |row, first, depths, out| {
+            for (i, (depth, out)) in depths.iter().zip(out).enumerate() {
+                *out = *depth + (row * width + first + i as u32) as f32;
+            }
+        })
+        .unwrap();
+    let expected: Vec<f32> = (0..width * height).map(|i| i as f32 + 0.25).collect();
+    assert_eq!(out, expected);
+    assert_eq!(target.depth(69, 2), Some(0.0));
+    assert_eq!(target.depth(70, 2), None);
     assert_eq!(
-        DepthTarget::new(4, 4, &mut storage).unwrap_err(),
-        FramebufferError::StorageLength {
-            expected: 16,
-            actual: 12
-        }
+        target.resolve_into(&mut out[1..], 0.0, |_, _, _, _| {}),
+        Err(FramebufferError::StorageLength {
+            expected: 210,
+            actual: 209
+        })
     );
     assert!(matches!(
-        DepthTarget::new(0, 3, &mut storage),
+        DepthTarget::new(0, 3, 0.0),
         Err(FramebufferError::ZeroSize { .. })
     ));
     assert!(matches!(
-        DepthTarget::new(9000, 1, &mut storage),
+        DepthTarget::new(9000, 1, 0.0),
         Err(FramebufferError::TooLarge { .. })
     ));
 }
