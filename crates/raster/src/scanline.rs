@@ -75,37 +75,16 @@ fn raster_triangle<
     shader: &S,
 ) -> TileCounts {
     let mut counts = TileCounts::default();
-    let (px_min, px_max) = (tri.px_min(), tri.px_max());
-    let row_first = px_min[1].max(tile.y0);
-    let row_last = px_max[1].min(tile.y1 - 1);
-    let col_lo = px_min[0].max(tile.x0);
-    let col_hi = px_max[0].min(tile.x1 - 1);
-    if row_first > row_last || col_lo > col_hi {
-        return counts;
-    }
     let depth_dx = tri.depth_dx as f32;
     let edge_step: [f64; 3] = std::array::from_fn(|k| (tri.a(k) * SUBPIXEL_ONE) as f64);
-
-    // Inside a tile the triangle covers entirely (common for large
-    // triangles), every row's span is the whole tile row.
-    let covers_all = tri.covers_all(col_lo, row_first, col_hi, row_last);
-    for row in row_first..=row_last {
-        let span = if covers_all {
-            Some((col_lo, col_hi))
-        } else {
-            tri.row_span(row, col_lo, col_hi)
-        };
-        let Some((first, last)) = span else {
-            continue;
-        };
+    let rect = (tile.x0, tile.y0, tile.x1, tile.y1);
+    for_each_span(tri, rect, |row, first, last| {
         counts.covered += u64::from(last - first + 1);
         let row_start = ((row - tile.y0) * TILE_SIZE + (first - tile.x0)) as usize;
         let span_len = (last - first + 1) as usize;
         let depth_row = &mut tile.depth[row_start..row_start + span_len];
         let color_row = &mut tile.color[row_start..row_start + span_len];
-        let depth_first = (tri.depth_origin
-            + tri.depth_dx * f64::from(first)
-            + tri.depth_dy * f64::from(row)) as f32;
+        let depth_first = depth_at(tri, first, row);
         // Integer edge values held in f64 and stepped by integers: exact,
         // so no drift along the span, and exact weights at vertices that
         // sit on pixel centres.
@@ -145,7 +124,7 @@ fn raster_triangle<
                 }
             }
         }
-    }
+    });
     counts
 }
 
@@ -165,31 +144,12 @@ pub(crate) fn raster_depth_tile<D: DepthCompare>(
     let mut counts = TileCounts::default();
     for &index in bin {
         let tri = &triangles[index as usize];
-        let (px_min, px_max) = (tri.px_min(), tri.px_max());
-        let row_first = px_min[1].max(y0);
-        let row_last = px_max[1].min(y1 - 1);
-        let col_lo = px_min[0].max(x0);
-        let col_hi = px_max[0].min(x1 - 1);
-        if row_first > row_last || col_lo > col_hi {
-            continue;
-        }
         let depth_dx = tri.depth_dx as f32;
-        let covers_all = tri.covers_all(col_lo, row_first, col_hi, row_last);
-        for row in row_first..=row_last {
-            let span = if covers_all {
-                Some((col_lo, col_hi))
-            } else {
-                tri.row_span(row, col_lo, col_hi)
-            };
-            let Some((first, last)) = span else {
-                continue;
-            };
+        for_each_span(tri, (x0, y0, x1, y1), |row, first, last| {
             counts.covered += u64::from(last - first + 1);
             let start = ((row - y0) * TILE_SIZE + (first - x0)) as usize;
             let row_depths = &mut depth[start..=start + (last - first) as usize];
-            let depth_first = (tri.depth_origin
-                + tri.depth_dx * f64::from(first)
-                + tri.depth_dy * f64::from(row)) as f32;
+            let depth_first = depth_at(tri, first, row);
             let mut passed = 0;
             for (k, stored) in row_depths.iter_mut().enumerate() {
                 let depth = depth_first + depth_dx * k as f32;
@@ -198,9 +158,49 @@ pub(crate) fn raster_depth_tile<D: DepthCompare>(
                 passed += u64::from(pass);
             }
             counts.shaded += passed;
-        }
+        });
     }
     counts
+}
+
+/// Calls `f(row, first, last)` for every row of the tile rectangle
+/// `(x0, y0, x1, y1)` (exclusive ends) where `tri` covers pixel centres
+/// `first..=last`, top to bottom: the exact spans of docs/MODEL.md §3,
+/// shared by the full and the depth-only traversal.
+#[inline(always)]
+fn for_each_span(
+    tri: &Triangle,
+    (x0, y0, x1, y1): (u32, u32, u32, u32),
+    mut f: impl FnMut(u32, u32, u32),
+) {
+    let (px_min, px_max) = (tri.px_min(), tri.px_max());
+    let row_first = px_min[1].max(y0);
+    let row_last = px_max[1].min(y1 - 1);
+    let col_lo = px_min[0].max(x0);
+    let col_hi = px_max[0].min(x1 - 1);
+    if row_first > row_last || col_lo > col_hi {
+        return;
+    }
+    // Inside a tile the triangle covers entirely (common for large
+    // triangles), every row's span is the whole tile row.
+    let covers_all = tri.covers_all(col_lo, row_first, col_hi, row_last);
+    for row in row_first..=row_last {
+        let span = if covers_all {
+            Some((col_lo, col_hi))
+        } else {
+            tri.row_span(row, col_lo, col_hi)
+        };
+        if let Some((first, last)) = span {
+            f(row, first, last);
+        }
+    }
+}
+
+/// The depth at the centre of pixel (`col`, `row`), from the depth plane
+/// in f64: where a span starts (along it, depth steps by `depth_dx`).
+#[inline(always)]
+fn depth_at(tri: &Triangle, col: u32, row: u32) -> f32 {
+    (tri.depth_origin + tri.depth_dx * f64::from(col) + tri.depth_dy * f64::from(row)) as f32
 }
 
 /// The vertex weights at a pixel with edge values `edges`: screen-space

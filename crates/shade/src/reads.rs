@@ -68,15 +68,7 @@ impl<'w> Drawn<'w> {
     /// The drawn entity of one item of [`DrawnQuery`].
     #[inline]
     pub fn new(
-        (entity, transform, mesh, material, shading, shadow_flags, double_sided): (
-            Entity,
-            &'w Transform,
-            &'w Mesh,
-            &'w Material,
-            Option<&'w Shading>,
-            Option<&'w ShadowFlags>,
-            Option<&'w DoubleSided>,
-        ),
+        (entity, transform, mesh, material, shading, shadow_flags, double_sided): DrawnQuery<'w>,
     ) -> Self {
         Self {
             entity,
