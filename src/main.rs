@@ -16,7 +16,7 @@ use umbra::runtime::{
     parse_turntable, view_encoding,
 };
 use umbra::scene::{Encoding, RenderSettings, Shading};
-use umbra::shade::{RenderOptions, Renderer, ShadowOverrides, View};
+use umbra::shade::{Kernel, RenderOptions, Renderer, ShadowOverrides, View};
 
 /// The embedded showcase scene, rendered when no scene is given.
 const SHOWCASE: &str = include_str!("../assets/scenes/showcase.toml");
@@ -64,6 +64,10 @@ struct RenderFlags {
     /// the planner).
     #[arg(long)]
     exhaustive: bool,
+    /// How the Phong shader runs: `simd` (8 fragments at a time, AVX2 where
+    /// the CPU has it) or `scalar` (one at a time, the reference).
+    #[arg(long, value_enum, default_value_t = KernelArg::Simd)]
+    kernel: KernelArg,
 }
 
 impl RenderFlags {
@@ -76,6 +80,10 @@ impl RenderFlags {
         settings: &RenderSettings,
     ) -> RenderOptions {
         RenderOptions {
+            kernel: match self.kernel {
+                KernelArg::Simd => Kernel::Simd,
+                KernelArg::Scalar => Kernel::Scalar,
+            },
             shading: self.shading.map(|s| match s {
                 ShadingArg::Flat => Shading::Flat,
                 ShadingArg::Gouraud => Shading::Gouraud,
@@ -177,6 +185,12 @@ struct InfoArgs {
     /// Allow paths in scene files that are absolute or leave the file's folder.
     #[arg(long)]
     allow_outside_paths: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum KernelArg {
+    Simd,
+    Scalar,
 }
 
 #[derive(Clone, Copy, ValueEnum)]

@@ -15,6 +15,7 @@
 mod common;
 
 use common::golden::check_golden;
+use common::kernels::compare_kernels;
 use glam::{Quat, Vec3};
 use umbra::raster::Framebuffer;
 use umbra::scene::hecs::World;
@@ -163,6 +164,32 @@ fn golden_images_match_their_references() {
         assert!(stats.fragments_shaded() > 0, "{name}: nothing drawn");
         let rgb = encode_rgb8(&framebuffer, Encoding::Srgb);
         failures.extend(check_golden(name, &rgb, WIDTH, HEIGHT));
+    }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+/// The SIMD kernel against the scalar reference on every golden scene:
+/// no NaN or infinity, at most one level apart.
+#[test]
+fn simd_and_scalar_kernels_agree_on_every_golden_scene() {
+    let mut failures = Vec::new();
+    for (name, shading, lights, coarse) in CASES {
+        let world = scene(lights, coarse);
+        let options = RenderOptions {
+            shading: Some(shading),
+            ..RenderOptions::default()
+        };
+        match compare_kernels(
+            name,
+            &world,
+            &camera(),
+            &options,
+            shading == Shading::Phong,
+            (WIDTH, HEIGHT),
+        ) {
+            Ok(differing) => eprintln!("{name}: {differing} channels one level apart"),
+            Err(failure) => failures.push(failure),
+        }
     }
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
 }

@@ -5,7 +5,9 @@
 use crate::depth::DepthCompare;
 use crate::framebuffer::{TILE_SIZE, TileMut};
 use crate::setup::{SUBPIXEL_ONE, Triangle};
-use crate::shader::{Fragment, FragmentShader};
+use glam::Vec4;
+
+use crate::shader::{Fragment, FragmentBatch, FragmentShader, LANES};
 
 /// Fragment counts of one tile.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -61,6 +63,12 @@ pub(crate) fn raster_tile<
 }
 
 /// Rasterizes one triangle into `tile`.
+///
+/// Fragments that pass the depth test are gathered into batches of
+/// [`LANES`] and shaded a batch at a time; a batch is written out before
+/// the next triangle, so later triangles blend over (and depth-test
+/// against) finished pixels exactly as if each fragment were shaded on its
+/// own.
 #[inline]
 fn raster_triangle<
     const N: usize,
@@ -78,12 +86,14 @@ fn raster_triangle<
     let depth_dx = tri.depth_dx as f32;
     let edge_step: [f64; 3] = std::array::from_fn(|k| (tri.a(k) * SUBPIXEL_ONE) as f64);
     let rect = (tile.x0, tile.y0, tile.x1, tile.y1);
+    let mut batch = FragmentBatch::<N>::new(tri.primitive);
+    // Where in the tile's colour plane each lane of `batch` goes.
+    let mut slots = [0usize; LANES];
     for_each_span(tri, rect, |row, first, last| {
         counts.covered += u64::from(last - first + 1);
         let row_start = ((row - tile.y0) * TILE_SIZE + (first - tile.x0)) as usize;
         let span_len = (last - first + 1) as usize;
         let depth_row = &mut tile.depth[row_start..row_start + span_len];
-        let color_row = &mut tile.color[row_start..row_start + span_len];
         let depth_first = depth_at(tri, first, row);
         // Integer edge values held in f64 and stepped by integers: exact,
         // so no drift along the span, and exact weights at vertices that
@@ -94,9 +104,7 @@ fn raster_triangle<
             [0.0; 3]
         };
 
-        for (k, (stored_depth, stored_color)) in
-            depth_row.iter_mut().zip(color_row.iter_mut()).enumerate()
-        {
+        for (k, stored_depth) in depth_row.iter_mut().enumerate() {
             let depth = depth_first + depth_dx * k as f32;
             if D::passes(depth, *stored_depth) {
                 if WRITE {
@@ -114,8 +122,10 @@ fn raster_triangle<
                     primitive: tri.primitive,
                     attrs,
                 };
-                let color = shader.shade(&fragment);
-                *stored_color = shader.blend(*stored_color, color);
+                slots[batch.len] = row_start + k;
+                if batch.push(&fragment) {
+                    shade_batch(&mut *tile.color, &mut batch, &slots, shader);
+                }
                 counts.shaded += 1;
             }
             if N > 0 {
@@ -125,7 +135,30 @@ fn raster_triangle<
             }
         }
     });
+    if batch.len > 0 {
+        shade_batch(&mut *tile.color, &mut batch, &slots, shader);
+    }
     counts
+}
+
+/// Shades `batch`, blends each fragment into `color` at its slot, and
+/// empties the batch.
+#[inline(always)]
+fn shade_batch<const N: usize, S: FragmentShader<N>>(
+    color: &mut [Vec4],
+    batch: &mut FragmentBatch<N>,
+    slots: &[usize; LANES],
+    shader: &S,
+) {
+    batch.pad();
+    let mut shaded = [Vec4::ZERO; LANES];
+    shader.shade_batch(batch, &mut shaded);
+    for (&slot, &src) in slots.iter().zip(&shaded).take(batch.len) {
+        if let Some(dst) = color.get_mut(slot) {
+            *dst = shader.blend(*dst, src);
+        }
+    }
+    batch.len = 0;
 }
 
 /// Rasterizes the triangles listed in `bin` into one tile of a depth-only

@@ -17,7 +17,7 @@ use glam::Vec3;
 use umbra_raster::Interpolation;
 use umbra_scene::LightShadows;
 use umbra_scene::{Encoding, Shading};
-use umbra_shade::{RenderOptions, ShadowOverrides, ShadowQuality, View};
+use umbra_shade::{Kernel, RenderOptions, ShadowOverrides, ShadowQuality, View};
 
 use crate::input::KeyCode;
 
@@ -51,6 +51,8 @@ pub struct Quality {
     pub shadows: ShadowOverrides,
     /// Render threads, at least 1.
     pub threads: usize,
+    /// The Phong shader's kernel: SIMD, or the scalar reference.
+    pub kernel: Kernel,
     /// Whether the statistics overlay is drawn.
     pub overlay: bool,
     /// Nothing skipped: every object, light, term and frame is computed
@@ -80,6 +82,7 @@ impl Quality {
             view: View::Color,
             shadows: ShadowOverrides::default(),
             threads: max_threads.max(1),
+            kernel: Kernel::Simd,
             overlay: true,
             exhaustive: false,
         }
@@ -126,6 +129,12 @@ impl Quality {
                 let at = View::ALL.iter().position(|&v| v == self.view).unwrap_or(0);
                 self.view = View::ALL[(at + 1) % View::ALL.len()];
             }
+            KeyCode::F10 => {
+                self.kernel = match self.kernel {
+                    Kernel::Simd => Kernel::Scalar,
+                    Kernel::Scalar => Kernel::Simd,
+                }
+            }
             KeyCode::F12 => return KeyAction::Screenshot,
             KeyCode::Escape => return KeyAction::Quit,
             _ => {}
@@ -144,6 +153,7 @@ impl Quality {
     /// The renderer's options for these settings on `background`.
     pub fn render_options(&self, background: Vec3) -> RenderOptions {
         RenderOptions {
+            kernel: self.kernel,
             shading: self.shading,
             interpolation: self.interpolation,
             view: self.view,
@@ -189,6 +199,7 @@ impl Quality {
             format!("F5/F6 map {map}"),
             format!("F9 view {}", self.view.name()),
             format!("F7/F8 threads {}", self.threads),
+            format!("F10 kernel {}", kernel_name(self.kernel)),
             "F1 overlay".to_owned(),
             "F12 screenshot".to_owned(),
             "Esc quit".to_owned(),
@@ -196,9 +207,28 @@ impl Quality {
     }
 }
 
+/// The overlay's (and the command line's) name of a kernel.
+pub fn kernel_name(kernel: Kernel) -> &'static str {
+    match kernel {
+        Kernel::Simd => "simd",
+        Kernel::Scalar => "scalar",
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_kernel_toggles_and_reaches_the_options() {
+        let mut q = Quality::new(2);
+        assert_eq!(q.render_options(Vec3::ZERO).kernel, Kernel::Simd);
+        q.press(KeyCode::F10, 2);
+        assert_eq!(q.render_options(Vec3::ZERO).kernel, Kernel::Scalar);
+        assert!(q.describe().contains(&"F10 kernel scalar".to_owned()));
+        q.press(KeyCode::F10, 2);
+        assert_eq!(q.kernel, Kernel::Simd);
+    }
 
     #[test]
     fn shading_cycles_through_every_mode_and_back() {

@@ -44,12 +44,14 @@
 //!
 //! Modules, lowest layer first (each uses only those above it in this
 //! list):
-//! - `options`, `stats`, `encode`: render options, frame statistics, the
-//!   output encoding — no dependency inside the crate;
+//! - `options`, `stats`, `encode`, `lanes`: render options, frame
+//!   statistics, the output encoding, arithmetic on SIMD lanes — no
+//!   dependency inside the crate;
 //! - `reads`: what a frame reads of a world (the one definition);
 //! - `frame_inputs`: the capture of those reads, to detect a change;
 //! - `lights`: the light set, its kinds, light lists and tile lists;
 //! - `terms`: material terms, the term functions of docs/MODEL.md §6 and their sum;
+//! - `lane_terms`: the same sum for a batch of points on SIMD lanes;
 //! - `planner`: culling, light lists, tile lists and terms per draw;
 //! - `world_mesh`: a mesh's vertices and normals in world space;
 //! - `shaders`: the fragment shaders and vertex lighting;
@@ -59,6 +61,8 @@
 
 mod encode;
 mod frame_inputs;
+mod lane_terms;
+mod lanes;
 mod lights;
 mod options;
 mod planner;
@@ -78,7 +82,7 @@ pub use lights::{
     LIGHT_TILE_SIZE, LightList, LightSet, MIN_LIGHT_DISTANCE, TileLights, point_intensity,
     spot_factor,
 };
-pub use options::{RenderOptions, ShadowOverrides, ShadowQuality, View};
+pub use options::{Kernel, RenderOptions, ShadowOverrides, ShadowQuality, View};
 pub use planner::{
     DrawTerms, FramePlan, PixelRect, PlanInput, PlannedDraw, SKIP_BUDGET, Sphere, WorldBounds,
     light_budget, screen_rect,

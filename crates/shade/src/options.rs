@@ -58,12 +58,35 @@ impl View {
     }
 }
 
+/// How the Phong fragment shader runs (flat and Gouraud shading light
+/// vertices, not fragments, so they have one kernel).
+///
+/// Both compute docs/MODEL.md §6 with the same operations in the same
+/// order; they differ only in `x^e` (the specular power and the spot
+/// exponent): the scalar kernel calls the C library's `powf`, the SIMD
+/// kernel a polynomial on lanes accurate to a few ulp. Images agree to
+/// within one 8-bit level (a test renders every golden scene both ways).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
+pub enum Kernel {
+    /// Eight fragments at a time on SIMD lanes, compiled for AVX2 + FMA
+    /// and for the portable baseline, chosen at run time by what the CPU
+    /// has.
+    #[default]
+    Simd,
+    /// One fragment at a time: the reference the SIMD kernel is tested
+    /// against.
+    Scalar,
+}
+
 /// How one frame is rendered.
 ///
 /// The debug views (every [`View`] but `Color`) do no lighting (the light
 /// count only counts) and start from black rather than the background.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RenderOptions {
+    /// How fragment shaders run: on SIMD lanes (the default) or one
+    /// fragment at a time (the scalar reference).
+    pub kernel: Kernel,
     /// Shading for every entity; `None` uses each entity's [`Shading`]
     /// component, Phong where it has none.
     pub shading: Option<Shading>,
@@ -95,6 +118,7 @@ impl Default for RenderOptions {
     /// rayon's global pool, the scene's own shadows, the planner on.
     fn default() -> Self {
         Self {
+            kernel: Kernel::Simd,
             shading: None,
             interpolation: Interpolation::Perspective,
             view: View::Color,

@@ -16,7 +16,7 @@ use umbra_scene::{Camera, Material, MeshData, Shading, Transform};
 use umbra_shadow::{ShadowMaps, ShadowPassReport};
 
 use crate::lights::{LightList, LightSet, TileLights};
-use crate::options::{RenderOptions, ShadowQuality, View};
+use crate::options::{Kernel, RenderOptions, ShadowQuality, View};
 use crate::planner::{DrawTerms, FramePlan, PlanInput, PlannedDraw};
 use crate::reads::with_drawn;
 use crate::shaders::{
@@ -69,6 +69,7 @@ struct FrameContext {
     view_projection: Mat4,
     eye: Eye,
     state: DrawState,
+    kernel: Kernel,
 }
 
 /// Time spent per stage, summed over the draws.
@@ -169,6 +170,7 @@ impl Renderer {
                 depth_write: !overdraw,
                 interpolation: options.interpolation,
             },
+            kernel: options.kernel,
         };
 
         let plan_start = Instant::now();
@@ -432,6 +434,7 @@ impl Renderer {
                         tiles: plan.tiles_of(planned),
                         shadows: lit_shadows,
                         facing,
+                        kernel: frame.kernel,
                     };
                     phong.run_diffuse(&mut draw, clip6, planned)
                 } else {
@@ -513,6 +516,7 @@ struct PhongDraw<'a> {
     tiles: TileLights<'a>,
     shadows: Option<&'a ShadowMaps>,
     facing: &'a [f32],
+    kernel: Kernel,
 }
 
 impl PhongDraw<'_> {
@@ -580,6 +584,7 @@ impl PhongDraw<'_> {
         )
         .with_shadows(self.shadows)
         .with_facing(self.facing)
+        .with_kernel(self.kernel)
     }
 }
 

@@ -138,10 +138,23 @@ impl<'a> TileLights<'a> {
     /// object can reach) takes the nearest tile's list.
     #[inline(always)]
     pub fn at(&self, x: u32, y: u32) -> LightList<'a> {
+        self.list(self.tile(x, y))
+    }
+
+    /// The tile of pixel (`x`, `y`), as [`Self::list`] takes it: pixels
+    /// with the same tile have the same list.
+    #[inline(always)]
+    pub fn tile(&self, x: u32, y: u32) -> u32 {
         let r = &self.rect;
         let column = (x >> r.shift).clamp(r.x0, r.x1) - r.x0;
         let row = (y >> r.shift).clamp(r.y0, r.y1) - r.y0;
-        match self.ranges.get((row * r.columns() + column) as usize) {
+        row * r.columns() + column
+    }
+
+    /// The light list of `tile` (from [`Self::tile`]).
+    #[inline(always)]
+    pub fn list(&self, tile: u32) -> LightList<'a> {
+        match self.ranges.get(tile as usize) {
             Some(range) => range.list(self.indices),
             None => LightList::default(),
         }

@@ -1,11 +1,15 @@
 //! Phong shading (docs/MODEL.md §7): world normal and world position interpolated,
 //! the normal renormalized, docs/MODEL.md §6 evaluated per pixel.
 
+use fearless_simd::{Simd, SimdBase, SimdFloat};
 use glam::{Vec3, Vec4};
-use umbra_raster::{Fragment, FragmentShader};
-
-use super::{face_normal, renormalized};
+use umbra_raster::{Fragment, FragmentBatch, FragmentShader};
 use umbra_shadow::ShadowMaps;
+
+use super::{MIN_NORMAL_LENGTH_SQUARED, face_normal, renormalized};
+use crate::lane_terms::{SurfaceLanes, illuminate_lanes};
+use crate::lanes::{LANES, Vec3Lanes, dispatch_lanes, flags, is_finite, lanes_equal, load, splat};
+use crate::options::Kernel;
 
 use crate::lights::{LightSet, TileLights};
 use crate::terms::{Eye, MaterialTerms, SurfacePoint, ambient_term, illuminate_planned};
@@ -45,6 +49,8 @@ pub struct PhongShader<
     /// Per triangle, 1 when its front faces the eye, −1 when its back does
     /// (read only when `DOUBLE_SIDED`).
     facing: &'a [f32],
+    /// How batches of fragments are shaded.
+    kernel: Kernel,
 }
 
 impl<'a, const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool, const DOUBLE_SIDED: bool>
@@ -68,7 +74,13 @@ impl<'a, const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool, const D
             shadows: None,
             tiles,
             facing: &[],
+            kernel: Kernel::default(),
         }
+    }
+
+    /// This shader running `kernel` (the SIMD kernel by default).
+    pub fn with_kernel(self, kernel: Kernel) -> Self {
+        Self { kernel, ..self }
     }
 
     /// This shader with shadows: the diffuse and specular terms of each
@@ -93,27 +105,15 @@ impl<const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool, const DOUBL
         let mut point = phong_surface(&fragment.attrs, || {
             face_normal(self.face_normals, fragment.primitive)
         });
-        let sign = if DOUBLE_SIDED {
-            self.facing
-                .get(fragment.primitive as usize)
-                .copied()
-                .unwrap_or(1.0)
-        } else {
-            1.0
-        };
+        let sign = self.sign(fragment.primitive);
         if DOUBLE_SIDED {
             point.normal_world *= sign;
         }
         let shadows = if SHADOWS { self.shadows } else { None };
         let geometric = match shadows {
-            Some(_) => {
-                let face = face_normal(self.face_normals, fragment.primitive) * sign;
-                if face == Vec3::ZERO {
-                    point.normal_world
-                } else {
-                    face
-                }
-            }
+            Some(_) => self
+                .geometric_normal(fragment.primitive, sign)
+                .unwrap_or(point.normal_world),
             None => point.normal_world,
         };
         let list = self.tiles.at(fragment.x, fragment.y);
@@ -129,6 +129,134 @@ impl<const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool, const DOUBL
         )
         .extend(1.0)
     }
+
+    #[inline]
+    fn shade_batch(&self, batch: &FragmentBatch<PHONG_ATTRS>, out: &mut [Vec4; LANES]) {
+        match self.kernel {
+            Kernel::Simd => dispatch_lanes!(simd => shade_lanes(simd, self, batch, out)),
+            Kernel::Scalar => {
+                for (lane, color) in out.iter_mut().enumerate().take(batch.len) {
+                    *color = self.shade(&batch.fragment(lane));
+                }
+            }
+        }
+    }
+}
+
+impl<const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool, const DOUBLE_SIDED: bool>
+    PhongShader<'_, DIFFUSE, SPECULAR, SHADOWS, DOUBLE_SIDED>
+{
+    /// 1, or −1 for a double-sided triangle seen from behind.
+    #[inline(always)]
+    fn sign(&self, primitive: u32) -> f32 {
+        if DOUBLE_SIDED {
+            self.facing.get(primitive as usize).copied().unwrap_or(1.0)
+        } else {
+            1.0
+        }
+    }
+
+    /// The face normal turned by `sign`, the normal shadow lookups offset
+    /// along; `None` for a degenerate triangle (the shading normal is
+    /// used then).
+    #[inline(always)]
+    fn geometric_normal(&self, primitive: u32, sign: f32) -> Option<Vec3> {
+        let face = face_normal(self.face_normals, primitive) * sign;
+        (face != Vec3::ZERO).then_some(face)
+    }
+}
+
+/// [`PhongShader::shade`] for a whole batch on SIMD lanes
+/// ([`illuminate_lanes`]), at the SIMD level `simd` (chosen at run time
+/// by [`dispatch_lanes!`]).
+///
+/// Lanes in different light tiles are shaded in one pass per tile (a
+/// batch rarely straddles more than one), each pass with its tile's list.
+#[inline(always)]
+fn shade_lanes<
+    S: Simd,
+    const DIFFUSE: bool,
+    const SPECULAR: bool,
+    const SHADOWS: bool,
+    const DOUBLE_SIDED: bool,
+>(
+    simd: S,
+    shader: &PhongShader<'_, DIFFUSE, SPECULAR, SHADOWS, DOUBLE_SIDED>,
+    batch: &FragmentBatch<PHONG_ATTRS>,
+    out: &mut [Vec4; LANES],
+) {
+    let [nx, ny, nz, px, py, pz] = batch.attrs.map(|column| load(simd, column));
+    let sign = shader.sign(batch.primitive);
+    let face = face_normal(shader.face_normals, batch.primitive);
+    let mut normal_world = renormalized_lanes(
+        simd,
+        &Vec3Lanes {
+            x: nx,
+            y: ny,
+            z: nz,
+        },
+        face,
+    );
+    if DOUBLE_SIDED {
+        normal_world = normal_world.scale(splat(simd, sign));
+    }
+    let shadows = if SHADOWS { shader.shadows } else { None };
+    let geometric_normal = match (shadows, shader.geometric_normal(batch.primitive, sign)) {
+        (Some(_), Some(face)) => Vec3Lanes::splat(simd, face),
+        _ => normal_world,
+    };
+    let surface = SurfaceLanes {
+        pos_world: Vec3Lanes {
+            x: px,
+            y: py,
+            z: pz,
+        },
+        normal_world,
+        geometric_normal,
+    };
+    let mut tiles = [0u32; LANES];
+    for (tile, (&x, &y)) in tiles.iter_mut().zip(batch.x.iter().zip(&batch.y)) {
+        *tile = shader.tiles.tile(x, y);
+    }
+    let mut done = [false; LANES];
+    for first in 0..batch.len {
+        if done[first] {
+            continue;
+        }
+        let tile = tiles[first];
+        let active = lanes_equal(simd, tiles, tile, batch.len);
+        let color = illuminate_lanes::<S, DIFFUSE, SPECULAR, SHADOWS>(
+            simd,
+            &surface,
+            &shader.eye,
+            &shader.material,
+            shader.ambient,
+            shader.lights,
+            shader.tiles.list(tile),
+            shadows,
+            active,
+        );
+        let [r, g, b]: [[f32; LANES]; 3] = [color.x.into(), color.y.into(), color.z.into()];
+        for (i, is_active) in flags(simd, active).into_iter().enumerate() {
+            if is_active {
+                out[i] = Vec4::new(r[i], g[i], b[i], 1.0);
+                done[i] = true;
+            }
+        }
+    }
+}
+
+/// [`renormalized`](super::renormalized) per lane.
+#[inline(always)]
+fn renormalized_lanes<S: Simd>(simd: S, normal: &Vec3Lanes<S>, face: Vec3) -> Vec3Lanes<S> {
+    let length_squared = normal.dot(normal);
+    let usable = length_squared.simd_gt(MIN_NORMAL_LENGTH_SQUARED) & is_finite(length_squared);
+    let inverse = splat(simd, 1.0) / length_squared.sqrt();
+    Vec3Lanes::select(
+        usable,
+        &normal.scale(inverse),
+        &Vec3Lanes::splat(simd, face),
+    )
 }
 
 /// The attributes of a vertex at `pos_world` with normal `normal_world`.

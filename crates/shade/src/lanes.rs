@@ -1,0 +1,378 @@
+//! Arithmetic on [`LANES`] values at once: the vocabulary of the SIMD
+//! shaders (docs/MODEL.md §6 evaluated for a batch of fragments).
+//!
+//! The vectors are `fearless_simd`'s `f32x8`, generic over the SIMD level
+//! `S`; [`dispatch_lanes!`] picks the level at run time (AVX2 + FMA where
+//! the CPU has them, else the portable baseline: SSE2 on x86-64, NEON on
+//! AArch64, scalar elsewhere) and compiles the kernel for it. Everything
+//! between the dispatch and the vector operations is `#[inline(always)]`,
+//! so that it is compiled with the level's target features.
+//!
+//! Every operation is the scalar code's operation lane by lane, with one
+//! exception: [`pow`]. libm's `powf` has no vector form, so [`pow`]
+//! computes `2^(e · log2 x)` with polynomials, to a few units in the last
+//! place (tested against `powf` below). There is no fused multiply-add
+//! anywhere: it rounds differently from a multiply and an add, so every
+//! level gives the same bits.
+
+use fearless_simd::{
+    Bytes, Select, Simd, SimdBase, SimdFrom, SimdInt, f32x8, i32x8, mask32x8, u32x8,
+};
+use glam::Vec3;
+pub(crate) use umbra_raster::LANES;
+
+/// One `f32` per lane.
+pub(crate) type Lanes<S> = f32x8<S>;
+
+/// One flag per lane.
+pub(crate) type Mask<S> = mask32x8<S>;
+
+/// Runs `$body` with `$simd` bound to the best SIMD level of this CPU
+/// (detected once per process): AVX2 + FMA, else the baseline of the
+/// architecture. `$body` is compiled once per level, with its target
+/// features.
+macro_rules! dispatch_lanes {
+    ($simd:ident => $body:expr) => {{
+        let level = fearless_simd::Level::new();
+        #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+        {
+            if let Some($simd) = level.as_avx2() {
+                fearless_simd::Simd::vectorize(
+                    $simd,
+                    #[inline(always)]
+                    || $body,
+                )
+            } else if let Some($simd) = level.as_sse2() {
+                fearless_simd::Simd::vectorize(
+                    $simd,
+                    #[inline(always)]
+                    || $body,
+                )
+            } else {
+                let $simd = fearless_simd::Fallback::new();
+                $body
+            }
+        }
+        #[cfg(target_arch = "aarch64")]
+        {
+            if let Some($simd) = level.as_neon() {
+                fearless_simd::Simd::vectorize(
+                    $simd,
+                    #[inline(always)]
+                    || $body,
+                )
+            } else {
+                let $simd = fearless_simd::Fallback::new();
+                $body
+            }
+        }
+        #[cfg(not(any(target_arch = "x86", target_arch = "x86_64", target_arch = "aarch64")))]
+        {
+            let _ = level;
+            let $simd = fearless_simd::Fallback::new();
+            $body
+        }
+    }};
+}
+pub(crate) use dispatch_lanes;
+
+/// `value` in every lane.
+#[inline(always)]
+pub(crate) fn splat<S: Simd>(simd: S, value: f32) -> Lanes<S> {
+    f32x8::splat(simd, value)
+}
+
+/// The lanes of `values`.
+#[inline(always)]
+pub(crate) fn load<S: Simd>(simd: S, values: [f32; LANES]) -> Lanes<S> {
+    f32x8::simd_from(simd, values)
+}
+
+/// The lanes whose `index` equals `key` among the first `len`.
+#[inline(always)]
+pub(crate) fn lanes_equal<S: Simd>(simd: S, index: [u32; LANES], key: u32, len: usize) -> Mask<S> {
+    let lane: u32x8<S> = u32x8::simd_from(simd, [0, 1, 2, 3, 4, 5, 6, 7]);
+    let index: u32x8<S> = u32x8::simd_from(simd, index);
+    index.simd_eq(key) & lane.simd_lt(len as u32)
+}
+
+/// The flags of `mask`, one `bool` per lane.
+#[inline(always)]
+pub(crate) fn flags<S: Simd>(simd: S, mask: Mask<S>) -> [bool; LANES] {
+    let ones: [i32; LANES] = mask
+        .select(i32x8::splat(simd, 1), i32x8::splat(simd, 0))
+        .into();
+    ones.map(|one| one != 0)
+}
+
+/// `if c > 0 { min(c, 1) } else { 0 }` per lane (NaN gives 0): a cosine
+/// clamped as [`clamp_cos`](crate::lights::clamp_cos) clamps it.
+#[inline(always)]
+pub(crate) fn clamp_cos<S: Simd>(c: Lanes<S>) -> Lanes<S> {
+    c.simd_gt(0.0).select(c.min(1.0), splat(c.simd, 0.0))
+}
+
+/// A channel made finite and non-negative per lane, as
+/// [`finite_rgb`](crate::terms::finite_rgb) does: NaN and negatives give
+/// 0, +∞ gives `f32::MAX`.
+#[inline(always)]
+pub(crate) fn finite_channel<S: Simd>(c: Lanes<S>) -> Lanes<S> {
+    c.simd_ge(0.0).select(c.min(f32::MAX), splat(c.simd, 0.0))
+}
+
+/// Whether each lane is finite (NaN is not).
+#[inline(always)]
+pub(crate) fn is_finite<S: Simd>(x: Lanes<S>) -> Mask<S> {
+    x.abs().simd_lt(f32::INFINITY)
+}
+
+/// Three coordinates per lane: a point or a vector of each fragment.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Vec3Lanes<S: Simd> {
+    pub x: Lanes<S>,
+    pub y: Lanes<S>,
+    pub z: Lanes<S>,
+}
+
+impl<S: Simd> Vec3Lanes<S> {
+    /// `v` in every lane.
+    #[inline(always)]
+    pub fn splat(simd: S, v: Vec3) -> Self {
+        Self {
+            x: splat(simd, v.x),
+            y: splat(simd, v.y),
+            z: splat(simd, v.z),
+        }
+    }
+
+    /// Lane `i` as a [`Vec3`].
+    #[inline(always)]
+    pub fn lane(&self, i: usize) -> Vec3 {
+        Vec3::new(self.x[i], self.y[i], self.z[i])
+    }
+
+    /// `x·x' + y·y' + z·z'` per lane, summed in that order (as `glam`
+    /// does).
+    #[inline(always)]
+    pub fn dot(&self, other: &Self) -> Lanes<S> {
+        self.x * other.x + self.y * other.y + self.z * other.z
+    }
+
+    /// `self · v` per lane, for the same `v` in every lane.
+    #[inline(always)]
+    pub fn dot_splat(&self, v: Vec3) -> Lanes<S> {
+        self.x * v.x + self.y * v.y + self.z * v.z
+    }
+
+    /// `v − self` per lane: the vectors from these points to `v`.
+    #[inline(always)]
+    pub fn towards_point(&self, v: Vec3) -> Self {
+        Self {
+            x: v.x - self.x,
+            y: v.y - self.y,
+            z: v.z - self.z,
+        }
+    }
+
+    /// Each coordinate multiplied by the lane's `s`.
+    #[inline(always)]
+    pub fn scale(&self, s: Lanes<S>) -> Self {
+        Self {
+            x: self.x * s,
+            y: self.y * s,
+            z: self.z * s,
+        }
+    }
+
+    /// Each coordinate divided by the lane's `d`.
+    #[inline(always)]
+    pub fn divide(&self, d: Lanes<S>) -> Self {
+        Self {
+            x: self.x / d,
+            y: self.y / d,
+            z: self.z / d,
+        }
+    }
+
+    /// `if mask { a } else { b }` per lane.
+    #[inline(always)]
+    pub fn select(mask: Mask<S>, a: &Self, b: &Self) -> Self {
+        Self {
+            x: mask.select(a.x, b.x),
+            y: mask.select(a.y, b.y),
+            z: mask.select(a.z, b.z),
+        }
+    }
+}
+
+/// `x^e` per lane for `x` in [0, 1] (a clamped cosine) and one exponent
+/// `e ≥ 0`, with `0^0 = 1` and `0^e = 0` for `e > 0`, as `powf` gives.
+///
+/// `2^(e · log2 x)`: log2 from the exponent bits and an odd series in
+/// `t = (m − 1)/(m + 1)` for the mantissa `m ∈ [√½, √2)`; exp2 of the
+/// fraction by a Taylor polynomial on [−½, ½], scaled by the integer part
+/// in two steps so that results down to the subnormals stay right. Both
+/// series are truncated below 10⁻⁸ relative; the rounding of the f32
+/// arithmetic dominates (a few ulp, times `|e · log2 x|`).
+#[inline(always)]
+pub(crate) fn pow<S: Simd>(x: Lanes<S>, e: f32) -> Lanes<S> {
+    let simd = x.simd;
+    if e == 0.0 {
+        return splat(simd, 1.0);
+    }
+    let powered = exp2(log2(x) * e);
+    x.simd_gt(0.0).select(powered, splat(simd, 0.0))
+}
+
+/// log2 of positive finite values (0 gives about −151).
+#[inline(always)]
+fn log2<S: Simd>(x: Lanes<S>) -> Lanes<S> {
+    let simd = x.simd;
+    // Subnormals: scale up by 2^24 first so the exponent bits hold.
+    let small = x.simd_lt(f32::MIN_POSITIVE);
+    let scaled = small.select(x * 16_777_216.0, x);
+    let bits: u32x8<S> = scaled.bitcast();
+    let biased: i32x8<S> = (bits >> 23).bitcast();
+    let bias = small.select(i32x8::splat(simd, 127 + 24), i32x8::splat(simd, 127));
+    let mantissa: Lanes<S> = ((bits & 0x007f_ffff) | 0x3f80_0000).bitcast();
+    let big = mantissa.simd_gt(std::f32::consts::SQRT_2);
+    let m = big.select(mantissa * 0.5, mantissa);
+    let carry = big.select(i32x8::splat(simd, 1), i32x8::splat(simd, 0));
+    let k: Lanes<S> = (biased - bias + carry).to_float();
+    let t = (m - 1.0) / (m + 1.0);
+    let t2 = t * t;
+    let series = (((t2 * (1.0 / 9.0) + 1.0 / 7.0) * t2 + 1.0 / 5.0) * t2 + 1.0 / 3.0) * t2 + 1.0;
+    k + (t * 2.0 * series) * std::f32::consts::LOG2_E
+}
+
+/// 2^y for y ≤ 0 (larger values are taken as 0; below −252 the result
+/// is 0 anyway).
+#[inline(always)]
+fn exp2<S: Simd>(y: Lanes<S>) -> Lanes<S> {
+    let y = y.max(-252.0).min(0.0);
+    // The nearest integer k, by adding 1.5 · 2^23 (whose ulp is 1).
+    let shifted = y + ROUND_MAGIC;
+    let k_float = shifted - ROUND_MAGIC;
+    let k: i32x8<S> = shifted.bitcast::<i32x8<S>>() - ROUND_MAGIC.to_bits() as i32;
+    let x = (y - k_float) * std::f32::consts::LN_2;
+    let p = ((((((x * (1.0 / 5040.0) + 1.0 / 720.0) * x + 1.0 / 120.0) * x + 1.0 / 24.0) * x
+        + 1.0 / 6.0)
+        * x
+        + 0.5)
+        * x
+        + 1.0)
+        * x
+        + 1.0;
+    // 2^k = 2^k1 · 2^k2 with both halves normal (k ≥ −252).
+    let k1 = k >> 1;
+    let k2 = k - k1;
+    let scale1: Lanes<S> = ((k1 + 127) << 23).bitcast();
+    let scale2: Lanes<S> = ((k2 + 127) << 23).bitcast();
+    p * scale1 * scale2
+}
+
+/// 1.5 · 2^23: adding it to a value of magnitude below 2^22 rounds the
+/// value to an integer, held in the low mantissa bits.
+const ROUND_MAGIC: f32 = 12_582_912.0;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fearless_simd::Fallback;
+
+    /// Relative error of `pow` against libm's `powf`, over bases across
+    /// [0, 1] (subnormals, tiny, near 1, exactly 0 and 1) and the
+    /// exponents shaders use (specular powers up to 10 000, spot
+    /// exponents, fractional ones), on every level this CPU has.
+    #[test]
+    fn pow_matches_powf_to_a_few_ulp() {
+        let mut bases: Vec<f32> = vec![0.0, 1.0, f32::MIN_POSITIVE, 1e-40, 1e-30, 0.5];
+        bases.extend((0..=4000).map(|i| i as f32 / 4000.0));
+        bases.extend((1..200).map(|i| 1.0 - i as f32 * 1e-7));
+        bases.extend((0..300).map(|i| 10f32.powf(-(i as f32) / 10.0)));
+        let exponents = [
+            0.0, 0.01, 0.5, 1.0, 2.0, 3.7, 8.0, 12.0, 24.0, 90.0, 128.0, 10_000.0,
+        ];
+        let run = |pow_of: &dyn Fn([f32; LANES], f32) -> [f32; LANES]| {
+            let mut worst: f32 = 0.0;
+            for &e in &exponents {
+                for chunk in bases.chunks(LANES) {
+                    let mut x = [chunk[0]; LANES];
+                    x[..chunk.len()].copy_from_slice(chunk);
+                    let got = pow_of(x, e);
+                    for (&x, &got) in x.iter().zip(&got) {
+                        let want = x.powf(e);
+                        assert!(got.is_finite() && got >= 0.0, "{x}^{e} = {got}");
+                        if want < 1e-30 {
+                            // Below anything a pixel can show: absolute.
+                            assert!(got < 1e-29, "{x}^{e} = {got}, want {want}");
+                            continue;
+                        }
+                        // |e · log2 x| scales the error of the logarithm.
+                        let scale = 1.0 + (e * x.log2()).abs();
+                        worst = worst.max(((got - want) / want).abs() / scale);
+                    }
+                }
+            }
+            worst
+        };
+        let fallback = Fallback::new();
+        let worst = run(&|x, e| pow(load(fallback, x), e).into());
+        assert!(
+            worst < 1e-6,
+            "worst relative error {worst} (scalar fallback)"
+        );
+        let dispatched = run(&|x, e| dispatch_lanes!(simd => pow(load(simd, x), e).into()));
+        assert!(
+            dispatched < 1e-6,
+            "worst relative error {dispatched} (this CPU's level)"
+        );
+        let ones: [f32; LANES] = pow(load(fallback, [0.0; LANES]), 0.0).into();
+        assert_eq!(ones, [1.0; LANES]);
+        let ones: [f32; LANES] = pow(load(fallback, [1.0; LANES]), 10_000.0).into();
+        assert_eq!(ones, [1.0; LANES]);
+        let zeros: [f32; LANES] = pow(load(fallback, [0.0; LANES]), 0.5).into();
+        assert_eq!(zeros, [0.0; LANES]);
+    }
+
+    #[test]
+    fn vector_helpers_are_the_scalar_operations_lane_by_lane() {
+        let simd = Fallback::new();
+        let a = Vec3Lanes {
+            x: load(simd, std::array::from_fn(|i| i as f32)),
+            y: load(simd, std::array::from_fn(|i| 1.0 - i as f32)),
+            z: splat(simd, 2.0),
+        };
+        let v = Vec3::new(0.5, -1.5, 3.0);
+        let b = a.towards_point(v);
+        for i in 0..LANES {
+            let (ai, bi) = (a.lane(i), b.lane(i));
+            assert_eq!(bi, v - ai);
+            assert_eq!(a.dot(&b)[i], ai.dot(bi));
+            assert_eq!(a.dot_splat(v)[i], ai.dot(v));
+            assert_eq!(a.scale(splat(simd, 2.0)).lane(i), ai * 2.0);
+            assert_eq!(a.divide(splat(simd, 4.0)).lane(i), ai / 4.0);
+        }
+        let mask = lanes_equal(simd, [0, 1, 0, 1, 0, 1, 0, 1], 0, 6);
+        assert_eq!(
+            flags(simd, mask),
+            [true, false, true, false, true, false, false, false]
+        );
+        let picked = Vec3Lanes::select(mask, &a, &b);
+        assert_eq!(picked.lane(2), a.lane(2));
+        assert_eq!(picked.lane(3), b.lane(3));
+        assert_eq!(Vec3Lanes::splat(simd, v).lane(5), v);
+        let edge = load(
+            simd,
+            [-1.0, 0.0, 0.5, 1.5, f32::NAN, f32::INFINITY, -0.0, 2.0],
+        );
+        let clamped: [f32; LANES] = clamp_cos(edge).into();
+        assert_eq!(clamped, [0.0, 0.0, 0.5, 1.0, 0.0, 1.0, 0.0, 1.0]);
+        let finite: [f32; LANES] = finite_channel(edge).into();
+        assert_eq!(finite, [0.0, 0.0, 0.5, 1.5, 0.0, f32::MAX, -0.0, 2.0]);
+        assert_eq!(
+            flags(simd, is_finite(edge)),
+            [true, true, true, true, false, false, true, true]
+        );
+    }
+}
