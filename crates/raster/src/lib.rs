@@ -15,6 +15,8 @@
 //! - `error`, `state`, `stats`, `shader`, `depth`: errors, the draw state,
 //!   counters, the fragment-shader interface, depth tests — no dependency
 //!   inside the crate;
+//! - `lanes`: arithmetic on SIMD lanes, with run-time dispatch (public:
+//!   the shaders and shadow lookups above compute on it);
 //! - `framebuffer`: colour and depth, stored tile-major;
 //! - `depth_target`: a depth-only target, tile-major, resolved row-major;
 //! - `clip`: homogeneous clipping;
@@ -34,6 +36,7 @@ mod depth;
 mod depth_target;
 mod error;
 mod framebuffer;
+pub mod lanes;
 mod rasterizer;
 mod scanline;
 mod setup;

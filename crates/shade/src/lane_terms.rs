@@ -8,15 +8,15 @@
 //! polynomial [`pow`] (a few ulp; docs/MODEL.md §6 notes it). Shadow
 //! lookups stay scalar, one call per lane that the light reaches.
 
-use fearless_simd::{Select, Simd, SimdBase, SimdFloat};
 use glam::Vec3;
 use umbra_shadow::ShadowMaps;
 
-use crate::lanes::{
-    LANES, Lanes, Mask, Vec3Lanes, clamp_cos, finite_channel, flags, is_finite, pow, splat,
-};
 use crate::lights::{LightList, LightSet, MIN_LIGHT_DISTANCE};
 use crate::terms::{Eye, MaterialTerms};
+use umbra_raster::lanes::{
+    Lanes, Mask, Select, Simd, SimdBase, SimdFloat, Vec3Lanes, clamp_cos, finite_channel, flags,
+    is_finite, pow, splat,
+};
 
 /// A light as it arrives at each lane: the unit vector towards it, the
 /// intensity, and whether it arrives at all (a spot outside its cone, a
@@ -42,12 +42,7 @@ pub(crate) struct SurfaceLanes<S: Simd> {
 /// lanes `active` marks look shadows up. Always finite.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // the hot path: one flat call, no bundling struct
-pub(crate) fn illuminate_lanes<
-    S: Simd,
-    const DIFFUSE: bool,
-    const SPECULAR: bool,
-    const SHADOWS: bool,
->(
+pub(crate) fn illuminate_lanes<S: Simd>(
     simd: S,
     surface: &SurfaceLanes<S>,
     eye: &Eye,
@@ -56,17 +51,19 @@ pub(crate) fn illuminate_lanes<
     lights: &LightSet,
     list: LightList<'_>,
     shadows: Option<&ShadowMaps>,
+    terms: LaneTerms,
     active: Mask<S>,
 ) -> Vec3Lanes<S> {
     let mut color = Vec3Lanes::splat(simd, ambient);
-    if DIFFUSE || SPECULAR {
-        let to_eye = if SPECULAR {
+    if terms.diffuse || terms.specular {
+        let to_eye = if terms.specular {
             eye_directions(simd, eye, &surface.pos_world)
         } else {
             Vec3Lanes::splat(simd, Vec3::ZERO)
         };
         let context = LightContext {
             simd,
+            terms,
             material,
             surface,
             to_eye: &to_eye,
@@ -81,12 +78,7 @@ pub(crate) fn illuminate_lanes<
                     intensity: Vec3Lanes::splat(simd, light.intensity),
                     arrives: all,
                 };
-                add_light::<S, DIFFUSE, SPECULAR, SHADOWS>(
-                    &mut color,
-                    &context,
-                    &arriving,
-                    light.shadow,
-                );
+                add_light(&mut color, &context, &arriving, light.shadow);
             }
         }
         for &i in list.points {
@@ -98,12 +90,7 @@ pub(crate) fn illuminate_lanes<
                     intensity: Vec3Lanes::splat(simd, light.intensity).scale(factor),
                     arrives,
                 };
-                add_light::<S, DIFFUSE, SPECULAR, SHADOWS>(
-                    &mut color,
-                    &context,
-                    &arriving,
-                    light.shadow,
-                );
+                add_light(&mut color, &context, &arriving, light.shadow);
             }
         }
         for &i in list.spots {
@@ -123,12 +110,7 @@ pub(crate) fn illuminate_lanes<
                     intensity,
                     arrives: reached & cone.simd_gt(0.0),
                 };
-                add_light::<S, DIFFUSE, SPECULAR, SHADOWS>(
-                    &mut color,
-                    &context,
-                    &arriving,
-                    light.shadow,
-                );
+                add_light(&mut color, &context, &arriving, light.shadow);
             }
         }
     }
@@ -139,9 +121,21 @@ pub(crate) fn illuminate_lanes<
     }
 }
 
+/// Which terms of docs/MODEL.md §6 a batch evaluates (the planner's
+/// [`DrawTerms`](crate::DrawTerms) for diffuse and specular): flags read
+/// once per light and batch, not compile-time choices, so that the SIMD
+/// kernel is compiled once per SIMD level rather than once per
+/// combination.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct LaneTerms {
+    pub diffuse: bool,
+    pub specular: bool,
+}
+
 /// What every light of a batch is added with.
 struct LightContext<'a, S: Simd> {
     simd: S,
+    terms: LaneTerms,
     material: &'a MaterialTerms,
     surface: &'a SurfaceLanes<S>,
     to_eye: &'a Vec3Lanes<S>,
@@ -152,25 +146,24 @@ struct LightContext<'a, S: Simd> {
 /// Adds one light's terms (times its visibility, where it is shadowed)
 /// to `color` in the lanes it arrives at.
 #[inline(always)]
-fn add_light<S: Simd, const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool>(
+fn add_light<S: Simd>(
     color: &mut Vec3Lanes<S>,
     context: &LightContext<'_, S>,
     arriving: &Arriving<S>,
     slot: Option<u32>,
 ) {
     let simd = context.simd;
-    let mut added = terms::<S, DIFFUSE, SPECULAR>(
+    let mut added = light_terms(
         simd,
+        context.terms,
         context.material,
         context.surface,
         context.to_eye,
         arriving,
     );
-    if SHADOWS {
-        if let (Some(slot), Some(shadows)) = (slot, context.shadows) {
-            let visibility = shadow_lanes(simd, shadows, slot, context, &added, arriving);
-            added = added.scale(visibility);
-        }
+    if let (Some(slot), Some(shadows)) = (slot, context.shadows) {
+        let visibility = shadow_lanes(simd, shadows, slot, context, &added, arriving);
+        added = added.scale(visibility);
     }
     let zero = splat(simd, 0.0);
     color.x += arriving.arrives.select(added.x, zero);
@@ -187,8 +180,9 @@ fn attenuation<S: Simd>(simd: S, r: Lanes<S>, c1: f32, c2: f32) -> Lanes<S> {
 /// C_d + C_s of one light per lane (docs/MODEL.md §6), zero where
 /// `N · L ≤ 0`.
 #[inline(always)]
-fn terms<S: Simd, const DIFFUSE: bool, const SPECULAR: bool>(
+fn light_terms<S: Simd>(
     simd: S,
+    terms: LaneTerms,
     material: &MaterialTerms,
     surface: &SurfaceLanes<S>,
     to_eye: &Vec3Lanes<S>,
@@ -199,7 +193,7 @@ fn terms<S: Simd, const DIFFUSE: bool, const SPECULAR: bool>(
     let lit = n_dot_l.simd_gt(0.0);
     let zero = Vec3Lanes::splat(simd, Vec3::ZERO);
     let intensity = &arriving.intensity;
-    let diffuse = if DIFFUSE {
+    let diffuse = if terms.diffuse {
         let cos = n_dot_l.min(1.0);
         let d = material.diffuse;
         Vec3Lanes {
@@ -210,7 +204,7 @@ fn terms<S: Simd, const DIFFUSE: bool, const SPECULAR: bool>(
     } else {
         zero
     };
-    let specular = if SPECULAR {
+    let specular = if terms.specular {
         // R = 2 (N · L) N − L.
         let twice = n_dot_l * 2.0;
         let l = &arriving.to_light;
@@ -229,7 +223,7 @@ fn terms<S: Simd, const DIFFUSE: bool, const SPECULAR: bool>(
     } else {
         zero
     };
-    let sum = match (DIFFUSE, SPECULAR) {
+    let sum = match (terms.diffuse, terms.specular) {
         (true, true) => Vec3Lanes {
             x: diffuse.x + specular.x,
             y: diffuse.y + specular.y,
@@ -242,9 +236,8 @@ fn terms<S: Simd, const DIFFUSE: bool, const SPECULAR: bool>(
 }
 
 /// The visibility of the light of `slot` per lane (docs/MODEL.md §8):
-/// looked up, one lane at a time, only where the light adds something to
-/// an active lane; 1 elsewhere (the scalar code looks up nothing there
-/// either).
+/// looked up only where the light adds something to an active lane; 1
+/// elsewhere (the scalar code looks up nothing there either).
 #[inline(always)]
 fn shadow_lanes<S: Simd>(
     simd: S,
@@ -256,17 +249,13 @@ fn shadow_lanes<S: Simd>(
 ) -> Lanes<S> {
     let something = added.x.simd_ne(0.0) | added.y.simd_ne(0.0) | added.z.simd_ne(0.0);
     let wanted = flags(simd, context.active & arriving.arrives & something);
-    let mut visibility = [1.0; LANES];
-    for (i, v) in visibility.iter_mut().enumerate() {
-        if wanted[i] {
-            *v = shadows.visibility(
-                slot as usize,
-                context.surface.pos_world.lane(i),
-                context.surface.geometric_normal.lane(i),
-            );
-        }
-    }
-    crate::lanes::load(simd, visibility)
+    let visibility = shadows.visibility_lanes(
+        slot as usize,
+        &context.surface.pos_world,
+        &context.surface.geometric_normal,
+        wanted,
+    );
+    umbra_raster::lanes::load(simd, visibility)
 }
 
 /// A per lane (docs/MODEL.md §6): the unit vector towards the eye, zero at
@@ -308,9 +297,9 @@ fn towards<S: Simd>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lanes::{dispatch_lanes, load};
     use crate::terms::{SurfacePoint, ambient_term, illuminate_planned};
-    use fearless_simd::Fallback;
+    use umbra_raster::dispatch_lanes;
+    use umbra_raster::lanes::{LANES, load};
     use umbra_scene::{
         AmbientLight, Attenuation, DirectionalLight, Material, MaterialParams, PointLight,
         SpotCone, SpotLight,
@@ -379,14 +368,15 @@ mod tests {
 
     /// [`illuminate_lanes`] at [`surface`] with every light, per lane.
     #[inline(always)]
-    fn run<S: Simd, const DIFFUSE: bool, const SPECULAR: bool>(
+    fn run<S: Simd>(
         simd: S,
+        terms: LaneTerms,
         eye: &Eye,
         material: &MaterialTerms,
         ambient: Vec3,
         lights: &LightSet,
     ) -> [Vec3; LANES] {
-        let color = illuminate_lanes::<S, DIFFUSE, SPECULAR, false>(
+        let color = illuminate_lanes(
             simd,
             &surface(simd),
             eye,
@@ -395,6 +385,7 @@ mod tests {
             lights,
             lights.all(),
             None,
+            terms,
             simd.splat_mask32x8(true),
         );
         std::array::from_fn(|i| color.lane(i))
@@ -403,8 +394,7 @@ mod tests {
     /// Every lane equals the scalar planned illumination up to the
     /// polynomial power, at the points of [`points`], for each
     /// combination of terms and eyes (at a point, at infinity), for
-    /// shininess 0, 12 and 300, on the portable fallback and on this
-    /// CPU's best level.
+    /// shininess 0, 12 and 300, on this CPU's best SIMD level.
     #[test]
     fn lanes_match_the_scalar_illumination() {
         let lights = lights();
@@ -428,23 +418,23 @@ mod tests {
             let ambient = ambient_term(&material, lights.ambient());
             macro_rules! compare {
                 ($d:literal, $s:literal, $what:literal) => {{
-                    let fallback =
-                        run::<_, $d, $s>(Fallback::new(), &eye, &material, ambient, &lights);
-                    let best = dispatch_lanes!(simd => run::<_, $d, $s>(simd, &eye, &material, ambient, &lights));
+                    let terms = LaneTerms { diffuse: $d, specular: $s };
+                    let best = dispatch_lanes!(
+                        simd => run(simd, terms, &eye, &material, ambient, &lights),
+                        else => panic!("no SIMD level on this machine")
+                    );
                     for (i, &(pos_world, normal_world)) in points().iter().enumerate() {
                         let point = SurfacePoint { pos_world, normal_world };
                         let want = illuminate_planned::<$d, $s, false>(
                             &point, normal_world, &eye, &material, ambient, &lights, list, None,
                         );
-                        for got in [fallback[i], best[i]] {
-                            let error = (got - want).abs().max_element();
-                            assert!(
-                                error <= 1e-6 * (1.0 + want.max_element()),
-                                "{}, shininess {shininess}, lane {i}: {got} against {want}",
-                                $what
-                            );
-                        }
-                        assert_eq!(fallback[i], best[i], "levels differ in lane {i}");
+                        let got = best[i];
+                        let error = (got - want).abs().max_element();
+                        assert!(
+                            error <= 1e-6 * (1.0 + want.max_element()),
+                            "{}, shininess {shininess}, lane {i}: {got} against {want}",
+                            $what
+                        );
                     }
                 }};
             }

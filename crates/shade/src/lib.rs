@@ -44,9 +44,8 @@
 //!
 //! Modules, lowest layer first (each uses only those above it in this
 //! list):
-//! - `options`, `stats`, `encode`, `lanes`: render options, frame
-//!   statistics, the output encoding, arithmetic on SIMD lanes — no
-//!   dependency inside the crate;
+//! - `options`, `stats`, `encode`: render options, frame statistics, the
+//!   output encoding — no dependency inside the crate;
 //! - `reads`: what a frame reads of a world (the one definition);
 //! - `frame_inputs`: the capture of those reads, to detect a change;
 //! - `lights`: the light set, its kinds, light lists and tile lists;
@@ -62,7 +61,6 @@
 mod encode;
 mod frame_inputs;
 mod lane_terms;
-mod lanes;
 mod lights;
 mod options;
 mod planner;

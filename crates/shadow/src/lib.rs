@@ -45,6 +45,7 @@
 //! - `cache`: the key that tells when a map must be re-rendered;
 //! - `render`: phase 1, drawing the casters' depth;
 //! - `map`: one map and its lookups (phase 2);
+//! - `map_lanes`: one map's lookups for a batch, receivers on SIMD lanes;
 //! - `maps`: every shadowed light's map, kept between frames.
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
@@ -55,6 +56,7 @@ mod filter;
 mod fitting;
 mod light;
 mod map;
+mod map_lanes;
 mod maps;
 mod pyramid;
 mod render;

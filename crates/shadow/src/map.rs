@@ -43,16 +43,17 @@ pub struct ShadowMap {
 
 /// A receiver point prepared for the taps: offset along its normal, its
 /// distance, its texel size, and the tangent plane it extends to each tap.
-struct Receiver {
-    pos: Vec3,
-    depth: f32,
-    texel: f32,
-    e1: Vec3,
-    e2: Vec3,
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Receiver {
+    pub pos: Vec3,
+    pub depth: f32,
+    pub texel: f32,
+    pub e1: Vec3,
+    pub e2: Vec3,
     /// Depth change of the receiver's tangent plane per texel along e1, e2.
-    g1: f32,
-    g2: f32,
-    bias: f32,
+    pub g1: f32,
+    pub g2: f32,
+    pub bias: f32,
 }
 
 /// What is known of a lookup's taps before taking them.
@@ -130,9 +131,16 @@ impl ShadowMap {
 
     #[inline(always)]
     fn lookup(&self, pos_world: Vec3, normal_world: Vec3, reference: bool) -> f32 {
-        let Some(receiver) = self.receiver(pos_world, normal_world) else {
-            return 1.0;
-        };
+        match self.receiver(pos_world, normal_world) {
+            Some(receiver) => self.filtered(&receiver, reference),
+            None => 1.0,
+        }
+    }
+
+    /// The visibility at a prepared receiver, through the map's filter.
+    #[inline(always)]
+    pub(crate) fn filtered(&self, receiver: &Receiver, reference: bool) -> f32 {
+        let receiver = *receiver;
         // One tap needs no plane: building it costs more than the tap.
         let path = if reference || self.filter == ShadowFilter::Hard {
             TapPath::Exact
@@ -184,7 +192,7 @@ impl ShadowMap {
     /// The direction light travels at `pos` and the stored-distance
     /// measure of `pos`.
     #[inline(always)]
-    fn ray(&self, pos: Vec3) -> Option<(Vec3, f32)> {
+    pub(crate) fn ray(&self, pos: Vec3) -> Option<(Vec3, f32)> {
         match self.projection {
             MapProjection::Ortho { direction, .. } => Some((direction, pos.dot(direction))),
             MapProjection::Perspective { position, .. } | MapProjection::Cube { position, .. } => {
@@ -206,7 +214,7 @@ impl ShadowMap {
         }
     }
 
-    fn receiver(&self, pos_world: Vec3, normal_world: Vec3) -> Option<Receiver> {
+    pub(crate) fn receiver(&self, pos_world: Vec3, normal_world: Vec3) -> Option<Receiver> {
         if !pos_world.is_finite() {
             return None;
         }

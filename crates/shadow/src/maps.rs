@@ -3,6 +3,7 @@
 
 use glam::Vec3;
 use hecs::{Entity, World};
+use umbra_raster::lanes::{LANES, Simd, Vec3Lanes};
 use umbra_raster::{FramebufferError, Rasterizer};
 use umbra_scene::Camera;
 
@@ -295,6 +296,22 @@ impl ShadowMaps {
             self.visibility(slot, pos_world, normal_world)
         } else {
             0.0
+        }
+    }
+
+    /// [`Self::visibility`] of the light of `slot` for each lane of a batch
+    /// where `wanted`, 1 elsewhere (bit for bit the scalar lookups).
+    #[inline(always)]
+    pub fn visibility_lanes<S: Simd>(
+        &self,
+        slot: usize,
+        pos_world: &Vec3Lanes<S>,
+        normal_world: &Vec3Lanes<S>,
+        wanted: [bool; LANES],
+    ) -> [f32; LANES] {
+        match self.maps.get(slot) {
+            Some(Some(owned)) => owned.map.visibility_lanes(pos_world, normal_world, wanted),
+            _ => [1.0; LANES],
         }
     }
 

@@ -6,6 +6,8 @@ mod common;
 use common::{FILTERS, KINDS, filtered, rendered_maps, scene};
 use glam::Vec3;
 use umbra_raster::Rasterizer;
+use umbra_raster::dispatch_lanes;
+use umbra_raster::lanes::{LANES, Vec3Lanes, load};
 
 /// Receivers whose fast and reference lookups may differ in one case.
 /// Measured: none of the 8 400, for every light kind and filter. A tap
@@ -61,4 +63,68 @@ fn fast_lookups_agree_with_the_reference() {
         }
     }
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+/// [`ShadowMap::visibility_lanes`] of 8 receivers at once against 8
+/// scalar lookups: bit for bit, for every light kind and filter, also at
+/// hostile receivers (a NaN or infinite point, a zero or NaN normal);
+/// lanes not asked for stay 1.
+#[test]
+fn lane_lookups_are_the_scalar_lookups_bit_for_bit() {
+    let (world, _) = scene(32);
+    let mut rasterizer = Rasterizer::default();
+    let mut points = receivers();
+    points.extend([
+        (Vec3::splat(f32::NAN), Vec3::Y),
+        (Vec3::new(f32::INFINITY, 0.0, 0.0), Vec3::Y),
+        (Vec3::new(0.5, 0.0, 0.5), Vec3::ZERO),
+        (Vec3::new(0.5, 0.0, 0.5), Vec3::splat(f32::NAN)),
+        (Vec3::new(0.5, 0.0, 0.5), Vec3::new(0.0, 1e-30, 0.0)),
+    ]);
+    for kind in KINDS {
+        for (filter, radius, soft, kernel) in FILTERS {
+            let settings = filtered(radius, soft, kernel).with_map_size(512).unwrap();
+            let maps = rendered_maps(&world, kind, settings, &mut rasterizer);
+            let map = maps.map(0).expect("casters are in reach");
+            for (chunk_index, chunk) in points.chunks(LANES).enumerate() {
+                let lane = |i: usize| chunk[i.min(chunk.len() - 1)];
+                // Every lane but one (a different one per chunk) is asked for.
+                let skipped = chunk_index % LANES;
+                let wanted: [bool; LANES] = std::array::from_fn(|i| i != skipped);
+                let got = dispatch_lanes!(
+                    simd => {
+                        let column = |f: &dyn Fn((Vec3, Vec3)) -> f32| {
+                            load(simd, std::array::from_fn(|i| f(lane(i))))
+                        };
+                        let pos = Vec3Lanes {
+                            x: column(&|p| p.0.x),
+                            y: column(&|p| p.0.y),
+                            z: column(&|p| p.0.z),
+                        };
+                        let normal = Vec3Lanes {
+                            x: column(&|p| p.1.x),
+                            y: column(&|p| p.1.y),
+                            z: column(&|p| p.1.z),
+                        };
+                        map.visibility_lanes(&pos, &normal, wanted)
+                    },
+                    else => panic!("no SIMD level on this machine")
+                );
+                for i in 0..LANES {
+                    let (pos, normal) = lane(i);
+                    let want = if wanted[i] {
+                        map.visibility(pos, normal)
+                    } else {
+                        1.0
+                    };
+                    assert_eq!(
+                        got[i].to_bits(),
+                        want.to_bits(),
+                        "{kind} {filter}: lane {i} at {pos} with normal {normal}: {} against {want}",
+                        got[i]
+                    );
+                }
+            }
+        }
+    }
 }

@@ -1,15 +1,17 @@
 //! Phong shading (docs/MODEL.md §7): world normal and world position interpolated,
 //! the normal renormalized, docs/MODEL.md §6 evaluated per pixel.
 
-use fearless_simd::{Simd, SimdBase, SimdFloat};
 use glam::{Vec3, Vec4};
 use umbra_raster::{Fragment, FragmentBatch, FragmentShader};
 use umbra_shadow::ShadowMaps;
 
 use super::{MIN_NORMAL_LENGTH_SQUARED, face_normal, renormalized};
-use crate::lane_terms::{SurfaceLanes, illuminate_lanes};
-use crate::lanes::{LANES, Vec3Lanes, dispatch_lanes, flags, is_finite, lanes_equal, load, splat};
+use crate::lane_terms::{LaneTerms, SurfaceLanes, illuminate_lanes};
 use crate::options::Kernel;
+use umbra_raster::dispatch_lanes;
+use umbra_raster::lanes::{
+    LANES, Simd, SimdBase, SimdFloat, Vec3Lanes, flags, is_finite, lanes_equal, load, splat,
+};
 
 use crate::lights::{LightSet, TileLights};
 use crate::terms::{Eye, MaterialTerms, SurfacePoint, ambient_term, illuminate_planned};
@@ -133,12 +135,27 @@ impl<const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool, const DOUBL
     #[inline]
     fn shade_batch(&self, batch: &FragmentBatch<PHONG_ATTRS>, out: &mut [Vec4; LANES]) {
         match self.kernel {
-            Kernel::Simd => dispatch_lanes!(simd => shade_lanes(simd, self, batch, out)),
-            Kernel::Scalar => {
-                for (lane, color) in out.iter_mut().enumerate().take(batch.len) {
-                    *color = self.shade(&batch.fragment(lane));
-                }
+            Kernel::Simd => {
+                let view = PhongView {
+                    lights: self.lights,
+                    material: &self.material,
+                    ambient: self.ambient,
+                    eye: &self.eye,
+                    face_normals: self.face_normals,
+                    shadows: if SHADOWS { self.shadows } else { None },
+                    tiles: &self.tiles,
+                    facing: if DOUBLE_SIDED { self.facing } else { &[] },
+                    terms: LaneTerms {
+                        diffuse: DIFFUSE,
+                        specular: SPECULAR,
+                    },
+                };
+                dispatch_lanes!(
+                    simd => shade_lanes(simd, &view, batch, out),
+                    else => self.shade_each(batch, out)
+                )
             }
+            Kernel::Scalar => self.shade_each(batch, out),
         }
     }
 }
@@ -146,6 +163,15 @@ impl<const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool, const DOUBL
 impl<const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool, const DOUBLE_SIDED: bool>
     PhongShader<'_, DIFFUSE, SPECULAR, SHADOWS, DOUBLE_SIDED>
 {
+    /// The batch one fragment at a time, with [`FragmentShader::shade`]
+    /// (the scalar kernel).
+    #[inline(always)]
+    fn shade_each(&self, batch: &FragmentBatch<PHONG_ATTRS>, out: &mut [Vec4; LANES]) {
+        for (lane, color) in out.iter_mut().enumerate().take(batch.len) {
+            *color = self.shade(&batch.fragment(lane));
+        }
+    }
+
     /// 1, or −1 for a double-sided triangle seen from behind.
     #[inline(always)]
     fn sign(&self, primitive: u32) -> f32 {
@@ -166,6 +192,23 @@ impl<const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool, const DOUBL
     }
 }
 
+/// What the SIMD kernel reads of a [`PhongShader`], its compile-time
+/// choices turned into values: the kernel is compiled once per SIMD level,
+/// not once per combination of terms (a batch reads each choice once).
+struct PhongView<'a> {
+    lights: &'a LightSet,
+    material: &'a MaterialTerms,
+    ambient: Vec3,
+    eye: &'a Eye,
+    face_normals: &'a [Vec3],
+    /// `None` where the draw looks no shadows up.
+    shadows: Option<&'a ShadowMaps>,
+    tiles: &'a TileLights<'a>,
+    /// Empty unless the draw is double-sided.
+    facing: &'a [f32],
+    terms: LaneTerms,
+}
+
 /// [`PhongShader::shade`] for a whole batch on SIMD lanes
 /// ([`illuminate_lanes`]), at the SIMD level `simd` (chosen at run time
 /// by [`dispatch_lanes!`]).
@@ -173,22 +216,22 @@ impl<const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool, const DOUBL
 /// Lanes in different light tiles are shaded in one pass per tile (a
 /// batch rarely straddles more than one), each pass with its tile's list.
 #[inline(always)]
-fn shade_lanes<
-    S: Simd,
-    const DIFFUSE: bool,
-    const SPECULAR: bool,
-    const SHADOWS: bool,
-    const DOUBLE_SIDED: bool,
->(
+fn shade_lanes<S: Simd>(
     simd: S,
-    shader: &PhongShader<'_, DIFFUSE, SPECULAR, SHADOWS, DOUBLE_SIDED>,
+    view: &PhongView<'_>,
     batch: &FragmentBatch<PHONG_ATTRS>,
     out: &mut [Vec4; LANES],
 ) {
     let [nx, ny, nz, px, py, pz] = batch.attrs.map(|column| load(simd, column));
-    let sign = shader.sign(batch.primitive);
-    let face = face_normal(shader.face_normals, batch.primitive);
-    let mut normal_world = renormalized_lanes(
+    // 1, or −1 for a double-sided triangle seen from behind (multiplying
+    // by 1 changes no bit).
+    let sign = view
+        .facing
+        .get(batch.primitive as usize)
+        .copied()
+        .unwrap_or(1.0);
+    let face = face_normal(view.face_normals, batch.primitive);
+    let normal_world = renormalized_lanes(
         simd,
         &Vec3Lanes {
             x: nx,
@@ -196,13 +239,11 @@ fn shade_lanes<
             z: nz,
         },
         face,
-    );
-    if DOUBLE_SIDED {
-        normal_world = normal_world.scale(splat(simd, sign));
-    }
-    let shadows = if SHADOWS { shader.shadows } else { None };
-    let geometric_normal = match (shadows, shader.geometric_normal(batch.primitive, sign)) {
-        (Some(_), Some(face)) => Vec3Lanes::splat(simd, face),
+    )
+    .scale(splat(simd, sign));
+    let turned_face = face * sign;
+    let geometric_normal = match view.shadows {
+        Some(_) if turned_face != Vec3::ZERO => Vec3Lanes::splat(simd, turned_face),
         _ => normal_world,
     };
     let surface = SurfaceLanes {
@@ -216,7 +257,7 @@ fn shade_lanes<
     };
     let mut tiles = [0u32; LANES];
     for (tile, (&x, &y)) in tiles.iter_mut().zip(batch.x.iter().zip(&batch.y)) {
-        *tile = shader.tiles.tile(x, y);
+        *tile = view.tiles.tile(x, y);
     }
     let mut done = [false; LANES];
     for first in 0..batch.len {
@@ -225,15 +266,16 @@ fn shade_lanes<
         }
         let tile = tiles[first];
         let active = lanes_equal(simd, tiles, tile, batch.len);
-        let color = illuminate_lanes::<S, DIFFUSE, SPECULAR, SHADOWS>(
+        let color = illuminate_lanes(
             simd,
             &surface,
-            &shader.eye,
-            &shader.material,
-            shader.ambient,
-            shader.lights,
-            shader.tiles.list(tile),
-            shadows,
+            view.eye,
+            view.material,
+            view.ambient,
+            view.lights,
+            view.tiles.list(tile),
+            view.shadows,
+            view.terms,
             active,
         );
         let [r, g, b]: [[f32; LANES]; 3] = [color.x.into(), color.y.into(), color.z.into()];

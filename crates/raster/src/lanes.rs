@@ -1,8 +1,9 @@
-//! Arithmetic on [`LANES`] values at once: the vocabulary of the SIMD
-//! shaders (docs/MODEL.md §6 evaluated for a batch of fragments).
+//! Arithmetic on [`LANES`] values at once: the vocabulary of Umbra's SIMD
+//! code (the Phong shader's lighting, the shadow lookups), one value per
+//! fragment of a [`FragmentBatch`](crate::FragmentBatch).
 //!
 //! The vectors are `fearless_simd`'s `f32x8`, generic over the SIMD level
-//! `S`; [`dispatch_lanes!`] picks the level at run time (AVX2 + FMA where
+//! `S`; [`dispatch_lanes!`](crate::dispatch_lanes) picks the level at run time (AVX2 + FMA where
 //! the CPU has them, else the portable baseline: SSE2 on x86-64, NEON on
 //! AArch64, scalar elsewhere) and compiles the kernel for it. Everything
 //! between the dispatch and the vector operations is `#[inline(always)]`,
@@ -15,82 +16,88 @@
 //! anywhere: it rounds differently from a multiply and an add, so every
 //! level gives the same bits.
 
-use fearless_simd::{
-    Bytes, Select, Simd, SimdBase, SimdFrom, SimdInt, f32x8, i32x8, mask32x8, u32x8,
+pub use fearless_simd::{
+    Bytes, Select, Simd, SimdBase, SimdFloat, SimdFrom, SimdInt, f32x8, i32x8, mask32x8, u32x8,
 };
 use glam::Vec3;
-pub(crate) use umbra_raster::LANES;
+
+pub use crate::shader::LANES;
 
 /// One `f32` per lane.
-pub(crate) type Lanes<S> = f32x8<S>;
+pub type Lanes<S> = f32x8<S>;
 
 /// One flag per lane.
-pub(crate) type Mask<S> = mask32x8<S>;
+pub type Mask<S> = mask32x8<S>;
 
 /// Runs `$body` with `$simd` bound to the best SIMD level of this CPU
-/// (detected once per process): AVX2 + FMA, else the baseline of the
-/// architecture. `$body` is compiled once per level, with its target
-/// features.
+/// (detected once per process): AVX2 + FMA, else SSE2 on x86; NEON on
+/// AArch64. Where there is none (an x86 CPU without SSE2, another
+/// architecture), runs `$scalar` instead: the caller's scalar code.
+///
+/// `$body` is compiled once per level, with its target features; what it
+/// calls must be `#[inline(always)]` to be compiled with them too. Only
+/// these levels are compiled (not every level `fearless_simd` knows), which
+/// keeps the build time of the kernels down.
+#[macro_export]
 macro_rules! dispatch_lanes {
-    ($simd:ident => $body:expr) => {{
-        let level = fearless_simd::Level::new();
+    ($simd:ident => $body:expr, else => $scalar:expr) => {{
+        let level = $crate::lanes::fearless_simd::Level::new();
         #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
         {
             if let Some($simd) = level.as_avx2() {
-                fearless_simd::Simd::vectorize(
+                $crate::lanes::fearless_simd::Simd::vectorize(
                     $simd,
                     #[inline(always)]
                     || $body,
                 )
             } else if let Some($simd) = level.as_sse2() {
-                fearless_simd::Simd::vectorize(
+                $crate::lanes::fearless_simd::Simd::vectorize(
                     $simd,
                     #[inline(always)]
                     || $body,
                 )
             } else {
-                let $simd = fearless_simd::Fallback::new();
-                $body
+                $scalar
             }
         }
         #[cfg(target_arch = "aarch64")]
         {
             if let Some($simd) = level.as_neon() {
-                fearless_simd::Simd::vectorize(
+                $crate::lanes::fearless_simd::Simd::vectorize(
                     $simd,
                     #[inline(always)]
                     || $body,
                 )
             } else {
-                let $simd = fearless_simd::Fallback::new();
-                $body
+                $scalar
             }
         }
         #[cfg(not(any(target_arch = "x86", target_arch = "x86_64", target_arch = "aarch64")))]
         {
             let _ = level;
-            let $simd = fearless_simd::Fallback::new();
-            $body
+            $scalar
         }
     }};
 }
-pub(crate) use dispatch_lanes;
+
+#[doc(hidden)]
+pub use fearless_simd;
 
 /// `value` in every lane.
 #[inline(always)]
-pub(crate) fn splat<S: Simd>(simd: S, value: f32) -> Lanes<S> {
+pub fn splat<S: Simd>(simd: S, value: f32) -> Lanes<S> {
     f32x8::splat(simd, value)
 }
 
 /// The lanes of `values`.
 #[inline(always)]
-pub(crate) fn load<S: Simd>(simd: S, values: [f32; LANES]) -> Lanes<S> {
+pub fn load<S: Simd>(simd: S, values: [f32; LANES]) -> Lanes<S> {
     f32x8::simd_from(simd, values)
 }
 
 /// The lanes whose `index` equals `key` among the first `len`.
 #[inline(always)]
-pub(crate) fn lanes_equal<S: Simd>(simd: S, index: [u32; LANES], key: u32, len: usize) -> Mask<S> {
+pub fn lanes_equal<S: Simd>(simd: S, index: [u32; LANES], key: u32, len: usize) -> Mask<S> {
     let lane: u32x8<S> = u32x8::simd_from(simd, [0, 1, 2, 3, 4, 5, 6, 7]);
     let index: u32x8<S> = u32x8::simd_from(simd, index);
     index.simd_eq(key) & lane.simd_lt(len as u32)
@@ -98,7 +105,7 @@ pub(crate) fn lanes_equal<S: Simd>(simd: S, index: [u32; LANES], key: u32, len: 
 
 /// The flags of `mask`, one `bool` per lane.
 #[inline(always)]
-pub(crate) fn flags<S: Simd>(simd: S, mask: Mask<S>) -> [bool; LANES] {
+pub fn flags<S: Simd>(simd: S, mask: Mask<S>) -> [bool; LANES] {
     let ones: [i32; LANES] = mask
         .select(i32x8::splat(simd, 1), i32x8::splat(simd, 0))
         .into();
@@ -106,31 +113,35 @@ pub(crate) fn flags<S: Simd>(simd: S, mask: Mask<S>) -> [bool; LANES] {
 }
 
 /// `if c > 0 { min(c, 1) } else { 0 }` per lane (NaN gives 0): a cosine
-/// clamped as [`clamp_cos`](crate::lights::clamp_cos) clamps it.
+/// clamped into [0, 1] as the illumination model clamps its cosines
+/// (docs/MODEL.md §6).
 #[inline(always)]
-pub(crate) fn clamp_cos<S: Simd>(c: Lanes<S>) -> Lanes<S> {
+pub fn clamp_cos<S: Simd>(c: Lanes<S>) -> Lanes<S> {
     c.simd_gt(0.0).select(c.min(1.0), splat(c.simd, 0.0))
 }
 
 /// A channel made finite and non-negative per lane, as
-/// [`finite_rgb`](crate::terms::finite_rgb) does: NaN and negatives give
-/// 0, +∞ gives `f32::MAX`.
+/// the shaders' last line of defence does (docs/MODEL.md §6): NaN and
+/// negatives give 0, +∞ gives `f32::MAX`.
 #[inline(always)]
-pub(crate) fn finite_channel<S: Simd>(c: Lanes<S>) -> Lanes<S> {
+pub fn finite_channel<S: Simd>(c: Lanes<S>) -> Lanes<S> {
     c.simd_ge(0.0).select(c.min(f32::MAX), splat(c.simd, 0.0))
 }
 
 /// Whether each lane is finite (NaN is not).
 #[inline(always)]
-pub(crate) fn is_finite<S: Simd>(x: Lanes<S>) -> Mask<S> {
+pub fn is_finite<S: Simd>(x: Lanes<S>) -> Mask<S> {
     x.abs().simd_lt(f32::INFINITY)
 }
 
 /// Three coordinates per lane: a point or a vector of each fragment.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Vec3Lanes<S: Simd> {
+pub struct Vec3Lanes<S: Simd> {
+    /// The x coordinates.
     pub x: Lanes<S>,
+    /// The y coordinates.
     pub y: Lanes<S>,
+    /// The z coordinates.
     pub z: Lanes<S>,
 }
 
@@ -215,7 +226,7 @@ impl<S: Simd> Vec3Lanes<S> {
 /// series are truncated below 10⁻⁸ relative; the rounding of the f32
 /// arithmetic dominates (a few ulp, times `|e · log2 x|`).
 #[inline(always)]
-pub(crate) fn pow<S: Simd>(x: Lanes<S>, e: f32) -> Lanes<S> {
+pub fn pow<S: Simd>(x: Lanes<S>, e: f32) -> Lanes<S> {
     let simd = x.simd;
     if e == 0.0 {
         return splat(simd, 1.0);
@@ -278,12 +289,11 @@ const ROUND_MAGIC: f32 = 12_582_912.0;
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fearless_simd::Fallback;
 
     /// Relative error of `pow` against libm's `powf`, over bases across
     /// [0, 1] (subnormals, tiny, near 1, exactly 0 and 1) and the
     /// exponents shaders use (specular powers up to 10 000, spot
-    /// exponents, fractional ones), on every level this CPU has.
+    /// exponents, fractional ones), on this CPU's best level.
     #[test]
     fn pow_matches_powf_to_a_few_ulp() {
         let mut bases: Vec<f32> = vec![0.0, 1.0, f32::MIN_POSITIVE, 1e-40, 1e-30, 0.5];
@@ -316,28 +326,45 @@ mod tests {
             }
             worst
         };
-        let fallback = Fallback::new();
-        let worst = run(&|x, e| pow(load(fallback, x), e).into());
-        assert!(
-            worst < 1e-6,
-            "worst relative error {worst} (scalar fallback)"
-        );
-        let dispatched = run(&|x, e| dispatch_lanes!(simd => pow(load(simd, x), e).into()));
-        assert!(
-            dispatched < 1e-6,
-            "worst relative error {dispatched} (this CPU's level)"
-        );
-        let ones: [f32; LANES] = pow(load(fallback, [0.0; LANES]), 0.0).into();
-        assert_eq!(ones, [1.0; LANES]);
-        let ones: [f32; LANES] = pow(load(fallback, [1.0; LANES]), 10_000.0).into();
-        assert_eq!(ones, [1.0; LANES]);
-        let zeros: [f32; LANES] = pow(load(fallback, [0.0; LANES]), 0.5).into();
-        assert_eq!(zeros, [0.0; LANES]);
+        let worst =
+            run(&|x, e| dispatch_lanes!(simd => pow(load(simd, x), e).into(), else => no_simd()));
+        assert!(worst < 1e-6, "worst relative error {worst}");
+        let pow_of = |x: f32, e: f32| -> [f32; LANES] {
+            dispatch_lanes!(simd => pow(splat(simd, x), e).into(), else => no_simd())
+        };
+        assert_eq!(pow_of(0.0, 0.0), [1.0; LANES]);
+        assert_eq!(pow_of(1.0, 10_000.0), [1.0; LANES]);
+        assert_eq!(pow_of(0.0, 0.5), [0.0; LANES]);
+    }
+
+    /// These tests run where the machine has a SIMD level.
+    fn no_simd() -> ! {
+        panic!("no SIMD level on this machine")
+    }
+
+    /// The baseline level (SSE2) and this CPU's best give the same bits.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn every_level_gives_the_same_bits() {
+        let x: [f32; LANES] = [0.0, 1e-40, 0.1, 0.25, 0.5, 0.75, 0.999, 1.0];
+        let baseline = fearless_simd::Level::new()
+            .as_sse2()
+            .expect("x86-64 has SSE2");
+        for e in [0.5, 8.0, 90.0] {
+            let sse2: [f32; LANES] = pow(load(baseline, x), e).into();
+            let best: [f32; LANES] =
+                dispatch_lanes!(simd => pow(load(simd, x), e).into(), else => no_simd());
+            assert_eq!(sse2.map(f32::to_bits), best.map(f32::to_bits), "x^{e}");
+        }
     }
 
     #[test]
     fn vector_helpers_are_the_scalar_operations_lane_by_lane() {
-        let simd = Fallback::new();
+        dispatch_lanes!(simd => helpers_on(simd), else => no_simd());
+    }
+
+    #[inline(always)]
+    fn helpers_on<S: Simd>(simd: S) {
         let a = Vec3Lanes {
             x: load(simd, std::array::from_fn(|i| i as f32)),
             y: load(simd, std::array::from_fn(|i| 1.0 - i as f32)),
