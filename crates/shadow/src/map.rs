@@ -404,9 +404,10 @@ impl ShadowMap {
     }
 
     /// Percentage-closer soft shadows: the mean blocker distance d_b over
-    /// a search region, the penumbra width `w = radius · (d_r − d_b) /
-    /// d_b` (directional: `radius · (d_r − d_b)`) from similar triangles,
-    /// then PCF over `w`.
+    /// a search region, the penumbra width `w = 2 · radius · (d_r − d_b) /
+    /// d_b` (directional: `2 · radius · (d_r − d_b)`) from similar
+    /// triangles — `radius` is the light's radius, so 2 · radius its
+    /// diameter — then PCF over `w`.
     fn pcss(&self, r: &Receiver, path: &TapPath, radius: f32) -> f32 {
         let directional = matches!(self.projection, MapProjection::Ortho { .. });
         let gap = (r.depth - self.nearest).max(0.0);
@@ -429,10 +430,12 @@ impl ShadowMap {
         }
         let blocker = sum / count as f32;
         let gap = (r.depth - blocker).max(0.0);
+        // The full width of the penumbra: the light's diameter 2R seen
+        // past the blocker's edge (similar triangles).
         let penumbra_world = if directional {
-            radius * gap
+            2.0 * radius * gap
         } else {
-            radius * gap / blocker.max(1e-6)
+            2.0 * radius * gap / blocker.max(1e-6)
         };
         let half = (0.5 * penumbra_world / r.texel).min(MAX_PCSS_TEXELS);
         let taps = ((2.0 * half).ceil() as u32).clamp(1, MAX_PCSS_TAPS);

@@ -10,10 +10,12 @@
 
 use glam::Vec3;
 use umbra_raster::lanes::{
-    LANES, Lanes, Mask, Select, Simd, SimdBase, SimdFloat, Vec3Lanes, flags, is_finite, splat,
+    LANES, Lanes, Mask, Select, Simd, SimdBase, SimdCvtTruncate, SimdFloat, Vec3Lanes, flags,
+    i32x8, is_finite, load, splat, u32x8,
 };
 
 use crate::bias::ShadowBias;
+use crate::filter::ShadowFilter;
 use crate::fitting::MapProjection;
 use crate::map::{Receiver, ShadowMap};
 
@@ -62,14 +64,136 @@ impl ShadowMap {
         normal_world: &Vec3Lanes<S>,
         wanted: [bool; LANES],
     ) -> [f32; LANES] {
-        let receivers = self.receiver_lanes(pos_world, normal_world).lanes();
+        let receivers = self.receiver_lanes(pos_world, normal_world);
+        if self.filter == ShadowFilter::Hard {
+            // One tap per lane: all on lanes, gathers aside.
+            let lit: [f32; LANES] = self.hard_lanes(&receivers).into();
+            let valid = flags(receivers.depth.simd, receivers.valid);
+            return std::array::from_fn(|i| if wanted[i] && valid[i] { lit[i] } else { 1.0 });
+        }
         let mut visibility = [1.0; LANES];
-        for ((v, receiver), wanted) in visibility.iter_mut().zip(&receivers).zip(wanted) {
+        for ((v, receiver), wanted) in visibility.iter_mut().zip(&receivers.lanes()).zip(wanted) {
             if let (true, Some(receiver)) = (wanted, receiver) {
                 *v = self.filtered(receiver, false);
             }
         }
         visibility
+    }
+
+    /// The one-tap (hard) visibility per lane, 1 lit or 0 in shadow: the
+    /// scalar one-tap PCF at the receiver, operation for operation (the
+    /// tap offsets are +0, as the scalar loop computes them). Lanes without
+    /// a receiver hold garbage.
+    #[inline(always)]
+    fn hard_lanes<S: Simd>(&self, r: &ReceiverLanes<S>) -> Lanes<S> {
+        let simd = r.depth.simd;
+        let zero = splat(simd, 0.0);
+        let tap = Vec3Lanes {
+            x: r.pos.x + (zero * r.e1.x + zero * r.e2.x) * r.texel,
+            y: r.pos.y + (zero * r.e1.y + zero * r.e2.y) * r.texel,
+            z: r.pos.z + (zero * r.e1.z + zero * r.e2.z) * r.texel,
+        };
+        let expected = r.depth + zero * r.g1 + zero * r.g2;
+        let (stored, found) = self.sample_lanes(&tap);
+        let occluded = found & (expected - r.bias).simd_gt(stored);
+        occluded.select(zero, splat(simd, 1.0))
+    }
+
+    /// [`ShadowMap::sample`] per lane: the stored distance of the texel
+    /// that sees each point, and whether one does.
+    #[inline(always)]
+    fn sample_lanes<S: Simd>(&self, pos: &Vec3Lanes<S>) -> (Lanes<S>, Mask<S>) {
+        let simd = pos.x.simd;
+        match self.projection {
+            MapProjection::Ortho {
+                view_projection, ..
+            }
+            | MapProjection::Perspective {
+                view_projection, ..
+            } => {
+                let clip = project(&view_projection, pos);
+                self.sample_face_lanes(clip, u32x8::splat(simd, 0), false)
+            }
+            MapProjection::Cube {
+                faces, position, ..
+            } => {
+                // cube_face per lane: the major axis, then its sign.
+                let v = Vec3Lanes {
+                    x: pos.x - position.x,
+                    y: pos.y - position.y,
+                    z: pos.z - position.z,
+                };
+                let (ax, ay, az) = (v.x.abs(), v.y.abs(), v.z.abs());
+                let on_x = ax.simd_ge(ay) & ax.simd_ge(az);
+                let on_y = !on_x & ay.simd_ge(az);
+                let face_of = |axis: u32, negative: Mask<S>| {
+                    negative.select(u32x8::splat(simd, axis + 1), u32x8::splat(simd, axis))
+                };
+                let face = on_x.select(
+                    face_of(0, v.x.simd_lt(0.0)),
+                    on_y.select(face_of(2, v.y.simd_lt(0.0)), face_of(4, v.z.simd_lt(0.0))),
+                );
+                let mut clip = project(&faces[0], pos);
+                for (k, matrix) in faces.iter().enumerate().skip(1) {
+                    let here = face.simd_eq(k as u32);
+                    let face_clip = project(matrix, pos);
+                    clip = [
+                        here.select(face_clip[0], clip[0]),
+                        here.select(face_clip[1], clip[1]),
+                        here.select(face_clip[2], clip[2]),
+                    ];
+                }
+                self.sample_face_lanes(clip, face, true)
+            }
+        }
+    }
+
+    /// [`ShadowMap::sample_face`] per lane, from the clip coordinates
+    /// `[x, y, w]` on `face`.
+    #[inline(always)]
+    fn sample_face_lanes<S: Simd>(
+        &self,
+        [x, y, w]: [Lanes<S>; 3],
+        face: u32x8<S>,
+        clamp: bool,
+    ) -> (Lanes<S>, Mask<S>) {
+        let simd = x.simd;
+        let size = self.size as f32;
+        // Behind the light (or NaN): no texel sees it.
+        let in_front = w.simd_gt(0.0);
+        let fx = (x / w * 0.5 + 0.5) * size;
+        let fy = (0.5 - y / w * 0.5) * size;
+        let (fx, fy, inside) = if clamp {
+            // f32::clamp keeps a NaN, which `as usize` makes 0.
+            let clamped = |f: Lanes<S>| {
+                let c = f.max(0.0).min(size - 1.0);
+                f.simd_eq(f).select(c, splat(simd, 0.0))
+            };
+            (clamped(fx), clamped(fy), simd.splat_mask32x8(true))
+        } else {
+            let inside = fx.simd_ge(0.0) & fx.simd_lt(size) & fy.simd_ge(0.0) & fy.simd_lt(size);
+            (fx, fy, inside)
+        };
+        let found = in_front & inside;
+        let s = self.size;
+        // Truncation of values in [0, size): `as usize` of the scalar code.
+        let column: [i32; LANES] = i32x8::truncate_from(fx.max(0.0)).into();
+        let row: [i32; LANES] = i32x8::truncate_from(fy.max(0.0)).into();
+        let face: [u32; LANES] = face.into();
+        let found_flags = flags(simd, found);
+        let mut stored = [f32::INFINITY; LANES];
+        let mut present = [0.0f32; LANES];
+        for i in 0..LANES {
+            if found_flags[i] {
+                let index = (face[i] as usize * s as usize + row[i] as usize) * s as usize
+                    + column[i] as usize;
+                if let Some(&texel) = self.texels.get(index) {
+                    stored[i] = texel;
+                    present[i] = 1.0;
+                }
+            }
+        }
+        (load(simd, stored), load(simd, present).simd_gt(0.0))
     }
 
     /// [`ShadowMap::receiver`] per lane.
@@ -169,6 +293,22 @@ impl ShadowMap {
             MapProjection::Cube { .. } => depth * 2.0 / size,
         }
     }
+}
+
+/// `view_projection · (pos, 1)` per lane, as glam multiplies (columns
+/// accumulated in order x, y, z, w): the clip `[x, y, w]`.
+#[inline(always)]
+fn project<S: Simd>(view_projection: &glam::Mat4, pos: &Vec3Lanes<S>) -> [Lanes<S>; 3] {
+    let row = |c: usize| {
+        let (a, b, c_, d) = (
+            view_projection.x_axis[c],
+            view_projection.y_axis[c],
+            view_projection.z_axis[c],
+            view_projection.w_axis[c],
+        );
+        pos.x * a + pos.y * b + pos.z * c_ + d
+    };
+    [row(0), row(1), row(3)]
 }
 
 /// `−v` per lane.
