@@ -3,7 +3,11 @@
 //! overlay's figure and the summary at the end of a run.
 //!
 //! Only consecutive rendered frames are measured: the time across an idle
-//! stretch (frames that kept the last image) is not a slow frame.
+//! stretch (frames that kept the last image) is not a slow frame. Until two
+//! consecutive frames have been rendered (a still scene renders one and
+//! then idles) the figure is the last rendered frame's own cost, from its
+//! start to the end of its rendering, so an idle overlay still tells what
+//! a frame costs.
 
 use std::time::Instant;
 
@@ -24,6 +28,9 @@ pub(crate) struct FrameRate {
     measured: u64,
     /// The first [`MAX_DURATIONS`] durations, seconds, for the summary.
     durations: Vec<f32>,
+    /// The last rendered frame's own cost, seconds: from its start to the
+    /// end of its rendering.
+    last_cost: Option<f64>,
 }
 
 impl Default for FrameRate {
@@ -33,14 +40,17 @@ impl Default for FrameRate {
             recent: [0.0; RECENT_FRAMES],
             measured: 0,
             durations: Vec::new(),
+            last_cost: None,
         }
     }
 }
 
 impl FrameRate {
-    /// A rendered frame starts at `start`: the time since the previous
-    /// frame's start is measured if that frame was rendered too.
-    pub(crate) fn rendered(&mut self, start: Instant) {
+    /// A frame that started at `start` was rendered by `end`: the time
+    /// since the previous frame's start is measured if that frame was
+    /// rendered too.
+    pub(crate) fn rendered(&mut self, start: Instant, end: Instant) {
+        self.last_cost = Some(end.saturating_duration_since(start).as_secs_f64());
         if let Some(last) = self.last_rendered_start.replace(start) {
             let seconds = start.duration_since(last).as_secs_f64();
             self.recent[(self.measured % RECENT_FRAMES as u64) as usize] = seconds;
@@ -58,11 +68,15 @@ impl FrameRate {
     }
 
     /// Frames per second and milliseconds per frame over the last
-    /// [`RECENT_FRAMES`] durations; zeros before the first.
+    /// [`RECENT_FRAMES`] durations; before the first, those of the last
+    /// rendered frame's own cost; zeros before any frame was rendered.
     pub(crate) fn recent(&self) -> (f64, f64) {
         let count = self.measured.min(RECENT_FRAMES as u64) as usize;
         if count == 0 {
-            return (0.0, 0.0);
+            return match self.last_cost {
+                Some(cost) if cost > 0.0 => (1.0 / cost, cost * 1e3),
+                _ => (0.0, 0.0),
+            };
         }
         // Before the ring is full its first `count` slots are the ones written.
         let mean = self.recent[..count].iter().sum::<f64>() / count as f64;
@@ -95,17 +109,32 @@ mod tests {
         let mut rate = FrameRate::default();
         assert_eq!(rate.recent(), (0.0, 0.0));
         assert_eq!(rate.median_and_slowest(), None);
-        rate.rendered(t0);
-        rate.rendered(t0 + ms(10));
+        rate.rendered(t0, t0);
+        rate.rendered(t0 + ms(10), t0 + ms(10));
         // An idle stretch of a second, then two frames 30 ms apart.
         rate.kept();
-        rate.rendered(t0 + ms(1010));
-        rate.rendered(t0 + ms(1040));
+        rate.rendered(t0 + ms(1010), t0 + ms(1010));
+        rate.rendered(t0 + ms(1040), t0 + ms(1040));
         let (fps, frame_ms) = rate.recent();
         assert!((frame_ms - 20.0).abs() < 1e-6, "{frame_ms}");
         assert!((fps - 50.0).abs() < 1e-6, "{fps}");
         let (median, slowest) = rate.median_and_slowest().unwrap();
         assert!((median - 0.030).abs() < 1e-6 && (slowest - 0.030).abs() < 1e-6);
+    }
+
+    /// A still scene renders one frame and idles: the overlay shows what
+    /// that frame cost, not zeros.
+    #[test]
+    fn an_idle_scene_shows_its_last_frame() {
+        let t0 = Instant::now();
+        let mut rate = FrameRate::default();
+        rate.rendered(t0, t0 + ms(25));
+        rate.kept();
+        rate.kept();
+        let (fps, frame_ms) = rate.recent();
+        assert!((frame_ms - 25.0).abs() < 1e-6, "{frame_ms}");
+        assert!((fps - 40.0).abs() < 1e-6, "{fps}");
+        assert_eq!(rate.median_and_slowest(), None);
     }
 
     #[test]
@@ -119,7 +148,7 @@ mod tests {
         };
         let mut at = t0;
         for _ in 0..=RECENT_FRAMES {
-            rate.rendered(at);
+            rate.rendered(at, at);
             at += ms(40);
         }
         let (_, frame_ms) = rate.recent();

@@ -177,7 +177,7 @@ impl Session {
             self.scene
                 .render(&self.simulation.world, &next.camera, &next.key)?;
             self.cache.mark_rendered();
-            self.frame_rate.rendered(start);
+            self.frame_rate.rendered(start, Instant::now());
             outcome = FrameOutcome::Rendered;
         }
         let lines = self.overlay_lines(next.key.size);
