@@ -64,11 +64,13 @@ pub(crate) fn raster_tile<
 
 /// Rasterizes one triangle into `tile`.
 ///
-/// Fragments that pass the depth test are gathered into batches of
-/// [`LANES`] and shaded a batch at a time; a batch is written out before
-/// the next triangle, so later triangles blend over (and depth-test
-/// against) finished pixels exactly as if each fragment were shaded on its
-/// own.
+/// For a [`FragmentShader::BATCHED`] shader, fragments that pass the
+/// depth test are gathered into batches of [`LANES`] and shaded a batch at
+/// a time; a batch is written out before the next triangle, so later
+/// triangles blend over (and depth-test against) finished pixels exactly
+/// as if each fragment were shaded on its own. Other shaders shade each
+/// fragment as it passes (no batching cost for a shader that only looks a
+/// colour up).
 #[inline]
 fn raster_triangle<
     const N: usize,
@@ -122,9 +124,13 @@ fn raster_triangle<
                     primitive: tri.primitive,
                     attrs,
                 };
-                slots[batch.len] = row_start + k;
-                if batch.push(&fragment) {
-                    shade_batch(&mut *tile.color, &mut batch, &slots, shader);
+                if S::BATCHED {
+                    slots[batch.len] = row_start + k;
+                    if batch.push(&fragment) {
+                        shade_batch(&mut *tile.color, &mut batch, &slots, shader);
+                    }
+                } else if let Some(stored) = tile.color.get_mut(row_start + k) {
+                    *stored = shader.blend(*stored, shader.shade(&fragment));
                 }
                 counts.shaded += 1;
             }
@@ -135,7 +141,7 @@ fn raster_triangle<
             }
         }
     });
-    if batch.len > 0 {
+    if S::BATCHED && batch.len > 0 {
         shade_batch(&mut *tile.color, &mut batch, &slots, shader);
     }
     counts

@@ -109,15 +109,22 @@ impl<const N: usize> FragmentBatch<N> {
 /// call order within a pixel is the draw order, so blending is
 /// deterministic.
 pub trait FragmentShader<const N: usize>: Sync {
+    /// Whether the raster core gathers fragments into batches for
+    /// [`Self::shade_batch`]; otherwise it calls [`Self::shade`] for each
+    /// fragment as it passes the depth test. Only shaders with a batch
+    /// kernel set it: batching costs a little per fragment.
+    const BATCHED: bool = false;
+
     /// The colour of `fragment`, in linear light.
     fn shade(&self, fragment: &Fragment<N>) -> Vec4;
 
     /// The colours of the first `batch.len` fragments of `batch` into
     /// `out[..batch.len]` (what is left in the other lanes is ignored).
     ///
-    /// The raster core calls this, not [`Self::shade`]: a shader that can
-    /// shade several fragments at once (on SIMD lanes) overrides it. The
-    /// default shades them one by one with [`Self::shade`].
+    /// The raster core calls this, not [`Self::shade`], when
+    /// [`Self::BATCHED`]: a shader that can shade several fragments at once
+    /// (on SIMD lanes) overrides both. The default shades them one by one
+    /// with [`Self::shade`].
     #[inline(always)]
     fn shade_batch(&self, batch: &FragmentBatch<N>, out: &mut [Vec4; LANES]) {
         for (lane, color) in out.iter_mut().enumerate().take(batch.len) {

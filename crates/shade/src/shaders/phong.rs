@@ -102,6 +102,8 @@ impl<'a, const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool, const D
 impl<const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool, const DOUBLE_SIDED: bool>
     FragmentShader<PHONG_ATTRS> for PhongShader<'_, DIFFUSE, SPECULAR, SHADOWS, DOUBLE_SIDED>
 {
+    const BATCHED: bool = true;
+
     #[inline]
     fn shade(&self, fragment: &Fragment<PHONG_ATTRS>) -> Vec4 {
         let mut point = phong_surface(&fragment.attrs, || {
