@@ -25,6 +25,13 @@ pub struct DepthTarget {
     height: u32,
     tiles_x: u32,
     depth: Vec<f32>,
+    /// Per tile: whether a draw or [`Self::set_depth`] may have changed it
+    /// since the last clear. An untouched tile holds `cleared_to` in every
+    /// pixel, so [`Self::resolve_into`] writes it out without converting
+    /// it (half the faces of a cube map often see no caster).
+    touched: Vec<bool>,
+    /// The value of every pixel of an untouched tile.
+    cleared_to: f32,
 }
 
 impl DepthTarget {
@@ -49,12 +56,16 @@ impl DepthTarget {
             return Ok(());
         }
         let tiles_x = width.div_ceil(TILE_SIZE);
-        let len = tiles_x as usize * height.div_ceil(TILE_SIZE) as usize * TILE_AREA;
+        let tiles = tiles_x as usize * height.div_ceil(TILE_SIZE) as usize;
+        let len = tiles * TILE_AREA;
         self.depth.clear();
         self.depth
             .try_reserve_exact(len)
             .map_err(|_| FramebufferError::OutOfMemory { bytes: len * 4 })?;
         self.depth.resize(len, clear);
+        self.touched.clear();
+        self.touched.resize(tiles, false);
+        self.cleared_to = clear;
         (self.width, self.height, self.tiles_x) = (width, height, tiles_x);
         Ok(())
     }
@@ -72,6 +83,8 @@ impl DepthTarget {
     /// Sets every depth to `value` (0 is the reversed-Z far plane).
     pub fn clear(&mut self, value: f32) {
         self.depth.fill(value);
+        self.touched.fill(false);
+        self.cleared_to = value;
     }
 
     /// The depth of pixel (`x`, `y`), `None` outside the target.
@@ -86,6 +99,7 @@ impl DepthTarget {
         if inside {
             let index = self.index(x, y);
             self.depth[index] = depth;
+            self.touched[index / TILE_AREA] = true;
         }
         inside
     }
@@ -97,10 +111,16 @@ impl DepthTarget {
     /// of a row: `depths[i]` is pixel (`first_column + i`, `row`) and is
     /// written to `out[i]`. Which thread converts which part does not
     /// change the result.
+    ///
+    /// A tile no draw reached since the target was last cleared to `clear`
+    /// is written as `untouched` without calling `convert`: the caller
+    /// states what `clear` converts to (a far plane: +∞ distance), and
+    /// pays nothing for the conversion of empty tiles.
     pub fn resolve_into(
         &mut self,
         out: &mut [f32],
         clear: f32,
+        untouched: f32,
         convert: impl Fn(u32, u32, &[f32], &mut [f32]) + Sync,
     ) -> Result<(), FramebufferError> {
         let (width, height) = (self.width as usize, self.height as usize);
@@ -111,23 +131,39 @@ impl DepthTarget {
             });
         }
         let tile = TILE_SIZE as usize;
-        let band_tiles = self.tiles_x as usize * TILE_AREA;
+        let tiles_x = self.tiles_x as usize;
+        let band_tiles = tiles_x * TILE_AREA;
+        // Untouched tiles hold `clear` only if that is what they were
+        // cleared to.
+        let skip_untouched = self.cleared_to.to_bits() == clear.to_bits();
         out.par_chunks_mut(tile * width)
             .zip(self.depth.par_chunks_mut(band_tiles))
+            .zip(self.touched.par_chunks_mut(tiles_x))
             .enumerate()
-            .for_each(|(ty, (out_band, depth_band))| {
+            .for_each(|(ty, ((out_band, depth_band), touched_band))| {
                 let rows = (height - ty * tile).min(tile);
-                for (tx, tile_depths) in depth_band.chunks_exact_mut(TILE_AREA).enumerate() {
+                for (tx, (tile_depths, touched)) in depth_band
+                    .chunks_exact_mut(TILE_AREA)
+                    .zip(touched_band.iter_mut())
+                    .enumerate()
+                {
                     let x0 = tx * tile;
                     let columns = (width - x0).min(tile);
+                    let empty = skip_untouched && !*touched;
                     for r in 0..rows {
-                        let depths = &mut tile_depths[r * tile..r * tile + columns];
                         let out_row = &mut out_band[r * width + x0..r * width + x0 + columns];
-                        convert((ty * tile + r) as u32, x0 as u32, depths, out_row);
-                        depths.fill(clear);
+                        if empty {
+                            out_row.fill(untouched);
+                        } else {
+                            let depths = &mut tile_depths[r * tile..r * tile + columns];
+                            convert((ty * tile + r) as u32, x0 as u32, depths, out_row);
+                            depths.fill(clear);
+                        }
                     }
+                    *touched = false;
                 }
             });
+        self.cleared_to = clear;
         Ok(())
     }
 
@@ -140,14 +176,17 @@ impl DepthTarget {
 
     /// The tiles as disjoint mutable chunks, with their pixel rectangles
     /// `(x0, y0, x1, y1)` (ends exclusive, clipped to the image).
+    /// Each tile's flag is set: the caller draws into the tiles it takes.
     pub(crate) fn tiles_mut(
         &mut self,
-    ) -> impl IndexedParallelIterator<Item = (usize, (u32, u32, u32, u32), &mut [f32])> {
+    ) -> impl IndexedParallelIterator<Item = (usize, (u32, u32, u32, u32), &mut [f32], &mut bool)>
+    {
         let (width, height, tiles_x) = (self.width, self.height, self.tiles_x);
         self.depth
             .par_chunks_mut(TILE_AREA)
+            .zip(self.touched.par_iter_mut())
             .enumerate()
-            .map(move |(index, depth)| {
+            .map(move |(index, (depth, touched))| {
                 let (tx, ty) = (index as u32 % tiles_x, index as u32 / tiles_x);
                 let (x0, y0) = (tx * TILE_SIZE, ty * TILE_SIZE);
                 let rect = (
@@ -156,7 +195,7 @@ impl DepthTarget {
                     (x0 + TILE_SIZE).min(width),
                     (y0 + TILE_SIZE).min(height),
                 );
-                (index, rect, depth)
+                (index, rect, depth, touched)
             })
     }
 }

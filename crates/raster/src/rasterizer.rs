@@ -196,8 +196,9 @@ impl Scratch {
         let triangles = &self.triangles;
         target
             .tiles_mut()
-            .filter(|(index, _, _)| !lists[*index].is_empty())
-            .map(|(index, rect, depth)| {
+            .filter(|(index, _, _, _)| !lists[*index].is_empty())
+            .map(|(index, rect, depth, touched)| {
+                *touched = true;
                 raster_depth_tile::<D>(depth, rect, &lists[index], triangles)
             })
             .reduce(TileCounts::default, |a, b| a + b)

@@ -149,7 +149,7 @@ fn the_depth_only_path_keeps_the_depths_of_the_full_path() {
                 .unwrap();
             let mut storage = vec![f32::NAN; width as usize * height as usize];
             target
-                .resolve_into(&mut storage, clear, |_, _, depths, out| {
+                .resolve_into(&mut storage, clear, clear, |_, _, depths, out| {
                     out.copy_from_slice(depths)
                 })
                 .unwrap();
@@ -175,9 +175,11 @@ fn a_depth_target_resolves_row_major_through_the_conversion() {
     let (width, height) = (70, 3); // two tiles across, the second partly outside
     let mut target = DepthTarget::new(width, height, 0.25).unwrap();
     let mut out = vec![0.0; (width * height) as usize];
-    // Each texel becomes its own position, so the layout is checked.
+    // Each texel becomes its own position, so the layout is checked. The
+    // target holds 0.25, not the 0.0 the resolve clears to: every tile is
+    // converted (the NaN for untouched tiles is never written).
     target
-        .resolve_into(&mut out, 0.0, |row, first, depths, out| {
+        .resolve_into(&mut out, 0.0, f32::NAN, |row, first, depths, out| {
             for (i, (depth, out)) in depths.iter().zip(out).enumerate() {
                 *out = *depth + (row * width + first + i as u32) as f32;
             }
@@ -188,7 +190,7 @@ fn a_depth_target_resolves_row_major_through_the_conversion() {
     assert_eq!(target.depth(69, 2), Some(0.0));
     assert_eq!(target.depth(70, 2), None);
     assert_eq!(
-        target.resolve_into(&mut out[1..], 0.0, |_, _, _, _| {}),
+        target.resolve_into(&mut out[1..], 0.0, 0.0, |_, _, _, _| {}),
         Err(FramebufferError::StorageLength {
             expected: 210,
             actual: 209
@@ -202,4 +204,37 @@ fn a_depth_target_resolves_row_major_through_the_conversion() {
         DepthTarget::new(9000, 1, 0.0),
         Err(FramebufferError::TooLarge { .. })
     ));
+}
+
+/// A tile nothing was drawn into since the clear is written as the
+/// caller's `untouched` value without its conversion; a tile written to is
+/// converted; after a resolve every tile is untouched again.
+#[test]
+fn untouched_tiles_resolve_without_the_conversion() {
+    let (width, height) = (70, 3); // tiles 0 and 1 across
+    let mut target = DepthTarget::new(width, height, 0.0).unwrap();
+    assert!(target.set_depth(5, 1, 0.5)); // in tile 0 only
+    let mut out = vec![f32::NAN; (width * height) as usize];
+    let converted = std::sync::atomic::AtomicUsize::new(0);
+    target
+        .resolve_into(&mut out, 0.0, -1.0, |_, first, depths, out| {
+            assert!(first < 64, "tile 1 was converted");
+            converted.fetch_add(depths.len(), std::sync::atomic::Ordering::Relaxed);
+            for (depth, out) in depths.iter().zip(out) {
+                *out = depth * 2.0;
+            }
+        })
+        .unwrap();
+    assert_eq!(converted.into_inner(), 64 * 3);
+    assert_eq!(out[(width + 5) as usize], 1.0);
+    assert_eq!(out[0], 0.0);
+    assert!(out[64..70].iter().all(|&v| v == -1.0), "{:?}", &out[64..70]);
+    assert_eq!(target.depth(5, 1), Some(0.0), "cleared by the resolve");
+    // Nothing drawn since: every tile untouched.
+    target
+        .resolve_into(&mut out, 0.0, -2.0, |_, _, _, _| {
+            panic!("an untouched tile was converted")
+        })
+        .unwrap();
+    assert!(out.iter().all(|&v| v == -2.0));
 }

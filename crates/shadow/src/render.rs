@@ -10,12 +10,14 @@
 //! texel, so converting the kept depth gives its distance.
 
 use glam::{Mat4, Vec3};
+use umbra_raster::dispatch_lanes;
+use umbra_raster::lanes::{LANES, Select, Simd, SimdBase, SimdFloat, f32x8, splat};
 use umbra_raster::{
     ClipVertex, CullMode, DepthTarget, DepthTest, DrawState, FramebufferError, Interpolation,
     Rasterizer,
 };
 
-use crate::fitting::{DistanceFromDepth, SceneObject};
+use crate::fitting::{DistanceFromDepth, RadialDepth, SceneObject};
 
 /// The working memory of phase 1, kept between maps.
 #[derive(Debug, Default)]
@@ -128,7 +130,8 @@ fn side_outcode(clip: glam::Vec4) -> u8 {
 }
 
 /// Writes one face's depths out as distances (+∞ where the depth is the
-/// clear value 0: nothing drawn) and leaves `target` cleared for the next
+/// clear value 0: nothing drawn; a tile no caster reached is written as
+/// +∞ without converting it) and leaves `target` cleared for the next
 /// face. `column_terms` is scratch memory. Each row part is a plain map,
 /// so that it compiles to vector code.
 fn depth_to_distance(
@@ -141,7 +144,7 @@ fn depth_to_distance(
     let ndc = |i: usize| (i as f32 + 0.5) * 2.0 / size as f32 - 1.0;
     match conversion {
         DistanceFromDepth::Along { a, b } => {
-            target.resolve_into(texels, 0.0, |_, _, depths, out| {
+            target.resolve_into(texels, 0.0, f32::INFINITY, |_, _, depths, out| {
                 for (out, &depth) in out.iter_mut().zip(depths) {
                     *out = if depth > 0.0 {
                         b + a * depth
@@ -156,20 +159,73 @@ fn depth_to_distance(
             column_terms
                 .extend((0..size as usize).map(|i| (ndc(i) * radial.sx) * (ndc(i) * radial.sx)));
             let columns = &*column_terms;
-            target.resolve_into(texels, 0.0, |row, first, depths, out| {
+            target.resolve_into(texels, 0.0, f32::INFINITY, |row, first, depths, out| {
                 // NDC y runs up while rows run down; squared, the sign
                 // does not matter.
                 let y = ndc(row as usize) * radial.sy;
                 let row_term = 1.0 + y * y;
                 let columns = &columns[first as usize..first as usize + depths.len()];
-                for ((out, &depth), column_term) in out.iter_mut().zip(depths).zip(columns) {
-                    let distance =
-                        radial.k1 / (depth + radial.k2) * (row_term + column_term).sqrt();
-                    *out = if depth > 0.0 { distance } else { f32::INFINITY };
-                }
+                dispatch_lanes!(
+                    simd => radial_lanes(simd, &radial, row_term, columns, depths, out),
+                    else => radial_scalar(&radial, row_term, columns, depths, out)
+                );
             })
         }
     }
+}
+
+/// One row part of the radial conversion (docs/MODEL.md §8): the distance
+/// `k1 / (z + k2) · √(row_term + column_term)` of each depth z, +∞ where
+/// nothing was drawn (z ≤ 0).
+#[inline(always)]
+fn radial_scalar(
+    radial: &RadialDepth,
+    row_term: f32,
+    columns: &[f32],
+    depths: &[f32],
+    out: &mut [f32],
+) {
+    for ((out, &depth), column_term) in out.iter_mut().zip(depths).zip(columns) {
+        let distance = radial.k1 / (depth + radial.k2) * (row_term + column_term).sqrt();
+        *out = if depth > 0.0 { distance } else { f32::INFINITY };
+    }
+}
+
+/// [`radial_scalar`] on SIMD lanes, 8 texels at a time, the same
+/// operations in the same order (division and square root are exact in
+/// both), so the same bits.
+#[inline(always)]
+fn radial_lanes<S: Simd>(
+    simd: S,
+    radial: &RadialDepth,
+    row_term: f32,
+    columns: &[f32],
+    depths: &[f32],
+    out: &mut [f32],
+) {
+    let mut out_chunks = out.chunks_exact_mut(LANES);
+    let mut depth_chunks = depths.chunks_exact(LANES);
+    let mut column_chunks = columns.chunks_exact(LANES);
+    for ((out, depths), columns) in (&mut out_chunks)
+        .zip(&mut depth_chunks)
+        .zip(&mut column_chunks)
+    {
+        let depth = f32x8::from_slice(simd, depths);
+        let column_term = f32x8::from_slice(simd, columns);
+        let distance =
+            splat(simd, radial.k1) / (depth + radial.k2) * (column_term + row_term).sqrt();
+        let converted = depth
+            .simd_gt(0.0)
+            .select(distance, splat(simd, f32::INFINITY));
+        converted.store_slice(out);
+    }
+    radial_scalar(
+        radial,
+        row_term,
+        column_chunks.remainder(),
+        depth_chunks.remainder(),
+        out_chunks.into_remainder(),
+    );
 }
 
 #[cfg(test)]
