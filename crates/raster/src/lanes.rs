@@ -110,7 +110,11 @@ pub fn flags<S: Simd>(simd: S, mask: Mask<S>) -> [bool; LANES] {
     let ones: [i32; LANES] = mask
         .select(i32x8::splat(simd, 1), i32x8::splat(simd, 0))
         .into();
-    ones.map(|one| one != 0)
+    let mut flags = [false; LANES];
+    for (flag, one) in flags.iter_mut().zip(ones) {
+        *flag = one != 0;
+    }
+    flags
 }
 
 /// `if c > 0 { min(c, 1) } else { 0 }` per lane (NaN gives 0): a cosine

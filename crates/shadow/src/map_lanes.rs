@@ -67,9 +67,14 @@ impl ShadowMap {
         let receivers = self.receiver_lanes(pos_world, normal_world);
         if self.filter == ShadowFilter::Hard {
             // One tap per lane: all on lanes, gathers aside.
-            let lit: [f32; LANES] = self.hard_lanes(&receivers).into();
+            let mut lit: [f32; LANES] = self.hard_lanes(&receivers).into();
             let valid = flags(receivers.depth.simd, receivers.valid);
-            return std::array::from_fn(|i| if wanted[i] && valid[i] { lit[i] } else { 1.0 });
+            for ((lit, wanted), valid) in lit.iter_mut().zip(wanted).zip(valid) {
+                if !(wanted && valid) {
+                    *lit = 1.0;
+                }
+            }
+            return lit;
         }
         let mut visibility = [1.0; LANES];
         for ((v, receiver), wanted) in visibility.iter_mut().zip(&receivers.lanes()).zip(wanted) {
@@ -126,12 +131,12 @@ impl ShadowMap {
                 let (ax, ay, az) = (v.x.abs(), v.y.abs(), v.z.abs());
                 let on_x = ax.simd_ge(ay) & ax.simd_ge(az);
                 let on_y = !on_x & ay.simd_ge(az);
-                let face_of = |axis: u32, negative: Mask<S>| {
-                    negative.select(u32x8::splat(simd, axis + 1), u32x8::splat(simd, axis))
-                };
                 let face = on_x.select(
-                    face_of(0, v.x.simd_lt(0.0)),
-                    on_y.select(face_of(2, v.y.simd_lt(0.0)), face_of(4, v.z.simd_lt(0.0))),
+                    face_of(simd, 0, v.x.simd_lt(0.0)),
+                    on_y.select(
+                        face_of(simd, 2, v.y.simd_lt(0.0)),
+                        face_of(simd, 4, v.z.simd_lt(0.0)),
+                    ),
                 );
                 let mut clip = project(&faces[0], pos);
                 for (k, matrix) in faces.iter().enumerate().skip(1) {
@@ -164,12 +169,11 @@ impl ShadowMap {
         let fx = (x / w * 0.5 + 0.5) * size;
         let fy = (0.5 - y / w * 0.5) * size;
         let (fx, fy, inside) = if clamp {
-            // f32::clamp keeps a NaN, which `as usize` makes 0.
-            let clamped = |f: Lanes<S>| {
-                let c = f.max(0.0).min(size - 1.0);
-                f.simd_eq(f).select(c, splat(simd, 0.0))
-            };
-            (clamped(fx), clamped(fy), simd.splat_mask32x8(true))
+            (
+                clamp_texel(fx, size),
+                clamp_texel(fy, size),
+                simd.splat_mask32x8(true),
+            )
         } else {
             let inside = fx.simd_ge(0.0) & fx.simd_lt(size) & fy.simd_ge(0.0) & fy.simd_lt(size);
             (fx, fy, inside)
@@ -238,16 +242,10 @@ impl ShadowMap {
             _ => orthonormal_pair(&w),
         };
         let n_dot_w = n.dot(&w).min(-1e-6);
-        let slope = |e: &Vec3Lanes<S>| {
-            ((-n.dot(e)) / n_dot_w)
-                .max(-ShadowBias::MAX_SLOPE)
-                .min(ShadowBias::MAX_SLOPE)
-                * texel
-        };
         let bias = texel * (tan * self.bias.slope_texels + self.bias.depth_texels);
         ReceiverLanes {
-            g1: slope(&e1),
-            g2: slope(&e2),
+            g1: slope(&n, &e1, n_dot_w, texel),
+            g2: slope(&n, &e2, n_dot_w, texel),
             pos,
             depth,
             texel,
@@ -299,16 +297,49 @@ impl ShadowMap {
 /// accumulated in order x, y, z, w): the clip `[x, y, w]`.
 #[inline(always)]
 fn project<S: Simd>(view_projection: &glam::Mat4, pos: &Vec3Lanes<S>) -> [Lanes<S>; 3] {
-    let row = |c: usize| {
-        let (a, b, c_, d) = (
-            view_projection.x_axis[c],
-            view_projection.y_axis[c],
-            view_projection.z_axis[c],
-            view_projection.w_axis[c],
-        );
-        pos.x * a + pos.y * b + pos.z * c_ + d
-    };
-    [row(0), row(1), row(3)]
+    [
+        clip_row(view_projection, 0, pos),
+        clip_row(view_projection, 1, pos),
+        clip_row(view_projection, 3, pos),
+    ]
+}
+
+/// Row `c` of `view_projection · (pos, 1)` per lane.
+#[inline(always)]
+fn clip_row<S: Simd>(view_projection: &glam::Mat4, c: usize, pos: &Vec3Lanes<S>) -> Lanes<S> {
+    pos.x * view_projection.x_axis[c]
+        + pos.y * view_projection.y_axis[c]
+        + pos.z * view_projection.z_axis[c]
+        + view_projection.w_axis[c]
+}
+
+/// The slope of the receiver's tangent plane along `e`, in depth per
+/// texel: `clamp(−(n · e) / (n · w), ±MAX_SLOPE) · texel`.
+#[inline(always)]
+fn slope<S: Simd>(
+    n: &Vec3Lanes<S>,
+    e: &Vec3Lanes<S>,
+    n_dot_w: Lanes<S>,
+    texel: Lanes<S>,
+) -> Lanes<S> {
+    ((-n.dot(e)) / n_dot_w)
+        .max(-ShadowBias::MAX_SLOPE)
+        .min(ShadowBias::MAX_SLOPE)
+        * texel
+}
+
+/// Cube face `axis` (0 x, 2 y, 4 z), plus one where `negative`.
+#[inline(always)]
+fn face_of<S: Simd>(simd: S, axis: u32, negative: Mask<S>) -> u32x8<S> {
+    negative.select(u32x8::splat(simd, axis + 1), u32x8::splat(simd, axis))
+}
+
+/// A texel coordinate clamped into [0, size − 1] as `f32::clamp` clamps
+/// it, a NaN made 0 (as `as usize` makes the scalar code's NaN).
+#[inline(always)]
+fn clamp_texel<S: Simd>(f: Lanes<S>, size: f32) -> Lanes<S> {
+    let c = f.max(0.0).min(size - 1.0);
+    f.simd_eq(f).select(c, splat(f.simd, 0.0))
 }
 
 /// `−v` per lane.

@@ -224,7 +224,9 @@ fn shade_lanes<S: Simd>(
     batch: &FragmentBatch<PHONG_ATTRS>,
     out: &mut [Vec4; LANES],
 ) {
-    let [nx, ny, nz, px, py, pz] = batch.attrs.map(|column| load(simd, column));
+    let [nx, ny, nz, px, py, pz] = &batch.attrs;
+    let [nx, ny, nz] = [load(simd, *nx), load(simd, *ny), load(simd, *nz)];
+    let [px, py, pz] = [load(simd, *px), load(simd, *py), load(simd, *pz)];
     // 1, or −1 for a double-sided triangle seen from behind (multiplying
     // by 1 changes no bit).
     let sign = view
