@@ -1,4 +1,5 @@
-//! The illumination of docs/MODEL.md §6 for [`LANES`] surface points at
+//! The illumination of docs/MODEL.md §6 (the SIMD kernel of §6.4) for
+//! [`LANES`] surface points at
 //! once: [`illuminate_planned`](crate::terms::illuminate_planned) with
 //! every operation on lanes.
 //!
