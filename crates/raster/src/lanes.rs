@@ -221,7 +221,8 @@ impl<S: Simd> Vec3Lanes<S> {
     }
 }
 
-/// `x^e` per lane (docs/MODEL.md §6.4) for `x` in [0, 1] (a clamped cosine) and one exponent
+/// `x^e` per lane (docs/MODEL.md §6.4) for `x` in [0, 1] (a clamped cosine)
+/// and one exponent
 /// `e ≥ 0`, with `0^0 = 1` and `0^e = 0` for `e > 0`, as `powf` gives.
 ///
 /// `2^(e · log2 x)`: log2 from the exponent bits and an odd series in

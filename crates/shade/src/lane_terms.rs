@@ -1,7 +1,7 @@
 //! The illumination of docs/MODEL.md §6 (the SIMD kernel of §6.4) for
-//! [`LANES`] surface points at
-//! once: [`illuminate_planned`](crate::terms::illuminate_planned) with
-//! every operation on lanes.
+//! [`LANES`] surface points at once:
+//! [`illuminate_planned`](crate::terms::illuminate_planned) with every
+//! operation on lanes.
 //!
 //! Each light is visited once per batch, in the order the scalar code
 //! visits it, and its terms are summed in the same order, with the same
