@@ -222,6 +222,18 @@ fn an_unchanged_scene_is_rendered_once_over_three_frames() {
     // The same schema as `umbra render --stats`: the plan per object too.
     let draws = json["frames"][0]["plan"]["draws"].as_array();
     assert_eq!(draws.map(Vec::len), Some(5), "the showcase's five objects");
+    // The window's own costs: the rendered frame was encoded and composed;
+    // headless, nothing is presented.
+    let window_ms = &json["frames"][0]["window_ms"];
+    assert!(
+        window_ms["encode"].as_f64().is_some_and(|ms| ms > 0.0),
+        "{window_ms}"
+    );
+    assert!(
+        window_ms["compose"].as_f64().is_some_and(|ms| ms > 0.0),
+        "{window_ms}"
+    );
+    assert_eq!(window_ms["present"].as_f64(), Some(0.0), "{window_ms}");
 }
 
 #[test]

@@ -218,6 +218,43 @@ impl Framebuffer {
         Some(tile as usize * TILE_AREA + local as usize)
     }
 
+    /// Writes one value per pixel into `out` (`width · height` of them,
+    /// row-major, top row first) from the colours: `convert(colours,
+    /// out)` gets a part of a row that lies in one tile and the matching
+    /// part of `out`. Bands of [`TILE_SIZE`] rows run in parallel on the
+    /// current rayon pool; which thread converts which part does not
+    /// change the result. False (and nothing written) when `out` has the
+    /// wrong length.
+    pub fn convert_colors_into<T: Send>(
+        &self,
+        out: &mut [T],
+        convert: impl Fn(&[Vec4], &mut [T]) + Sync,
+    ) -> bool {
+        let (width, height) = (self.width as usize, self.height as usize);
+        if out.len() != width * height {
+            return false;
+        }
+        let tile = TILE_SIZE as usize;
+        let band_tiles = self.tiles_x as usize * TILE_AREA;
+        out.par_chunks_mut(tile * width)
+            .zip(self.color.par_chunks(band_tiles))
+            .enumerate()
+            .for_each(|(ty, (out_band, color_band))| {
+                let rows = (height - ty * tile).min(tile);
+                for (tx, tile_colors) in color_band.chunks_exact(TILE_AREA).enumerate() {
+                    let x0 = tx * tile;
+                    let columns = (width - x0).min(tile);
+                    for r in 0..rows {
+                        convert(
+                            &tile_colors[r * tile..r * tile + columns],
+                            &mut out_band[r * width + x0..r * width + x0 + columns],
+                        );
+                    }
+                }
+            });
+        true
+    }
+
     fn read_row<T: Copy>(&self, plane: &[T], y: u32, out: &mut [T]) -> bool {
         if y >= self.height || out.len() != self.width as usize {
             return false;

@@ -49,6 +49,9 @@ pub struct Session {
     frame_rate: FrameRate,
     /// Milliseconds the window took to present the last image.
     present_ms: f64,
+    /// Milliseconds the last overlay composition took (the encoded image
+    /// to `0RGB` words with the overlay drawn in).
+    compose_ms: f64,
     /// Text scale of the overlay.
     ui_scale: u32,
     /// Displayed frames so far.
@@ -93,6 +96,7 @@ impl Session {
             presented: PresentedImage::default(),
             frame_rate: FrameRate::default(),
             present_ms: 0.0,
+            compose_ms: 0.0,
             ui_scale: 1,
             frame: 0,
             log: None,
@@ -182,8 +186,10 @@ impl Session {
         }
         let lines = self.overlay_lines(next.key.size);
         if outcome == FrameOutcome::Rendered || !self.presented.shows(&lines) {
+            let compose_start = Instant::now();
             self.presented
                 .compose(self.scene.pixels(), next.key.size, lines, self.ui_scale);
+            self.compose_ms = compose_start.elapsed().as_secs_f64() * 1e3;
             if outcome == FrameOutcome::Unchanged {
                 outcome = FrameOutcome::OverlayRedrawn;
             }
@@ -299,8 +305,17 @@ impl Session {
         }
         if let Some(log) = &mut self.log {
             let (scene, world) = (&self.scene, &self.simulation.world);
+            let window_ms = serde_json::json!({
+                "encode": scene.encode_ms(),
+                "compose": self.compose_ms,
+                "present": self.present_ms,
+            });
             log.record(self.frame, outcome, || {
-                frame_stats_json(scene.stats(), scene.plan(), world)
+                let mut record = frame_stats_json(scene.stats(), scene.plan(), world);
+                // The window's own costs of the image shown: its encoding,
+                // the overlay and 0RGB conversion, the last present.
+                record["window_ms"] = window_ms;
+                record
             });
         }
         self.frame += 1;

@@ -46,17 +46,23 @@ pub fn encode_rgb8_into(framebuffer: &Framebuffer, encoding: Encoding, out: &mut
 /// window surfaces such as softbuffer's), row-major, top row first, RGB in
 /// `encoding`; alpha is dropped. Replaces the contents of `out` (keeping
 /// its memory), so it always holds exactly `width · height` words.
+///
+/// Bands of rows are encoded in parallel (the window encodes every frame).
 pub fn encode_xrgb8888_into(framebuffer: &Framebuffer, encoding: Encoding, out: &mut Vec<u32>) {
-    fn words(framebuffer: &Framebuffer, out: &mut Vec<u32>, byte: impl Fn(f32) -> u8) {
-        for_each_row(framebuffer, |row| {
-            out.extend(row.iter().map(|color| {
+    fn words(framebuffer: &Framebuffer, out: &mut [u32], byte: impl Fn(f32) -> u8 + Sync) {
+        framebuffer.convert_colors_into(out, |colors, words| {
+            for (word, color) in words.iter_mut().zip(colors) {
                 let [r, g, b] = [color.x, color.y, color.z].map(|c| u32::from(byte(c)));
-                (r << 16) | (g << 8) | b
-            }));
+                *word = (r << 16) | (g << 8) | b;
+            }
         });
     }
-    out.clear();
-    out.reserve(framebuffer.width() as usize * framebuffer.height() as usize);
+    // Every word is written below; the old contents (or zeros) are kept
+    // only until then, and the memory is kept from frame to frame.
+    out.resize(
+        framebuffer.width() as usize * framebuffer.height() as usize,
+        0,
+    );
     match encoding {
         Encoding::Srgb => {
             let table = srgb_table();
