@@ -145,14 +145,19 @@ impl Framebuffer {
         self.tiles_y
     }
 
-    /// Sets every pixel's colour.
+    /// Sets every pixel's colour, bands of tiles in parallel on the
+    /// current rayon pool.
     pub fn clear_color(&mut self, color: Vec4) {
-        self.color.fill(color);
+        self.color
+            .par_chunks_mut(CLEAR_CHUNK)
+            .for_each(|chunk| chunk.fill(color));
     }
 
-    /// Sets every pixel's depth.
+    /// Sets every pixel's depth, like [`Self::clear_color`].
     pub fn clear_depth(&mut self, depth: f32) {
-        self.depth.fill(depth);
+        self.depth
+            .par_chunks_mut(CLEAR_CHUNK)
+            .for_each(|chunk| chunk.fill(depth));
     }
 
     /// The colour of pixel (`x`, `y`), or `None` outside the image.
@@ -277,6 +282,10 @@ impl Framebuffer {
         rows
     }
 }
+
+/// Pixels per task of a parallel clear: 16 tiles (a 1280×720 frame is
+/// 15 tasks), large enough to amortise a task.
+const CLEAR_CHUNK: usize = 16 * TILE_AREA;
 
 /// One tile's pixels, borrowed mutably for rasterization.
 pub(crate) struct TileMut<'a> {

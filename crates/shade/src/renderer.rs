@@ -136,8 +136,10 @@ impl Renderer {
             View::Color => options.background.extend(1.0),
             _ => Vec4::new(0.0, 0.0, 0.0, 1.0),
         };
-        framebuffer.clear_color(clear_color);
-        framebuffer.clear_depth(0.0);
+        self.rasterizer.install(|| {
+            framebuffer.clear_color(clear_color);
+            framebuffer.clear_depth(0.0);
+        });
         let clear = clear_start.elapsed();
 
         let shadow_start = Instant::now();
