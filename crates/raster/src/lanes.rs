@@ -46,17 +46,9 @@ macro_rules! dispatch_lanes {
         #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
         {
             if let Some($simd) = level.as_avx2() {
-                $crate::lanes::fearless_simd::Simd::vectorize(
-                    $simd,
-                    #[inline(always)]
-                    || $body,
-                )
+                $crate::dispatch_lanes!(@vectorize $simd => $body)
             } else if let Some($simd) = level.as_sse2() {
-                $crate::lanes::fearless_simd::Simd::vectorize(
-                    $simd,
-                    #[inline(always)]
-                    || $body,
-                )
+                $crate::dispatch_lanes!(@vectorize $simd => $body)
             } else {
                 $scalar
             }
@@ -64,11 +56,7 @@ macro_rules! dispatch_lanes {
         #[cfg(target_arch = "aarch64")]
         {
             if let Some($simd) = level.as_neon() {
-                $crate::lanes::fearless_simd::Simd::vectorize(
-                    $simd,
-                    #[inline(always)]
-                    || $body,
-                )
+                $crate::dispatch_lanes!(@vectorize $simd => $body)
             } else {
                 $scalar
             }
@@ -79,6 +67,14 @@ macro_rules! dispatch_lanes {
             $scalar
         }
     }};
+    // `$body` inside a function with the target features of `$simd`.
+    (@vectorize $simd:ident => $body:expr) => {
+        $crate::lanes::fearless_simd::Simd::vectorize(
+            $simd,
+            #[inline(always)]
+            || $body,
+        )
+    };
 }
 
 #[doc(hidden)]
@@ -178,6 +174,47 @@ impl<S: Simd> Vec3Lanes<S> {
     #[inline(always)]
     pub fn dot_splat(&self, v: Vec3) -> Lanes<S> {
         self.x * v.x + self.y * v.y + self.z * v.z
+    }
+
+    /// `self − v` per lane: the vectors from `v` to these points.
+    #[inline(always)]
+    pub fn offset_from(&self, v: Vec3) -> Self {
+        Self {
+            x: self.x - v.x,
+            y: self.y - v.y,
+            z: self.z - v.z,
+        }
+    }
+
+    /// `self + other` per lane.
+    #[inline(always)]
+    pub fn add(&self, other: &Self) -> Self {
+        Self {
+            x: self.x + other.x,
+            y: self.y + other.y,
+            z: self.z + other.z,
+        }
+    }
+
+    /// `−self` per lane.
+    #[inline(always)]
+    pub fn neg(&self) -> Self {
+        Self {
+            x: -self.x,
+            y: -self.y,
+            z: -self.z,
+        }
+    }
+
+    /// Each coordinate multiplied by the same coordinate of `v` (a colour
+    /// times a colour).
+    #[inline(always)]
+    pub fn times(&self, v: Vec3) -> Self {
+        Self {
+            x: self.x * v.x,
+            y: self.y * v.y,
+            z: self.z * v.z,
+        }
     }
 
     /// `v − self` per lane: the vectors from these points to `v`.
@@ -381,6 +418,10 @@ mod tests {
         for i in 0..LANES {
             let (ai, bi) = (a.lane(i), b.lane(i));
             assert_eq!(bi, v - ai);
+            assert_eq!(a.offset_from(v).lane(i), ai - v);
+            assert_eq!(a.add(&b).lane(i), ai + bi);
+            assert_eq!(a.neg().lane(i), -ai);
+            assert_eq!(a.times(v).lane(i), ai * v);
             assert_eq!(a.dot(&b)[i], ai.dot(bi));
             assert_eq!(a.dot_splat(v)[i], ai.dot(v));
             assert_eq!(a.scale(splat(simd, 2.0)).lane(i), ai * 2.0);

@@ -166,10 +166,8 @@ fn add_light<S: Simd>(
         let visibility = shadow_lanes(simd, shadows, slot, context, &added, arriving);
         added = added.scale(visibility);
     }
-    let zero = splat(simd, 0.0);
-    color.x += arriving.arrives.select(added.x, zero);
-    color.y += arriving.arrives.select(added.y, zero);
-    color.z += arriving.arrives.select(added.z, zero);
+    let nothing = Vec3Lanes::splat(simd, Vec3::ZERO);
+    *color = color.add(&Vec3Lanes::select(arriving.arrives, &added, &nothing));
 }
 
 /// `I(r) / I_0 = 1 / (C_1 + C_2 · r)` per lane (docs/MODEL.md §4).
@@ -195,13 +193,7 @@ fn light_terms<S: Simd>(
     let zero = Vec3Lanes::splat(simd, Vec3::ZERO);
     let intensity = &arriving.intensity;
     let diffuse = if terms.diffuse {
-        let cos = n_dot_l.min(1.0);
-        let d = material.diffuse;
-        Vec3Lanes {
-            x: intensity.x * d.x * cos,
-            y: intensity.y * d.y * cos,
-            z: intensity.z * d.z * cos,
-        }
+        intensity.times(material.diffuse).scale(n_dot_l.min(1.0))
     } else {
         zero
     };
@@ -215,21 +207,12 @@ fn light_terms<S: Simd>(
             z: twice * normal.z - l.z,
         };
         let highlight = pow(clamp_cos(reflected.dot(to_eye)), material.shininess);
-        let s = material.specular;
-        Vec3Lanes {
-            x: intensity.x * s.x * highlight,
-            y: intensity.y * s.y * highlight,
-            z: intensity.z * s.z * highlight,
-        }
+        intensity.times(material.specular).scale(highlight)
     } else {
         zero
     };
     let sum = match (terms.diffuse, terms.specular) {
-        (true, true) => Vec3Lanes {
-            x: diffuse.x + specular.x,
-            y: diffuse.y + specular.y,
-            z: diffuse.z + specular.z,
-        },
+        (true, true) => diffuse.add(&specular),
         (true, false) => diffuse,
         _ => specular,
     };
@@ -301,37 +284,7 @@ mod tests {
     use crate::terms::{SurfacePoint, ambient_term, illuminate_planned};
     use umbra_raster::dispatch_lanes;
     use umbra_raster::lanes::{LANES, load};
-    use umbra_scene::{
-        AmbientLight, Attenuation, DirectionalLight, Material, MaterialParams, PointLight,
-        SpotCone, SpotLight,
-    };
-
-    fn lights() -> LightSet {
-        let mut lights = LightSet::default();
-        lights.push_ambient(&AmbientLight::new(Vec3::splat(0.2)).unwrap());
-        lights.push_directional(
-            &DirectionalLight::new(Vec3::new(0.3, -1.0, 0.2), Vec3::new(1.0, 0.9, 0.8)).unwrap(),
-        );
-        lights.push_point(
-            &PointLight::new(
-                Vec3::new(1.0, 2.0, -1.0),
-                Vec3::splat(3.0),
-                Attenuation::new(1.0, 0.7).unwrap(),
-            )
-            .unwrap(),
-        );
-        lights.push_spot(
-            &SpotLight::new(
-                Vec3::new(-1.0, 3.0, 0.5),
-                Vec3::new(0.2, -1.0, 0.0),
-                Vec3::new(2.0, 1.0, 0.5),
-                Attenuation::new(1.5, 0.25).unwrap(),
-                SpotCone::new(40.0, 6.0).unwrap(),
-            )
-            .unwrap(),
-        );
-        lights
-    }
+    use umbra_scene::{Material, MaterialParams};
 
     /// Lit, grazing, facing away, at a light, a zero normal, inside and
     /// outside the spot's cone.
@@ -398,7 +351,7 @@ mod tests {
     /// shininess 0, 12 and 300, on this CPU's best SIMD level.
     #[test]
     fn lanes_match_the_scalar_illumination() {
-        let lights = lights();
+        let lights = crate::lights::mixed_lights();
         let list = lights.all();
         for (shininess, eye) in [
             (12.0, Eye::At(Vec3::new(0.5, 4.0, 6.0))),

@@ -615,29 +615,7 @@ mod tests {
     /// each light kind and a mix of them.
     #[test]
     fn the_planned_path_is_the_reference_bit_for_bit() {
-        let mut lights = LightSet::default();
-        lights.push_ambient(&umbra_scene::AmbientLight::new(Vec3::splat(0.2)).unwrap());
-        lights.push_directional(
-            &DirectionalLight::new(Vec3::new(0.3, -1.0, 0.2), Vec3::new(1.0, 0.9, 0.8)).unwrap(),
-        );
-        lights.push_point(
-            &PointLight::new(
-                Vec3::new(1.0, 2.0, -1.0),
-                Vec3::splat(3.0),
-                Attenuation::new(1.0, 0.7).unwrap(),
-            )
-            .unwrap(),
-        );
-        lights.push_spot(
-            &SpotLight::new(
-                Vec3::new(-1.0, 3.0, 0.5),
-                Vec3::new(0.2, -1.0, 0.0),
-                Vec3::new(2.0, 1.0, 0.5),
-                Attenuation::new(1.5, 0.25).unwrap(),
-                SpotCone::new(40.0, 6.0).unwrap(),
-            )
-            .unwrap(),
-        );
+        let lights = crate::lights::mixed_lights();
         let s = std::f32::consts::FRAC_1_SQRT_2;
         let points = [
             (Vec3::ZERO, Vec3::Y),

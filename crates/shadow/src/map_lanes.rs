@@ -123,11 +123,7 @@ impl ShadowMap {
                 faces, position, ..
             } => {
                 // cube_face per lane: the major axis, then its sign.
-                let v = Vec3Lanes {
-                    x: pos.x - position.x,
-                    y: pos.y - position.y,
-                    z: pos.z - position.z,
-                };
+                let v = pos.offset_from(position);
                 let (ax, ay, az) = (v.x.abs(), v.y.abs(), v.z.abs());
                 let on_x = ax.simd_ge(ay) & ax.simd_ge(az);
                 let on_y = !on_x & ay.simd_ge(az);
@@ -220,9 +216,9 @@ impl ShadowMap {
         );
         let unusable = (n.x.simd_eq(0.0) & n.y.simd_eq(0.0) & n.z.simd_eq(0.0))
             | !(is_finite(n.x) & is_finite(n.y) & is_finite(n.z));
-        let n = Vec3Lanes::select(unusable, &negated(&w), &n);
+        let n = Vec3Lanes::select(unusable, &w.neg(), &n);
         // Light from behind: judge the side that faces the light.
-        let n = Vec3Lanes::select(n.dot(&w).simd_gt(0.0), &negated(&n), &n);
+        let n = Vec3Lanes::select(n.dot(&w).simd_gt(0.0), &n.neg(), &n);
         let cos = (-n.dot(&w)).max(1e-6).min(1.0);
         let sin = (1.0 - cos * cos).max(0.0).sqrt();
         let tan = (sin / cos).min(ShadowBias::MAX_SLOPE);
@@ -268,11 +264,7 @@ impl ShadowMap {
                 simd.splat_mask32x8(true),
             ),
             MapProjection::Perspective { position, .. } | MapProjection::Cube { position, .. } => {
-                let v = Vec3Lanes {
-                    x: pos.x - position.x,
-                    y: pos.y - position.y,
-                    z: pos.z - position.z,
-                };
+                let v = pos.offset_from(position);
                 let d = v.dot(&v).sqrt();
                 let defined = d.simd_gt(1e-12) & is_finite(d);
                 let divisor = defined.select(d, splat(simd, 1.0));
@@ -340,16 +332,6 @@ fn face_of<S: Simd>(simd: S, axis: u32, negative: Mask<S>) -> u32x8<S> {
 fn clamp_texel<S: Simd>(f: Lanes<S>, size: f32) -> Lanes<S> {
     let c = f.max(0.0).min(size - 1.0);
     f.simd_eq(f).select(c, splat(f.simd, 0.0))
-}
-
-/// `−v` per lane.
-#[inline(always)]
-fn negated<S: Simd>(v: &Vec3Lanes<S>) -> Vec3Lanes<S> {
-    Vec3Lanes {
-        x: -v.x,
-        y: -v.y,
-        z: -v.z,
-    }
 }
 
 /// `glam`'s `Vec3::any_orthonormal_pair` per lane (Duff et al., "Building

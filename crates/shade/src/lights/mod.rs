@@ -303,6 +303,37 @@ impl LightSet {
     }
 }
 
+/// A light set of every kind for the tests of the illumination: a dim
+/// ambient, a directional, an attenuated point and an attenuated spot.
+#[cfg(test)]
+pub(crate) fn mixed_lights() -> LightSet {
+    use umbra_scene::{Attenuation, SpotCone};
+    let mut lights = LightSet::default();
+    lights.push_ambient(&AmbientLight::new(Vec3::splat(0.2)).unwrap());
+    lights.push_directional(
+        &DirectionalLight::new(Vec3::new(0.3, -1.0, 0.2), Vec3::new(1.0, 0.9, 0.8)).unwrap(),
+    );
+    lights.push_point(
+        &PointLight::new(
+            Vec3::new(1.0, 2.0, -1.0),
+            Vec3::splat(3.0),
+            Attenuation::new(1.0, 0.7).unwrap(),
+        )
+        .unwrap(),
+    );
+    lights.push_spot(
+        &SpotLight::new(
+            Vec3::new(-1.0, 3.0, 0.5),
+            Vec3::new(0.2, -1.0, 0.0),
+            Vec3::new(2.0, 1.0, 0.5),
+            Attenuation::new(1.5, 0.25).unwrap(),
+            SpotCone::new(40.0, 6.0).unwrap(),
+        )
+        .unwrap(),
+    );
+    lights
+}
+
 /// [`LightSet::gather_with`]'s receiver of the world's lights.
 struct Gathering<'a>(&'a mut LightSet);
 
