@@ -40,6 +40,7 @@
 //! - `light`: the part of a light shadowing needs;
 //! - `bias`, `filter`: the depth bias and the lookup filter settings;
 //! - `pyramid`, `taps`: a map's min/max pyramid, the tap stepping;
+//! - `plane_lanes`: the stepped taps of a batch of lookups on SIMD lanes;
 //! - `fitting`: the casters in a light's reach of the visible receivers,
 //!   and the map projection fitted to them;
 //! - `cache`: the key that tells when a map must be re-rendered;
@@ -58,6 +59,7 @@ mod light;
 mod map;
 mod map_lanes;
 mod maps;
+mod plane_lanes;
 mod pyramid;
 mod render;
 mod taps;

@@ -67,9 +67,34 @@ enum Occlusion {
     Some,
 }
 
+/// Where a lookup stands: its visibility is known, or `taps`² taps over
+/// ±`half` texels must be taken (one at the receiver when `taps` is 1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Step {
+    Done(f32),
+    Taps { half: f32, taps: u32 },
+}
+
+/// The lit fraction of `taps`² taps of which `occluded` are occluded.
+#[inline(always)]
+pub(crate) fn lit_fraction(occluded: u32, taps: u32) -> f32 {
+    1.0 - occluded as f32 / (taps * taps) as f32
+}
+
+/// A lookup's visibility as it leaves the filter: in [0, 1], 1 where the
+/// arithmetic gave no number.
+#[inline(always)]
+pub(crate) fn settle(v: f32) -> f32 {
+    if v.is_finite() {
+        v.clamp(0.0, 1.0)
+    } else {
+        1.0
+    }
+}
+
 /// How the taps of one lookup find their texels.
 #[derive(Debug, Clone, Copy)]
-enum TapPath {
+pub(crate) enum TapPath {
     /// Each tap through the map's projection (and, for a cube map, its
     /// face selection): the reference.
     Exact,
@@ -154,16 +179,12 @@ impl ShadowMap {
             }
             ShadowFilter::Pcss { radius } => self.pcss(&receiver, &path, radius),
         };
-        if v.is_finite() {
-            v.clamp(0.0, 1.0)
-        } else {
-            1.0
-        }
+        settle(v)
     }
 
     /// The receiver's tangent plane in the texel space of the map (for a
     /// cube map, of the face that sees the receiver).
-    fn texel_plane(&self, r: &Receiver) -> TexelPlane {
+    pub(crate) fn texel_plane(&self, r: &Receiver) -> TexelPlane {
         let (view_projection, face, cube) = match self.projection {
             MapProjection::Ortho {
                 view_projection, ..
@@ -392,15 +413,34 @@ impl ShadowMap {
 
     /// The lit fraction of `taps`² taps spread evenly over ±`half` texels.
     fn pcf(&self, r: &Receiver, path: &TapPath, half: f32, taps: u32) -> f32 {
+        match self.pcf_step(r, path, half, taps) {
+            Step::Done(v) => v,
+            Step::Taps { half, taps } => lit_fraction(self.take(r, path, half, taps).0, taps),
+        }
+    }
+
+    /// The first step of [`Self::pcf`]: its value where the pyramid knows
+    /// it, else the taps to take (one at the receiver for `taps` ≤ 1).
+    pub(crate) fn pcf_step(&self, r: &Receiver, path: &TapPath, half: f32, taps: u32) -> Step {
         let taps = taps.max(1);
         match self.occlusion(r, path, if taps == 1 { 0.0 } else { half }) {
-            Occlusion::None => return 1.0,
-            Occlusion::All => return 0.0,
-            Occlusion::Some => {}
+            Occlusion::None => Step::Done(1.0),
+            Occlusion::All => Step::Done(0.0),
+            Occlusion::Some if taps == 1 => Step::Taps { half: 0.0, taps },
+            Occlusion::Some => Step::Taps { half, taps },
         }
-        let mut occluded = 0u32;
-        self.for_each_blocker(r, path, half, taps, |_| occluded += 1);
-        1.0 - occluded as f32 / (taps * taps) as f32
+    }
+
+    /// The number of occluded taps of `taps`² taps over ±`half` texels
+    /// and the sum of their stored distances (in tap order).
+    #[inline(always)]
+    pub(crate) fn take(&self, r: &Receiver, path: &TapPath, half: f32, taps: u32) -> (u32, f32) {
+        let (mut count, mut sum) = (0u32, 0.0f32);
+        self.for_each_blocker(r, path, half, taps, |stored| {
+            sum += stored;
+            count += 1;
+        });
+        (count, sum)
     }
 
     /// Percentage-closer soft shadows: the mean blocker distance d_b over
@@ -409,6 +449,20 @@ impl ShadowMap {
     /// triangles — `radius` is the light's radius, so 2 · radius its
     /// diameter — then PCF over `w`.
     fn pcss(&self, r: &Receiver, path: &TapPath, radius: f32) -> f32 {
+        let (half, taps) = match self.pcss_search(r, path, radius) {
+            Step::Done(v) => return v,
+            Step::Taps { half, taps } => (half, taps),
+        };
+        let (count, sum) = self.take(r, path, half, taps);
+        match self.pcss_filter(r, path, radius, count, sum) {
+            Step::Done(v) => v,
+            Step::Taps { half, taps } => lit_fraction(self.take(r, path, half, taps).0, taps),
+        }
+    }
+
+    /// The blocker search of [`Self::pcss`]: lit where the pyramid shows
+    /// that no tap of the search can be occluded, else its taps.
+    pub(crate) fn pcss_search(&self, r: &Receiver, path: &TapPath, radius: f32) -> Step {
         let directional = matches!(self.projection, MapProjection::Ortho { .. });
         let gap = (r.depth - self.nearest).max(0.0);
         let search_world = if directional {
@@ -418,16 +472,29 @@ impl ShadowMap {
         };
         let search = (search_world / r.texel).clamp(1.0, MAX_SEARCH_TEXELS);
         if self.occlusion(r, path, search) == Occlusion::None {
-            return 1.0;
+            return Step::Done(1.0);
         }
-        let (mut sum, mut count) = (0.0f32, 0u32);
-        self.for_each_blocker(r, path, search, SEARCH_TAPS, |stored| {
-            sum += stored;
-            count += 1;
-        });
+        Step::Taps {
+            half: search,
+            taps: SEARCH_TAPS,
+        }
+    }
+
+    /// The filter of [`Self::pcss`] after a search that found `count`
+    /// blockers whose stored distances sum to `sum`: lit without
+    /// blockers, else the PCF over the penumbra.
+    pub(crate) fn pcss_filter(
+        &self,
+        r: &Receiver,
+        path: &TapPath,
+        radius: f32,
+        count: u32,
+        sum: f32,
+    ) -> Step {
         if count == 0 {
-            return 1.0;
+            return Step::Done(1.0);
         }
+        let directional = matches!(self.projection, MapProjection::Ortho { .. });
         let blocker = sum / count as f32;
         let gap = (r.depth - blocker).max(0.0);
         // The full width of the penumbra: the light's diameter 2R seen
@@ -440,8 +507,8 @@ impl ShadowMap {
         let half = (0.5 * penumbra_world / r.texel).min(MAX_PCSS_TEXELS);
         let taps = ((2.0 * half).ceil() as u32).clamp(1, MAX_PCSS_TAPS);
         if half < 0.5 {
-            return self.pcf(r, path, 0.0, 1);
+            return self.pcf_step(r, path, 0.0, 1);
         }
-        self.pcf(r, path, half, taps)
+        self.pcf_step(r, path, half, taps)
     }
 }

@@ -1,12 +1,13 @@
 //! One map's lookups for a batch of [`LANES`] points: the receivers — the
 //! part of a lookup that is the same work for every filter (the ray to the
 //! light, the normal offset, the tangent frame and the bias;
-//! docs/MODEL.md §8) — on SIMD lanes, then each lane's filter.
+//! docs/MODEL.md §8) — on SIMD lanes, then each lane's filter: its steps
+//! (the pyramid's early-outs, the PCSS penumbra) one lane at a time, and
+//! the taps of all lanes together (`plane_lanes.rs`).
 //!
 //! Each operation is the scalar one lane by lane, in the same order, so a
-//! lane's receiver is the scalar receiver bit for bit and the filters that
-//! follow (one lane at a time) see exactly what they would see in a scalar
-//! lookup (a test checks it).
+//! lane's receiver is the scalar receiver bit for bit and its filter
+//! computes exactly what a scalar lookup computes (a test checks it).
 
 use glam::Vec3;
 use umbra_raster::lanes::{
@@ -17,7 +18,8 @@ use umbra_raster::lanes::{
 use crate::bias::ShadowBias;
 use crate::filter::ShadowFilter;
 use crate::fitting::MapProjection;
-use crate::map::{Receiver, ShadowMap};
+use crate::map::{Receiver, ShadowMap, Step, TapPath, lit_fraction, settle};
+use crate::plane_lanes::{PlaneTaps, clamp_texel, indexable, take_on_planes};
 
 /// The receivers of a batch: [`Receiver`]'s fields per lane, and which
 /// lanes have one (a finite point that a ray from the light reaches).
@@ -76,13 +78,102 @@ impl ShadowMap {
             }
             return lit;
         }
-        let mut visibility = [1.0; LANES];
-        for ((v, receiver), wanted) in visibility.iter_mut().zip(&receivers.lanes()).zip(wanted) {
-            if let (true, Some(receiver)) = (wanted, receiver) {
-                *v = self.filtered(receiver, false);
+        self.filtered_lanes(receivers.depth.simd, &receivers.lanes(), wanted)
+    }
+
+    /// [`ShadowMap::filtered`] of each wanted lane with a receiver, 1
+    /// elsewhere: each lane's steps (the pyramid's early-outs, the PCSS
+    /// penumbra) as the scalar lookup takes them, and the taps of every
+    /// lane on a tangent plane on SIMD lanes together.
+    #[inline(always)]
+    fn filtered_lanes<S: Simd>(
+        &self,
+        simd: S,
+        receivers: &[Option<Receiver>; LANES],
+        wanted: [bool; LANES],
+    ) -> [f32; LANES] {
+        let mut paths = [TapPath::Exact; LANES];
+        let mut steps = [Step::Done(1.0); LANES];
+        for (l, receiver) in receivers.iter().enumerate() {
+            let (true, Some(r)) = (wanted[l], receiver) else {
+                continue;
+            };
+            steps[l] = match self.filter {
+                ShadowFilter::Hard => self.pcf_step(r, &paths[l], 0.0, 1),
+                ShadowFilter::Pcf { kernel } => {
+                    paths[l] = TapPath::Plane(self.texel_plane(r));
+                    self.pcf_step(r, &paths[l], 0.5 * kernel as f32, kernel.max(1))
+                }
+                ShadowFilter::Pcss { radius } => {
+                    paths[l] = TapPath::Plane(self.texel_plane(r));
+                    self.pcss_search(r, &paths[l], radius)
+                }
+            };
+        }
+        let (mut count, sum) = self.take_lanes(simd, receivers, &paths, &steps);
+        if let ShadowFilter::Pcss { radius } = self.filter {
+            for (l, receiver) in receivers.iter().enumerate() {
+                if let (Step::Taps { .. }, Some(r)) = (steps[l], receiver) {
+                    steps[l] = self.pcss_filter(r, &paths[l], radius, count[l], sum[l]);
+                }
             }
+            (count, _) = self.take_lanes(simd, receivers, &paths, &steps);
+        }
+        let mut visibility = [1.0; LANES];
+        for ((v, step), count) in visibility.iter_mut().zip(steps).zip(count) {
+            *v = settle(match step {
+                Step::Done(v) => v,
+                Step::Taps { taps, .. } => lit_fraction(count, taps),
+            });
         }
         visibility
+    }
+
+    /// [`ShadowMap::take`] for each lane whose step is to take taps: on
+    /// SIMD lanes where the lane's tangent plane covers its taps, else
+    /// that lane's scalar taps. Zero for the other lanes.
+    #[inline(always)]
+    fn take_lanes<S: Simd>(
+        &self,
+        simd: S,
+        receivers: &[Option<Receiver>; LANES],
+        paths: &[TapPath; LANES],
+        steps: &[Step; LANES],
+    ) -> ([u32; LANES], [f32; LANES]) {
+        let (mut count, mut sum) = ([0u32; LANES], [0.0f32; LANES]);
+        let mut jobs = [None; LANES];
+        let on_lanes = indexable(self.texels.len());
+        let mut any = false;
+        for (l, receiver) in receivers.iter().enumerate() {
+            let (Step::Taps { half, taps }, Some(r)) = (steps[l], receiver) else {
+                continue;
+            };
+            match paths[l] {
+                TapPath::Plane(plane) if on_lanes && plane.covers(half) => {
+                    jobs[l] = Some(PlaneTaps {
+                        plane,
+                        depth: r.depth,
+                        g1: r.g1,
+                        g2: r.g2,
+                        bias: r.bias,
+                        half,
+                        taps,
+                    });
+                    any = true;
+                }
+                _ => (count[l], sum[l]) = self.take(r, &paths[l], half, taps),
+            }
+        }
+        if any {
+            let cube = matches!(self.projection, MapProjection::Cube { .. });
+            let (lane_count, lane_sum) = take_on_planes(simd, &self.texels, self.size, cube, &jobs);
+            for (l, job) in jobs.iter().enumerate() {
+                if job.is_some() {
+                    (count[l], sum[l]) = (lane_count[l], lane_sum[l]);
+                }
+            }
+        }
+        (count, sum)
     }
 
     /// The one-tap (hard) visibility per lane, 1 lit or 0 in shadow: the
@@ -324,14 +415,6 @@ fn slope<S: Simd>(
 #[inline(always)]
 fn face_of<S: Simd>(simd: S, axis: u32, negative: Mask<S>) -> u32x8<S> {
     negative.select(u32x8::splat(simd, axis + 1), u32x8::splat(simd, axis))
-}
-
-/// A texel coordinate clamped into [0, size − 1] as `f32::clamp` clamps
-/// it, a NaN made 0 (as `as usize` makes the scalar code's NaN).
-#[inline(always)]
-fn clamp_texel<S: Simd>(f: Lanes<S>, size: f32) -> Lanes<S> {
-    let c = f.max(0.0).min(size - 1.0);
-    f.simd_eq(f).select(c, splat(f.simd, 0.0))
 }
 
 /// `glam`'s `Vec3::any_orthonormal_pair` per lane (Duff et al., "Building

@@ -81,6 +81,17 @@ impl TexelPlane {
             })
     }
 
+    /// `h0`, `h1`, `h2`: the homogeneous texel coordinates of the receiver
+    /// and their change per texel of offset along each tangent.
+    pub fn coordinates(&self) -> [Vec3; 3] {
+        [self.h0, self.h1, self.h2]
+    }
+
+    /// The index of the plane's face's first texel.
+    pub fn face_start(&self) -> usize {
+        self.face_start
+    }
+
     /// The face the plane looks up.
     pub fn face(&self) -> usize {
         self.face_start / (self.size as usize * self.size as usize).max(1)

@@ -68,7 +68,8 @@ fn fast_lookups_agree_with_the_reference() {
 /// [`ShadowMap::visibility_lanes`] of 8 receivers at once against 8
 /// scalar lookups: bit for bit, for every light kind and filter, also at
 /// hostile receivers (a NaN or infinite point, a zero or NaN normal);
-/// lanes not asked for stay 1.
+/// lanes not asked for stay 1. Filtered lookups must see penumbrae
+/// (visibilities strictly between 0 and 1), so that the taps on lanes ran.
 #[test]
 fn lane_lookups_are_the_scalar_lookups_bit_for_bit() {
     let (world, _) = scene(32);
@@ -86,6 +87,7 @@ fn lane_lookups_are_the_scalar_lookups_bit_for_bit() {
             let settings = filtered(radius, soft, kernel).with_map_size(512).unwrap();
             let maps = rendered_maps(&world, kind, settings, &mut rasterizer);
             let map = maps.map(0).expect("casters are in reach");
+            let mut partial = 0usize;
             for (chunk_index, chunk) in points.chunks(LANES).enumerate() {
                 let lane = |i: usize| chunk[i.min(chunk.len() - 1)];
                 // Every lane but one (a different one per chunk) is asked for.
@@ -123,8 +125,13 @@ fn lane_lookups_are_the_scalar_lookups_bit_for_bit() {
                         "{kind} {filter}: lane {i} at {pos} with normal {normal}: {} against {want}",
                         got[i]
                     );
+                    partial += usize::from(want > 0.0 && want < 1.0);
                 }
             }
+            assert!(
+                filter == "hard" || partial >= 100,
+                "{kind} {filter}: {partial} lookups in a penumbra"
+            );
         }
     }
 }
