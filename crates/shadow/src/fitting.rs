@@ -33,10 +33,77 @@ pub struct SceneObject {
     /// Whether the mesh is flat (zero extent along a local axis): a flat
     /// mesh cannot shadow itself.
     pub flat: bool,
+    /// The world plane a flat mesh lies in (`None` when not flat, or when
+    /// its transform gives no plane): it shadows only what lies beyond it.
+    pub plane: Option<FlatPlane>,
     /// Its shadow flags.
     pub flags: ShadowFlags,
     /// Whether its bounds meet the camera's view volume.
     pub visible: bool,
+}
+
+/// The plane `normal · p = offset` (world space) of a flat mesh.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlatPlane {
+    /// Unit normal.
+    pub normal: Vec3,
+    /// `normal · p` of every point of the plane.
+    pub offset: f32,
+}
+
+/// Where a light's rays come from, as the caster selection sees it.
+#[derive(Debug, Clone, Copy)]
+enum RaysFrom {
+    /// A directional light: rays travel along this unit vector.
+    Direction(Vec3),
+    /// A spot or point light at this position.
+    Position(Vec3),
+}
+
+impl FlatPlane {
+    /// The plane of a mesh with local bounds `local`, flat along a local
+    /// axis, placed by `model`; `None` when the mesh is not flat or the
+    /// transform gives no finite plane.
+    fn of(local: &Aabb, model: &Mat4) -> Option<Self> {
+        let extent = local.max - local.min;
+        let axis = (0..3).find(|&k| extent[k] <= 0.0)?;
+        let normal = model
+            .inverse()
+            .transpose()
+            .transform_vector3(Vec3::AXES[axis])
+            .normalize_or_zero();
+        let point = model.transform_point3(local.min);
+        let offset = normal.dot(point);
+        (normal != Vec3::ZERO && normal.is_finite() && offset.is_finite())
+            .then_some(Self { normal, offset })
+    }
+
+    /// Whether the plane may shadow anything in `receiver` under light
+    /// from `rays`: only a point beyond the plane, on the side away from
+    /// the light, can be behind it. A receiver that reaches beyond it by
+    /// less than 10⁻⁵ of the scene's scale (an object standing on a floor,
+    /// up to rounding) counts as in front: the depth bias (a texel or
+    /// more) hides so thin an overlap in any case. A light in the plane,
+    /// or a plane or box that is not finite, may shadow anything.
+    fn may_shadow(&self, receiver: &Aabb, rays: RaysFrom) -> bool {
+        let light_side = match rays {
+            RaysFrom::Direction(direction) => -self.normal.dot(direction),
+            RaysFrom::Position(position) => self.normal.dot(position) - self.offset,
+        };
+        // Zero (the light in the plane) or NaN.
+        if light_side == 0.0 || light_side.is_nan() {
+            return true;
+        }
+        let toward_light = light_side.signum();
+        let tolerance = 1e-5 * (1.0 + self.offset.abs() + (receiver.max - receiver.min).length());
+        let beyond = receiver
+            .corners()
+            .map(|c| -toward_light * (self.normal.dot(c) - self.offset))
+            .into_iter()
+            .fold(f32::NEG_INFINITY, f32::max);
+        // NaN (a box or plane that is not finite) may shadow.
+        beyond > tolerance || beyond.is_nan()
+    }
 }
 
 /// The drawable entities of a frame and the part of them the camera sees.
@@ -206,6 +273,7 @@ impl ShadowScene {
                 mesh: Arc::clone(&mesh.0),
                 bounds,
                 flat: extent.min_element() <= 0.0,
+                plane: FlatPlane::of(&local, &model),
                 flags: flags.copied().unwrap_or_default(),
                 visible: bounds.may_meet_clip_volume(view_projection),
             });
@@ -225,10 +293,20 @@ impl ShadowScene {
             })
     }
 
-    /// Whether caster `c` could shadow receiver `r`: always for another
-    /// object, for itself only when it is not flat.
-    fn may_shadow(&self, c: usize, r: usize) -> bool {
-        c != r || !self.objects[c].flat
+    /// Whether caster `c` could shadow receiver `r` (its visible part
+    /// `receiver`) under light from `rays`: itself only when it is not
+    /// flat; another object always, unless `c` is flat and `receiver` lies
+    /// entirely on the light's side of its plane (a floor under the
+    /// objects standing on it shadows none of them, nor itself, so it is
+    /// no caster: its map texels hold only what can occlude).
+    fn may_shadow(&self, c: usize, r: usize, receiver: &Aabb, rays: RaysFrom) -> bool {
+        let caster = &self.objects[c];
+        if c == r {
+            return !caster.flat;
+        }
+        caster
+            .plane
+            .is_none_or(|plane| plane.may_shadow(receiver, rays))
     }
 
     /// Fits the map of `light` of `size`² texels: the casters in its reach
@@ -333,7 +411,10 @@ impl ShadowScene {
             if nearest.distance(position) >= far {
                 continue;
             }
-            if receivers.iter().any(|&(r, _)| self.may_shadow(c, r)) {
+            if receivers
+                .iter()
+                .any(|(r, b)| self.may_shadow(c, *r, b, RaysFrom::Position(position)))
+            {
                 casters.push(c);
             }
         }
@@ -359,9 +440,9 @@ impl ShadowScene {
             }
             (min, max)
         };
-        let receivers: Vec<(usize, (Vec3, Vec3))> = self
+        let receivers: Vec<(usize, Aabb, (Vec3, Vec3))> = self
             .visible_receivers()
-            .map(|(i, b)| (i, light_box(&b)))
+            .map(|(i, b)| (i, b, light_box(&b)))
             .collect();
         let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
         let (mut near, mut far) = (f32::INFINITY, f32::NEG_INFINITY);
@@ -371,12 +452,15 @@ impl ShadowScene {
             }
             let (cmin, cmax) = light_box(&object.bounds);
             let mut reach: Option<(Vec2, Vec2)> = None;
-            for &(r, (rmin, rmax)) in &receivers {
+            for &(r, receiver, (rmin, rmax)) in &receivers {
                 let overlap_lo = cmin.truncate().max(rmin.truncate());
                 let overlap_hi = cmax.truncate().min(rmax.truncate());
                 // A caster entirely beyond a receiver (farther from the
                 // light) cannot shadow it.
-                if overlap_lo.cmple(overlap_hi).all() && cmin.z <= rmax.z && self.may_shadow(c, r) {
+                if overlap_lo.cmple(overlap_hi).all()
+                    && cmin.z <= rmax.z
+                    && self.may_shadow(c, r, &receiver, RaysFrom::Direction(direction))
+                {
                     reach = Some(match reach {
                         None => (overlap_lo, overlap_hi),
                         Some((a, b)) => (a.min(overlap_lo), b.max(overlap_hi)),

@@ -66,7 +66,7 @@ mod taps;
 
 pub use bias::ShadowBias;
 pub use filter::ShadowFilter;
-pub use fitting::{SceneObject, ShadowScene};
+pub use fitting::{FlatPlane, SceneObject, ShadowScene};
 pub use light::{LightShape, ShadowLight};
 pub use map::{MAX_PCSS_TEXELS, ShadowMap};
 pub use maps::{PassOutcome, ShadowLightEntry, ShadowMaps, ShadowPassReport};
