@@ -68,11 +68,13 @@ enum Occlusion {
 }
 
 /// Where a lookup stands: its visibility is known, or `taps`² taps over
-/// ±`half` texels must be taken (one at the receiver when `taps` is 1).
+/// ±`half` texels must be taken (one at the receiver when `taps` is 1);
+/// `covered` when its tangent plane covers them
+/// ([`TexelPlane::covers`]), so that they can be stepped on it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Step {
     Done(f32),
-    Taps { half: f32, taps: u32 },
+    Taps { half: f32, taps: u32, covered: bool },
 }
 
 /// The lit fraction of `taps`² taps of which `occluded` are occluded.
@@ -381,41 +383,46 @@ impl ShadowMap {
     }
 
     /// What can be told of the taps within ±`half` texels without taking
-    /// them. A tap is occluded when its expected distance minus the bias
-    /// exceeds the stored one; the expected distances lie within
-    /// `half · (|g1| + |g2|)` of the receiver's, and the stored ones
-    /// within the map's nearest distance or, on the plane path, the depth
-    /// pyramid's bounds over the texels the taps read.
-    fn occlusion(&self, r: &Receiver, path: &TapPath, half: f32) -> Occlusion {
+    /// them, and whether the receiver's plane covers them (on the plane
+    /// path; [`TexelPlane::covers`]). A tap is occluded when its expected
+    /// distance minus the bias exceeds the stored one; the expected
+    /// distances lie within `half · (|g1| + |g2|)` of the receiver's, and
+    /// the stored ones within the map's nearest distance or, on the plane
+    /// path, the depth pyramid's bounds over the texels the taps read.
+    /// Only `None` and `All` are promises, and both are exact: taking the
+    /// taps would give 1 and 0.
+    fn occlusion(&self, r: &Receiver, path: &TapPath, half: f32) -> (Occlusion, bool) {
         let spread = half * (r.g1.abs() + r.g2.abs());
         let farthest = r.depth + spread - r.bias;
         let nearest = r.depth - spread - r.bias;
         // Rounding of the per-tap expected distance.
         let margin = 1e-5 * (r.depth.abs() + spread + r.bias.abs());
         if farthest + margin <= self.nearest {
-            return Occlusion::None;
+            return (Occlusion::None, false);
         }
         let TapPath::Plane(plane) = path else {
-            return Occlusion::Some;
+            return (Occlusion::Some, false);
         };
-        let Some(([x0, y0, x1, y1], inside)) = plane.texel_rect(half) else {
-            return Occlusion::Some;
+        let footprint = plane.footprint(half);
+        let Some(([x0, y0, x1, y1], inside)) = footprint.rect else {
+            return (Occlusion::Some, footprint.covered);
         };
         let (stored_min, stored_max) = self.pyramid.bounds(plane.face(), x0, y0, x1, y1);
-        if farthest + margin <= stored_min {
+        let occlusion = if farthest + margin <= stored_min {
             Occlusion::None
         } else if inside && nearest - margin > stored_max {
             Occlusion::All
         } else {
             Occlusion::Some
-        }
+        };
+        (occlusion, footprint.covered)
     }
 
     /// The lit fraction of `taps`² taps spread evenly over ±`half` texels.
     fn pcf(&self, r: &Receiver, path: &TapPath, half: f32, taps: u32) -> f32 {
         match self.pcf_step(r, path, half, taps) {
             Step::Done(v) => v,
-            Step::Taps { half, taps } => lit_fraction(self.take(r, path, half, taps).0, taps),
+            Step::Taps { half, taps, .. } => lit_fraction(self.take(r, path, half, taps).0, taps),
         }
     }
 
@@ -423,11 +430,15 @@ impl ShadowMap {
     /// it, else the taps to take (one at the receiver for `taps` ≤ 1).
     pub(crate) fn pcf_step(&self, r: &Receiver, path: &TapPath, half: f32, taps: u32) -> Step {
         let taps = taps.max(1);
-        match self.occlusion(r, path, if taps == 1 { 0.0 } else { half }) {
-            Occlusion::None => Step::Done(1.0),
-            Occlusion::All => Step::Done(0.0),
-            Occlusion::Some if taps == 1 => Step::Taps { half: 0.0, taps },
-            Occlusion::Some => Step::Taps { half, taps },
+        let half = if taps == 1 { 0.0 } else { half };
+        match self.occlusion(r, path, half) {
+            (Occlusion::None, _) => Step::Done(1.0),
+            (Occlusion::All, _) => Step::Done(0.0),
+            (Occlusion::Some, covered) => Step::Taps {
+                half,
+                taps,
+                covered,
+            },
         }
     }
 
@@ -451,12 +462,12 @@ impl ShadowMap {
     fn pcss(&self, r: &Receiver, path: &TapPath, radius: f32) -> f32 {
         let (half, taps) = match self.pcss_search(r, path, radius) {
             Step::Done(v) => return v,
-            Step::Taps { half, taps } => (half, taps),
+            Step::Taps { half, taps, .. } => (half, taps),
         };
         let (count, sum) = self.take(r, path, half, taps);
         match self.pcss_filter(r, path, radius, count, sum) {
             Step::Done(v) => v,
-            Step::Taps { half, taps } => lit_fraction(self.take(r, path, half, taps).0, taps),
+            Step::Taps { half, taps, .. } => lit_fraction(self.take(r, path, half, taps).0, taps),
         }
     }
 
@@ -471,12 +482,13 @@ impl ShadowMap {
             radius * gap / self.nearest.max(1e-6)
         };
         let search = (search_world / r.texel).clamp(1.0, MAX_SEARCH_TEXELS);
-        if self.occlusion(r, path, search) == Occlusion::None {
-            return Step::Done(1.0);
-        }
-        Step::Taps {
-            half: search,
-            taps: SEARCH_TAPS,
+        match self.occlusion(r, path, search) {
+            (Occlusion::None, _) => Step::Done(1.0),
+            (_, covered) => Step::Taps {
+                half: search,
+                taps: SEARCH_TAPS,
+                covered,
+            },
         }
     }
 

@@ -130,8 +130,9 @@ impl ShadowMap {
     }
 
     /// [`ShadowMap::take`] for each lane whose step is to take taps: on
-    /// SIMD lanes where the lane's tangent plane covers its taps, else
-    /// that lane's scalar taps. Zero for the other lanes.
+    /// each lane's tangent plane where it covers the taps, else through
+    /// the map's projection (a cube map's taps that leave the receiver's
+    /// face), both on SIMD lanes. Zero for the other lanes.
     #[inline(always)]
     fn take_lanes<S: Simd>(
         &self,
@@ -142,14 +143,23 @@ impl ShadowMap {
     ) -> ([u32; LANES], [f32; LANES]) {
         let (mut count, mut sum) = ([0u32; LANES], [0.0f32; LANES]);
         let mut jobs = [None; LANES];
+        let mut exact = [None; LANES];
         let on_lanes = indexable(self.texels.len());
-        let mut any = false;
+        let (mut any, mut any_exact) = (false, false);
         for (l, receiver) in receivers.iter().enumerate() {
-            let (Step::Taps { half, taps }, Some(r)) = (steps[l], receiver) else {
+            let (
+                Step::Taps {
+                    half,
+                    taps,
+                    covered,
+                },
+                Some(r),
+            ) = (steps[l], receiver)
+            else {
                 continue;
             };
             match paths[l] {
-                TapPath::Plane(plane) if on_lanes && plane.covers(half) => {
+                TapPath::Plane(plane) if on_lanes && covered => {
                     jobs[l] = Some(PlaneTaps {
                         plane,
                         depth: r.depth,
@@ -161,7 +171,18 @@ impl ShadowMap {
                     });
                     any = true;
                 }
-                _ => (count[l], sum[l]) = self.take(r, &paths[l], half, taps),
+                _ => {
+                    exact[l] = Some((*r, half, taps));
+                    any_exact = true;
+                }
+            }
+        }
+        if any_exact {
+            let (lane_count, lane_sum) = self.take_exact_lanes(simd, &exact);
+            for (l, job) in exact.iter().enumerate() {
+                if job.is_some() {
+                    (count[l], sum[l]) = (lane_count[l], lane_sum[l]);
+                }
             }
         }
         if any {
@@ -193,6 +214,90 @@ impl ShadowMap {
         let (stored, found) = self.sample_lanes(&tap);
         let occluded = found & (expected - r.bias).simd_gt(stored);
         occluded.select(zero, splat(simd, 1.0))
+    }
+
+    /// The exact path of [`ShadowMap::take`] (each tap through the map's
+    /// projection and, for a cube map, its own face: `ShadowMap::blocker`)
+    /// for the lanes with a job `(receiver, half, taps)`, `taps`² taps over
+    /// ±`half` texels (normalized as [`Step::Taps`] has them), every
+    /// operation the scalar one lane by lane.
+    #[inline(always)]
+    fn take_exact_lanes<S: Simd>(
+        &self,
+        simd: S,
+        jobs: &[Option<(Receiver, f32, u32)>; LANES],
+    ) -> ([u32; LANES], [f32; LANES]) {
+        // pos, e1, e2 (xyz each), texel, depth, g1, g2, bias, half.
+        let mut fields = [[0.0f32; LANES]; 15];
+        let mut taps_f = [1.0f32; LANES];
+        let mut most_taps = 0;
+        for (l, job) in jobs.iter().enumerate() {
+            let Some((r, half, taps)) = job else { continue };
+            let values = [
+                r.pos.x, r.pos.y, r.pos.z, r.e1.x, r.e1.y, r.e1.z, r.e2.x, r.e2.y, r.e2.z, r.texel,
+                r.depth, r.g1, r.g2, r.bias, *half,
+            ];
+            for (field, value) in fields.iter_mut().zip(values) {
+                field[l] = value;
+            }
+            taps_f[l] = *taps as f32;
+            most_taps = most_taps.max(*taps);
+        }
+        let mut busy = [0.0f32; LANES];
+        for (busy, job) in busy.iter_mut().zip(jobs) {
+            *busy = if job.is_some() { 1.0 } else { 0.0 };
+        }
+        let busy = load(simd, busy).simd_gt(0.0);
+        let mut lanes = [splat(simd, 0.0); 15];
+        for (lane, field) in lanes.iter_mut().zip(fields) {
+            *lane = load(simd, field);
+        }
+        let [
+            px,
+            py,
+            pz,
+            e1x,
+            e1y,
+            e1z,
+            e2x,
+            e2y,
+            e2z,
+            texel,
+            depth,
+            g1,
+            g2,
+            bias,
+            half,
+        ] = lanes;
+        let taps = load(simd, taps_f);
+        let step = half * 2.0 / taps;
+        let neg_half = -half;
+        let (mut count, mut sum) = (splat(simd, 0.0), splat(simd, 0.0));
+        for j in 0..most_taps {
+            let o2 = neg_half + splat(simd, j as f32 + 0.5) * step;
+            let row_on = busy & splat(simd, j as f32).simd_lt(taps);
+            for i in 0..most_taps {
+                let o1 = neg_half + splat(simd, i as f32 + 0.5) * step;
+                let on = row_on & splat(simd, i as f32).simd_lt(taps);
+                let tap = Vec3Lanes {
+                    x: px + (o1 * e1x + o2 * e2x) * texel,
+                    y: py + (o1 * e1y + o2 * e2y) * texel,
+                    z: pz + (o1 * e1z + o2 * e2z) * texel,
+                };
+                let expected = depth + o1 * g1 + o2 * g2;
+                let (stored, found) = self.sample_lanes(&tap);
+                let occluded = on & found & (expected - bias).simd_gt(stored);
+                count += occluded.select(splat(simd, 1.0), splat(simd, 0.0));
+                sum += occluded.select(stored, splat(simd, 0.0));
+            }
+        }
+        let count: [f32; LANES] = count.into();
+        let mut counts = [0u32; LANES];
+        for (n, c) in counts.iter_mut().zip(count) {
+            // Whole numbers up to 81.
+            *n = c as u32;
+        }
+        (counts, sum.into())
     }
 
     /// [`ShadowMap::sample`] per lane: the stored distance of the texel

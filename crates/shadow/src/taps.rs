@@ -14,6 +14,16 @@
 
 use glam::{Mat4, Vec3, Vec4};
 
+/// What a lookup's taps read: see [`TexelPlane::footprint`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Footprint {
+    /// Whether the plane covers the taps ([`TexelPlane::covers`]).
+    pub covered: bool,
+    /// `[x0, y0, x1, y1]` and whether every tap has a texel; `None` when
+    /// unknown.
+    pub rect: Option<([usize; 4], bool)>,
+}
+
 /// The homogeneous texel coordinates of a receiver's taps: `h0 + o1 · h1 +
 /// o2 · h2`, on one face of a map.
 #[derive(Debug, Clone, Copy)]
@@ -68,17 +78,7 @@ impl TexelPlane {
     /// the tap square, and so (the image of a square being convex) every
     /// tap, lie in front of the light on this face.
     pub fn covers(&self, extent: f32) -> bool {
-        if !self.cube {
-            return true;
-        }
-        let size = self.size as f32;
-        [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)]
-            .into_iter()
-            .all(|(a, b)| {
-                let h = self.h0 + (a * extent) * self.h1 + (b * extent) * self.h2;
-                let (x, y) = (h.x / h.z, h.y / h.z);
-                h.z > 0.0 && x >= 0.0 && x <= size && y >= 0.0 && y <= size
-            })
+        self.footprint(extent).covered
     }
 
     /// `h0`, `h1`, `h2`: the homogeneous texel coordinates of the receiver
@@ -97,35 +97,51 @@ impl TexelPlane {
         self.face_start / (self.size as usize * self.size as usize).max(1)
     }
 
-    /// The texels `x0..=x1` × `y0..=y1` (inside the map) that hold every
-    /// texel a tap within ±`extent` texels reads, with a texel of margin
-    /// against rounding, and whether every such tap has a texel (none
-    /// falls outside a single-face map). `None` when unknown: a corner
-    /// behind the light, or taps leaving a cube face.
-    pub fn texel_rect(&self, extent: f32) -> Option<([usize; 4], bool)> {
-        if self.cube && !self.covers(extent) {
-            return None;
-        }
+    /// What the taps within ±`extent` texels of the receiver read, from
+    /// the four corners of their square: whether the plane covers them
+    /// ([`Self::covers`]), and the texels `x0..=x1` × `y0..=y1` (inside
+    /// the map) that hold every texel they read — with a margin of one to
+    /// two texels against rounding — with whether every such tap has a
+    /// texel (none falls outside a single-face map). No rectangle when
+    /// unknown: a corner behind the light, or taps leaving a cube face.
+    pub fn footprint(&self, extent: f32) -> Footprint {
+        let size = self.size as f32;
+        let (mut covered, mut known) = (true, true);
         let (mut lo_x, mut lo_y) = (f32::INFINITY, f32::INFINITY);
         let (mut hi_x, mut hi_y) = (f32::NEG_INFINITY, f32::NEG_INFINITY);
         for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)] {
             let h = self.h0 + (a * extent) * self.h1 + (b * extent) * self.h2;
-            if h.z.is_nan() || h.z <= 0.0 {
-                return None;
-            }
             let (x, y) = (h.x / h.z, h.y / h.z);
-            if !(x.is_finite() && y.is_finite()) {
-                return None;
-            }
+            covered &= h.z > 0.0 && x >= 0.0 && x <= size && y >= 0.0 && y <= size;
+            known &= h.z > 0.0 && x.is_finite() && y.is_finite();
             (lo_x, hi_x) = (lo_x.min(x), hi_x.max(x));
             (lo_y, hi_y) = (lo_y.min(y), hi_y.max(y));
         }
-        let last = self.size as f32 - 1.0;
-        let (x0, y0) = (lo_x.floor() - 1.0, lo_y.floor() - 1.0);
-        let (x1, y1) = (hi_x.floor() + 1.0, hi_y.floor() + 1.0);
-        let inside = self.cube || (x0 >= 0.0 && y0 >= 0.0 && x1 <= last && y1 <= last);
-        let clamp = |v: f32| v.clamp(0.0, last) as usize;
-        Some(([clamp(x0), clamp(y0), clamp(x1), clamp(y1)], inside))
+        let covered = covered || !self.cube;
+        if !(known && covered) {
+            return Footprint {
+                covered,
+                rect: None,
+            };
+        }
+        // Truncation, not floor (a library call here): trunc(v) − 2 ≤
+        // floor(v) − 1 and trunc(v) + 2 ≥ floor(v) + 1, so the rectangle
+        // holds at least the texels of floor(v) ± 1.
+        let last = self.size as i64 - 1;
+        let (x0, y0) = (
+            (lo_x as i64).saturating_sub(2),
+            (lo_y as i64).saturating_sub(2),
+        );
+        let (x1, y1) = (
+            (hi_x as i64).saturating_add(2),
+            (hi_y as i64).saturating_add(2),
+        );
+        let inside = self.cube || (x0 >= 0 && y0 >= 0 && x1 <= last && y1 <= last);
+        let clamp = |v: i64| v.clamp(0, last.max(0)) as usize;
+        Footprint {
+            covered,
+            rect: Some(([clamp(x0), clamp(y0), clamp(x1), clamp(y1)], inside)),
+        }
     }
 
     /// The part of a tap's coordinates shared by one row of taps (offset
