@@ -17,8 +17,8 @@
 //! level gives the same bits.
 
 pub use fearless_simd::{
-    Bytes, Select, Simd, SimdBase, SimdCvtTruncate, SimdFloat, SimdFrom, SimdInt, f32x8, i32x8,
-    mask32x8, u32x8,
+    Bytes, Select, Simd, SimdBase, SimdCvtTruncate, SimdFloat, SimdFrom, SimdInt, SimdMask, f32x8,
+    i32x8, mask32x8, u32x8,
 };
 use glam::Vec3;
 

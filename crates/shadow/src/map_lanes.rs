@@ -11,15 +11,15 @@
 
 use glam::Vec3;
 use umbra_raster::lanes::{
-    LANES, Lanes, Mask, Select, Simd, SimdBase, SimdCvtTruncate, SimdFloat, Vec3Lanes, flags,
-    i32x8, is_finite, load, splat, u32x8,
+    LANES, Lanes, Mask, Select, Simd, SimdBase, SimdCvtTruncate, SimdFloat, SimdMask, Vec3Lanes,
+    flags, i32x8, is_finite, load, splat,
 };
 
 use crate::bias::ShadowBias;
 use crate::filter::ShadowFilter;
 use crate::fitting::MapProjection;
 use crate::map::{Receiver, ShadowMap, Step, TapPath, lit_fraction, settle};
-use crate::plane_lanes::{PlaneTaps, clamp_texel, indexable, take_on_planes};
+use crate::plane_lanes::{PlaneTaps, clamp_texel, indexable, read_texels, take_on_planes};
 
 /// The receivers of a batch: [`Receiver`]'s fields per lane, and which
 /// lanes have one (a finite point that a ray from the light reaches).
@@ -313,7 +313,7 @@ impl ShadowMap {
                 view_projection, ..
             } => {
                 let clip = project(&view_projection, pos);
-                self.sample_face_lanes(clip, u32x8::splat(simd, 0), false)
+                self.sample_face_lanes(clip, i32x8::splat(simd, 0), false)
             }
             MapProjection::Cube {
                 faces, position, ..
@@ -330,9 +330,14 @@ impl ShadowMap {
                         face_of(simd, 4, v.z.simd_lt(0.0)),
                     ),
                 );
-                let mut clip = project(&faces[0], pos);
-                for (k, matrix) in faces.iter().enumerate().skip(1) {
-                    let here = face.simd_eq(k as u32);
+                // Each lane has one face; neighbouring points mostly share
+                // it, so only the faces some lane has are projected.
+                let mut clip = [splat(simd, 0.0); 3];
+                for (k, matrix) in faces.iter().enumerate() {
+                    let here = face.simd_eq(k as i32);
+                    if here.to_bitmask() == 0 {
+                        continue;
+                    }
                     let face_clip = project(matrix, pos);
                     clip = [
                         here.select(face_clip[0], clip[0]),
@@ -351,7 +356,7 @@ impl ShadowMap {
     fn sample_face_lanes<S: Simd>(
         &self,
         [x, y, w]: [Lanes<S>; 3],
-        face: u32x8<S>,
+        face: i32x8<S>,
         clamp: bool,
     ) -> (Lanes<S>, Mask<S>) {
         let simd = x.simd;
@@ -371,11 +376,34 @@ impl ShadowMap {
             (fx, fy, inside)
         };
         let found = in_front & inside;
-        let s = self.size;
+        if !indexable(self.texels.len()) {
+            return self.sample_face_lanes_wide(fx, fy, face, found);
+        }
         // Truncation of values in [0, size): `as usize` of the scalar code.
+        let column = i32x8::truncate_from(fx.max(0.0));
+        let row = i32x8::truncate_from(fy.max(0.0));
+        let s = self.size as i32;
+        let index = (face * s + row) * s + column;
+        let index: [i32; LANES] = found.select(index, i32x8::splat(simd, -1)).into();
+        // A texel past the end (none is) reads as +∞, which occludes
+        // nothing, as the scalar code's missing texel.
+        (load(simd, read_texels(&self.texels, index)), found)
+    }
+
+    /// [`Self::sample_face_lanes`] for a map too large for i32 indices.
+    #[inline(always)]
+    fn sample_face_lanes_wide<S: Simd>(
+        &self,
+        fx: Lanes<S>,
+        fy: Lanes<S>,
+        face: i32x8<S>,
+        found: Mask<S>,
+    ) -> (Lanes<S>, Mask<S>) {
+        let simd = fx.simd;
+        let s = self.size;
         let column: [i32; LANES] = i32x8::truncate_from(fx.max(0.0)).into();
         let row: [i32; LANES] = i32x8::truncate_from(fy.max(0.0)).into();
-        let face: [u32; LANES] = face.into();
+        let face: [i32; LANES] = face.into();
         let found_flags = flags(simd, found);
         let mut stored = [f32::INFINITY; LANES];
         let mut present = [0.0f32; LANES];
@@ -518,8 +546,8 @@ fn slope<S: Simd>(
 
 /// Cube face `axis` (0 x, 2 y, 4 z), plus one where `negative`.
 #[inline(always)]
-fn face_of<S: Simd>(simd: S, axis: u32, negative: Mask<S>) -> u32x8<S> {
-    negative.select(u32x8::splat(simd, axis + 1), u32x8::splat(simd, axis))
+fn face_of<S: Simd>(simd: S, axis: i32, negative: Mask<S>) -> i32x8<S> {
+    negative.select(i32x8::splat(simd, axis + 1), i32x8::splat(simd, axis))
 }
 
 /// `glam`'s `Vec3::any_orthonormal_pair` per lane (Duff et al., "Building

@@ -179,7 +179,7 @@ fn vec3_lanes<S: Simd>(simd: S, xyz: &[[f32; LANES]; 3]) -> Vec3Lanes<S> {
 /// The texel at each index, +∞ (occluding nothing) at a negative index or
 /// past the end.
 #[inline(always)]
-fn read_texels(texels: &[f32], index: [i32; LANES]) -> [f32; LANES] {
+pub(crate) fn read_texels(texels: &[f32], index: [i32; LANES]) -> [f32; LANES] {
     let mut stored = [f32::INFINITY; LANES];
     for (stored, index) in stored.iter_mut().zip(index) {
         if let Ok(index) = usize::try_from(index)
