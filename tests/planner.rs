@@ -203,10 +203,11 @@ fn orthographic(camera: &Camera, height: f32) -> Camera {
 }
 
 /// Every scene, planned vs exhaustive: what the planner leaves out stays
-/// below `SKIP_BUDGET` in linear light, the budget that bounds the output
-/// to one level per channel. Measured: the planned frames equal the
-/// exhaustive ones exactly in all eleven cases. The bound stays the budget
-/// rather than a margin on that zero: the planner may leave out up to it.
+/// below the plan's largest budget in linear light (`skip_budget` of a
+/// draw's ambient floor, `SKIP_BUDGET` for a dark one), the budget that
+/// bounds the output to one level per channel. The bound stays the budget
+/// rather than a margin on what is measured: the planner may leave out
+/// up to it.
 #[test]
 fn planned_frames_match_exhaustive_ones_within_the_skip_budget() {
     let showcase = scene_file("showcase.toml");
@@ -299,7 +300,12 @@ fn planned_frames_match_exhaustive_ones_within_the_skip_budget() {
             plan.light_tile_pairs_skipped,
         ));
         assert!(
-            linear < SKIP_BUDGET && levels <= 1,
+            plan.light_budget >= SKIP_BUDGET && plan.light_budget < 10.0 * SKIP_BUDGET,
+            "{name}: budget {:e}",
+            plan.light_budget
+        );
+        assert!(
+            linear < plan.light_budget && levels <= 1,
             "{name}: planned and exhaustive differ by {linear:e} (linear), {levels} levels"
         );
     }

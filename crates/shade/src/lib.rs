@@ -83,7 +83,7 @@ pub use lights::{
 pub use options::{Kernel, RenderOptions, ShadowOverrides, ShadowQuality, View};
 pub use planner::{
     DrawTerms, FramePlan, PixelRect, PlanInput, PlannedDraw, SKIP_BUDGET, Sphere, WorldBounds,
-    light_budget, screen_rect,
+    screen_rect, skip_budget,
 };
 pub use reads::{
     Drawn, DrawnQuery, LightSink, READ_COMPONENTS, for_each_drawn, read_lights, with_drawn,

@@ -56,8 +56,9 @@ pub struct PlanStats {
     pub light_tile_pairs_skipped: u64,
     /// How many draws evaluated each term of docs/MODEL.md §6.
     pub terms: TermCounts,
-    /// The largest contribution (linear light, per channel) a skipped
-    /// light may have at a pixel: `SKIP_BUDGET / lights`.
+    /// The largest total of skipped light (linear, per channel) any pixel
+    /// may miss: the largest draw budget, [`skip_budget`](crate::skip_budget)
+    /// of its ambient floor (0 when exhaustive).
     pub light_budget: f32,
 }
 

@@ -21,17 +21,62 @@ use crate::terms::MaterialTerms;
 /// than half a level, so the rounded byte moves by at most one.
 pub const SKIP_BUDGET: f32 = 0.5 / (12.92 * 255.0);
 
-/// The budget of one light: [`SKIP_BUDGET`] split evenly over the
-/// frame's `light_count` non-ambient lights, so that even if every one of
-/// them is skipped for a pixel, the sum stays within the budget.
-pub fn light_budget(light_count: usize) -> f32 {
-    SKIP_BUDGET / light_count.max(1) as f32
+/// The total linear light that may be left out of a pixel whose every
+/// channel is at least `floor` without any encoding moving its 8-bit
+/// output by more than one level: [`SKIP_BUDGET`] at `floor` = 0.
+///
+/// The value computed without the skipped light is at least `floor` (a
+/// draw's ambient term, which every shading mode adds and every lit
+/// point keeps). Both encodings are concave there, so the output moves by
+/// at most `ΔC · 255 · slope(floor)`: sRGB's slope is 12.92 on its linear
+/// segment and `(1.055 / 2.4) · C^(1/2.4 − 1)` above it (falling with
+/// C); linear's is 1; the steeper one counts. A dark material keeps the
+/// worst case; a brighter ambient floor buys a larger budget (at
+/// `floor` = 0.05 about 5× [`SKIP_BUDGET`]).
+pub fn skip_budget(floor: f32) -> f32 {
+    let srgb = if floor > 0.003_130_8 && floor.is_finite() {
+        1.055 / 2.4 * floor.powf(1.0 / 2.4 - 1.0)
+    } else {
+        12.92
+    };
+    0.5 / (255.0 * srgb.max(1.0))
 }
 
-/// Whether a light whose contribution is bounded by `bound` must be
-/// evaluated under `budget` (a NaN bound is evaluated: nothing is proved).
-pub(crate) fn worth_evaluating(bound: f32, budget: f32) -> bool {
-    bound >= budget || bound.is_nan()
+/// Which of a list's lights to skip under `budget`: the greedy split.
+/// Lights are taken in order of their bound, smallest first (ties by
+/// position), and skipped while the sum of the skipped bounds stays below
+/// `budget`; the first that does not fit, and all larger, are kept. A
+/// NaN or infinite bound is never skipped. Sets `skip[i]` for each
+/// position `i` of `bounds` and returns the sum of the skipped bounds;
+/// `order` is scratch.
+pub(crate) fn skip_smallest(
+    bounds: &[f32],
+    budget: f32,
+    order: &mut Vec<(f32, u32)>,
+    skip: &mut Vec<bool>,
+) -> f32 {
+    skip.clear();
+    skip.resize(bounds.len(), false);
+    order.clear();
+    order.extend(
+        bounds
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| b.is_finite())
+            .map(|(i, &b)| (b, i as u32)),
+    );
+    order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let mut skipped = 0.0f32;
+    for &(bound, i) in order.iter() {
+        let total = skipped + bound.max(0.0);
+        // Bounds are finite here; a NaN budget skips nothing.
+        if total >= budget || budget.is_nan() {
+            break;
+        }
+        skipped = total;
+        skip[i as usize] = true;
+    }
+    skipped
 }
 
 /// A sphere around an object in world space.
@@ -117,8 +162,57 @@ mod tests {
     #[test]
     fn the_budget_is_half_a_level_at_the_steepest_srgb_slope() {
         assert!((SKIP_BUDGET - 1.5177e-4).abs() < 1e-7, "{SKIP_BUDGET}");
-        assert_eq!(light_budget(0), SKIP_BUDGET);
-        assert_eq!(light_budget(4), SKIP_BUDGET / 4.0);
+        assert_eq!(skip_budget(0.0), SKIP_BUDGET);
+        assert_eq!(skip_budget(f32::NAN), SKIP_BUDGET);
+        assert!(
+            skip_budget(0.05) > 5.0 * SKIP_BUDGET,
+            "{}",
+            skip_budget(0.05)
+        );
+    }
+
+    /// The exact sRGB curve (IEC 61966-2-1), in f64.
+    fn srgb(c: f64) -> f64 {
+        let c = c.clamp(0.0, 1.0);
+        if c <= 0.003_130_8 {
+            12.92 * c
+        } else {
+            1.055 * c.powf(1.0 / 2.4) - 0.055
+        }
+    }
+
+    /// Above each floor, leaving out the floor's budget moves neither
+    /// encoding by more than half a level before rounding, at every value
+    /// from the floor up (checked on a fine grid up to past 1).
+    #[test]
+    fn leaving_out_the_budget_moves_no_output_by_half_a_level() {
+        for floor in [0.0f32, 0.001, 0.003_130_8, 0.004, 0.01, 0.05, 0.2, 0.5, 0.9] {
+            let budget = f64::from(skip_budget(floor));
+            let mut worst = 0.0f64;
+            for k in 0..=20_000 {
+                let c = f64::from(floor) + f64::from(k) * (1.1 / 20_000.0);
+                worst = worst.max(255.0 * (srgb(c + budget) - srgb(c)));
+                worst = worst.max(255.0 * (c + budget).min(1.0) - 255.0 * c.min(1.0));
+            }
+            // The budget is an f32: up to its rounding (3e-8 relative).
+            assert!(worst <= 0.5 + 1e-6, "floor {floor}: {worst} levels");
+            // And the budget is not wasted: at the floor itself the
+            // steeper encoding moves by nearly half a level.
+            assert!(worst > 0.45, "floor {floor}: {worst} levels");
+        }
+    }
+
+    #[test]
+    fn the_smallest_bounds_are_skipped_while_their_sum_fits() {
+        let (mut order, mut skip) = (Vec::new(), Vec::new());
+        let bounds = [5e-5, 1e-4, 2e-5, 1e-3, f32::NAN, 0.0, 2e-5];
+        let sum = skip_smallest(&bounds, 1.5e-4, &mut order, &mut skip);
+        // 0, 2e-5, 2e-5, 5e-5 fit (9e-5); 1e-4 would make 1.9e-4.
+        assert_eq!(skip, [true, false, true, false, false, true, true]);
+        assert!((sum - 9e-5).abs() < 1e-9, "{sum}");
+        // Nothing fits a zero budget; an infinite bound is kept.
+        skip_smallest(&[0.0, f32::INFINITY], 0.0, &mut order, &mut skip);
+        assert_eq!(skip, [false, false]);
     }
 
     #[test]

@@ -5,12 +5,15 @@
 //! - whether it is drawn at all: its world box must meet the view volume
 //!   ([`culling`]), and with which cull mode (back faces are culled unless
 //!   the entity is [`DoubleSided`]);
-//! - which lights it evaluates: a point or spot light whose bound at the
-//!   entity's bounding sphere is below its share of [`SKIP_BUDGET`], or a
-//!   spot whose cone misses the sphere, is left out ([`light_cull`]);
+//! - which lights it evaluates: each light's bound at the entity's
+//!   bounding sphere (0 for a spot whose cone misses it), and the lights
+//!   with the smallest bounds are left out while their sum stays below
+//!   the draw's budget ([`skip_budget`] of its ambient floor: at most
+//!   [`SKIP_BUDGET`] for a dark one; [`light_cull`]);
 //! - per 32×32 screen tile, for Phong, which of those lights can reach
-//!   the part of the object the tile sees: the same bound, at the sphere
-//!   around the object's box clipped to the tile's view frustum slice
+//!   the part of the object the tile sees: the same bounds, at the sphere
+//!   around the object's box clipped to the tile's view frustum slice,
+//!   split the same way over what the object's list left of the budget
 //!   ([`tiles`]);
 //! - which terms of docs/MODEL.md §6 run ([`DrawTerms`]): no diffuse work where
 //!   k_d · O_d = 0, no specular where k_s · O_s = 0, no ambient where
@@ -29,7 +32,7 @@ mod tiles;
 
 pub use culling::{PixelRect, WorldBounds, screen_rect};
 pub use light_cull::{
-    SKIP_BUDGET, Sphere, light_budget, point_bound, reflectance_bound, spot_bound,
+    SKIP_BUDGET, Sphere, point_bound, reflectance_bound, skip_budget, spot_bound,
 };
 
 use glam::{Mat4, Vec3};
@@ -44,7 +47,7 @@ use crate::options::{RenderOptions, View};
 use crate::reads::{Drawn, for_each_drawn};
 use crate::stats::PlanStats;
 use crate::terms::MaterialTerms;
-use light_cull::worth_evaluating;
+use light_cull::skip_smallest;
 use tiles::visible_part;
 
 /// Which terms of docs/MODEL.md §6 one draw evaluates. The renderer picks a shader
@@ -98,6 +101,11 @@ pub struct FramePlan {
     stats: PlanStats,
     /// Scratch: one object's list while its tile lists are built.
     scratch_indices: Vec<u32>,
+    /// Scratch of the budget split: bounds in list order, the order by
+    /// bound, and which lights are skipped.
+    scratch_bounds: Vec<f32>,
+    scratch_order: Vec<(f32, u32)>,
+    scratch_skip: Vec<bool>,
 }
 
 /// What a plan is built from, besides the world.
@@ -131,7 +139,7 @@ impl FramePlan {
         let exhaustive = input.options.exhaustive;
         self.stats = PlanStats {
             exhaustive,
-            light_budget: light_budget(input.lights.len()),
+            light_budget: 0.0,
             ..PlanStats::default()
         };
         for_each_drawn(world, |drawn| {
@@ -196,27 +204,54 @@ impl FramePlan {
         let terms = MaterialTerms::new(material);
         let exhaustive = input.options.exhaustive;
         let reflectance = reflectance_bound(&terms);
-        let budget = self.stats.light_budget;
+        // The lowest linear value any channel of the draw can have: its
+        // ambient term (docs/MODEL.md §6), which sets its budget.
+        let floor = (terms.ambient * lights.ambient()).min_element();
+        let budget = if exhaustive {
+            0.0
+        } else {
+            skip_budget(if floor >= 0.0 { floor } else { 0.0 })
+        };
+        self.stats.light_budget = self.stats.light_budget.max(budget);
         // Nothing is skipped for an object of unknown extent.
         let sphere = bounds.filter(|_| !exhaustive).map(|b| b.sphere);
-        let keep = |bound: f32| sphere.is_none() || worth_evaluating(bound, budget);
-
-        let start = self.indices.len() as u32;
-        for (i, light) in lights.directionals().iter().enumerate() {
+        let bound_at = |bound: &dyn Fn(&Sphere) -> f32| sphere.map_or(f32::INFINITY, |s| bound(&s));
+        self.scratch_bounds.clear();
+        for light in lights.directionals() {
             // No distance: only a light too dim for this material goes.
-            if keep(light.intensity.max_element() * reflectance) {
+            let bound = light.intensity.max_element() * reflectance;
+            self.scratch_bounds.push(bound_at(&|_| bound));
+        }
+        for light in lights.points() {
+            self.scratch_bounds
+                .push(bound_at(&|s| point_bound(light, s, reflectance)));
+        }
+        for light in lights.spots() {
+            self.scratch_bounds
+                .push(bound_at(&|s| spot_bound(light, s, reflectance)));
+        }
+        let skipped = skip_smallest(
+            &self.scratch_bounds,
+            budget,
+            &mut self.scratch_order,
+            &mut self.scratch_skip,
+        );
+        let (n_directional, n_point) = (lights.directionals().len(), lights.points().len());
+        let start = self.indices.len() as u32;
+        for i in 0..n_directional {
+            if !self.scratch_skip[i] {
                 self.indices.push(i as u32);
             }
         }
         let points_start = self.indices.len() as u32;
-        for (i, light) in lights.points().iter().enumerate() {
-            if sphere.is_none_or(|s| keep(point_bound(light, &s, reflectance))) {
+        for i in 0..n_point {
+            if !self.scratch_skip[n_directional + i] {
                 self.indices.push(i as u32);
             }
         }
         let spots_start = self.indices.len() as u32;
-        for (i, light) in lights.spots().iter().enumerate() {
-            if sphere.is_none_or(|s| keep(spot_bound(light, &s, reflectance))) {
+        for i in 0..lights.spots().len() {
+            if !self.scratch_skip[n_directional + n_point + i] {
                 self.indices.push(i as u32);
             }
         }
@@ -264,7 +299,12 @@ impl FramePlan {
             && (draw.terms.diffuse || draw.terms.specular)
             && listed.points.len() + listed.spots.len() > 0;
         match (tiled, bounds) {
-            (true, Some(bounds)) => self.plan_tiles(draw, &bounds.aabb, reflectance, input),
+            (true, Some(bounds)) => {
+                // What the object's list left of the budget: a pixel misses
+                // the object's skipped lights and its tile's together.
+                let left = (budget - skipped).max(0.0);
+                self.plan_tiles(draw, &bounds.aabb, reflectance, left, input)
+            }
             _ => {
                 draw.tiles = TileRect::whole_image(self.tile_ranges.len() as u32);
                 self.tile_ranges.push(draw.lights);
@@ -272,17 +312,18 @@ impl FramePlan {
         }
     }
 
-    /// The tile lists of a tiled draw whose world box is `aabb`.
+    /// The tile lists of a tiled draw whose world box is `aabb`, each
+    /// leaving out at most `budget` of light.
     fn plan_tiles(
         &mut self,
         draw: &mut PlannedDraw,
         aabb: &Aabb,
         reflectance: f32,
+        budget: f32,
         input: &PlanInput<'_>,
     ) {
         let (width, height) = (input.width, input.height);
         let lights = input.lights;
-        let budget = self.stats.light_budget;
         let object = screen_rect(aabb, input.view_projection, width, height).unwrap_or(PixelRect {
             x0: 0,
             y0: 0,
@@ -331,20 +372,37 @@ impl FramePlan {
                             radius: part.radius(),
                         },
                     );
-                let keep = |bound: f32| worth_evaluating(bound, budget);
+                // The object's directional lights stay: their bound has no
+                // distance, so no tile lowers it.
+                self.scratch_bounds.clear();
+                for &i in &self.scratch_indices[p0..s0] {
+                    let light = &lights.points()[i as usize];
+                    self.scratch_bounds.push(
+                        sphere.map_or(f32::INFINITY, |s| point_bound(light, &s, reflectance)),
+                    );
+                }
+                for &i in &self.scratch_indices[s0..end] {
+                    let light = &lights.spots()[i as usize];
+                    self.scratch_bounds
+                        .push(sphere.map_or(f32::INFINITY, |s| spot_bound(light, &s, reflectance)));
+                }
+                skip_smallest(
+                    &self.scratch_bounds,
+                    budget,
+                    &mut self.scratch_order,
+                    &mut self.scratch_skip,
+                );
                 let start = self.indices.len() as u32;
                 self.indices.extend_from_slice(&self.scratch_indices[..p0]);
                 let points_start = self.indices.len() as u32;
-                for &i in &self.scratch_indices[p0..s0] {
-                    let light = &lights.points()[i as usize];
-                    if sphere.is_none_or(|s| keep(point_bound(light, &s, reflectance))) {
+                for (k, &i) in self.scratch_indices[p0..s0].iter().enumerate() {
+                    if !self.scratch_skip[k] {
                         self.indices.push(i);
                     }
                 }
                 let spots_start = self.indices.len() as u32;
-                for &i in &self.scratch_indices[s0..end] {
-                    let light = &lights.spots()[i as usize];
-                    if sphere.is_none_or(|s| keep(spot_bound(light, &s, reflectance))) {
+                for (k, &i) in self.scratch_indices[s0..end].iter().enumerate() {
+                    if !self.scratch_skip[s0 - p0 + k] {
                         self.indices.push(i);
                     }
                 }
