@@ -25,8 +25,9 @@
 //! - The planner ([`FramePlan`]) decides before each frame what the image
 //!   depends on: frustum culling, back-face culling unless
 //!   [`DoubleSided`](umbra_scene::DoubleSided), per-object and per-tile
-//!   light lists under [`SKIP_BUDGET`] (a skipped light cannot move an
-//!   8-bit pixel by more than one level), and the terms each draw runs
+//!   light lists under each draw's [`skip_budget`] (the skipped lights
+//!   together cannot move an 8-bit pixel by more than one level), and the
+//!   terms each draw runs
 //!   ([`DrawTerms`]), each combination its own monomorphized inner loop.
 //!   [`RenderOptions::exhaustive`] turns every skip off; [`PlanStats`]
 //!   counts what was skipped.

@@ -45,8 +45,9 @@ pub struct PlanStats {
     /// whose light is evaluated for the object.
     pub light_object_pairs_evaluated: u64,
     /// Over the drawn objects in the lit view, the (light, object) pairs
-    /// skipped: the light cannot change the object's pixels (below its
-    /// budget at the bounding sphere, or a cone that misses it).
+    /// skipped: the lights with the smallest bounds at the bounding sphere
+    /// whose sum fits the draw's budget (a cone that misses the sphere
+    /// bounds its light by 0).
     pub light_object_pairs_skipped: u64,
     /// Over the tiles of the tiled (Phong) draws, the (light, tile) pairs
     /// evaluated: lights of the object's list whose reach covers the tile.

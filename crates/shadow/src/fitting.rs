@@ -81,28 +81,34 @@ impl FlatPlane {
     /// Whether the plane may shadow anything in `receiver` under light
     /// from `rays`: only a point beyond the plane, on the side away from
     /// the light, can be behind it. A receiver that reaches beyond it by
-    /// less than 10⁻⁵ of the scene's scale (an object standing on a floor,
-    /// up to rounding) counts as in front: the depth bias (a texel or
-    /// more) hides so thin an overlap in any case. A light in the plane,
-    /// or a plane or box that is not finite, may shadow anything.
+    /// less than 10⁻⁵ of the scene's scale (the largest coordinate of the
+    /// box or of the plane's offset, and the box's size; an object
+    /// standing on a floor, up to rounding) counts as in front: the depth
+    /// bias (a texel or more) hides so thin an overlap in any case. A
+    /// light in the plane (within rounding), or a plane or box that is not
+    /// finite, may shadow anything.
     fn may_shadow(&self, receiver: &Aabb, rays: RaysFrom) -> bool {
-        let light_side = match rays {
-            RaysFrom::Direction(direction) => -self.normal.dot(direction),
-            RaysFrom::Position(position) => self.normal.dot(position) - self.offset,
+        let (light_side, light_rounding) = match rays {
+            RaysFrom::Direction(direction) => (-self.normal.dot(direction), 1e-6),
+            RaysFrom::Position(position) => (
+                self.normal.dot(position) - self.offset,
+                1e-5 * (self.offset.abs() + position.abs().max_element()),
+            ),
         };
-        // Zero (the light in the plane) or NaN.
-        if light_side == 0.0 || light_side.is_nan() {
+        if light_side.abs() <= light_rounding || light_side.is_nan() {
             return true;
         }
         let toward_light = light_side.signum();
-        let tolerance = 1e-5 * (1.0 + self.offset.abs() + (receiver.max - receiver.min).length());
+        let extent = receiver.min.abs().max(receiver.max.abs()).max_element();
+        let tolerance =
+            1e-5 * (self.offset.abs() + extent + (receiver.max - receiver.min).length());
         let beyond = receiver
             .corners()
             .map(|c| -toward_light * (self.normal.dot(c) - self.offset))
             .into_iter()
             .fold(f32::NEG_INFINITY, f32::max);
         // NaN (a box or plane that is not finite) may shadow.
-        beyond > tolerance || beyond.is_nan()
+        beyond > tolerance || beyond.is_nan() || !tolerance.is_finite()
     }
 }
 

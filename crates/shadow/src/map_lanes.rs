@@ -3,7 +3,9 @@
 //! light, the normal offset, the tangent frame and the bias;
 //! docs/MODEL.md §8) — on SIMD lanes, then each lane's filter: its steps
 //! (the pyramid's early-outs, the PCSS penumbra) one lane at a time, and
-//! the taps of all lanes together (`plane_lanes.rs`).
+//! the taps of all lanes together, on their tangent planes
+//! (`plane_lanes.rs`) or, for taps that leave a cube face, through the
+//! map's projection (`take_exact_lanes`).
 //!
 //! Each operation is the scalar one lane by lane, in the same order, so a
 //! lane's receiver is the scalar receiver bit for bit and its filter
@@ -40,8 +42,12 @@ impl<S: Simd> ReceiverLanes<S> {
     #[inline(always)]
     pub fn lanes(&self) -> [Option<Receiver>; LANES] {
         let valid = flags(self.depth.simd, self.valid);
-        std::array::from_fn(|i| {
-            valid[i].then(|| Receiver {
+        let mut receivers = [None; LANES];
+        for (i, receiver) in receivers.iter_mut().enumerate() {
+            if !valid[i] {
+                continue;
+            }
+            *receiver = Some(Receiver {
                 pos: self.pos.lane(i),
                 depth: self.depth[i],
                 texel: self.texel[i],
@@ -50,8 +56,9 @@ impl<S: Simd> ReceiverLanes<S> {
                 g1: self.g1[i],
                 g2: self.g2[i],
                 bias: self.bias[i],
-            })
-        })
+            });
+        }
+        receivers
     }
 }
 
@@ -159,7 +166,13 @@ impl ShadowMap {
                 continue;
             };
             match paths[l] {
-                TapPath::Plane(plane) if on_lanes && covered => {
+                // A map too large for i32 indices (none the settings
+                // allow) steps the plane one lane at a time, as the
+                // scalar lookup does.
+                TapPath::Plane(_) if covered && !on_lanes => {
+                    (count[l], sum[l]) = self.take(r, &paths[l], half, taps);
+                }
+                TapPath::Plane(plane) if covered => {
                     jobs[l] = Some(PlaneTaps {
                         plane,
                         depth: r.depth,
@@ -294,7 +307,7 @@ impl ShadowMap {
         let count: [f32; LANES] = count.into();
         let mut counts = [0u32; LANES];
         for (n, c) in counts.iter_mut().zip(count) {
-            // Whole numbers up to 81.
+            // Whole numbers up to 15² (a 15×15 PCF), exact in f32.
             *n = c as u32;
         }
         (counts, sum.into())

@@ -160,7 +160,7 @@ pub(crate) fn take_on_planes<S: Simd>(
     let count: [f32; LANES] = count.into();
     let mut counts = [0u32; LANES];
     for (n, c) in counts.iter_mut().zip(count) {
-        // Whole numbers up to 81.
+        // Whole numbers up to 15² (a 15×15 PCF), exact in f32.
         *n = c as u32;
     }
     (counts, sum.into())

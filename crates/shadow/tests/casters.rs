@@ -1,6 +1,7 @@
 //! A flat caster with every receiver on the light's side of its plane (a
 //! floor under the objects standing on it) shadows nothing, so it is left
-//! out of the map; leaving it out changes no lookup.
+//! out of the map; leaving it out changes no lookup on the floor and
+//! removes only false blockers on the objects.
 
 mod common;
 

@@ -7,9 +7,10 @@ use glam::Vec3;
 use crate::lights::{Point, Spot};
 use crate::terms::MaterialTerms;
 
-/// The total linear light that may be left out of a pixel: a sum of
-/// skipped contributions below it changes no 8-bit output value by more
-/// than one level.
+/// The total linear light that may be left out of any pixel, however
+/// dark: a sum of skipped contributions below it changes no 8-bit output
+/// value by more than one level ([`skip_budget`] at a floor of 0; a
+/// draw whose pixels cannot be that dark gets more).
 ///
 /// Derivation: the output is `round(255 · encode(clamp(C)))` (docs/MODEL.md §6
 /// clamps when writing out). The clamp never increases a difference, and
