@@ -21,7 +21,9 @@ use crate::bias::ShadowBias;
 use crate::filter::ShadowFilter;
 use crate::fitting::MapProjection;
 use crate::map::{Receiver, ShadowMap, Step, TapPath, lit_fraction, settle};
-use crate::plane_lanes::{PlaneTaps, clamp_texel, indexable, read_texels, take_on_planes};
+use crate::plane_lanes::{
+    Blockers, PlaneTaps, clamp_texel, indexable, read_texels, take_on_planes,
+};
 
 /// The receivers of a batch: [`Receiver`]'s fields per lane, and which
 /// lanes have one (a finite point that a ray from the light reaches).
@@ -285,7 +287,7 @@ impl ShadowMap {
         let taps = load(simd, taps_f);
         let step = half * 2.0 / taps;
         let neg_half = -half;
-        let (mut count, mut sum) = (splat(simd, 0.0), splat(simd, 0.0));
+        let mut blockers = Blockers::new(simd);
         for j in 0..most_taps {
             let o2 = neg_half + splat(simd, j as f32 + 0.5) * step;
             let row_on = busy & splat(simd, j as f32).simd_lt(taps);
@@ -299,18 +301,10 @@ impl ShadowMap {
                 };
                 let expected = depth + o1 * g1 + o2 * g2;
                 let (stored, found) = self.sample_lanes(&tap);
-                let occluded = on & found & (expected - bias).simd_gt(stored);
-                count += occluded.select(splat(simd, 1.0), splat(simd, 0.0));
-                sum += occluded.select(stored, splat(simd, 0.0));
+                blockers.add(on & found & (expected - bias).simd_gt(stored), stored);
             }
         }
-        let count: [f32; LANES] = count.into();
-        let mut counts = [0u32; LANES];
-        for (n, c) in counts.iter_mut().zip(count) {
-            // Whole numbers up to 15² (a 15×15 PCF), exact in f32.
-            *n = c as u32;
-        }
-        (counts, sum.into())
+        blockers.counts_and_sums()
     }
 
     /// [`ShadowMap::sample`] per lane: the stored distance of the texel

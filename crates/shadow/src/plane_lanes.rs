@@ -12,7 +12,8 @@
 //! not where the time goes.
 
 use umbra_raster::lanes::{
-    LANES, Lanes, Select, Simd, SimdBase, SimdCvtTruncate, SimdFrom, Vec3Lanes, i32x8, load, splat,
+    LANES, Lanes, Mask, Select, Simd, SimdBase, SimdCvtTruncate, SimdFrom, Vec3Lanes, i32x8, load,
+    splat,
 };
 
 use crate::taps::TexelPlane;
@@ -118,7 +119,7 @@ pub(crate) fn take_on_planes<S: Simd>(
     let step = half * 2.0 / taps;
     let neg_half = -half;
     let size_f = size as f32;
-    let (mut count, mut sum) = (splat(simd, 0.0), splat(simd, 0.0));
+    let mut blockers = Blockers::new(simd);
     for j in 0..f.most_taps {
         let o2 = neg_half + splat(simd, j as f32 + 0.5) * step;
         let row = Vec3Lanes {
@@ -152,18 +153,48 @@ pub(crate) fn take_on_planes<S: Simd>(
             let index: [i32; LANES] = reads.select(index, i32x8::splat(simd, -1)).into();
             let stored = load(simd, read_texels(texels, index));
             let expected = ((depth + o1 * g1) + o2 * g2) - bias;
-            let occluded = expected.simd_gt(stored);
-            count += occluded.select(splat(simd, 1.0), splat(simd, 0.0));
-            sum += occluded.select(stored, splat(simd, 0.0));
+            blockers.add(expected.simd_gt(stored), stored);
         }
     }
-    let count: [f32; LANES] = count.into();
-    let mut counts = [0u32; LANES];
-    for (n, c) in counts.iter_mut().zip(count) {
-        // Whole numbers up to 15² (a 15×15 PCF), exact in f32.
-        *n = c as u32;
+    blockers.counts_and_sums()
+}
+
+/// The occluded taps of each lane so far: how many, and the sum of their
+/// stored distances in tap order (as the scalar loop sums them).
+pub(crate) struct Blockers<S: Simd> {
+    count: Lanes<S>,
+    sum: Lanes<S>,
+}
+
+impl<S: Simd> Blockers<S> {
+    /// None yet.
+    #[inline(always)]
+    pub fn new(simd: S) -> Self {
+        Self {
+            count: splat(simd, 0.0),
+            sum: splat(simd, 0.0),
+        }
     }
-    (counts, sum.into())
+
+    /// Adds the taps `occluded` marks, with their `stored` distances.
+    #[inline(always)]
+    pub fn add(&mut self, occluded: Mask<S>, stored: Lanes<S>) {
+        let simd = stored.simd;
+        self.count += occluded.select(splat(simd, 1.0), splat(simd, 0.0));
+        self.sum += occluded.select(stored, splat(simd, 0.0));
+    }
+
+    /// The count and the sum per lane.
+    #[inline(always)]
+    pub fn counts_and_sums(self) -> ([u32; LANES], [f32; LANES]) {
+        let count: [f32; LANES] = self.count.into();
+        let mut counts = [0u32; LANES];
+        for (n, c) in counts.iter_mut().zip(count) {
+            // Whole numbers up to 15² (a 15×15 PCF), exact in f32.
+            *n = c as u32;
+        }
+        (counts, self.sum.into())
+    }
 }
 
 /// The lanes of three coordinate arrays.
