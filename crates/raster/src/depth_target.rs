@@ -58,11 +58,19 @@ impl DepthTarget {
         let tiles_x = width.div_ceil(TILE_SIZE);
         let tiles = tiles_x as usize * height.div_ceil(TILE_SIZE) as usize;
         let len = tiles * TILE_AREA;
-        self.depth.clear();
-        self.depth
-            .try_reserve_exact(len)
-            .map_err(|_| FramebufferError::OutOfMemory { bytes: len * 4 })?;
-        self.depth.resize(len, clear);
+        let out_of_memory = FramebufferError::OutOfMemory { bytes: len * 4 };
+        self.depth = Vec::new();
+        if clear.to_bits() == 0 {
+            // Zeroed memory from the allocator is the operating system's
+            // zero pages, mapped on first touch: a tile no caster reaches
+            // (most of a cube map's) never costs a page fault.
+            self.depth = bytemuck::allocation::try_zeroed_vec(len).map_err(|()| out_of_memory)?;
+        } else {
+            self.depth
+                .try_reserve_exact(len)
+                .map_err(|_| out_of_memory)?;
+            self.depth.resize(len, clear);
+        }
         self.touched.clear();
         self.touched.resize(tiles, false);
         self.cleared_to = clear;
@@ -104,18 +112,33 @@ impl DepthTarget {
         inside
     }
 
+    /// The smallest rectangle of whole tiles, `(x0, y0, x1, y1)` in pixels
+    /// (ends exclusive, clipped to the target), that holds every tile a
+    /// draw or [`Self::set_depth`] may have changed since the last clear;
+    /// `None` when no tile was touched. Every pixel outside it holds the
+    /// value the target was last cleared to.
+    pub fn touched_rect(&self) -> Option<(u32, u32, u32, u32)> {
+        let tiles_x = self.tiles_x as usize;
+        let (mut lo, mut hi) = ((usize::MAX, usize::MAX), (0, 0));
+        for (index, _) in self.touched.iter().enumerate().filter(|&(_, &t)| t) {
+            let (tx, ty) = (index % tiles_x, index / tiles_x);
+            lo = (lo.0.min(tx), lo.1.min(ty));
+            hi = (hi.0.max(tx + 1), hi.1.max(ty + 1));
+        }
+        (lo.0 != usize::MAX).then(|| {
+            let pixels = |tiles: usize, limit: u32| (tiles as u32 * TILE_SIZE).min(limit);
+            (
+                pixels(lo.0, self.width),
+                pixels(lo.1, self.height),
+                pixels(hi.0, self.width),
+                pixels(hi.1, self.height),
+            )
+        })
+    }
+
     /// Writes every depth out row-major into `out` (`width · height`
     /// values) through `convert`, and sets it to `clear` for the next
-    /// draw, in one pass over the target, in parallel on the current rayon
-    /// pool. `convert(row, first_column, depths, out)` gets one tile's part
-    /// of a row: `depths[i]` is pixel (`first_column + i`, `row`) and is
-    /// written to `out[i]`. Which thread converts which part does not
-    /// change the result.
-    ///
-    /// A tile no draw reached since the target was last cleared to `clear`
-    /// is written as `untouched` without calling `convert`: the caller
-    /// states what `clear` converts to (a far plane: +∞ distance), and
-    /// pays nothing for the conversion of empty tiles.
+    /// draw: [`Self::resolve_rect_into`] of the whole target.
     pub fn resolve_into(
         &mut self,
         out: &mut [f32],
@@ -123,46 +146,108 @@ impl DepthTarget {
         untouched: f32,
         convert: impl Fn(u32, u32, &[f32], &mut [f32]) + Sync,
     ) -> Result<(), FramebufferError> {
-        let (width, height) = (self.width as usize, self.height as usize);
-        if out.len() != width * height {
+        let rect = (0, 0, self.width, self.height);
+        self.resolve_rect_into(rect, out, clear, untouched, convert)
+    }
+
+    /// Writes the depths of `rect` (`(x0, y0, x1, y1)`, ends exclusive,
+    /// corners on tile boundaries or the target's edges, as
+    /// [`Self::touched_rect`] gives) out row-major into `out` (its `(x1 −
+    /// x0) · (y1 − y0)` values) through `convert`, and sets them to `clear`
+    /// for the next draw, in one pass, in parallel on the current rayon
+    /// pool. `convert(row, first_column, depths, out)` gets one tile's part
+    /// of a row: `depths[i]` is pixel (`first_column + i`, `row`) and is
+    /// written to `out[i]`. Which thread converts which part does not
+    /// change the result.
+    ///
+    /// A tile no draw reached since the target was last cleared to `clear`
+    /// is written as `untouched` without calling `convert` (nor reading
+    /// its memory): the caller states what `clear` converts to (a far
+    /// plane: +∞ distance), and pays nothing for empty tiles. `rect` must
+    /// hold every touched tile (a [`FramebufferError::Region`] otherwise,
+    /// with nothing written), so that every tile is cleared afterwards.
+    pub fn resolve_rect_into(
+        &mut self,
+        rect: (u32, u32, u32, u32),
+        out: &mut [f32],
+        clear: f32,
+        untouched: f32,
+        convert: impl Fn(u32, u32, &[f32], &mut [f32]) + Sync,
+    ) -> Result<(), FramebufferError> {
+        let (x0, y0, x1, y1) = rect;
+        let tile = TILE_SIZE;
+        let aligned = |v: u32, limit: u32| v == limit || v % tile == 0;
+        let within = x0 <= x1 && y0 <= y1 && x1 <= self.width && y1 <= self.height;
+        let on_grid = [
+            (x0, self.width),
+            (y0, self.height),
+            (x1, self.width),
+            (y1, self.height),
+        ]
+        .into_iter()
+        .all(|(v, limit)| aligned(v, limit));
+        if !(within && on_grid) {
+            return Err(FramebufferError::Region {
+                rect,
+                width: self.width,
+                height: self.height,
+            });
+        }
+        let tiles_x = self.tiles_x as usize;
+        let (tx0, tx1) = ((x0 / tile) as usize, x1.div_ceil(tile) as usize);
+        let (ty0, ty1) = ((y0 / tile) as usize, y1.div_ceil(tile) as usize);
+        let outside = |index: usize| {
+            let (tx, ty) = (index % tiles_x, index / tiles_x);
+            !((tx0..tx1).contains(&tx) && (ty0..ty1).contains(&ty))
+        };
+        if (self.touched.iter().enumerate()).any(|(index, &touched)| touched && outside(index)) {
+            return Err(FramebufferError::Region {
+                rect,
+                width: self.width,
+                height: self.height,
+            });
+        }
+        let width = (x1 - x0) as usize;
+        let expected = width * (y1 - y0) as usize;
+        if out.len() != expected {
             return Err(FramebufferError::StorageLength {
-                expected: width * height,
+                expected,
                 actual: out.len(),
             });
         }
-        let tile = TILE_SIZE as usize;
-        let tiles_x = self.tiles_x as usize;
-        let band_tiles = tiles_x * TILE_AREA;
         // Untouched tiles hold `clear` only if that is what they were
         // cleared to.
         let skip_untouched = self.cleared_to.to_bits() == clear.to_bits();
-        out.par_chunks_mut(tile * width)
-            .zip(self.depth.par_chunks_mut(band_tiles))
-            .zip(self.touched.par_chunks_mut(tiles_x))
-            .enumerate()
-            .for_each(|(ty, ((out_band, depth_band), touched_band))| {
-                let rows = (height - ty * tile).min(tile);
-                for (tx, (tile_depths, touched)) in depth_band
-                    .chunks_exact_mut(TILE_AREA)
-                    .zip(touched_band.iter_mut())
-                    .enumerate()
-                {
-                    let x0 = tx * tile;
-                    let columns = (width - x0).min(tile);
-                    let empty = skip_untouched && !*touched;
-                    for r in 0..rows {
-                        let out_row = &mut out_band[r * width + x0..r * width + x0 + columns];
-                        if empty {
-                            out_row.fill(untouched);
-                        } else {
-                            let depths = &mut tile_depths[r * tile..r * tile + columns];
-                            convert((ty * tile + r) as u32, x0 as u32, depths, out_row);
-                            depths.fill(clear);
+        let band_tiles = tiles_x * TILE_AREA;
+        let tile = tile as usize;
+        if width > 0 {
+            out.par_chunks_mut(tile * width)
+                .zip(self.depth.par_chunks_mut(band_tiles).skip(ty0))
+                .zip(self.touched.par_chunks_mut(tiles_x).skip(ty0))
+                .enumerate()
+                .for_each(|(band, ((out_band, depth_band), touched_band))| {
+                    let ty = ty0 + band;
+                    let rows = (y1 as usize - ty * tile).min(tile);
+                    for tx in tx0..tx1 {
+                        let tile_depths = &mut depth_band[tx * TILE_AREA..(tx + 1) * TILE_AREA];
+                        let first = tx * tile;
+                        let columns = (x1 as usize - first).min(tile);
+                        let at = first - x0 as usize;
+                        let empty = skip_untouched && !touched_band[tx];
+                        for r in 0..rows {
+                            let out_row = &mut out_band[r * width + at..r * width + at + columns];
+                            if empty {
+                                out_row.fill(untouched);
+                            } else {
+                                let depths = &mut tile_depths[r * tile..r * tile + columns];
+                                convert((ty * tile + r) as u32, first as u32, depths, out_row);
+                                depths.fill(clear);
+                            }
                         }
+                        touched_band[tx] = false;
                     }
-                    *touched = false;
-                }
-            });
+                });
+        }
         self.cleared_to = clear;
         Ok(())
     }

@@ -49,6 +49,17 @@ pub enum FramebufferError {
         /// Length of the storage.
         actual: usize,
     },
+    /// A rectangle handed to a [`DepthTarget`](crate::DepthTarget) lies
+    /// outside it, does not start and end on tile boundaries, or leaves
+    /// out a tile that was drawn into.
+    Region {
+        /// `(x0, y0, x1, y1)`, ends exclusive.
+        rect: (u32, u32, u32, u32),
+        /// The target's width.
+        width: u32,
+        /// The target's height.
+        height: u32,
+    },
 }
 
 impl std::fmt::Display for FramebufferError {
@@ -68,6 +79,15 @@ impl std::fmt::Display for FramebufferError {
             Self::StorageLength { expected, actual } => write!(
                 f,
                 "a depth target of {expected} pixels was given storage of {actual} values"
+            ),
+            Self::Region {
+                rect: (x0, y0, x1, y1),
+                width,
+                height,
+            } => write!(
+                f,
+                "the region ({x0}, {y0})..({x1}, {y1}) of a {width}x{height} depth target \
+                 is outside it, off the tile grid, or leaves out a drawn tile"
             ),
         }
     }

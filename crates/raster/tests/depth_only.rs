@@ -238,3 +238,58 @@ fn untouched_tiles_resolve_without_the_conversion() {
         .unwrap();
     assert!(out.iter().all(|&v| v == -2.0));
 }
+
+/// The touched rectangle is the bounding box of the tiles drawn into, in
+/// whole tiles clipped to the target; resolving it writes exactly its
+/// pixels, and a rectangle that leaves out a drawn tile, or is off the
+/// tile grid, is refused with nothing written.
+#[test]
+fn the_touched_rectangle_resolves_and_nothing_else() {
+    let (width, height) = (200, 130); // 4 × 3 tiles, the last ones cut
+    let mut target = DepthTarget::new(width, height, 0.0).unwrap();
+    assert_eq!(target.touched_rect(), None);
+    assert!(target.set_depth(70, 5, 0.5)); // tile (1, 0)
+    assert!(target.set_depth(199, 129, 0.25)); // tile (3, 2)
+    let rect = target.touched_rect().unwrap();
+    assert_eq!(rect, (64, 0, 200, 130));
+
+    let mut out = vec![0.0; 10];
+    let refused =
+        target.resolve_rect_into((128, 0, 200, 130), &mut out, 0.0, -1.0, |_, _, _, _| {
+            panic!("a refused rectangle was converted")
+        });
+    assert!(
+        matches!(refused, Err(FramebufferError::Region { .. })),
+        "{refused:?}"
+    );
+    let off_grid =
+        target.resolve_rect_into((60, 0, 200, 130), &mut out, 0.0, -1.0, |_, _, _, _| {});
+    assert!(matches!(off_grid, Err(FramebufferError::Region { .. })));
+    assert_eq!(target.depth(70, 5), Some(0.5), "nothing was cleared");
+
+    let (x0, y0, x1, y1) = rect;
+    let rect_width = (x1 - x0) as usize;
+    let mut out = vec![f32::NAN; rect_width * (y1 - y0) as usize];
+    target
+        .resolve_rect_into(rect, &mut out, 0.0, -1.0, |_, _, depths, out| {
+            for (depth, out) in depths.iter().zip(out) {
+                *out = depth * 2.0;
+            }
+        })
+        .unwrap();
+    let at = |x: u32, y: u32| out[(y - y0) as usize * rect_width + (x - x0) as usize];
+    assert_eq!(at(70, 5), 1.0);
+    assert_eq!(at(199, 129), 0.5);
+    assert_eq!(
+        at(71, 5),
+        0.0,
+        "a touched tile's other pixels convert the clear"
+    );
+    assert_eq!(at(130, 5), -1.0, "an untouched tile inside the rectangle");
+    assert!(
+        out.iter().all(|v| !v.is_nan()),
+        "every pixel of the rectangle written"
+    );
+    assert_eq!(target.touched_rect(), None, "every tile cleared");
+    assert_eq!(target.depth(70, 5), Some(0.0));
+}

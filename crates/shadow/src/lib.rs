@@ -39,6 +39,8 @@
 //! Modules, lowest layer first (each uses only those above it):
 //! - `light`: the part of a light shadowing needs;
 //! - `bias`, `filter`: the depth bias and the lookup filter settings;
+//! - `texels`: a map's stored distances, per face the window its
+//!   casters reached;
 //! - `pyramid`, `taps`: a map's min/max pyramid, the tap stepping;
 //! - `plane_lanes`: the stepped taps of a batch of lookups on SIMD lanes;
 //! - `fitting`: the casters in a light's reach of the visible receivers,
@@ -63,6 +65,7 @@ mod plane_lanes;
 mod pyramid;
 mod render;
 mod taps;
+mod texels;
 
 pub use bias::ShadowBias;
 pub use filter::ShadowFilter;

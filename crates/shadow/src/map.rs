@@ -8,6 +8,7 @@ use crate::filter::ShadowFilter;
 use crate::fitting::{MapProjection, cube_face};
 use crate::pyramid::DepthPyramid;
 use crate::taps::TexelPlane;
+use crate::texels::FaceTexels;
 
 /// Widest PCSS filter, in texels either side of the receiver.
 pub const MAX_PCSS_TEXELS: f32 = 24.0;
@@ -28,9 +29,9 @@ const MAX_PCSS_TAPS: u32 = 9;
 pub struct ShadowMap {
     pub(crate) projection: MapProjection,
     pub(crate) size: u32,
-    /// `faces × size × size` distances, row-major per face; +∞ where no
-    /// caster was drawn.
-    pub(crate) texels: Vec<f32>,
+    /// The distances of every face: +∞ where no caster was drawn, stored
+    /// only within each face's window of drawn tiles.
+    pub(crate) texels: FaceTexels,
     /// The smallest stored distance (the nearest caster), for the PCSS
     /// blocker search.
     pub(crate) nearest: f32,
@@ -122,10 +123,7 @@ impl ShadowMap {
         if face >= self.faces() || x >= self.size || y >= self.size {
             return None;
         }
-        let s = self.size as usize;
-        self.texels
-            .get(face * s * s + y as usize * s + x as usize)
-            .copied()
+        Some(self.texels.get(face, x, y))
     }
 
     /// The world size of one texel of this map at `pos_world` (the unit of
@@ -204,6 +202,7 @@ impl ShadowMap {
         TexelPlane::new(
             view_projection,
             face,
+            self.texels.window(face),
             cube,
             self.size,
             r.pos,
@@ -320,10 +319,7 @@ impl ShadowMap {
         } else if !(fx >= 0.0 && fx < size && fy >= 0.0 && fy < size) {
             return None;
         }
-        let s = self.size as usize;
-        self.texels
-            .get(face * s * s + fy as usize * s + fx as usize)
-            .copied()
+        Some(self.texels.get(face, fx as u32, fy as u32))
     }
 
     /// The stored distance at the tap `(o1, o2)` texels from the receiver,
@@ -358,9 +354,7 @@ impl ShadowMap {
                     let row = plane.row(o2);
                     for i in 0..taps {
                         let o1 = offset(i);
-                        let Some(stored) = plane
-                            .texel_index(row, o1)
-                            .and_then(|t| self.texels.get(t).copied())
+                        let Some(stored) = plane.texel_index(row, o1).map(|t| self.texels.at(t))
                         else {
                             continue;
                         };

@@ -21,9 +21,7 @@ use crate::bias::ShadowBias;
 use crate::filter::ShadowFilter;
 use crate::fitting::MapProjection;
 use crate::map::{Receiver, ShadowMap, Step, TapPath, lit_fraction, settle};
-use crate::plane_lanes::{
-    Blockers, PlaneTaps, clamp_texel, indexable, read_texels, take_on_planes,
-};
+use crate::plane_lanes::{Blockers, PlaneTaps, clamp_texel, indexable, take_on_planes};
 
 /// The receivers of a batch: [`Receiver`]'s fields per lane, and which
 /// lanes have one (a finite point that a ray from the light reaches).
@@ -153,7 +151,7 @@ impl ShadowMap {
         let (mut count, mut sum) = ([0u32; LANES], [0.0f32; LANES]);
         let mut jobs = [None; LANES];
         let mut exact = [None; LANES];
-        let on_lanes = indexable(self.texels.len());
+        let on_lanes = indexable(self.texels.stored().len());
         let (mut any, mut any_exact) = (false, false);
         for (l, receiver) in receivers.iter().enumerate() {
             let (
@@ -202,7 +200,8 @@ impl ShadowMap {
         }
         if any {
             let cube = matches!(self.projection, MapProjection::Cube { .. });
-            let (lane_count, lane_sum) = take_on_planes(simd, &self.texels, self.size, cube, &jobs);
+            let (lane_count, lane_sum) =
+                take_on_planes(simd, self.texels.stored(), self.size, cube, &jobs);
             for (l, job) in jobs.iter().enumerate() {
                 if job.is_some() {
                     (count[l], sum[l]) = (lane_count[l], lane_sum[l]);
@@ -383,48 +382,21 @@ impl ShadowMap {
             (fx, fy, inside)
         };
         let found = in_front & inside;
-        if !indexable(self.texels.len()) {
-            return self.sample_face_lanes_wide(fx, fy, face, found);
-        }
-        // Truncation of values in [0, size): `as usize` of the scalar code.
-        let column = i32x8::truncate_from(fx.max(0.0));
-        let row = i32x8::truncate_from(fy.max(0.0));
-        let s = self.size as i32;
-        let index = (face * s + row) * s + column;
-        let index: [i32; LANES] = found.select(index, i32x8::splat(simd, -1)).into();
-        // A texel past the end (none is) reads as +∞, which occludes
-        // nothing, as the scalar code's missing texel.
-        (load(simd, read_texels(&self.texels, index)), found)
-    }
-
-    /// [`Self::sample_face_lanes`] for a map too large for i32 indices.
-    #[inline(always)]
-    fn sample_face_lanes_wide<S: Simd>(
-        &self,
-        fx: Lanes<S>,
-        fy: Lanes<S>,
-        face: i32x8<S>,
-        found: Mask<S>,
-    ) -> (Lanes<S>, Mask<S>) {
-        let simd = fx.simd;
-        let s = self.size;
+        // Truncation of values in [0, size): `as u32` of the scalar code.
         let column: [i32; LANES] = i32x8::truncate_from(fx.max(0.0)).into();
         let row: [i32; LANES] = i32x8::truncate_from(fy.max(0.0)).into();
         let face: [i32; LANES] = face.into();
-        let found_flags = flags(simd, found);
+        let found_lanes = found.to_bitmask();
+        // Each lane's face has its own window: the reads are per lane.
         let mut stored = [f32::INFINITY; LANES];
-        let mut present = [0.0f32; LANES];
-        for i in 0..LANES {
-            if found_flags[i] {
-                let index = (face[i] as usize * s as usize + row[i] as usize) * s as usize
-                    + column[i] as usize;
-                if let Some(&texel) = self.texels.get(index) {
-                    stored[i] = texel;
-                    present[i] = 1.0;
-                }
+        for (l, stored) in stored.iter_mut().enumerate() {
+            if found_lanes & (1 << l) != 0 {
+                *stored = self
+                    .texels
+                    .get(face[l] as usize, column[l] as u32, row[l] as u32);
             }
         }
-        (load(simd, stored), load(simd, present).simd_gt(0.0))
+        (load(simd, stored), found)
     }
 
     /// [`ShadowMap::receiver`] per lane.

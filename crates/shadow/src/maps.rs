@@ -15,6 +15,7 @@ use crate::light::{LightShape, ShadowLight};
 use crate::map::ShadowMap;
 use crate::pyramid::DepthPyramid;
 use crate::render::DepthPass;
+use crate::texels::FaceTexels;
 
 /// One shadowed light of a frame, in the order the shaders number them
 /// (its slot).
@@ -216,7 +217,7 @@ impl ShadowMaps {
         let mut map = ShadowMap {
             projection,
             size,
-            texels: Vec::new(),
+            texels: FaceTexels::default(),
             nearest: f32::INFINITY,
             pyramid: DepthPyramid::default(),
             filter,
@@ -248,17 +249,7 @@ impl ShadowMaps {
     ) -> Result<(), FramebufferError> {
         map.projection = projection;
         map.size = size;
-        let face_len = size as usize * size as usize;
-        let len = projection.faces() * face_len;
-        if map.texels.len() != len {
-            map.texels.clear();
-            map.texels
-                .try_reserve_exact(len)
-                .map_err(|_| FramebufferError::OutOfMemory { bytes: len * 4 })?;
-            // Every texel is written by the pass below; the fill only
-            // sizes the vector (and is the one first touch of its pages).
-            map.texels.resize(len, 0.0);
-        }
+        map.texels.reset(size);
         self.pass.render(
             rasterizer,
             size,
@@ -270,9 +261,10 @@ impl ShadowMaps {
         let ShadowMap {
             texels, pyramid, ..
         } = map;
-        rasterizer.install(|| pyramid.build(texels, size as usize, projection.faces()));
+        rasterizer.install(|| pyramid.build(texels));
         map.nearest = map.pyramid.nearest().unwrap_or_else(|| {
             map.texels
+                .stored()
                 .iter()
                 .copied()
                 .filter(|d| d.is_finite())
@@ -324,5 +316,130 @@ impl ShadowMaps {
             Some(Some(owned)) => owned.map.visibility(pos_world, normal_world),
             _ => 1.0,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use umbra_scene::{
+        Attenuation, DirectionalLight, LightShadows, Material, Mesh, PointLight, SpotCone,
+        SpotLight, Transform, shapes,
+    };
+
+    /// Storing each face as the window of tiles its casters reached gives
+    /// the very map of storing every face whole: every texel and the
+    /// pyramid's bounds bit for bit, for every light kind; and a cube map
+    /// stores under half its texels (a face that sees no caster,
+    /// nothing).
+    #[test]
+    fn windows_store_the_whole_map_in_a_fraction_of_its_texels() {
+        let mut world = World::new();
+        world.spawn((
+            Transform::from_translation(Vec3::ZERO),
+            Mesh::new(shapes::plane(8.0, 4).unwrap()),
+            Material::default(),
+        ));
+        world.spawn((
+            Transform::from_translation(Vec3::new(-0.8, 0.6, 0.3)),
+            Mesh::new(shapes::sphere(0.6, 24).unwrap()),
+            Material::default(),
+        ));
+        world.spawn((
+            Transform::from_translation(Vec3::new(0.9, 0.5, -0.4)),
+            Mesh::new(shapes::cube(0.5).unwrap()),
+            Material::default(),
+        ));
+        // A box under the floor keeps the floor a caster too.
+        world.spawn((
+            Transform::from_translation(Vec3::new(0.2, -0.5, 0.1)),
+            Mesh::new(shapes::cube(0.3).unwrap()),
+            Material::default(),
+        ));
+        let camera =
+            Camera::perspective(Vec3::new(0.0, 3.0, 5.0), Vec3::ZERO, 45.0, 0.1, 100.0).unwrap();
+        let settings = LightShadows::default().with_map_size(256).unwrap();
+        let lights = [
+            ShadowLight::directional(
+                &DirectionalLight::new(Vec3::new(-0.9, -1.0, 0.1), Vec3::ONE).unwrap(),
+            ),
+            ShadowLight::spot(
+                &SpotLight::new(
+                    Vec3::new(3.0, 5.0, 1.6),
+                    Vec3::new(-3.3, -5.0, -0.8),
+                    Vec3::ONE,
+                    Attenuation::NONE,
+                    SpotCone::new(40.0, 2.0).unwrap(),
+                )
+                .unwrap(),
+            ),
+            ShadowLight::point(
+                &PointLight::new(Vec3::new(0.1, 2.4, 0.2), Vec3::ONE, Attenuation::NONE).unwrap(),
+            ),
+        ];
+        let entries: Vec<ShadowLightEntry> = lights
+            .into_iter()
+            .map(|light| ShadowLightEntry {
+                entity: None,
+                light: ShadowLight {
+                    settings,
+                    ..light.unwrap()
+                },
+            })
+            .collect();
+        let render = |whole_faces: bool| {
+            let mut maps = ShadowMaps::default();
+            maps.pass.whole_faces = whole_faces;
+            let reports = maps.update(&world, &camera, 1.5, &entries, &mut Rasterizer::default());
+            assert!(
+                reports.iter().all(|r| r.outcome == PassOutcome::Rendered),
+                "{reports:?}"
+            );
+            maps
+        };
+        let (windowed, whole) = (render(false), render(true));
+        for slot in 0..entries.len() {
+            let (a, b) = (windowed.map(slot).unwrap(), whole.map(slot).unwrap());
+            let size = a.size();
+            let dense = a.faces() * (size * size) as usize;
+            assert_eq!(b.texels.stored().len(), dense);
+            let stored = a.texels.stored().len();
+            // A map fitted to its casters (directional, spot) may have
+            // casters in every tile; a cube map's faces mostly do not
+            // (here the floor fills the lower face and the lower half of
+            // each side: a third of the texels).
+            assert!(
+                stored <= dense && (slot < 2 || 2 * stored < dense),
+                "slot {slot}: {stored} of {dense} stored"
+            );
+            let mut drawn = 0;
+            for face in 0..a.faces() {
+                for y in 0..size {
+                    for x in 0..size {
+                        let (got, want) = (a.texel(face, x, y), b.texel(face, x, y));
+                        assert_eq!(got.map(f32::to_bits), want.map(f32::to_bits));
+                        drawn += usize::from(want.is_some_and(f32::is_finite));
+                    }
+                }
+                for (x0, y0) in [(0, 0), (40, 17), (100, 130), (250, 3)] {
+                    for extent in [0, 5, 31, 255] {
+                        let (x1, y1) = ((x0 + extent).min(255), (y0 + extent).min(255));
+                        assert_eq!(
+                            a.pyramid.bounds(face, x0, y0, x1, y1),
+                            b.pyramid.bounds(face, x0, y0, x1, y1)
+                        );
+                    }
+                }
+            }
+            assert!(drawn > 0 && stored >= drawn);
+            assert_eq!(a.nearest.to_bits(), b.nearest.to_bits());
+        }
+        // The point light above the objects sees them on its lower face
+        // and perhaps the sides; its upper face stores nothing.
+        let point = windowed.map(2).unwrap();
+        assert_eq!(
+            point.texels.window(2).width * point.texels.window(2).height,
+            0
+        );
     }
 }

@@ -43,7 +43,12 @@ struct Fields {
     bias: [f32; LANES],
     half: [f32; LANES],
     taps: [f32; LANES],
-    face_start: [i32; LANES],
+    /// Each lane's face window: start, first column and row, width and
+    /// height.
+    window: [[i32; LANES]; 5],
+    /// Whether every lane's window is its whole face, so that a tap
+    /// inside the face is inside the window.
+    whole_faces: bool,
     most_taps: u32,
 }
 
@@ -51,7 +56,7 @@ impl Fields {
     /// Idle lanes (`None`) take one tap that reads nothing: `w` = 0 is
     /// behind the light.
     #[inline(always)]
-    fn of(jobs: &[Option<PlaneTaps>; LANES]) -> Self {
+    fn of(jobs: &[Option<PlaneTaps>; LANES], size: u32) -> Self {
         let mut f = Fields {
             h: [[[0.0; LANES]; 3]; 3],
             depth: [0.0; LANES],
@@ -60,7 +65,8 @@ impl Fields {
             bias: [0.0; LANES],
             half: [0.0; LANES],
             taps: [1.0; LANES],
-            face_start: [0; LANES],
+            window: [[0; LANES]; 5],
+            whole_faces: true,
             most_taps: 0,
         };
         for (l, job) in jobs.iter().enumerate() {
@@ -76,8 +82,19 @@ impl Fields {
             f.bias[l] = job.bias;
             f.half[l] = job.half;
             f.taps[l] = job.taps as f32;
-            // The caller checked that the map's indices fit an i32.
-            f.face_start[l] = job.plane.face_start() as i32;
+            // The caller checked that the map's indices fit an i32 (and
+            // the face's sides are far smaller).
+            let w = job.plane.window();
+            f.whole_faces &= (w.x0, w.y0, w.width, w.height) == (0, 0, size, size);
+            for (field, v) in f.window.iter_mut().zip([
+                w.start as i32,
+                w.x0 as i32,
+                w.y0 as i32,
+                w.width as i32,
+                w.height as i32,
+            ]) {
+                field[l] = v;
+            }
             f.most_taps = f.most_taps.max(job.taps);
         }
         f
@@ -91,8 +108,9 @@ pub(crate) fn indexable(texel_count: usize) -> bool {
 
 /// For each lane with a job, the number of occluded taps and the sum of
 /// their stored distances (in tap order), on a map of `size`² texels per
-/// face (`cube`: faces clamp their taps) whose texels are `texels`
-/// ([`indexable`]); zero for idle lanes.
+/// face (`cube`: faces clamp their taps) whose stored texels are `texels`
+/// ([`indexable`]; each lane's window says where its face is stored, and
+/// a tap outside it reads +∞); zero for idle lanes.
 #[inline(always)]
 pub(crate) fn take_on_planes<S: Simd>(
     simd: S,
@@ -101,7 +119,7 @@ pub(crate) fn take_on_planes<S: Simd>(
     cube: bool,
     jobs: &[Option<PlaneTaps>; LANES],
 ) -> ([u32; LANES], [f32; LANES]) {
-    let f = Fields::of(jobs);
+    let f = Fields::of(jobs, size);
     let (h0, h1, h2) = (
         vec3_lanes(simd, &f.h[0]),
         vec3_lanes(simd, &f.h[1]),
@@ -115,7 +133,8 @@ pub(crate) fn take_on_planes<S: Simd>(
     );
     let half = load(simd, f.half);
     let taps = load(simd, f.taps);
-    let face_start = i32x8::simd_from(simd, f.face_start);
+    let [start, window_x0, window_y0, window_width, window_height] =
+        f.window.map(|w| i32x8::simd_from(simd, w));
     let step = half * 2.0 / taps;
     let neg_half = -half;
     let size_f = size as f32;
@@ -147,9 +166,20 @@ pub(crate) fn take_on_planes<S: Simd>(
                     fx.simd_ge(0.0) & fx.simd_lt(size_f) & fy.simd_ge(0.0) & fy.simd_lt(size_f);
                 (fx, fy, on & in_front & inside)
             };
-            let column = i32x8::truncate_from(fx.max(0.0));
-            let texel_row = i32x8::truncate_from(fy.max(0.0));
-            let index = face_start + texel_row * size as i32 + column;
+            let column = i32x8::truncate_from(fx.max(0.0)) - window_x0;
+            let texel_row = i32x8::truncate_from(fy.max(0.0)) - window_y0;
+            // A tap inside the face is inside a window that is the whole
+            // face (fitted single-face maps mostly are).
+            let reads = if f.whole_faces {
+                reads
+            } else {
+                reads
+                    & column.simd_ge(0)
+                    & column.simd_lt(window_width)
+                    & texel_row.simd_ge(0)
+                    & texel_row.simd_lt(window_height)
+            };
+            let index = start + texel_row * window_width + column;
             let index: [i32; LANES] = reads.select(index, i32x8::splat(simd, -1)).into();
             let stored = load(simd, read_texels(texels, index));
             let expected = ((depth + o1 * g1) + o2 * g2) - bias;

@@ -4,6 +4,8 @@
 
 use rayon::prelude::*;
 
+use crate::texels::FaceTexels;
+
 /// log2 of the side of the finest level's blocks: 8×8 texels. Finer
 /// levels cost memory and build time (half the map's size per side would
 /// be a third of the map again, twice) and tell little more: a lookup's
@@ -34,10 +36,13 @@ pub(crate) struct DepthPyramid {
 }
 
 impl DepthPyramid {
-    /// Rebuilds the pyramid of `faces` faces of `size`² `texels`; leaves
-    /// it empty (no early-outs) when its memory cannot be had. The finest
-    /// level is built in parallel, one row of blocks per task.
-    pub fn build(&mut self, texels: &[f32], size: usize, faces: usize) {
+    /// Rebuilds the pyramid of `texels` (their faces, of their size);
+    /// leaves it empty (no early-outs) when its memory cannot be had. The
+    /// finest level is built in parallel, one row of blocks per task; a
+    /// block outside a face's window holds only +∞, and one that the
+    /// window cuts has +∞ as its largest distance.
+    pub fn build(&mut self, texels: &FaceTexels) {
+        let (size, faces) = (texels.size() as usize, texels.windows().len());
         self.levels.clear();
         self.faces = faces;
         let mut len = 0;
@@ -61,9 +66,10 @@ impl DepthPyramid {
         self.min.resize(len, f32::INFINITY);
         self.max.resize(len, f32::NEG_INFINITY);
 
-        // The finest level from the texels: per row of blocks, the rows'
-        // element-wise minimum and maximum over a strip of columns (vector
-        // code: no reduction across lanes), then each block's 8 columns.
+        // The finest level from the windows: per row of blocks, the rows'
+        // element-wise minimum and maximum over a strip of the window's
+        // columns (vector code: no reduction across lanes), then each
+        // block's 8 columns.
         let (_, side) = self.levels[0];
         let finest = faces * side * side;
         self.min[..finest]
@@ -71,27 +77,52 @@ impl DepthPyramid {
             .zip(self.max[..finest].par_chunks_mut(side))
             .enumerate()
             .for_each(|(row, (row_min, row_max))| {
+                row_min.fill(f32::INFINITY);
+                row_max.fill(f32::INFINITY);
                 let (face, by) = (row / side, row % side);
-                let face_texels = &texels[face * size * size..(face + 1) * size * size];
-                let rows = by * BLOCK..((by + 1) * BLOCK).min(size);
-                for (strip, x0) in (0..size).step_by(STRIP).enumerate() {
-                    let width = STRIP.min(size - x0);
+                let window = texels.window(face);
+                let (wx0, wy0) = (window.x0 as usize, window.y0 as usize);
+                let (wx1, wy1) = (wx0 + window.width as usize, wy0 + window.height as usize);
+                let block_rows = by * BLOCK..((by + 1) * BLOCK).min(size);
+                let rows = block_rows.start.max(wy0)..block_rows.end.min(wy1);
+                if rows.is_empty() || wx0 >= wx1 {
+                    return;
+                }
+                let rows_whole = rows == block_rows;
+                let stored = &texels.stored()[window.start..];
+                let width = window.width as usize;
+                // Strips start on block boundaries, so that a strip's
+                // blocks are whole blocks of the face.
+                let first_block = wx0 / BLOCK;
+                for x0 in (first_block * BLOCK..wx1).step_by(STRIP) {
+                    let strip_end = (x0 + STRIP).min(wx1);
+                    let (from, to) = (x0.max(wx0), strip_end);
                     let (mut lo, mut hi) = ([f32::INFINITY; STRIP], [f32::NEG_INFINITY; STRIP]);
                     for y in rows.clone() {
-                        let texel_row = &face_texels[y * size + x0..y * size + x0 + width];
+                        let at = (y - wy0) * width + (from - wx0);
+                        let texel_row = &stored[at..at + (to - from)];
+                        let (lo, hi) = (&mut lo[from - x0..], &mut hi[from - x0..]);
                         for ((lo, hi), &d) in lo.iter_mut().zip(hi.iter_mut()).zip(texel_row) {
                             *lo = lo.min(d);
                             *hi = hi.max(d);
                         }
                     }
-                    let blocks = width.div_ceil(BLOCK);
-                    for b in 0..blocks {
-                        let columns = b * BLOCK..((b + 1) * BLOCK).min(width);
-                        let bx = strip * (STRIP / BLOCK) + b;
-                        row_min[bx] = lo[columns.clone()]
+                    for bx in x0 / BLOCK..strip_end.div_ceil(BLOCK) {
+                        let face_columns = bx * BLOCK..((bx + 1) * BLOCK).min(size);
+                        let columns = face_columns.start.max(from)..face_columns.end.min(to);
+                        let strip_columns = columns.start - x0..columns.end - x0;
+                        row_min[bx] = lo[strip_columns.clone()]
                             .iter()
                             .fold(f32::INFINITY, |a, &d| a.min(d));
-                        row_max[bx] = hi[columns].iter().fold(f32::NEG_INFINITY, |a, &d| a.max(d));
+                        let whole = rows_whole && columns == face_columns;
+                        row_max[bx] = if whole {
+                            hi[strip_columns]
+                                .iter()
+                                .fold(f32::NEG_INFINITY, |a, &d| a.max(d))
+                        } else {
+                            // Texels outside the window are +∞.
+                            f32::INFINITY
+                        };
                     }
                 }
             });
@@ -179,28 +210,53 @@ impl DepthPyramid {
 mod tests {
     use super::*;
 
-    /// Bounds over every rectangle of a small odd-sized two-face map
-    /// contain the exact min and max of the rectangle.
+    /// Bounds over every rectangle of a small odd-sized three-face map
+    /// contain the exact min and max of the rectangle: a face stored
+    /// whole, one whose window cuts blocks, and one with nothing stored.
     #[test]
     fn bounds_contain_every_rectangle() {
-        let size = 13;
-        let texels: Vec<f32> = (0..2 * size * size)
-            .map(|i| {
-                if i % 7 == 3 {
-                    f32::INFINITY
-                } else {
-                    ((i * 37) % 101) as f32
-                }
-            })
-            .collect();
+        let size = 13u32;
+        let value = |i: usize| {
+            if i % 7 == 3 {
+                f32::INFINITY
+            } else {
+                ((i * 37) % 101) as f32
+            }
+        };
+        let mut texels = FaceTexels::default();
+        texels.reset(size);
+        for (i, t) in texels
+            .push_face((0, 0, size, size))
+            .unwrap()
+            .iter_mut()
+            .enumerate()
+        {
+            *t = value(i);
+        }
+        for (i, t) in texels
+            .push_face((3, 5, 12, 11))
+            .unwrap()
+            .iter_mut()
+            .enumerate()
+        {
+            *t = value(i + 1);
+        }
+        texels.push_face((0, 0, 0, 0)).unwrap();
         let mut pyramid = DepthPyramid::default();
-        pyramid.build(&texels, size, 2);
-        for face in 0..2 {
-            for (x0, y0, x1, y1) in [(0, 0, 12, 12), (3, 4, 5, 4), (11, 0, 12, 9), (6, 6, 6, 6)] {
+        pyramid.build(&texels);
+        let mut rectangles = vec![(0, 0, 12, 12), (3, 4, 5, 4), (11, 0, 12, 9), (6, 6, 6, 6)];
+        for y in 0..13 {
+            for x in 0..13 {
+                rectangles.push((x, y, x, y));
+                rectangles.push((x, y, (x + 5).min(12), (y + 3).min(12)));
+            }
+        }
+        for face in 0..3 {
+            for &(x0, y0, x1, y1) in &rectangles {
                 let (lo, hi) = pyramid.bounds(face, x0, y0, x1, y1);
                 for y in y0..=y1 {
                     for x in x0..=x1 {
-                        let d = texels[(face * size + y) * size + x];
+                        let d = texels.get(face, x as u32, y as u32);
                         assert!(
                             lo <= d && d <= hi,
                             "{face} ({x}, {y}): {d} not in [{lo}, {hi}]"
@@ -209,5 +265,9 @@ mod tests {
                 }
             }
         }
+        assert_eq!(
+            pyramid.bounds(2, 0, 0, 12, 12),
+            (f32::INFINITY, f32::INFINITY)
+        );
     }
 }

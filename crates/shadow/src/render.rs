@@ -18,6 +18,7 @@ use umbra_raster::{
 };
 
 use crate::fitting::{DistanceFromDepth, RadialDepth, SceneObject};
+use crate::texels::FaceTexels;
 
 /// The working memory of phase 1, kept between maps.
 #[derive(Debug, Default)]
@@ -38,13 +39,17 @@ pub(crate) struct DepthPass {
     /// The depth of one face, kept (and left cleared) between faces and
     /// maps.
     target: DepthTarget,
+    /// Store every face whole rather than its window of drawn tiles: the
+    /// reference the windows are tested against.
+    pub whole_faces: bool,
 }
 
 impl DepthPass {
-    /// Renders `casters` of `objects` into `out`, one `size`² face after
-    /// another (row-major), as `faces` project them; +∞ where nothing was
-    /// drawn. Both sides of every triangle are drawn (open meshes such as
-    /// planes cast too).
+    /// Renders `casters` of `objects` into `out` (reset to `size`² texels
+    /// per face), one face after another as `faces` project them, each
+    /// stored as the window of tiles some caster reached; +∞ where nothing
+    /// was drawn. Both sides of every triangle are drawn (open meshes such
+    /// as planes cast too).
     pub fn render(
         &mut self,
         rasterizer: &mut Rasterizer,
@@ -52,7 +57,7 @@ impl DepthPass {
         faces: impl Iterator<Item = (Mat4, DistanceFromDepth)>,
         objects: &[SceneObject],
         casters: &[usize],
-        out: &mut [f32],
+        out: &mut FaceTexels,
     ) -> Result<(), FramebufferError> {
         self.pos_world.clear();
         self.starts.clear();
@@ -76,9 +81,8 @@ impl DepthPass {
             depth_write: true,
             interpolation: Interpolation::Perspective,
         };
-        let face_len = size as usize * size as usize;
         self.target.resize(size, size, 0.0)?;
-        for ((view_projection, conversion), texels) in faces.zip(out.chunks_exact_mut(face_len)) {
+        for (view_projection, conversion) in faces {
             let target = &mut self.target;
             for (k, &c) in casters.iter().enumerate() {
                 let object = &objects[c];
@@ -108,8 +112,16 @@ impl DepthPass {
                 // happen, and would only leave this caster out.
                 let _ = rasterizer.draw_depth(target, &self.vertices, &self.face_triangles, &state);
             }
+            // Only the tiles the casters reached are stored.
+            let rect = if self.whole_faces {
+                (0, 0, size, size)
+            } else {
+                target.touched_rect().unwrap_or_default()
+            };
+            let texels = out.push_face(rect)?;
             let columns = &mut self.column_terms;
-            rasterizer.install(|| depth_to_distance(size, conversion, target, texels, columns))?;
+            rasterizer
+                .install(|| depth_to_distance(size, conversion, target, rect, texels, columns))?;
         }
         Ok(())
     }
@@ -129,22 +141,24 @@ fn side_outcode(clip: glam::Vec4) -> u8 {
         | u8::from(clip.y < -clip.w) << 3
 }
 
-/// Writes one face's depths out as distances (+∞ where the depth is the
-/// clear value 0: nothing drawn; a tile no caster reached is written as
-/// +∞ without converting it) and leaves `target` cleared for the next
-/// face. `column_terms` is scratch memory. Each row part is a plain map,
-/// so that it compiles to vector code.
+/// Writes the depths of one face's `rect` (holding every tile drawn into)
+/// out as distances (+∞ where the depth is the clear value 0: nothing
+/// drawn; a tile no caster reached is written as +∞ without converting
+/// it) and leaves `target` cleared for the next face. `column_terms` is
+/// scratch memory. Each row part is a plain map, so that it compiles to
+/// vector code.
 fn depth_to_distance(
     size: u32,
     conversion: DistanceFromDepth,
     target: &mut DepthTarget,
+    rect: (u32, u32, u32, u32),
     texels: &mut [f32],
     column_terms: &mut Vec<f32>,
 ) -> Result<(), FramebufferError> {
     let ndc = |i: usize| (i as f32 + 0.5) * 2.0 / size as f32 - 1.0;
     match conversion {
         DistanceFromDepth::Along { a, b } => {
-            target.resolve_into(texels, 0.0, f32::INFINITY, |_, _, depths, out| {
+            target.resolve_rect_into(rect, texels, 0.0, f32::INFINITY, |_, _, depths, out| {
                 for (out, &depth) in out.iter_mut().zip(depths) {
                     *out = if depth > 0.0 {
                         b + a * depth
@@ -159,17 +173,23 @@ fn depth_to_distance(
             column_terms
                 .extend((0..size as usize).map(|i| (ndc(i) * radial.sx) * (ndc(i) * radial.sx)));
             let columns = &*column_terms;
-            target.resolve_into(texels, 0.0, f32::INFINITY, |row, first, depths, out| {
-                // NDC y runs up while rows run down; squared, the sign
-                // does not matter.
-                let y = ndc(row as usize) * radial.sy;
-                let row_term = 1.0 + y * y;
-                let columns = &columns[first as usize..first as usize + depths.len()];
-                dispatch_lanes!(
-                    simd => radial_lanes(simd, &radial, row_term, columns, depths, out),
-                    else => radial_scalar(&radial, row_term, columns, depths, out)
-                );
-            })
+            target.resolve_rect_into(
+                rect,
+                texels,
+                0.0,
+                f32::INFINITY,
+                |row, first, depths, out| {
+                    // NDC y runs up while rows run down; squared, the sign
+                    // does not matter.
+                    let y = ndc(row as usize) * radial.sy;
+                    let row_term = 1.0 + y * y;
+                    let columns = &columns[first as usize..first as usize + depths.len()];
+                    dispatch_lanes!(
+                        simd => radial_lanes(simd, &radial, row_term, columns, depths, out),
+                        else => radial_scalar(&radial, row_term, columns, depths, out)
+                    );
+                },
+            )
         }
     }
 }
@@ -286,7 +306,16 @@ mod tests {
                     };
                 }
             }
-            depth_to_distance(size, conversion, &mut target, &mut texels, &mut columns).unwrap();
+            let whole = (0, 0, size, size);
+            depth_to_distance(
+                size,
+                conversion,
+                &mut target,
+                whole,
+                &mut texels,
+                &mut columns,
+            )
+            .unwrap();
             let mut worst = 0.0f32;
             for (got, want) in texels.iter().zip(&expected) {
                 if want.is_finite() {

@@ -14,6 +14,8 @@
 
 use glam::{Mat4, Vec3, Vec4};
 
+use crate::texels::Window;
+
 /// What a lookup's taps read: see [`TexelPlane::footprint`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Footprint {
@@ -31,8 +33,9 @@ pub(crate) struct TexelPlane {
     h0: Vec3,
     h1: Vec3,
     h2: Vec3,
-    /// Index of the face's first texel.
-    face_start: usize,
+    /// The face the plane looks up, and where its texels are stored.
+    face: usize,
+    window: Window,
     size: u32,
     /// Cube faces clamp a tap into the face (the exact path does too);
     /// single-face maps see nothing outside.
@@ -41,11 +44,13 @@ pub(crate) struct TexelPlane {
 
 impl TexelPlane {
     /// The taps `pos + o1 · step1 + o2 · step2` (world) seen through
-    /// `view_projection` on face `face` of a map of `size`² texels per
-    /// face.
+    /// `view_projection` on face `face` (stored as `window`) of a map of
+    /// `size`² texels per face.
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         view_projection: Mat4,
         face: usize,
+        window: Window,
         cube: bool,
         size: u32,
         pos: Vec3,
@@ -66,7 +71,8 @@ impl TexelPlane {
             h0: texel(view_projection * pos.extend(1.0)),
             h1: texel(view_projection * step1.extend(0.0)),
             h2: texel(view_projection * step2.extend(0.0)),
-            face_start: face * size as usize * size as usize,
+            face,
+            window,
             size,
             cube,
         }
@@ -87,14 +93,14 @@ impl TexelPlane {
         [self.h0, self.h1, self.h2]
     }
 
-    /// The index of the plane's face's first texel.
-    pub fn face_start(&self) -> usize {
-        self.face_start
+    /// Where the plane's face's texels are stored.
+    pub fn window(&self) -> Window {
+        self.window
     }
 
     /// The face the plane looks up.
     pub fn face(&self) -> usize {
-        self.face_start / (self.size as usize * self.size as usize).max(1)
+        self.face
     }
 
     /// What the taps within ±`extent` texels of the receiver read, from
@@ -151,8 +157,9 @@ impl TexelPlane {
         self.h0 + o2 * self.h2
     }
 
-    /// The index of the texel of tap `o1` on `row`, or `None` when no
-    /// texel sees it (behind the light, or outside a single-face map).
+    /// Where the texel of tap `o1` on `row` is stored, or `None` when no
+    /// texel sees it (behind the light, or outside a single-face map) or
+    /// its distance is +∞ (outside the face's window).
     #[inline(always)]
     pub fn texel_index(&self, row: Vec3, o1: f32) -> Option<usize> {
         let h = row + o1 * self.h1;
@@ -170,7 +177,9 @@ impl TexelPlane {
         } else if !(fx >= 0.0 && fx < size && fy >= 0.0 && fy < size) {
             return None;
         }
-        Some(self.face_start + fy as usize * self.size as usize + fx as usize)
+        // Truncation of values in [0, size) (a NaN clamps to NaN and
+        // truncates to 0).
+        self.window.index(fx as u32, fy as u32)
     }
 }
 
@@ -192,7 +201,14 @@ mod tests {
         let (step1, step2) = (Vec3::new(0.011, 0.0, 0.002), Vec3::new(0.0, 0.003, 0.013));
         for projection in projections {
             let view_projection = projection * view;
-            let plane = TexelPlane::new(view_projection, 0, false, size, pos, step1, step2);
+            let whole = Window {
+                start: 0,
+                x0: 0,
+                y0: 0,
+                width: size,
+                height: size,
+            };
+            let plane = TexelPlane::new(view_projection, 0, whole, false, size, pos, step1, step2);
             for (o1, o2) in [(0.0, 0.0), (-7.5, 3.25), (12.0, -9.0), (2.5, 2.5)] {
                 let clip = view_projection * (pos + o1 * step1 + o2 * step2).extend(1.0);
                 let fx = (clip.x / clip.w * 0.5 + 0.5) * size as f32;

@@ -1,0 +1,149 @@
+//! A shadow map's stored distances: per face, only the window of texels
+//! its casters reached (docs/MODEL.md §8.2).
+//!
+//! A texel no caster reaches holds +∞, and most texels of a cube map are
+//! such: a sphere seen from a light covers parts of one or two faces of
+//! six. So each face stores the rectangle of raster tiles a caster was
+//! drawn into (its window), row-major, and every texel outside it reads
+//! as +∞ without being stored, written or paged in. A lookup finds the
+//! same distance either way, bit for bit: the window only decides where
+//! the +∞ comes from.
+
+use umbra_raster::FramebufferError;
+
+/// One face's stored texels: the face texels `x0..x0 + width` ×
+/// `y0..y0 + height`, row-major from `start` in the stored distances.
+/// An empty window (width or height 0) stores nothing.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub(crate) struct Window {
+    pub start: usize,
+    pub x0: u32,
+    pub y0: u32,
+    pub width: u32,
+    pub height: u32,
+}
+
+impl Window {
+    /// Where the face texel (`x`, `y`) is stored, `None` outside the
+    /// window (its distance is +∞).
+    #[inline(always)]
+    pub fn index(&self, x: u32, y: u32) -> Option<usize> {
+        // Wrapping: a texel left of or above the window becomes a large
+        // offset, outside like one to its right or below.
+        let (dx, dy) = (x.wrapping_sub(self.x0), y.wrapping_sub(self.y0));
+        (dx < self.width && dy < self.height)
+            .then(|| self.start + dy as usize * self.width as usize + dx as usize)
+    }
+}
+
+/// The distances of every face of a map of `size`² texels per face, each
+/// face stored as its [`Window`].
+#[derive(Debug, Clone, Default)]
+pub(crate) struct FaceTexels {
+    size: u32,
+    windows: Vec<Window>,
+    stored: Vec<f32>,
+}
+
+impl FaceTexels {
+    /// Empties the map and makes it one of `size`² texels per face, keeping
+    /// its memory for the faces [`Self::push_face`] adds.
+    pub fn reset(&mut self, size: u32) {
+        self.size = size;
+        self.windows.clear();
+        self.stored.clear();
+    }
+
+    /// Adds the next face, storing the texels `x0..x1` × `y0..y1` (ends
+    /// exclusive, within the face), and returns their storage (row-major,
+    /// +∞ until written).
+    pub fn push_face(
+        &mut self,
+        (x0, y0, x1, y1): (u32, u32, u32, u32),
+    ) -> Result<&mut [f32], FramebufferError> {
+        let (width, height) = (x1.saturating_sub(x0), y1.saturating_sub(y0));
+        let start = self.stored.len();
+        let len = width as usize * height as usize;
+        self.stored
+            .try_reserve(len)
+            .map_err(|_| FramebufferError::OutOfMemory { bytes: len * 4 })?;
+        self.stored.resize(start + len, f32::INFINITY);
+        self.windows.push(Window {
+            start,
+            x0,
+            y0,
+            width,
+            height,
+        });
+        Ok(&mut self.stored[start..])
+    }
+
+    /// Texels per side of a face.
+    pub fn size(&self) -> u32 {
+        self.size
+    }
+
+    /// The window of `face` (empty for a face not added).
+    #[inline(always)]
+    pub fn window(&self, face: usize) -> Window {
+        self.windows.get(face).copied().unwrap_or_default()
+    }
+
+    /// The windows of the faces, in order.
+    pub fn windows(&self) -> &[Window] {
+        &self.windows
+    }
+
+    /// Every stored distance, window after window.
+    pub fn stored(&self) -> &[f32] {
+        &self.stored
+    }
+
+    /// The distance of `face`'s texel (`x`, `y`): +∞ outside its window
+    /// (and for a texel outside the face).
+    #[inline(always)]
+    pub fn get(&self, face: usize, x: u32, y: u32) -> f32 {
+        self.window(face)
+            .index(x, y)
+            .and_then(|i| self.stored.get(i).copied())
+            .unwrap_or(f32::INFINITY)
+    }
+
+    /// The distance at `index` in [`Self::stored`], +∞ past the end.
+    #[inline(always)]
+    pub fn at(&self, index: usize) -> f32 {
+        self.stored.get(index).copied().unwrap_or(f32::INFINITY)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Texels inside a window read what was stored; every other texel of
+    /// the face, and of a face with an empty window, reads +∞.
+    #[test]
+    fn outside_the_window_every_texel_is_infinitely_far() {
+        let mut texels = FaceTexels::default();
+        texels.reset(8);
+        let window = texels.push_face((2, 4, 6, 7)).unwrap();
+        assert_eq!(window.len(), 12);
+        for (i, t) in window.iter_mut().enumerate() {
+            *t = i as f32;
+        }
+        texels.push_face((0, 0, 0, 0)).unwrap();
+        for y in 0..8 {
+            for x in 0..8 {
+                let inside = (2..6).contains(&x) && (4..7).contains(&y);
+                let expected = if inside {
+                    ((y - 4) * 4 + (x - 2)) as f32
+                } else {
+                    f32::INFINITY
+                };
+                assert_eq!(texels.get(0, x, y), expected, "({x}, {y})");
+                assert_eq!(texels.get(1, x, y), f32::INFINITY);
+            }
+        }
+        assert_eq!(texels.get(2, 3, 5), f32::INFINITY, "a face not added");
+    }
+}
