@@ -33,8 +33,9 @@ pub struct Rasterizer {
 #[derive(Default)]
 struct Scratch {
     triangles: Vec<Triangle>,
-    /// The `AttrStore<N>` of the last draw's `N`.
-    attrs: Option<Box<dyn Any + Send>>,
+    /// One `AttrStore<N>` per `N` drawn with so far: a frame draws with
+    /// several (Phong, Gouraud, depth only), and each keeps its memory.
+    attr_stores: Vec<Box<dyn Any + Send>>,
     /// Per-chunk output of parallel setup.
     chunks: Vec<(Vec<Triangle>, DrawStats)>,
     bins: Bins,
@@ -101,7 +102,7 @@ impl Rasterizer {
             }),
             None => scratch.draw(framebuffer, vertices, triangles, state, shader, &mut store),
         };
-        scratch.attrs = Some(Box::new(store));
+        scratch.attr_stores.push(store);
         Ok(stats)
     }
 
@@ -130,7 +131,7 @@ impl Rasterizer {
             }
             None => scratch.draw_depth(target, vertices, triangles, state, &mut store),
         };
-        scratch.attrs = Some(Box::new(store));
+        scratch.attr_stores.push(store);
         Ok(stats)
     }
 }
@@ -268,11 +269,16 @@ impl Scratch {
         stats
     }
 
-    /// The attribute store of the last draw if it had the same `N`.
-    fn take_attr_store<const N: usize>(&mut self) -> AttrStore<N> {
-        match self.attrs.take().map(|b| b.downcast::<AttrStore<N>>()) {
-            Some(Ok(store)) => *store,
-            _ => AttrStore::default(),
+    /// The attribute store for `N`, taken out until the draw puts it back
+    /// (a new one the first time).
+    fn take_attr_store<const N: usize>(&mut self) -> Box<AttrStore<N>> {
+        match (self.attr_stores.iter()).position(|store| store.is::<AttrStore<N>>()) {
+            Some(i) => self
+                .attr_stores
+                .swap_remove(i)
+                .downcast()
+                .unwrap_or_default(),
+            None => Box::default(),
         }
     }
 }

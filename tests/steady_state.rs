@@ -1,0 +1,90 @@
+//! A window's frame in the steady state reuses its buffers: once the
+//! first frames have sized them (framebuffer, attribute stores, shadow
+//! maps, the planner's lists), orbiting the showcase with its own
+//! shadows, hard shadows or none allocates no buffer again. dhat counts
+//! every allocation of the process (it is the global allocator here; one
+//! test, so nothing else runs beside it).
+//!
+//! What is still allocated per frame is bookkeeping text: the frame
+//! statistics' pass names and reasons, the overlay's lines, the shadow
+//! fitting's small lists (measured: about 100 allocations, 7.0 KB a frame,
+//! none over 1 KB). The bound below is that figure, so that any buffer
+//! allocated per frame again (an attribute store alone is hundreds of
+//! KB) fails; the aim is zero.
+
+use std::path::Path;
+use std::time::Duration;
+
+use umbra::assets::{self, LoadOptions};
+use umbra::runtime::{
+    ActiveCamera, FrameOutcome, OrbitController, Quality, Session, ShadowsArg, System, Turntable,
+    orbit_camera, turn_table,
+};
+
+#[global_allocator]
+static ALLOC: dhat::Alloc = dhat::Alloc;
+
+/// The showcase orbiting at 30°/s, as `umbra view --turntable 30` runs it.
+fn showcase_session(shadows: ShadowsArg) -> Session {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("assets/scenes/showcase.toml")).unwrap();
+    let scene = assets::load_scene_str(
+        &text,
+        &root.join("assets/scenes"),
+        "showcase.toml",
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    let mut world = scene.world;
+    world.spawn((
+        scene.camera,
+        ActiveCamera,
+        OrbitController::from_camera(&scene.camera),
+    ));
+    world.spawn((Turntable { deg_per_s: 30.0 },));
+    let systems: Vec<System> = vec![turn_table, orbit_camera];
+    let mut quality = Quality::new(2);
+    quality.shadows.quality = shadows.quality();
+    Session::new(
+        "steady state",
+        world,
+        scene.camera,
+        scene.settings,
+        systems,
+        quality,
+    )
+}
+
+#[test]
+fn an_orbiting_frame_allocates_nothing_once_warm() {
+    let _profiler = dhat::Profiler::builder().testing().build();
+    let step = Duration::from_secs_f64(1.0 / 30.0);
+    for shadows in [ShadowsArg::Scene, ShadowsArg::Hard, ShadowsArg::Off] {
+        let mut session = showcase_session(shadows);
+        let (width, height) = (320, 180);
+        // Warm-up: the first frames size the buffers; the camera has moved
+        // a few degrees, so the directional map has been refitted too.
+        for _ in 0..4 {
+            session.update(step);
+            session.render(width, height).unwrap();
+        }
+        let before = dhat::HeapStats::get();
+        let frames = 6;
+        for _ in 0..frames {
+            session.update(step);
+            let outcome = session.render(width, height).unwrap();
+            assert_eq!(outcome, FrameOutcome::Rendered, "the camera orbits");
+        }
+        let after = dhat::HeapStats::get();
+        let (blocks, bytes) = (
+            after.total_blocks - before.total_blocks,
+            after.total_bytes - before.total_bytes,
+        );
+        let bytes_per_frame = bytes / frames;
+        println!("{shadows:?}: {blocks} allocations, {bytes} bytes in {frames} frames");
+        assert!(
+            bytes_per_frame <= 8 * 1024,
+            "{shadows:?}: {blocks} allocations ({bytes} bytes) in {frames} orbiting frames"
+        );
+    }
+}
