@@ -194,8 +194,14 @@ impl DepthTarget {
             });
         }
         let tiles_x = self.tiles_x as usize;
-        let (tx0, tx1) = ((x0 / tile) as usize, x1.div_ceil(tile) as usize);
-        let (ty0, ty1) = ((y0 / tile) as usize, y1.div_ceil(tile) as usize);
+        // An empty rectangle holds no tile, even at the target's edge.
+        let empty = x0 == x1 || y0 == y1;
+        let (tx0, ty0) = ((x0 / tile) as usize, (y0 / tile) as usize);
+        let (tx1, ty1) = if empty {
+            (tx0, ty0)
+        } else {
+            (x1.div_ceil(tile) as usize, y1.div_ceil(tile) as usize)
+        };
         let outside = |index: usize| {
             let (tx, ty) = (index % tiles_x, index / tiles_x);
             !((tx0..tx1).contains(&tx) && (ty0..ty1).contains(&ty))
@@ -220,7 +226,16 @@ impl DepthTarget {
         let skip_untouched = self.cleared_to.to_bits() == clear.to_bits();
         let band_tiles = tiles_x * TILE_AREA;
         let tile = tile as usize;
-        if width > 0 {
+        if !skip_untouched {
+            // A new clear value: the (untouched) tiles outside `rect` take
+            // it too, so that every untouched tile holds it afterwards.
+            for (index, depths) in self.depth.chunks_exact_mut(TILE_AREA).enumerate() {
+                if outside(index) {
+                    depths.fill(clear);
+                }
+            }
+        }
+        if !empty {
             out.par_chunks_mut(tile * width)
                 .zip(self.depth.par_chunks_mut(band_tiles).skip(ty0))
                 .zip(self.touched.par_chunks_mut(tiles_x).skip(ty0))

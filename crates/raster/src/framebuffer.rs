@@ -19,7 +19,7 @@ pub const TILE_AREA: usize = (TILE_SIZE * TILE_SIZE) as usize;
 /// Largest width or height a framebuffer may have, in pixels.
 pub const MAX_FRAMEBUFFER_SIZE: u32 = 8192;
 
-/// Why a framebuffer could not be made.
+/// Why a framebuffer or depth target could not be made or used.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FramebufferError {
     /// Width or height is zero.

@@ -293,3 +293,33 @@ fn the_touched_rectangle_resolves_and_nothing_else() {
     assert_eq!(target.touched_rect(), None, "every tile cleared");
     assert_eq!(target.depth(70, 5), Some(0.0));
 }
+
+/// Resolving part of a target with a new clear value clears the rest to
+/// it too (untouched tiles hold the last clear value), and an empty
+/// rectangle at the target's edge holds no tile: a drawn tile there is
+/// refused, not silently left drawn.
+#[test]
+fn a_partial_resolve_keeps_untouched_tiles_at_the_clear_value() {
+    let (width, height) = (200, 130);
+    let mut target = DepthTarget::new(width, height, 0.25).unwrap();
+    assert!(target.set_depth(10, 10, 0.5)); // tile (0, 0)
+    let mut out = vec![0.0; 64 * 64];
+    target
+        .resolve_rect_into((0, 0, 64, 64), &mut out, 0.0, -1.0, |_, _, depths, out| {
+            out.copy_from_slice(depths);
+        })
+        .unwrap();
+    assert_eq!(out[10 * 64 + 10], 0.5);
+    assert_eq!(out[0], 0.25, "the old clear value, converted");
+    for (x, y) in [(0, 0), (70, 5), (199, 129)] {
+        assert_eq!(target.depth(x, y), Some(0.0), "({x}, {y})");
+    }
+
+    assert!(target.set_depth(199, 5, 0.5)); // tile (3, 0)
+    let edge = target.resolve_rect_into((200, 0, 200, 130), &mut [], 0.0, -1.0, |_, _, _, _| {});
+    assert!(
+        matches!(edge, Err(FramebufferError::Region { .. })),
+        "{edge:?}"
+    );
+    assert_eq!(target.depth(199, 5), Some(0.5));
+}

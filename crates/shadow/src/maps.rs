@@ -358,7 +358,20 @@ mod tests {
         ));
         let camera =
             Camera::perspective(Vec3::new(0.0, 3.0, 5.0), Vec3::ZERO, 45.0, 0.1, 100.0).unwrap();
-        let settings = LightShadows::default().with_map_size(256).unwrap();
+        let hard = LightShadows::default().with_map_size(256).unwrap();
+        let pcf = hard.with_filter(false, 3).unwrap();
+        let pcss = LightShadows::new(true, 0.3)
+            .unwrap()
+            .with_filter(true, 1)
+            .unwrap()
+            .with_map_size(256)
+            .unwrap();
+        for settings in [hard, pcf, pcss] {
+            compare_windowed_with_whole(&world, &camera, settings);
+        }
+    }
+
+    fn compare_windowed_with_whole(world: &World, camera: &Camera, settings: LightShadows) {
         let lights = [
             ShadowLight::directional(
                 &DirectionalLight::new(Vec3::new(-0.9, -1.0, 0.1), Vec3::ONE).unwrap(),
@@ -390,7 +403,7 @@ mod tests {
         let render = |whole_faces: bool| {
             let mut maps = ShadowMaps::default();
             maps.pass.whole_faces = whole_faces;
-            let reports = maps.update(&world, &camera, 1.5, &entries, &mut Rasterizer::default());
+            let reports = maps.update(world, camera, 1.5, &entries, &mut Rasterizer::default());
             assert!(
                 reports.iter().all(|r| r.outcome == PassOutcome::Rendered),
                 "{reports:?}"
@@ -433,9 +446,37 @@ mod tests {
             }
             assert!(drawn > 0 && stored >= drawn);
             assert_eq!(a.nearest.to_bits(), b.nearest.to_bits());
+            // And so every lookup: on the floor and on the sphere.
+            let mut receivers: Vec<(Vec3, Vec3)> = (0..40 * 40)
+                .map(|i| {
+                    let (x, z) = ((i % 40) as f32 / 39.0, (i / 40) as f32 / 39.0);
+                    (Vec3::new(-3.0 + 6.0 * x, 0.0, -3.0 + 6.0 * z), Vec3::Y)
+                })
+                .collect();
+            receivers.extend((0..600).map(|i| {
+                let t = i as f32 * 2.399_963;
+                let y = 1.0 - 2.0 * (i as f32 + 0.5) / 600.0;
+                let r = (1.0 - y * y).sqrt();
+                let normal = Vec3::new(r * t.cos(), y, r * t.sin());
+                (Vec3::new(-0.8, 0.6, 0.3) + 0.6 * normal, normal)
+            }));
+            let (mut shadowed, mut partly) = (0, 0);
+            for (pos, normal) in receivers {
+                let (got, want) = (
+                    windowed.visibility(slot, pos, normal),
+                    whole.visibility(slot, pos, normal),
+                );
+                assert_eq!(got.to_bits(), want.to_bits(), "slot {slot} at {pos}");
+                shadowed += usize::from(want < 1.0);
+                partly += usize::from(want > 0.0 && want < 1.0);
+            }
+            assert!(shadowed > 50, "slot {slot}: {shadowed} receivers in shadow");
+            if settings.soft || settings.pcf_kernel > 1 {
+                assert!(partly > 10, "slot {slot}: {partly} in a penumbra");
+            }
         }
         // The point light above the objects sees them on its lower face
-        // and perhaps the sides; its upper face stores nothing.
+        // and the sides; its upper face stores nothing.
         let point = windowed.map(2).unwrap();
         assert_eq!(
             point.texels.window(2).width * point.texels.window(2).height,

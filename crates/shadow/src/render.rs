@@ -118,7 +118,15 @@ impl DepthPass {
             } else {
                 target.touched_rect().unwrap_or_default()
             };
-            let texels = out.push_face(rect)?;
+            let texels = match out.push_face(rect) {
+                Ok(texels) => texels,
+                Err(error) => {
+                    // The next map must not depth-test against these
+                    // casters.
+                    target.clear(0.0);
+                    return Err(error);
+                }
+            };
             let columns = &mut self.column_terms;
             rasterizer
                 .install(|| depth_to_distance(size, conversion, target, rect, texels, columns))?;
