@@ -46,9 +46,6 @@ struct Fields {
     /// Each lane's face window: start, first column and row, width and
     /// height.
     window: [[i32; LANES]; 5],
-    /// Whether every lane's window is its whole face, so that a tap
-    /// inside the face is inside the window.
-    whole_faces: bool,
     most_taps: u32,
 }
 
@@ -56,7 +53,7 @@ impl Fields {
     /// Idle lanes (`None`) take one tap that reads nothing: `w` = 0 is
     /// behind the light.
     #[inline(always)]
-    fn of(jobs: &[Option<PlaneTaps>; LANES], size: u32) -> Self {
+    fn of(jobs: &[Option<PlaneTaps>; LANES]) -> Self {
         let mut f = Fields {
             h: [[[0.0; LANES]; 3]; 3],
             depth: [0.0; LANES],
@@ -66,7 +63,6 @@ impl Fields {
             half: [0.0; LANES],
             taps: [1.0; LANES],
             window: [[0; LANES]; 5],
-            whole_faces: true,
             most_taps: 0,
         };
         for (l, job) in jobs.iter().enumerate() {
@@ -85,7 +81,6 @@ impl Fields {
             // The caller checked that the map's indices fit an i32 (and
             // the face's sides are far smaller).
             let w = job.plane.window();
-            f.whole_faces &= (w.x0, w.y0, w.width, w.height) == (0, 0, size, size);
             for (field, v) in f.window.iter_mut().zip([
                 w.start as i32,
                 w.x0 as i32,
@@ -119,7 +114,7 @@ pub(crate) fn take_on_planes<S: Simd>(
     cube: bool,
     jobs: &[Option<PlaneTaps>; LANES],
 ) -> ([u32; LANES], [f32; LANES]) {
-    let f = Fields::of(jobs, size);
+    let f = Fields::of(jobs);
     let (h0, h1, h2) = (
         vec3_lanes(simd, &f.h[0]),
         vec3_lanes(simd, &f.h[1]),
@@ -168,17 +163,11 @@ pub(crate) fn take_on_planes<S: Simd>(
             };
             let column = i32x8::truncate_from(fx.max(0.0)) - window_x0;
             let texel_row = i32x8::truncate_from(fy.max(0.0)) - window_y0;
-            // A tap inside the face is inside a window that is the whole
-            // face (fitted single-face maps mostly are).
-            let reads = if f.whole_faces {
-                reads
-            } else {
-                reads
-                    & column.simd_ge(0)
-                    & column.simd_lt(window_width)
-                    & texel_row.simd_ge(0)
-                    & texel_row.simd_lt(window_height)
-            };
+            let reads = reads
+                & column.simd_ge(0)
+                & column.simd_lt(window_width)
+                & texel_row.simd_ge(0)
+                & texel_row.simd_lt(window_height);
             let index = start + texel_row * window_width + column;
             let index: [i32; LANES] = reads.select(index, i32x8::splat(simd, -1)).into();
             let stored = load(simd, read_texels(texels, index));
