@@ -6,7 +6,7 @@
 //! the renderer, only the [`FrameStats`] it returns.
 
 use serde_json::{Value, json};
-use umbra::shade::{FrameStats, Pass, Stage};
+use umbra::shade::{FrameStats, Pass, PassReason, Stage};
 use umbra::shadow::PassOutcome;
 
 /// The median, minimum and maximum of a list of figures.
@@ -62,7 +62,7 @@ pub struct FrameSample {
 impl FrameSample {
     /// The figures of a frame the renderer reported as `stats`.
     pub fn new(stats: &FrameStats) -> Self {
-        let rendered = PassOutcome::Rendered.reason();
+        let rendered = PassReason::Map(PassOutcome::Rendered);
         // One record per light, numbered from 0; lights without one end the
         // count only past the last of the frame's passes.
         let shadow_maps_rendered = (0..stats.passes.len())
@@ -233,16 +233,20 @@ mod tests {
                 Stage::RasterShade => raster_shade_ms,
                 _ => 1.0,
             }),
-            passes: vec![PassStats::new(Pass::Shadow, true, "2 lights")],
+            passes: vec![PassStats::new(
+                Pass::Shadow,
+                true,
+                PassReason::NoShadowedLights,
+            )],
             ..FrameStats::default()
         };
         stats.raster.fragments_shaded = fragments;
         for light in 0..2 {
-            let reason = if light < rendered_maps {
-                "rendered"
+            let reason = PassReason::Map(if light < rendered_maps {
+                PassOutcome::Rendered
             } else {
-                "cached"
-            };
+                PassOutcome::Cached
+            });
             stats
                 .passes
                 .push(PassStats::new(Pass::ShadowMap(light), true, reason));

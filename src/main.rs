@@ -16,7 +16,7 @@ use umbra::runtime::{
     parse_turntable, view_encoding,
 };
 use umbra::scene::{Encoding, RenderSettings, Shading};
-use umbra::shade::{Kernel, RenderOptions, Renderer, ShadowOverrides, View};
+use umbra::shade::{DepthPrepass, Kernel, RenderOptions, Renderer, ShadowOverrides, View};
 
 /// The embedded showcase scene, rendered when no scene is given.
 const SHOWCASE: &str = include_str!("../assets/scenes/showcase.toml");
@@ -68,6 +68,12 @@ struct RenderFlags {
     /// the CPU has it) or `scalar` (one at a time, the reference).
     #[arg(long, value_enum, default_value_t = KernelArg::Simd)]
     kernel: KernelArg,
+    /// Whether each frame first draws every triangle's depth alone, so
+    /// that each pixel is shaded once: `auto` (where the last frame drew
+    /// at least 1.1 fragments per pixel), `on` or `off`. The image is the
+    /// same either way.
+    #[arg(long, value_enum, default_value_t = PrepassArg::Auto)]
+    prepass: PrepassArg,
 }
 
 impl RenderFlags {
@@ -99,6 +105,11 @@ impl RenderFlags {
                 map_size: self.shadow_map_size,
             },
             exhaustive: self.exhaustive,
+            depth_prepass: match self.prepass {
+                PrepassArg::Auto => DepthPrepass::Auto,
+                PrepassArg::On => DepthPrepass::On,
+                PrepassArg::Off => DepthPrepass::Off,
+            },
         }
     }
 }
@@ -185,6 +196,13 @@ struct InfoArgs {
     /// Allow paths in scene files that are absolute or leave the file's folder.
     #[arg(long)]
     allow_outside_paths: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum PrepassArg {
+    Auto,
+    On,
+    Off,
 }
 
 #[derive(Clone, Copy, ValueEnum)]

@@ -8,7 +8,7 @@ use std::path::Path;
 use umbra::assets::{LoadOptions, LoadedScene, load, load_scene_str};
 use umbra::raster::Framebuffer;
 use umbra::scene::{Camera, Encoding, Projection, Shading};
-use umbra::shade::{FrameStats, RenderOptions, Renderer, SKIP_BUDGET, encode_rgb8};
+use umbra::shade::{FrameStats, Pass, RenderOptions, Renderer, SKIP_BUDGET, encode_rgb8};
 
 /// Width and height of the test renders: small enough for debug builds,
 /// large enough for many 32-pixel tiles.
@@ -341,7 +341,7 @@ fn no_shadowed_light_runs_no_shadow_pass() {
     let scene = scene_text(INSIDE);
     let (_, stats) = render(&scene, &scene.camera, &RenderOptions::default());
     assert!(
-        stats.passes.iter().all(|p| p.name == "main" || !p.ran),
+        stats.passes.iter().all(|p| p.pass == Pass::Main || !p.ran),
         "{:?}",
         stats.passes
     );

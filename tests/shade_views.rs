@@ -166,9 +166,12 @@ fn the_shadow_mask_is_all_lit_until_shadows_exist() {
         assert_eq!(framebuffer.color(x, y).unwrap(), expected);
     }
     let shadow = &stats.passes[0];
-    assert_eq!((shadow.name.as_str(), shadow.ran), ("shadow", false));
+    assert_eq!(
+        (shadow.pass.to_string().as_str(), shadow.ran),
+        ("shadow", false)
+    );
     assert!(
-        shadow.reason.contains("1 shadowed light"),
+        shadow.reason.to_string().contains("1 shadowed light"),
         "{}",
         shadow.reason
     );
@@ -222,10 +225,10 @@ fn frame_stats_describe_the_frame() {
             .iter()
             .all(|(_, ms)| ms.is_finite() && ms >= 0.0)
     );
-    let passes: Vec<(&str, bool, &str)> = stats
+    let passes: Vec<(String, bool, String)> = stats
         .passes
         .iter()
-        .map(|p| (p.name.as_str(), p.ran, p.reason.as_str()))
+        .map(|p| (p.pass.to_string(), p.ran, p.reason.to_string()))
         .collect();
     assert_eq!(
         passes,
@@ -233,6 +236,7 @@ fn frame_stats_describe_the_frame() {
             ("shadow", false, "no shadowed lights"),
             ("main", true, "color view")
         ]
+        .map(|(name, ran, reason)| (name.to_owned(), ran, reason.to_owned()))
     );
     // The top-left corner shows the background.
     assert_eq!(framebuffer.color(0, 0).unwrap(), background.extend(1.0));

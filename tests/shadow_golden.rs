@@ -141,9 +141,9 @@ fn shadow_golden_images_match_their_references() {
         let pass = stats
             .passes
             .iter()
-            .find(|p| p.name == "shadow:light[0]")
+            .find(|p| p.pass.to_string() == "shadow:light[0]")
             .expect("the light has a shadow pass");
-        assert_eq!(pass.reason, "rendered", "{name}");
+        assert_eq!(pass.reason.to_string(), "rendered", "{name}");
         let rgb = encode_rgb8(&framebuffer, Encoding::Srgb);
         failures.extend(check_golden(name, &rgb, WIDTH, HEIGHT));
     }

@@ -152,7 +152,11 @@ fn grazing_light_gives_no_acne() {
             add_light(&mut world);
             let (renderer, framebuffer, stats) = render(&world, &overview(), View::Color);
             assert_finite_image(&framebuffer, kind);
-            assert_eq!(stats.passes[1].reason, "rendered", "{kind} {filter}");
+            assert_eq!(
+                stats.passes[1].reason.to_string(),
+                "rendered",
+                "{kind} {filter}"
+            );
             let maps = renderer.shadows();
             let mut worst = 1.0f32;
             for i in 0..60 {
@@ -257,7 +261,7 @@ fn point_light_shadows_cover_all_six_faces_and_their_seams() {
         View::Color,
     );
     assert_finite_image(&framebuffer, "room");
-    assert_eq!(stats.passes[1].reason, "rendered");
+    assert_eq!(stats.passes[1].reason.to_string(), "rendered");
     let maps = renderer.shadows();
     // A receiver point on a shell of radius 5 in direction d.
     let v = |d: Vec3| {
@@ -394,8 +398,8 @@ fn lights_inside_casters_casters_behind_lights_and_points_outside_maps() {
     let (renderer, _, stats) = render(&world, &overview(), View::Color);
     assert_eq!(
         (
-            stats.passes[1].reason.as_str(),
-            stats.passes[2].reason.as_str()
+            stats.passes[1].reason.to_string().as_str(),
+            stats.passes[2].reason.to_string().as_str()
         ),
         ("rendered", "rendered")
     );

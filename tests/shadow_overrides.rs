@@ -104,12 +104,12 @@ fn quality(quality: ShadowQuality) -> ShadowOverrides {
 }
 
 /// The reasons of the per-light shadow passes.
-fn reasons(stats: &FrameStats) -> Vec<&str> {
+fn reasons(stats: &FrameStats) -> Vec<String> {
     stats
         .passes
         .iter()
-        .filter(|p| p.name.starts_with("shadow:"))
-        .map(|p| p.reason.as_str())
+        .filter(|p| p.pass.to_string().starts_with("shadow:"))
+        .map(|p| p.reason.to_string())
         .collect()
 }
 
@@ -142,7 +142,7 @@ fn each_override_renders_the_scene_authored_that_way() {
             assert!(image != scene_image, "the scene has visible shadows");
             assert_eq!(reasons(&stats), ["shadows off"; 3]);
             let summary = &stats.passes[0];
-            assert_eq!(summary.name, "shadow");
+            assert_eq!(summary.pass.to_string(), "shadow");
             assert!(!summary.ran, "{summary:?}");
         }
     }

@@ -37,8 +37,8 @@ fn passes(renderer: &mut Renderer, world: &World, view: View) -> Vec<(String, bo
     stats
         .passes
         .into_iter()
-        .filter(|p| p.name.starts_with("shadow:"))
-        .map(|p| (p.name, p.ran, p.reason))
+        .map(|p| (p.pass.to_string(), p.ran, p.reason.to_string()))
+        .filter(|(name, _, _)| name.starts_with("shadow:"))
         .collect()
 }
 

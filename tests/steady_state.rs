@@ -1,16 +1,10 @@
-//! A window's frame in the steady state reuses its buffers: once the
-//! first frames have sized them (framebuffer, attribute stores, shadow
-//! maps, the planner's lists), orbiting the showcase with its own
-//! shadows, hard shadows or none allocates no buffer again. dhat counts
-//! every allocation of the process (it is the global allocator here; one
-//! test, so nothing else runs beside it).
-//!
-//! What is still allocated per frame is bookkeeping text: the frame
-//! statistics' pass names and reasons, the overlay's lines, the shadow
-//! fitting's small lists (measured: about 100 allocations, 7.0 KB a frame,
-//! none over 1 KB). The bound below is that figure, so that any buffer
-//! allocated per frame again (an attribute store alone is hundreds of
-//! KB) fails; the aim is zero.
+//! A window's frame in the steady state allocates nothing: once the first
+//! frames have sized every buffer (framebuffer, attribute stores, bins,
+//! shadow maps, the planner's lists, the frame statistics and the
+//! overlay's lines), orbiting the showcase with its own shadows, hard
+//! shadows or none allocates not one block. dhat counts every allocation
+//! of the process (it is the global allocator here; one test, so nothing
+//! else runs beside it).
 
 use std::path::Path;
 use std::time::Duration;
@@ -69,7 +63,7 @@ fn an_orbiting_frame_allocates_nothing_once_warm() {
             session.render(width, height).unwrap();
         }
         let before = dhat::HeapStats::get();
-        let frames = 6;
+        let frames = 12;
         for _ in 0..frames {
             session.update(step);
             let outcome = session.render(width, height).unwrap();
@@ -80,11 +74,11 @@ fn an_orbiting_frame_allocates_nothing_once_warm() {
             after.total_blocks - before.total_blocks,
             after.total_bytes - before.total_bytes,
         );
-        let bytes_per_frame = bytes / frames;
         println!("{shadows:?}: {blocks} allocations, {bytes} bytes in {frames} frames");
-        assert!(
-            bytes_per_frame <= 8 * 1024,
-            "{shadows:?}: {blocks} allocations ({bytes} bytes) in {frames} orbiting frames"
+        assert_eq!(
+            (blocks, bytes),
+            (0, 0),
+            "{shadows:?}: allocations (blocks, bytes) in {frames} orbiting frames"
         );
     }
 }

@@ -10,7 +10,13 @@ use crate::setup::Triangle;
 /// Per-tile triangle lists, reused from draw to draw.
 #[derive(Debug, Default)]
 pub(crate) struct Bins {
+    /// At least one list per tile of the grid; lists past `count` are
+    /// kept (empty) for a larger grid, since a frame bins into grids of
+    /// several sizes (the screen, every shadow map) and dropping them
+    /// would reallocate every draw's lists.
     lists: Vec<Vec<u32>>,
+    /// Tiles in the current grid.
+    count: usize,
     tiles_x: u32,
 }
 
@@ -19,11 +25,13 @@ impl Bins {
     /// `tiles_x`×`tiles_y` tiles.
     pub fn reset(&mut self, tiles_x: u32, tiles_y: u32) {
         let count = (tiles_x * tiles_y) as usize;
-        self.lists.resize_with(count, Vec::new);
-        self.lists.truncate(count);
-        for list in &mut self.lists {
+        if self.lists.len() < count {
+            self.lists.resize_with(count, Vec::new);
+        }
+        for list in &mut self.lists[..count.max(self.count)] {
             list.clear();
         }
+        self.count = count;
         self.tiles_x = tiles_x;
     }
 
@@ -52,6 +60,6 @@ impl Bins {
 
     /// The lists, in tile-major order.
     pub fn lists(&self) -> &[Vec<u32>] {
-        &self.lists
+        &self.lists[..self.count]
     }
 }

@@ -212,6 +212,64 @@ impl Framebuffer {
         self.plane_rows(&self.depth)
     }
 
+    /// Readies the depth plane, after a depth pre-pass, for the full draws
+    /// of the same triangles: every stored depth other than `clear` moves
+    /// one `f32` step towards `clear` (the far value of the draws' depth
+    /// test). A fragment then passes a strict test (`Greater`, `Less`)
+    /// exactly when its depth is the pixel's final one, and, since it
+    /// writes that depth back, only the first such fragment in draw order
+    /// passes: the one a single pass would have left. So each pixel is
+    /// shaded once, the colour is that of a single pass bit for bit, and
+    /// the depth plane ends as a single pass leaves it (docs/MODEL.md §3.5).
+    ///
+    /// With a non-strict test (`GreaterEqual`, `LessEqual`) the last
+    /// fragment at the final depth wins, as in a single pass; a fragment
+    /// exactly one step nearer the clear value may be shaded and then
+    /// covered. NaN depths are left as they are.
+    pub fn step_depth_towards(&mut self, clear: f32) {
+        self.depth.par_chunks_mut(CLEAR_CHUNK).for_each(|chunk| {
+            for depth in chunk {
+                if *depth > clear {
+                    *depth = next_down(*depth);
+                } else if *depth < clear {
+                    *depth = next_up(*depth);
+                }
+            }
+        });
+    }
+
+    /// The number of pixels whose depth is not `clear`: those some
+    /// fragment wrote since the plane was cleared to it (with a test that
+    /// never writes `clear` itself).
+    pub fn count_depth_other_than(&self, clear: f32) -> u64 {
+        self.depth
+            .par_chunks(CLEAR_CHUNK)
+            .map(|chunk| chunk.iter().filter(|&&d| d != clear).count() as u64)
+            .sum()
+    }
+
+    /// Mutable views of the depth plane's tiles, in tile-major order, as
+    /// `(index, (x0, y0, x1, y1), depths)`, for depth-only draws.
+    pub(crate) fn depth_tiles_mut(
+        &mut self,
+    ) -> impl IndexedParallelIterator<Item = (usize, (u32, u32, u32, u32), &mut [f32])> {
+        let (width, height, tiles_x) = (self.width, self.height, self.tiles_x);
+        self.depth
+            .par_chunks_exact_mut(TILE_AREA)
+            .enumerate()
+            .map(move |(index, depth)| {
+                let x0 = (index as u32 % tiles_x) * TILE_SIZE;
+                let y0 = (index as u32 / tiles_x) * TILE_SIZE;
+                let rect = (
+                    x0,
+                    y0,
+                    (x0 + TILE_SIZE).min(width),
+                    (y0 + TILE_SIZE).min(height),
+                );
+                (index, rect, depth)
+            })
+    }
+
     /// Mutable views of all tiles, in tile-major order, for the raster stage.
     pub(crate) fn tiles_mut(&mut self) -> impl IndexedParallelIterator<Item = TileMut<'_>> {
         let (width, height, tiles_x) = (self.width, self.height, self.tiles_x);
@@ -386,5 +444,55 @@ mod tests {
             assert_eq!(d, i as f32);
         }
         assert_eq!(fb.depth(129, 69), Some((69 * w + 129) as f32));
+    }
+}
+
+/// The largest `f32` below `x` (`x` not NaN, not −∞): `f32::next_down`,
+/// which is newer than the crate's minimum Rust version.
+fn next_down(x: f32) -> f32 {
+    if x == 0.0 {
+        -f32::from_bits(1)
+    } else if x > 0.0 {
+        f32::from_bits(x.to_bits() - 1)
+    } else {
+        f32::from_bits(x.to_bits() + 1)
+    }
+}
+
+/// The smallest `f32` above `x` (`x` not NaN, not +∞).
+fn next_up(x: f32) -> f32 {
+    -next_down(-x)
+}
+
+#[cfg(test)]
+mod next_float_tests {
+    use super::{next_down, next_up};
+
+    /// Each is one step away, on the right side, across zero and up to
+    /// the largest finite values.
+    #[test]
+    fn steps_are_one_float_each_way() {
+        for x in [
+            0.0f32,
+            -0.0,
+            1.0,
+            -1.0,
+            0.5,
+            1e-40,
+            -1e-40,
+            f32::MAX,
+            -f32::MAX,
+            3.7e-3,
+        ] {
+            let (down, up) = (next_down(x), next_up(x));
+            assert!(down < x && up > x, "{x}");
+            // Nothing lies between.
+            assert_eq!(next_up(down), x, "{x}");
+            assert_eq!(next_down(up), x, "{x}");
+            assert!(!(down < (down + x) / 2.0 && (down + x) / 2.0 < x), "{x}");
+        }
+        assert_eq!(next_down(f32::INFINITY), f32::MAX);
+        assert_eq!(next_up(f32::NEG_INFINITY), -f32::MAX);
+        assert_eq!(next_down(f32::from_bits(1)), 0.0);
     }
 }

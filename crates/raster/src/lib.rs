@@ -49,7 +49,7 @@ pub use clip::ClipVertex;
 pub use depth_target::DepthTarget;
 pub use error::{DrawError, ThreadPoolError};
 pub use framebuffer::{Framebuffer, FramebufferError, MAX_FRAMEBUFFER_SIZE, TILE_SIZE};
-pub use rasterizer::Rasterizer;
+pub use rasterizer::{Rasterizer, Workers};
 pub use setup::SUBPIXEL_BITS;
 pub use shader::{Fragment, FragmentBatch, FragmentShader, LANES};
 pub use state::{CullMode, DepthTest, DrawState, Interpolation};

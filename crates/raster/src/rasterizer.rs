@@ -1,6 +1,7 @@
 //! The draw call: clip → divide → viewport → setup → bin → tiles in parallel.
 
 use std::any::Any;
+use std::sync::Arc;
 
 use rayon::prelude::*;
 
@@ -25,7 +26,7 @@ use crate::stats::DrawStats;
 /// disjoint and each replays its triangles in submission order.
 #[derive(Default)]
 pub struct Rasterizer {
-    pool: Option<rayon::ThreadPool>,
+    pool: Option<Arc<rayon::ThreadPool>>,
     scratch: Scratch,
 }
 
@@ -59,7 +60,7 @@ impl Rasterizer {
             .build()
             .map_err(ThreadPoolError)?;
         Ok(Self {
-            pool: Some(pool),
+            pool: Some(Arc::new(pool)),
             ..Self::default()
         })
     }
@@ -83,6 +84,12 @@ impl Rasterizer {
         }
     }
 
+    /// A handle on the rasterizer's threads, to run more than one draw on
+    /// them at once ([`Workers::install`]).
+    pub fn workers(&self) -> Workers {
+        Workers(self.pool.clone())
+    }
+
     /// Draws `triangles` (indices into `vertices`) with `state`, calling
     /// `shader` for every fragment that passes the depth test.
     pub fn draw<const N: usize, S: FragmentShader<N>>(
@@ -101,6 +108,33 @@ impl Rasterizer {
                 scratch.draw(framebuffer, vertices, triangles, state, shader, &mut store)
             }),
             None => scratch.draw(framebuffer, vertices, triangles, state, shader, &mut store),
+        };
+        scratch.attr_stores.push(store);
+        Ok(stats)
+    }
+
+    /// Draws `triangles` (indices into `vertices`) into the depth plane of
+    /// `framebuffer` only, as [`Self::draw_depth`] draws into a depth-only
+    /// target (colours are left alone): the depth pre-pass of a frame. The
+    /// fragments that pass, and the depths they write, are those of
+    /// [`Self::draw`] with the same vertex positions, triangles and state;
+    /// [`Framebuffer::step_depth_towards`] then readies the depth plane
+    /// for the full draws.
+    pub fn draw_depth_only(
+        &mut self,
+        framebuffer: &mut Framebuffer,
+        vertices: &[ClipVertex<0>],
+        triangles: &[[u32; 3]],
+        state: &DrawState,
+    ) -> Result<DrawStats, DrawError> {
+        validate_indices(vertices.len(), triangles)?;
+        let scratch = &mut self.scratch;
+        let mut store = scratch.take_attr_store::<0>();
+        let stats = match &self.pool {
+            Some(pool) => pool.install(|| {
+                scratch.draw_depth_into(framebuffer, vertices, triangles, state, &mut store)
+            }),
+            None => scratch.draw_depth_into(framebuffer, vertices, triangles, state, &mut store),
         };
         scratch.attr_stores.push(store);
         Ok(stats)
@@ -136,7 +170,41 @@ impl Rasterizer {
     }
 }
 
+/// The threads of a [`Rasterizer`]: its own pool, or rayon's global one.
+#[derive(Debug, Clone, Default)]
+pub struct Workers(Option<Arc<rayon::ThreadPool>>);
+
+impl Workers {
+    /// Runs `work` on these threads. A frame's draws and passes called
+    /// inside it run on the calling worker at once instead of each being
+    /// handed to the pool from outside, which costs a wake-up and, now
+    /// and then, a block of the pool's job queue: a whole frame run
+    /// inside one `install` allocates nothing in the steady state.
+    pub fn install<R: Send>(&self, work: impl FnOnce() -> R + Send) -> R {
+        match &self.0 {
+            Some(pool) => pool.install(work),
+            None => work(),
+        }
+    }
+}
+
 impl Scratch {
+    /// The binned triangles into the depth tiles `tiles`, in parallel,
+    /// with comparison `test`.
+    fn raster_depth_tiles<'t>(
+        &self,
+        test: DepthTest,
+        tiles: impl ParallelIterator<Item = (usize, (u32, u32, u32, u32), &'t mut [f32])>,
+    ) -> TileCounts {
+        match test {
+            DepthTest::Off => self.raster_depth::<Always>(tiles),
+            DepthTest::Less => self.raster_depth::<Less>(tiles),
+            DepthTest::LessEqual => self.raster_depth::<LessEqual>(tiles),
+            DepthTest::Greater => self.raster_depth::<Greater>(tiles),
+            DepthTest::GreaterEqual => self.raster_depth::<GreaterEqual>(tiles),
+        }
+    }
+
     fn draw<const N: usize, S: FragmentShader<N>>(
         &mut self,
         framebuffer: &mut Framebuffer,
@@ -179,27 +247,51 @@ impl Scratch {
         for (index, tri) in self.triangles.iter().enumerate() {
             self.bins.insert(index as u32, tri);
         }
-        let counts = match state.depth_test {
-            DepthTest::Off => self.raster_depth::<Always>(target),
-            DepthTest::Less => self.raster_depth::<Less>(target),
-            DepthTest::LessEqual => self.raster_depth::<LessEqual>(target),
-            DepthTest::Greater => self.raster_depth::<Greater>(target),
-            DepthTest::GreaterEqual => self.raster_depth::<GreaterEqual>(target),
-        };
+        let lists = self.bins.lists();
+        let tiles = (target.tiles_mut())
+            .filter(|(index, _, _, _)| !lists[*index].is_empty())
+            .map(|(index, rect, depth, touched)| {
+                *touched = true;
+                (index, rect, depth)
+            });
+        let counts = self.raster_depth_tiles(state.depth_test, tiles);
         stats.fragments_covered = counts.covered;
         stats.fragments_shaded = counts.shaded;
         stats
     }
 
-    /// The binned triangles into `target`, its tiles in parallel.
-    fn raster_depth<D: DepthCompare>(&self, target: &mut DepthTarget) -> TileCounts {
+    fn draw_depth_into(
+        &mut self,
+        framebuffer: &mut Framebuffer,
+        vertices: &[ClipVertex<0>],
+        triangles: &[[u32; 3]],
+        state: &DrawState,
+        store: &mut AttrStore<0>,
+    ) -> DrawStats {
+        let (width, height) = (framebuffer.width(), framebuffer.height());
+        let mut stats = self.set_up((width, height), vertices, triangles, state, store);
+        self.bins
+            .reset(framebuffer.tiles_x(), framebuffer.tiles_y());
+        for (index, tri) in self.triangles.iter().enumerate() {
+            self.bins.insert(index as u32, tri);
+        }
+        let counts = self.raster_depth_tiles(state.depth_test, framebuffer.depth_tiles_mut());
+        stats.fragments_covered = counts.covered;
+        stats.fragments_shaded = counts.shaded;
+        stats
+    }
+
+    /// The binned triangles into the depth tiles `tiles` (those with no
+    /// triangle are skipped), in parallel.
+    fn raster_depth<'t, D: DepthCompare>(
+        &self,
+        tiles: impl ParallelIterator<Item = (usize, (u32, u32, u32, u32), &'t mut [f32])>,
+    ) -> TileCounts {
         let lists = self.bins.lists();
         let triangles = &self.triangles;
-        target
-            .tiles_mut()
-            .filter(|(index, _, _, _)| !lists[*index].is_empty())
-            .map(|(index, rect, depth, touched)| {
-                *touched = true;
+        tiles
+            .filter(|(index, _, _)| !lists[*index].is_empty())
+            .map(|(index, rect, depth)| {
                 raster_depth_tile::<D>(depth, rect, &lists[index], triangles)
             })
             .reduce(TileCounts::default, |a, b| a + b)

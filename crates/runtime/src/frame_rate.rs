@@ -15,6 +15,8 @@ use std::time::Instant;
 const RECENT_FRAMES: usize = 32;
 /// Frame durations kept for the summary (about 4 hours at 60 Hz).
 const MAX_DURATIONS: usize = 1 << 20;
+/// Frame durations the summary's record first makes room for.
+const DURATIONS_START: usize = 4096;
 
 /// Measures the time between consecutive rendered frames.
 #[derive(Debug, Clone)]
@@ -56,6 +58,12 @@ impl FrameRate {
             self.recent[(self.measured % RECENT_FRAMES as u64) as usize] = seconds;
             self.measured += 1;
             if self.durations.len() < MAX_DURATIONS {
+                // Grown by doubling from a start of a minute or so of
+                // frames: a steady stream of frames allocates rarely
+                // (after 4096 frames, 8192, …), not every few frames.
+                if self.durations.len() == self.durations.capacity() {
+                    self.durations.reserve(DURATIONS_START);
+                }
                 self.durations.push(seconds as f32);
             }
         }

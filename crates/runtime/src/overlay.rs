@@ -36,12 +36,15 @@ pub fn draw_lines(
     height: u32,
     (x, y): (u32, u32),
     scale: u32,
-    lines: &[&str],
+    lines: &[impl AsRef<str>],
     color: u32,
 ) {
     let scale = scale.max(1);
     let line_height = (GLYPH + 2) * scale;
-    let widest = lines.iter().map(|l| l.chars().count()).max().unwrap_or(0) as u32;
+    let widest = (lines.iter())
+        .map(|l| l.as_ref().chars().count())
+        .max()
+        .unwrap_or(0) as u32;
     let pad = 2 * scale;
     darken(
         pixels,
@@ -55,7 +58,7 @@ pub fn draw_lines(
     );
     for (i, line) in lines.iter().enumerate() {
         let y0 = y + pad + i as u32 * line_height;
-        for (j, c) in line.chars().enumerate() {
+        for (j, c) in line.as_ref().chars().enumerate() {
             let x0 = x + pad + j as u32 * GLYPH * scale;
             draw_glyph(pixels, width, height, (x0, y0), scale, c, color);
         }
@@ -84,6 +87,117 @@ pub fn wrap_items<S: AsRef<str>>(items: &[S], max_chars: usize) -> Vec<String> {
     }
     lines
 }
+
+/// Bytes reserved for a line at most (a line of a very wide image may
+/// still grow past it).
+const LINE_RESERVE: usize = 256;
+
+/// Lines of text built in place, item by item, as [`wrap_items`] builds
+/// them: the lines and the item being written keep their memory from one
+/// build to the next, so the overlay's text of a frame allocates nothing
+/// once its lines have been as long before.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct WrappedLines {
+    /// The lines; those past `len` are left over from a longer build.
+    lines: Vec<String>,
+    len: usize,
+    /// Whether the last line takes more items (false at the start of a
+    /// group).
+    open: bool,
+    /// The item being written.
+    item: String,
+    max_chars: usize,
+}
+
+impl WrappedLines {
+    /// Starts again with no lines, wrapping at `max_chars` characters.
+    pub fn clear(&mut self, max_chars: usize) {
+        self.len = 0;
+        self.open = false;
+        self.max_chars = max_chars;
+    }
+
+    /// Starts a group: the next item begins a new line, as the first item
+    /// of a [`wrap_items`] call does.
+    pub fn group(&mut self) {
+        self.open = false;
+    }
+
+    /// Appends one item: to the last line, two spaces after what it
+    /// holds, if it fits there; else on a line of its own.
+    pub fn item(&mut self, text: std::fmt::Arguments<'_>) {
+        use std::fmt::Write;
+        self.item.clear();
+        self.item.reserve(self.max_chars.min(LINE_RESERVE));
+        // Writing into a `String` cannot fail.
+        let _ = self.item.write_fmt(text);
+        if self.item.is_empty() {
+            return;
+        }
+        if self.open {
+            let line = &mut self.lines[self.len - 1];
+            if line.chars().count() + 2 + self.item.chars().count() <= self.max_chars {
+                line.push_str("  ");
+                line.push_str(&self.item);
+                return;
+            }
+        }
+        if self.len == self.lines.len() {
+            self.lines.push(String::new());
+        }
+        let line = &mut self.lines[self.len];
+        line.clear();
+        // A whole line's worth at once, so that a line whose figures grow
+        // by a digit does not grow its memory.
+        line.reserve(self.max_chars.min(LINE_RESERVE).max(self.item.len()));
+        line.push_str(&self.item);
+        self.len += 1;
+        self.open = true;
+    }
+
+    /// Appends lines as they are (no wrapping), each on its own.
+    pub fn push_lines<'a>(&mut self, lines: impl Iterator<Item = &'a str>) {
+        for text in lines {
+            if self.len == self.lines.len() {
+                self.lines.push(String::new());
+            }
+            let line = &mut self.lines[self.len];
+            line.clear();
+            line.push_str(text);
+            self.len += 1;
+        }
+        self.open = false;
+    }
+
+    /// The lines built.
+    pub fn lines(&self) -> &[String] {
+        &self.lines[..self.len]
+    }
+
+    /// Makes these lines a copy of `other`'s, reusing their memory.
+    pub fn copy_from(&mut self, other: &WrappedLines) {
+        if self.lines.len() < other.len {
+            self.lines.resize_with(other.len, String::new);
+        }
+        for (line, text) in self.lines.iter_mut().zip(other.lines()) {
+            line.clear();
+            line.reserve(other.max_chars.min(LINE_RESERVE).max(text.len()));
+            line.push_str(text);
+        }
+        self.len = other.len;
+        self.max_chars = other.max_chars;
+        self.open = false;
+    }
+}
+
+impl PartialEq for WrappedLines {
+    /// Equal when the lines built are (whatever memory is left over).
+    fn eq(&self, other: &Self) -> bool {
+        self.lines() == other.lines()
+    }
+}
+
+impl Eq for WrappedLines {}
 
 /// Halves the brightness of a rectangle (clipped to the image).
 fn darken(pixels: &mut [u32], width: u32, height: u32, (x, y): (u32, u32), (w, h): (u32, u32)) {
@@ -179,6 +293,33 @@ mod tests {
         assert!(wrap_items::<&str>(&[], 10).is_empty());
     }
 
+    /// Lines built in place are those of `wrap_items`, group by group,
+    /// whatever was built before.
+    #[test]
+    fn lines_built_in_place_wrap_as_wrap_items_does() {
+        let groups: [&[&str]; 3] = [
+            &["shadow 1.0", "vertex 2.0", "raster+shade 30.1"],
+            &["a-very-long-item-indeed", "x"],
+            &["F2 shading scene", "F3 perspective", "F4 shadows hard"],
+        ];
+        let mut built = WrappedLines::default();
+        for max_chars in [1, 12, 24, 40, 200] {
+            let mut expected: Vec<String> = Vec::new();
+            built.clear(max_chars);
+            for group in groups {
+                expected.extend(wrap_items(group, max_chars));
+                built.group();
+                for item in group {
+                    built.item(format_args!("{item}"));
+                }
+            }
+            assert_eq!(built.lines(), expected, "{max_chars}");
+            let mut copy = WrappedLines::default();
+            copy.copy_from(&built);
+            assert_eq!(copy, built);
+        }
+    }
+
     #[test]
     fn text_off_the_image_is_clipped_not_a_panic() {
         let (w, h) = (10u32, 5u32);
@@ -194,7 +335,7 @@ mod tests {
         );
         draw_lines(&mut pixels, w, h, (6, 3), 3, &["long line"], 0x00ff_ffff);
         draw_lines(&mut pixels, w, h, (100, 100), 1, &["x"], 0x00ff_ffff);
-        draw_lines(&mut pixels, w, h, (0, 0), 0, &[], 0x00ff_ffff);
+        draw_lines(&mut pixels, w, h, (0, 0), 0, &[] as &[&str], 0x00ff_ffff);
         assert!(pixels.contains(&0x00ff_ffff));
     }
 }

@@ -6,7 +6,7 @@
 use hecs::World;
 use umbra_shade::{FrameStats, Pass};
 
-use crate::overlay::{GLYPH, OverlayText, wrap_items};
+use crate::overlay::{GLYPH, OverlayText, WrappedLines};
 use crate::quality::Quality;
 
 /// Pixels between the image's edge and the overlay, at scale 1.
@@ -33,88 +33,111 @@ pub(crate) struct OverlayFigures<'a> {
     pub quality: &'a Quality,
 }
 
-/// The text drawn over a frame.
-#[derive(Debug, Clone, PartialEq, Eq, Default)]
+/// The text drawn over a frame, built in place from frame to frame (no
+/// allocation once its lines have been as long before).
+#[derive(Debug, Clone, Default)]
 pub(crate) struct OverlayLines {
-    /// The statistics lines (empty with the overlay off).
-    pub stats: Vec<String>,
+    /// The statistics lines (none with the overlay off).
+    pub stats: WrappedLines,
     /// The systems' lines, in their order.
-    pub hud: Vec<String>,
+    pub hud: WrappedLines,
+    /// The systems' lines with their sort keys, before sorting.
+    hud_items: Vec<(i32, String)>,
+    hud_len: usize,
 }
 
 impl OverlayLines {
-    /// The text for a frame of `world` with `figures`, wrapped to the
-    /// image's width.
-    pub(crate) fn new(figures: &OverlayFigures<'_>, world: &World) -> Self {
-        let stats = if figures.quality.overlay {
-            stats_lines(figures)
-        } else {
-            Vec::new()
-        };
-        let mut hud: Vec<&OverlayText> = Vec::new();
+    /// Rebuilds the text for a frame of `world` with `figures`, wrapped to
+    /// the image's width.
+    pub(crate) fn fill(&mut self, figures: &OverlayFigures<'_>, world: &World) {
+        let max_chars = max_chars(figures);
+        self.stats.clear(max_chars);
+        if figures.quality.overlay {
+            stats_lines(figures, &mut self.stats);
+        }
+        self.hud_len = 0;
         let mut query = world.query::<&OverlayText>();
-        hud.extend(query.iter());
-        hud.sort_by(|a, b| a.order.cmp(&b.order).then_with(|| a.text.cmp(&b.text)));
-        let hud = hud.iter().map(|t| t.text.clone()).collect();
-        Self { stats, hud }
+        for text in query.iter() {
+            if self.hud_len == self.hud_items.len() {
+                self.hud_items.push((0, String::new()));
+            }
+            let item = &mut self.hud_items[self.hud_len];
+            item.0 = text.order;
+            item.1.clone_from(&text.text);
+            self.hud_len += 1;
+        }
+        let items = &mut self.hud_items[..self.hud_len];
+        // Equal keys are equal items, so an unstable sort (which needs no
+        // buffer) orders them as a stable one would.
+        items.sort_unstable_by(|a, b| a.0.cmp(&b.0).then_with(|| a.1.cmp(&b.1)));
+        self.hud.clear(usize::MAX);
+        self.hud
+            .push_lines(items.iter().map(|(_, text)| text.as_str()));
     }
+
+    /// Makes this text a copy of `other`, reusing its memory.
+    pub(crate) fn copy_from(&mut self, other: &OverlayLines) {
+        self.stats.copy_from(&other.stats);
+        self.hud.copy_from(&other.hud);
+    }
+}
+
+impl PartialEq for OverlayLines {
+    /// Equal when the text drawn is.
+    fn eq(&self, other: &Self) -> bool {
+        self.stats == other.stats && self.hud == other.hud
+    }
+}
+
+impl Eq for OverlayLines {}
+
+/// The characters that fit on a statistics line of the image.
+fn max_chars(figures: &OverlayFigures<'_>) -> usize {
+    let margin = MARGIN * figures.ui_scale;
+    let max_chars =
+        (figures.size.0.saturating_sub(2 * margin) / (GLYPH * figures.ui_scale)) as usize;
+    max_chars.saturating_sub(1).max(1)
 }
 
 /// The statistics lines: title, rate and size; the time of each stage;
 /// triangles and fragments; the shadow summary; the quality keys.
-fn stats_lines(figures: &OverlayFigures<'_>) -> Vec<String> {
+fn stats_lines(figures: &OverlayFigures<'_>, lines: &mut WrappedLines) {
     let OverlayFigures {
         title,
         frame_rate: (fps, ms),
         size: (width, height),
-        ui_scale,
         stats,
         encode_ms,
         present_ms,
         quality,
+        ..
     } = *figures;
-    let margin = MARGIN * ui_scale;
-    let max_chars = (width.saturating_sub(2 * margin) / (GLYPH * ui_scale)) as usize;
-    let max_chars = max_chars.saturating_sub(1).max(1);
-    let mut lines = wrap_items(
-        &[
-            title.to_owned(),
-            format!("{fps:.1} fps"),
-            format!("{ms:.1} ms/frame"),
-            format!("{width}x{height}"),
-            format!("{} threads", stats.threads),
-        ],
-        max_chars,
-    );
-    let stages: Vec<String> = std::iter::once("ms:".to_owned())
-        .chain(
-            stats
-                .timings_ms
-                .iter()
-                .map(|(stage, ms)| format!("{} {ms:.1}", stage.name())),
-        )
-        .chain([
-            format!("encode {encode_ms:.1}"),
-            format!("present {present_ms:.1}"),
-        ])
-        .collect();
-    lines.extend(wrap_items(&stages, max_chars));
-    lines.extend(wrap_items(
-        &[
-            format!(
-                "{} of {} triangles drawn,",
-                stats.raster.visible, stats.raster.submitted
-            ),
-            format!("{} fragments shaded", stats.fragments_shaded()),
-        ],
-        max_chars,
+    lines.group();
+    lines.item(format_args!("{title}"));
+    lines.item(format_args!("{fps:.1} fps"));
+    lines.item(format_args!("{ms:.1} ms/frame"));
+    lines.item(format_args!("{width}x{height}"));
+    lines.item(format_args!("{} threads", stats.threads));
+    lines.group();
+    lines.item(format_args!("ms:"));
+    for (stage, ms) in stats.timings_ms.iter() {
+        lines.item(format_args!("{} {ms:.1}", stage.name()));
+    }
+    lines.item(format_args!("encode {encode_ms:.1}"));
+    lines.item(format_args!("present {present_ms:.1}"));
+    lines.group();
+    lines.item(format_args!(
+        "{} of {} triangles drawn,",
+        stats.raster.visible, stats.raster.submitted
+    ));
+    lines.item(format_args!(
+        "{} fragments shaded",
+        stats.fragments_shaded()
     ));
     if let Some(shadow) = stats.pass(Pass::Shadow) {
-        lines.extend(wrap_items(
-            &[format!("shadows: {}", shadow.reason)],
-            max_chars,
-        ));
+        lines.group();
+        lines.item(format_args!("shadows: {}", shadow.reason));
     }
-    lines.extend(wrap_items(&quality.describe(), max_chars));
-    lines
+    lines.group();
+    quality.describe_with(|item| lines.item(item));
 }

@@ -36,7 +36,7 @@ impl PresentedImage {
         &mut self,
         scene: &[u32],
         (width, height): (u32, u32),
-        lines: OverlayLines,
+        lines: &OverlayLines,
         ui_scale: u32,
     ) {
         self.pixels.clear();
@@ -45,22 +45,22 @@ impl PresentedImage {
         let margin = MARGIN * ui_scale;
         let mut y = margin;
         for (text, color) in [(&lines.stats, STATS_COLOR), (&lines.hud, HUD_COLOR)] {
+            let text = text.lines();
             if text.is_empty() {
                 continue;
             }
-            let text: Vec<&str> = text.iter().map(String::as_str).collect();
             draw_lines(
                 &mut self.pixels,
                 width,
                 height,
                 (margin, y),
                 ui_scale,
-                &text,
+                text,
                 color,
             );
             y += (text.len() as u32 * (GLYPH + 2) + 8) * ui_scale;
         }
-        self.drawn = lines;
+        self.drawn.copy_from(lines);
     }
 
     /// The pixels (row-major `0x00RRGGBB`) and their size; empty before

@@ -17,7 +17,7 @@ use glam::Vec3;
 use umbra_raster::Interpolation;
 use umbra_scene::LightShadows;
 use umbra_scene::{Encoding, Shading};
-use umbra_shade::{Kernel, RenderOptions, ShadowOverrides, ShadowQuality, View};
+use umbra_shade::{DepthPrepass, Kernel, RenderOptions, ShadowOverrides, ShadowQuality, View};
 
 use crate::input::KeyCode;
 
@@ -161,6 +161,8 @@ impl Quality {
             threads: Some(self.threads),
             shadows: self.shadows,
             exhaustive: self.exhaustive,
+            // The window decides from the frames it draws.
+            depth_prepass: DepthPrepass::Auto,
         }
     }
 
@@ -171,6 +173,14 @@ impl Quality {
 
     /// The settings as overlay items, each with its key.
     pub fn describe(&self) -> Vec<String> {
+        let mut items = Vec::new();
+        self.describe_with(|item| items.push(item.to_string()));
+        items
+    }
+
+    /// Calls `item` with each of [`Quality::describe`]'s items, as text
+    /// to format (nothing allocated).
+    pub fn describe_with(&self, mut item: impl FnMut(std::fmt::Arguments<'_>)) {
         let shading = match self.shading {
             None => "scene",
             Some(Shading::Flat) => "flat",
@@ -188,22 +198,19 @@ impl Quality {
             ShadowQuality::Pcf => "pcf",
             ShadowQuality::Soft => "soft",
         };
-        let map = match self.shadows.map_size {
-            Some(size) => size.to_string(),
-            None => "scene".to_owned(),
-        };
-        vec![
-            format!("F2 shading {shading}"),
-            format!("F3 {interpolation}"),
-            format!("F4 shadows {shadows}"),
-            format!("F5/F6 map {map}"),
-            format!("F9 view {}", self.view.name()),
-            format!("F7/F8 threads {}", self.threads),
-            format!("F10 kernel {}", kernel_name(self.kernel)),
-            "F1 overlay".to_owned(),
-            "F12 screenshot".to_owned(),
-            "Esc quit".to_owned(),
-        ]
+        item(format_args!("F2 shading {shading}"));
+        item(format_args!("F3 {interpolation}"));
+        item(format_args!("F4 shadows {shadows}"));
+        match self.shadows.map_size {
+            Some(size) => item(format_args!("F5/F6 map {size}")),
+            None => item(format_args!("F5/F6 map scene")),
+        }
+        item(format_args!("F9 view {}", self.view.name()));
+        item(format_args!("F7/F8 threads {}", self.threads));
+        item(format_args!("F10 kernel {}", kernel_name(self.kernel)));
+        item(format_args!("F1 overlay"));
+        item(format_args!("F12 screenshot"));
+        item(format_args!("Esc quit"));
     }
 }
 

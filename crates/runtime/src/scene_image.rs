@@ -49,9 +49,8 @@ impl SceneImage {
                 }
             })?),
         };
-        self.stats = self
-            .renderer
-            .render(world, camera, framebuffer, &key.options);
+        self.renderer
+            .render_into(world, camera, framebuffer, &key.options, &mut self.stats);
         let encode_start = Instant::now();
         encode_xrgb8888_into(framebuffer, key.encoding, &mut self.pixels);
         self.encode_ms = encode_start.elapsed().as_secs_f64() * 1e3;

@@ -46,6 +46,8 @@ pub struct Session {
     cache: RenderCache,
     scene: SceneImage,
     presented: PresentedImage,
+    /// The overlay's text of the frame being shown, rebuilt in place.
+    lines: OverlayLines,
     frame_rate: FrameRate,
     /// Milliseconds the window took to present the last image.
     present_ms: f64,
@@ -94,6 +96,7 @@ impl Session {
             cache: RenderCache::default(),
             scene: SceneImage::default(),
             presented: PresentedImage::default(),
+            lines: OverlayLines::default(),
             frame_rate: FrameRate::default(),
             present_ms: 0.0,
             compose_ms: 0.0,
@@ -184,11 +187,15 @@ impl Session {
             self.frame_rate.rendered(start, Instant::now());
             outcome = FrameOutcome::Rendered;
         }
-        let lines = self.overlay_lines(next.key.size);
-        if outcome == FrameOutcome::Rendered || !self.presented.shows(&lines) {
+        self.refresh_overlay_lines(next.key.size);
+        if outcome == FrameOutcome::Rendered || !self.presented.shows(&self.lines) {
             let compose_start = Instant::now();
-            self.presented
-                .compose(self.scene.pixels(), next.key.size, lines, self.ui_scale);
+            self.presented.compose(
+                self.scene.pixels(),
+                next.key.size,
+                &self.lines,
+                self.ui_scale,
+            );
             self.compose_ms = compose_start.elapsed().as_secs_f64() * 1e3;
             if outcome == FrameOutcome::Unchanged {
                 outcome = FrameOutcome::OverlayRedrawn;
@@ -202,7 +209,11 @@ impl Session {
     /// and overlay (nothing to present).
     pub fn is_current(&mut self, width: u32, height: u32) -> bool {
         let next = self.next_frame((width, height));
-        next.current && self.presented.shows(&self.overlay_lines(next.key.size))
+        if !next.current {
+            return false;
+        }
+        self.refresh_overlay_lines(next.key.size);
+        self.presented.shows(&self.lines)
     }
 
     /// Counts a frame in which nothing changed without calling
@@ -282,9 +293,10 @@ impl Session {
         }
     }
 
-    /// The overlay's text at `size`. Statistics are those of the last
-    /// rendered frame, so an idle scene's text does not change.
-    fn overlay_lines(&self, size: (u32, u32)) -> OverlayLines {
+    /// Rebuilds `self.lines`, the overlay's text at `size`.
+    /// Statistics are those of the last rendered frame, so an idle
+    /// scene's text does not change.
+    fn refresh_overlay_lines(&mut self, size: (u32, u32)) {
         let figures = OverlayFigures {
             title: &self.title,
             frame_rate: self.frame_rate.recent(),
@@ -295,7 +307,7 @@ impl Session {
             present_ms: self.present_ms,
             quality: &self.quality,
         };
-        OverlayLines::new(&figures, &self.simulation.world)
+        self.lines.fill(&figures, &self.simulation.world);
     }
 
     /// Counts a displayed frame made as `outcome`.
@@ -342,6 +354,7 @@ mod tests {
     use crate::context::Context;
     use crate::overlay::OverlayText;
     use crate::test_camera::camera_at;
+    use umbra_shade::{PassOutcome, PassReason};
 
     /// Counts the steps that saw a press of W.
     struct Presses(u32);
@@ -475,7 +488,7 @@ mod tests {
             .stats()
             .passes
             .iter()
-            .filter(|p| p.name.starts_with("shadow:") && p.reason == "rendered")
+            .filter(|p| p.reason == PassReason::Map(PassOutcome::Rendered))
             .count()
     }
 

@@ -44,7 +44,9 @@ pub fn frame_stats_json(stats: &FrameStats, plan: &FramePlan, world: &World) -> 
     let passes: Vec<Value> = stats
         .passes
         .iter()
-        .map(|p| json!({ "name": p.name, "ran": p.ran, "reason": p.reason }))
+        .map(
+            |p| json!({ "name": p.pass.to_string(), "ran": p.ran, "reason": p.reason.to_string() }),
+        )
         .collect();
     json!({
         "width": stats.width,

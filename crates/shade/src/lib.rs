@@ -81,7 +81,7 @@ pub use lights::{
     LIGHT_TILE_SIZE, LightList, LightSet, MIN_LIGHT_DISTANCE, TileLights, point_intensity,
     spot_factor,
 };
-pub use options::{Kernel, RenderOptions, ShadowOverrides, ShadowQuality, View};
+pub use options::{DepthPrepass, Kernel, RenderOptions, ShadowOverrides, ShadowQuality, View};
 pub use planner::{
     DrawTerms, FramePlan, PixelRect, PlanInput, PlannedDraw, SKIP_BUDGET, Sphere, WorldBounds,
     screen_rect, skip_budget,
@@ -95,8 +95,12 @@ pub use shaders::{
     OverdrawShader, PHONG_ATTRS, PhongShader, ShadowMaskShader, flat_triangle_colors,
     gouraud_attrs, phong_attrs,
 };
-pub use stats::{FrameStats, Pass, PassStats, PlanStats, Stage, StageTimings, TermCounts};
+pub use stats::{
+    FrameStats, Pass, PassReason, PassStats, PlanStats, Stage, StageTimings, TermCounts,
+};
 pub use terms::{
     Eye, MaterialTerms, SurfacePoint, ambient_term, count_contributing_lights, diffuse_term,
     finite_rgb, illuminate, shadow_visibility, specular_term,
 };
+/// What a light's shadow pass did ([`PassReason::Map`]).
+pub use umbra_shadow::PassOutcome;

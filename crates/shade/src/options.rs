@@ -78,6 +78,44 @@ pub enum Kernel {
     Scalar,
 }
 
+/// Whether a frame draws the depth of every triangle first (a depth
+/// pre-pass), so that its full draws shade each pixel once instead of
+/// every fragment that was nearest when it was drawn. The image is the
+/// same bit for bit either way (a test); only the time differs: the
+/// pre-pass costs a second vertex stage, setup and depth-only
+/// rasterization, and saves the shading of every fragment a nearer one
+/// later covers.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
+pub enum DepthPrepass {
+    /// Where the last frame of this renderer drew at least
+    /// [`DepthPrepass::AUTO_OVERDRAW`] fragments per pixel it drew and the
+    /// frame's Phong draws look up filtered shadows (PCF or PCSS): the
+    /// shading a pre-pass saves must cost more than the pre-pass, and
+    /// hard-shadowed or unshadowed shading does not (measured).
+    #[default]
+    Auto,
+    /// Every frame (that has a depth test).
+    On,
+    /// Never.
+    Off,
+}
+
+impl DepthPrepass {
+    /// The overdraw (fragments shaded per pixel drawn, without a
+    /// pre-pass) from which [`DepthPrepass::Auto`] draws one: below it the
+    /// second geometry pass costs about what it saves.
+    pub const AUTO_OVERDRAW: f64 = 1.1;
+
+    /// The name used on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            DepthPrepass::Auto => "auto",
+            DepthPrepass::On => "on",
+            DepthPrepass::Off => "off",
+        }
+    }
+}
+
 /// How one frame is rendered.
 ///
 /// The debug views (every [`View`] but `Color`) do no lighting (the light
@@ -110,6 +148,8 @@ pub struct RenderOptions {
     /// planner is tested against. Back faces are still culled (except on
     /// double-sided entities): that is what the image shows, not a skip.
     pub exhaustive: bool,
+    /// Whether the frame draws a depth pre-pass first.
+    pub depth_prepass: DepthPrepass,
 }
 
 impl Default for RenderOptions {
@@ -126,6 +166,7 @@ impl Default for RenderOptions {
             threads: None,
             shadows: ShadowOverrides::default(),
             exhaustive: false,
+            depth_prepass: DepthPrepass::Auto,
         }
     }
 }

@@ -13,10 +13,10 @@ use umbra_raster::{
     ClipVertex, CullMode, DepthTest, DrawState, DrawStats, FragmentShader, Framebuffer, Rasterizer,
 };
 use umbra_scene::{Camera, Material, MeshData, Shading, Transform};
-use umbra_shadow::{ShadowMaps, ShadowPassReport};
+use umbra_shadow::{PassOutcome, ShadowMaps};
 
 use crate::lights::{LightList, LightSet, TileLights};
-use crate::options::{Kernel, RenderOptions, ShadowQuality, View};
+use crate::options::{DepthPrepass, Kernel, RenderOptions, ShadowQuality, View};
 use crate::planner::{DrawTerms, FramePlan, PlanInput, PlannedDraw};
 use crate::reads::with_drawn;
 use crate::shaders::{
@@ -24,7 +24,7 @@ use crate::shaders::{
     PHONG_ATTRS, PhongShader, ShadowMaskShader, VertexInput, flat_triangle_colors, gouraud_attrs,
     light_vertices_planned, phong_attrs,
 };
-use crate::stats::{FrameStats, Pass, PassStats, Stage, StageTimings};
+use crate::stats::{FrameStats, Pass, PassReason, PassStats, Stage, StageTimings};
 use crate::terms::{Eye, MaterialTerms};
 use crate::world_mesh::WorldMesh;
 
@@ -49,6 +49,10 @@ pub struct Renderer {
     shadows: ShadowMaps,
     plan: FramePlan,
     buffers: DrawBuffers,
+    /// The last frame's overdraw: fragments shaded per pixel drawn, as
+    /// they would be without a depth pre-pass (`None` before a frame that
+    /// could tell).
+    overdraw: Option<f64>,
 }
 
 /// The per-draw buffers, reused from draw to draw.
@@ -63,6 +67,9 @@ struct DrawBuffers {
     /// Per triangle of a double-sided draw: 1 front, −1 back.
     facing: Vec<f32>,
 }
+
+/// The depth plane's clear value: reversed-Z's far.
+const DEPTH_CLEAR: f32 = 0.0;
 
 /// What stays fixed for all draws of a frame.
 struct FrameContext {
@@ -125,8 +132,38 @@ impl Renderer {
         framebuffer: &mut Framebuffer,
         options: &RenderOptions,
     ) -> FrameStats {
-        self.use_threads(options.threads);
+        let mut stats = FrameStats::default();
+        self.render_into(world, camera, framebuffer, options, &mut stats);
+        stats
+    }
 
+    /// [`Renderer::render`], writing what the frame did into `stats`
+    /// (replacing it, keeping its memory): a stream of frames rendered
+    /// this way allocates nothing once its buffers are sized.
+    pub fn render_into(
+        &mut self,
+        world: &World,
+        camera: &Camera,
+        framebuffer: &mut Framebuffer,
+        options: &RenderOptions,
+        stats: &mut FrameStats,
+    ) {
+        self.use_threads(options.threads);
+        // The whole frame on the rasterizer's threads: its draws and
+        // passes then start there directly (no hand-over, no allocation).
+        let workers = self.rasterizer.workers();
+        workers.install(|| self.render_frame(world, camera, framebuffer, options, stats));
+    }
+
+    /// [`Renderer::render_into`] on the rasterizer's threads.
+    fn render_frame(
+        &mut self,
+        world: &World,
+        camera: &Camera,
+        framebuffer: &mut Framebuffer,
+        options: &RenderOptions,
+        stats: &mut FrameStats,
+    ) {
         let gather_start = Instant::now();
         self.lights.gather_with(world, &options.shadows);
         let gather = gather_start.elapsed();
@@ -138,25 +175,24 @@ impl Renderer {
         };
         self.rasterizer.install(|| {
             framebuffer.clear_color(clear_color);
-            framebuffer.clear_depth(0.0);
+            framebuffer.clear_depth(DEPTH_CLEAR);
         });
         let clear = clear_start.elapsed();
 
         let shadow_start = Instant::now();
         let aspect = framebuffer.width() as f32 / framebuffer.height() as f32;
         let needs_shadows = matches!(options.view, View::Color | View::ShadowMask);
-        let shadow_reports = if needs_shadows && self.lights.shadowed() > 0 {
+        if needs_shadows && self.lights.shadowed() > 0 {
             self.shadows.update(
                 world,
                 camera,
                 aspect,
                 self.lights.shadow_lights(),
                 &mut self.rasterizer,
-            )
+            );
         } else {
             self.shadows.clear();
-            Vec::new()
-        };
+        }
         let shadow = shadow_start.elapsed();
         let overdraw = options.view == View::Overdraw;
         let frame = FrameContext {
@@ -185,12 +221,15 @@ impl Renderer {
                 height: framebuffer.height(),
                 lights: &self.lights,
                 options,
-                shadows_ready: !shadow_reports.is_empty(),
+                shadows_ready: !self.shadows.reports().is_empty(),
             },
         );
         let plan = plan_start.elapsed();
 
         let mut times = StageTimes::default();
+        let prepass = self
+            .wants_prepass(options.depth_prepass, options.view, &frame.state)
+            .then(|| self.depth_prepass(world, framebuffer, &frame, &mut times));
         let mut raster = DrawStats::default();
         let mut draws = 0;
         for index in 0..self.plan.draws().len() {
@@ -217,22 +256,43 @@ impl Renderer {
             }
         }
 
-        let mut passes = self.shadow_passes(
+        self.overdraw = match prepass {
+            Some(prepass) => {
+                Some(prepass.fragments_shaded as f64 / raster.fragments_shaded.max(1) as f64)
+            }
+            // Counting the pixels drawn costs a pass over the depth
+            // plane: only where the next frame may decide on it.
+            None if options.depth_prepass == DepthPrepass::Auto
+                && Self::prepass_possible(&frame.state)
+                && self.shades_filtered_shadows(options.view) =>
+            {
+                let drawn = self
+                    .rasterizer
+                    .install(|| framebuffer.count_depth_other_than(DEPTH_CLEAR));
+                Some(raster.fragments_shaded as f64 / drawn.max(1) as f64)
+            }
+            None => None,
+        };
+
+        let mut passes = std::mem::take(&mut stats.passes);
+        passes.clear();
+        self.shadow_passes(
             options.view,
             options.shadows.quality == ShadowQuality::Off,
-            &shadow_reports,
+            &mut passes,
         );
         passes.push(PassStats::new(
             Pass::Main,
             true,
-            format!("{} view", options.view.name()),
+            PassReason::View(options.view.name()),
         ));
-        FrameStats {
+        *stats = FrameStats {
             width: framebuffer.width(),
             height: framebuffer.height(),
             threads: self.rasterizer.threads(),
             draws,
             raster,
+            prepass,
             timings_ms: StageTimings::from_fn(|stage| {
                 milliseconds(match stage {
                     Stage::Gather => gather,
@@ -245,7 +305,107 @@ impl Renderer {
             }),
             passes,
             plan: *self.plan.stats(),
+        };
+    }
+
+    /// Whether a frame with draw state `state` can have a depth
+    /// pre-pass: its test must be strict and write depth, so that the
+    /// fragment a single pass keeps is the first at the final depth.
+    fn prepass_possible(state: &DrawState) -> bool {
+        state.depth_test == DepthTest::Greater && state.depth_write
+    }
+
+    /// Whether this frame draws a depth pre-pass.
+    fn wants_prepass(&self, prepass: DepthPrepass, view: View, state: &DrawState) -> bool {
+        Self::prepass_possible(state)
+            && match prepass {
+                DepthPrepass::On => true,
+                DepthPrepass::Off => false,
+                DepthPrepass::Auto => {
+                    self.overdraw
+                        .is_some_and(|overdraw| overdraw >= DepthPrepass::AUTO_OVERDRAW)
+                        && self.shades_filtered_shadows(view)
+                }
+            }
+    }
+
+    /// Whether a Phong draw of the plan looks up shadows and some map is
+    /// filtered (PCF or PCSS): the shading that costs several hundred
+    /// nanoseconds a fragment, against which a pre-pass (a second setup
+    /// and traversal of every triangle, measured at 10–20 ns a fragment)
+    /// pays. Without it, the shading a pre-pass saves costs about what the
+    /// pre-pass does (measured on the showcase: more instructions with it).
+    fn shades_filtered_shadows(&self, view: View) -> bool {
+        let filtered = (0..self.lights.shadowed()).any(|slot| {
+            self.shadows
+                .map(slot)
+                .is_some_and(|map| map.filter() != umbra_shadow::ShadowFilter::Hard)
+        });
+        filtered
+            && view == View::Color
+            && (self.plan.draws().iter())
+                .any(|d| d.visible && d.terms.shadows && d.shading == Shading::Phong)
+    }
+
+    /// The depth pre-pass: every visible draw of the plan, in its order,
+    /// with its own triangles and culling, into the depth plane only;
+    /// then the plane is readied for the full draws
+    /// ([`Framebuffer::step_depth_towards`]). Its vertex stage and
+    /// rasterization count into those of the frame.
+    fn depth_prepass(
+        &mut self,
+        world: &World,
+        framebuffer: &mut Framebuffer,
+        frame: &FrameContext,
+        times: &mut StageTimes,
+    ) -> DrawStats {
+        let mut stats = DrawStats::default();
+        for index in 0..self.plan.draws().len() {
+            let draw = self.plan.draws()[index];
+            if !draw.visible {
+                continue;
+            }
+            let Self {
+                rasterizer,
+                buffers,
+                ..
+            } = self;
+            // The plan was built from this very world a moment ago.
+            let drawn = with_drawn(world, draw.entity, |drawn| {
+                let vertex_start = Instant::now();
+                let mesh = &**drawn.mesh;
+                // The same clip positions as the full draw's: the same
+                // load, so the same arithmetic.
+                buffers
+                    .mesh
+                    .load(mesh, drawn.transform, frame.view_projection, false);
+                fill_vertices(&mut buffers.clip0, &buffers.mesh.pos_clip, |_| []);
+                let raster_start = Instant::now();
+                times.vertex += raster_start - vertex_start;
+                let state = DrawState {
+                    cull: draw.cull,
+                    ..frame.state
+                };
+                let drawn = rasterizer
+                    .draw_depth_only(
+                        framebuffer,
+                        &buffers.clip0,
+                        buffers.mesh.triangles(mesh),
+                        &state,
+                    )
+                    .expect("triangle indices come from validated mesh data or are built in range");
+                times.raster += raster_start.elapsed();
+                drawn
+            });
+            if let Some(drawn) = drawn {
+                stats += drawn;
+            }
         }
+        let raster_start = Instant::now();
+        self.rasterizer
+            .install(|| framebuffer.step_depth_towards(DEPTH_CLEAR));
+        times.raster += raster_start.elapsed();
+        stats
     }
 
     /// The plan of the last frame: what each drawable entity evaluated.
@@ -276,46 +436,41 @@ impl Renderer {
     /// order of [`LightSet::for_each_arriving`], whose reason is
     /// `"rendered"`, `"cached"`, `"no casters in reach"`, `"shadows off"`
     /// or that the view needs no shadows.
-    fn shadow_passes(
-        &self,
-        view: View,
-        shadows_off: bool,
-        reports: &[ShadowPassReport],
-    ) -> Vec<PassStats> {
+    fn shadow_passes(&self, view: View, shadows_off: bool, passes: &mut Vec<PassStats>) {
+        let reports = self.shadows.reports();
         let shadowed = self.lights.shadowed();
         let count = |outcome| reports.iter().filter(|r| r.outcome == outcome).count();
-        let rendered = count(umbra_shadow::PassOutcome::Rendered);
+        let rendered = count(PassOutcome::Rendered);
         let summary = if shadows_off {
-            "shadows off (quality override)".to_owned()
+            PassReason::ShadowsOverriddenOff
         } else if shadowed == 0 {
-            "no shadowed lights".to_owned()
+            PassReason::NoShadowedLights
         } else if reports.is_empty() {
-            format!(
-                "{shadowed} shadowed light(s), not needed for the {} view",
-                view.name()
-            )
+            PassReason::NotNeededForView {
+                shadowed,
+                view: view.name(),
+            }
         } else {
-            format!(
-                "{shadowed} shadowed light(s): {rendered} rendered, {} cached, {} without \
-                 casters in reach",
-                count(umbra_shadow::PassOutcome::Cached),
-                count(umbra_shadow::PassOutcome::NoCastersInReach)
-            )
+            PassReason::ShadowLights {
+                shadowed,
+                rendered,
+                cached: count(PassOutcome::Cached),
+                no_casters: count(PassOutcome::NoCastersInReach),
+            }
         };
-        let mut passes = vec![PassStats::new(Pass::Shadow, rendered > 0, summary)];
+        passes.push(PassStats::new(Pass::Shadow, rendered > 0, summary));
         for (index, slot) in self.lights.shadow_slots().enumerate() {
             let pass = Pass::ShadowMap(index);
             passes.push(match slot.and_then(|s| reports.get(s as usize)) {
                 Some(report) => PassStats::new(
                     pass,
-                    report.outcome == umbra_shadow::PassOutcome::Rendered,
-                    report.outcome.reason(),
+                    report.outcome == PassOutcome::Rendered,
+                    PassReason::Map(report.outcome),
                 ),
-                None if slot.is_some() => PassStats::new(pass, false, "not needed for this view"),
-                None => PassStats::new(pass, false, "shadows off"),
+                None if slot.is_some() => PassStats::new(pass, false, PassReason::MapNotNeeded),
+                None => PassStats::new(pass, false, PassReason::MapShadowsOff),
             });
         }
-        passes
     }
 
     /// Rebuilds the rasterizer when the thread count changes. A pool that
@@ -670,8 +825,8 @@ mod tests {
         stats
             .passes
             .into_iter()
-            .filter(|p| p.name.starts_with("shadow:"))
-            .map(|p| p.reason)
+            .filter(|p| matches!(p.pass, Pass::ShadowMap(_)))
+            .map(|p| p.reason.to_string())
             .collect()
     }
 

@@ -2,6 +2,7 @@
 //! each [`Stage`] and the [`Pass`]es that ran.
 
 use umbra_raster::DrawStats;
+use umbra_shadow::PassOutcome;
 
 /// What one rendered frame did.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -18,6 +19,11 @@ pub struct FrameStats {
     /// every submitted triangle in exactly one of `rejected`, `outside`,
     /// `culled`, `empty` or `visible`, and the fragments covered and shaded.
     pub raster: DrawStats,
+    /// The raster core's counts for the depth pre-pass, when the frame
+    /// drew one ([`DepthPrepass`](crate::DepthPrepass)): its
+    /// `fragments_shaded` are the fragments the main pass would have
+    /// shaded without it.
+    pub prepass: Option<DrawStats>,
     /// Wall-clock milliseconds of each [`Stage`]. For display only:
     /// timings are never compared.
     pub timings_ms: StageTimings,
@@ -85,7 +91,7 @@ impl FrameStats {
 
     /// The record of `pass`, if the frame considered it.
     pub fn pass(&self, pass: Pass) -> Option<&PassStats> {
-        self.passes.iter().find(|p| p.is(pass))
+        self.passes.iter().find(|p| p.pass == pass)
     }
 }
 
@@ -163,9 +169,9 @@ impl StageTimings {
     }
 }
 
-/// A pass of a frame: what [`PassStats::name`] calls it is
-/// [`Pass::name`], so code finds a pass by this value, never by spelling
-/// its name.
+/// A pass of a frame. Its text (`Display`) is what the overlay, logs and
+/// JSON statistics call it: `"shadow"`, `"shadow:light[i]"` or `"main"`;
+/// code finds a pass by this value, never by spelling its name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Pass {
     /// The summary of phase 1 of docs/MODEL.md §8 (every light's shadow map).
@@ -177,44 +183,101 @@ pub enum Pass {
     Main,
 }
 
-impl Pass {
-    /// `"shadow"`, `"shadow:light[i]"` or `"main"`.
-    pub fn name(self) -> String {
+impl std::fmt::Display for Pass {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Pass::Shadow => "shadow".to_owned(),
-            Pass::ShadowMap(light) => format!("shadow:light[{light}]"),
-            Pass::Main => "main".to_owned(),
+            Pass::Shadow => f.write_str("shadow"),
+            Pass::ShadowMap(light) => write!(f, "shadow:light[{light}]"),
+            Pass::Main => f.write_str("main"),
+        }
+    }
+}
+
+/// Why a pass ran or did not. A value, not text, so that a frame's
+/// statistics allocate nothing; its text (`Display`) is what the overlay,
+/// logs and JSON statistics show.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PassReason {
+    /// Shadows are off by the quality override: "shadows off (quality
+    /// override)".
+    ShadowsOverriddenOff,
+    /// No light casts shadows: "no shadowed lights".
+    NoShadowedLights,
+    /// The view needs no shadows: "N shadowed light(s), not needed for
+    /// the V view".
+    NotNeededForView {
+        /// Lights that cast shadows.
+        shadowed: usize,
+        /// The view's name ([`View::name`](crate::View::name)).
+        view: &'static str,
+    },
+    /// The summary of the lights' passes: "N shadowed light(s): R
+    /// rendered, C cached, E without casters in reach".
+    ShadowLights {
+        /// Lights that cast shadows.
+        shadowed: usize,
+        /// Maps rendered this frame.
+        rendered: usize,
+        /// Maps kept from an earlier frame.
+        cached: usize,
+        /// Lights with no caster in reach.
+        no_casters: usize,
+    },
+    /// What one light's pass did: "rendered", "cached", "no casters in
+    /// reach" or "out of memory".
+    Map(PassOutcome),
+    /// One light's map is not needed for the view: "not needed for this
+    /// view".
+    MapNotNeeded,
+    /// The light casts no shadow: "shadows off".
+    MapShadowsOff,
+    /// The main pass renders the view of this name
+    /// ([`View::name`](crate::View::name)): "V view".
+    View(&'static str),
+}
+
+impl std::fmt::Display for PassReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            PassReason::ShadowsOverriddenOff => f.write_str("shadows off (quality override)"),
+            PassReason::NoShadowedLights => f.write_str("no shadowed lights"),
+            PassReason::NotNeededForView { shadowed, view } => write!(
+                f,
+                "{shadowed} shadowed light(s), not needed for the {view} view"
+            ),
+            PassReason::ShadowLights {
+                shadowed,
+                rendered,
+                cached,
+                no_casters,
+            } => write!(
+                f,
+                "{shadowed} shadowed light(s): {rendered} rendered, {cached} cached, \
+                 {no_casters} without casters in reach"
+            ),
+            PassReason::Map(outcome) => f.write_str(outcome.reason()),
+            PassReason::MapNotNeeded => f.write_str("not needed for this view"),
+            PassReason::MapShadowsOff => f.write_str("shadows off"),
+            PassReason::View(view) => write!(f, "{view} view"),
         }
     }
 }
 
 /// Whether one pass of the frame ran, and why (not).
-#[derive(Debug, Clone, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct PassStats {
-    /// The pass's [`Pass::name`], for the overlay and logs.
-    pub name: String,
+    /// The pass.
+    pub pass: Pass,
     /// Whether it ran.
     pub ran: bool,
-    /// Why it ran or did not, for the overlay and logs; for a light's
-    /// shadow pass one of `"rendered"`, `"cached"`, `"no casters in
-    /// reach"`, `"shadows off"`, `"not needed for this view"`, `"out of
-    /// memory"`.
-    pub reason: String,
+    /// Why it ran or did not.
+    pub reason: PassReason,
 }
 
 impl PassStats {
     /// The record of `pass`.
-    pub fn new(pass: Pass, ran: bool, reason: impl Into<String>) -> Self {
-        Self {
-            name: pass.name(),
-            ran,
-            reason: reason.into(),
-        }
-    }
-
-    /// Whether this is the record of `pass`.
-    pub fn is(&self, pass: Pass) -> bool {
-        self.name == pass.name()
+    pub fn new(pass: Pass, ran: bool, reason: PassReason) -> Self {
+        Self { pass, ran, reason }
     }
 }
 
@@ -247,18 +310,58 @@ mod tests {
     fn passes_are_found_by_value() {
         let stats = FrameStats {
             passes: vec![
-                PassStats::new(Pass::Shadow, false, "no shadowed lights"),
-                PassStats::new(Pass::ShadowMap(2), true, "rendered"),
-                PassStats::new(Pass::Main, true, "color view"),
+                PassStats::new(Pass::Shadow, false, PassReason::NoShadowedLights),
+                PassStats::new(
+                    Pass::ShadowMap(2),
+                    true,
+                    PassReason::Map(PassOutcome::Rendered),
+                ),
+                PassStats::new(Pass::Main, true, PassReason::View("color")),
             ],
             ..FrameStats::default()
         };
-        assert_eq!(stats.passes[1].name, "shadow:light[2]");
+        assert_eq!(stats.passes[1].pass.to_string(), "shadow:light[2]");
         assert_eq!(
-            stats.pass(Pass::Shadow).map(|p| p.reason.as_str()),
-            Some("no shadowed lights")
+            stats.pass(Pass::Shadow).map(|p| p.reason),
+            Some(PassReason::NoShadowedLights)
         );
         assert!(stats.pass(Pass::ShadowMap(2)).is_some_and(|p| p.ran));
         assert!(stats.pass(Pass::ShadowMap(1)).is_none());
+    }
+
+    #[test]
+    fn reasons_read_as_the_documented_text() {
+        let cases = [
+            (
+                PassReason::ShadowsOverriddenOff,
+                "shadows off (quality override)",
+            ),
+            (PassReason::NoShadowedLights, "no shadowed lights"),
+            (
+                PassReason::NotNeededForView {
+                    shadowed: 2,
+                    view: "depth",
+                },
+                "2 shadowed light(s), not needed for the depth view",
+            ),
+            (
+                PassReason::ShadowLights {
+                    shadowed: 3,
+                    rendered: 1,
+                    cached: 1,
+                    no_casters: 1,
+                },
+                "3 shadowed light(s): 1 rendered, 1 cached, 1 without casters in reach",
+            ),
+            (PassReason::Map(PassOutcome::Cached), "cached"),
+            (PassReason::MapNotNeeded, "not needed for this view"),
+            (PassReason::MapShadowsOff, "shadows off"),
+            (PassReason::View("color"), "color view"),
+        ];
+        for (reason, text) in cases {
+            assert_eq!(reason.to_string(), text);
+        }
+        assert_eq!(Pass::Main.to_string(), "main");
+        assert_eq!(Pass::Shadow.to_string(), "shadow");
     }
 }

@@ -61,6 +61,7 @@ fn phase_one(c: &mut Criterion) {
                     nudge = if nudge == 0.0 { 1e-4 } else { 0.0 };
                     world.get::<&mut Transform>(cube).unwrap().translation.x = 1.2 + nudge;
                     maps.update(&world, &camera, ASPECT, &lights, &mut rasterizer)
+                        .len()
                 })
             });
         }

@@ -122,6 +122,18 @@ pub struct ShadowScene {
     pub view_box: Option<Aabb>,
 }
 
+/// The working lists of [`ShadowScene::fit`], kept from light to light
+/// and frame to frame so that fitting allocates nothing once warm.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct FitScratch {
+    /// The visible receivers in a positional light's reach, with their
+    /// visible boxes.
+    receivers: Vec<(usize, Aabb)>,
+    /// The visible receivers with their boxes in a directional light's
+    /// space.
+    light_boxes: Vec<(usize, Aabb, (Vec3, Vec3))>,
+}
+
 /// How a map projects the world: what phase 1 renders with and phase 2
 /// looks up with.
 // The cube variant is 400 bytes; one projection per map, copied rarely.
@@ -323,10 +335,13 @@ impl ShadowScene {
         light: &ShadowLight,
         size: u32,
         casters: &mut Vec<usize>,
+        scratch: &mut FitScratch,
     ) -> Option<MapProjection> {
         casters.clear();
         match light.shape {
-            LightShape::Directional { direction } => self.fit_directional(direction, size, casters),
+            LightShape::Directional { direction } => {
+                self.fit_directional(direction, size, casters, &mut scratch.light_boxes)
+            }
             LightShape::Spot {
                 position,
                 direction,
@@ -334,7 +349,8 @@ impl ShadowScene {
             } => {
                 let cone = Some((direction, cutoff_deg.to_radians()));
                 if cutoff_deg <= MAX_PERSPECTIVE_CUTOFF_DEG {
-                    let far = self.positional_reach(position, cone, casters)?;
+                    let far =
+                        self.positional_reach(position, cone, casters, &mut scratch.receivers)?;
                     let tan_half_fov = cutoff_deg.to_radians().tan() * (1.0 + 4.0 / size as f32);
                     let fov = 2.0 * tan_half_fov.atan();
                     let view = Mat4::look_at_rh(
@@ -351,10 +367,12 @@ impl ShadowScene {
                         radial: RadialDepth::of(&projection),
                     })
                 } else {
-                    self.fit_cube(position, cone, casters)
+                    self.fit_cube(position, cone, casters, &mut scratch.receivers)
                 }
             }
-            LightShape::Point { position } => self.fit_cube(position, None, casters),
+            LightShape::Point { position } => {
+                self.fit_cube(position, None, casters, &mut scratch.receivers)
+            }
         }
     }
 
@@ -363,8 +381,9 @@ impl ShadowScene {
         position: Vec3,
         cone: Option<(Vec3, f32)>,
         casters: &mut Vec<usize>,
+        receivers: &mut Vec<(usize, Aabb)>,
     ) -> Option<MapProjection> {
-        let far = self.positional_reach(position, cone, casters)?;
+        let far = self.positional_reach(position, cone, casters, receivers)?;
         let projection = Mat4::perspective_rh(
             std::f32::consts::FRAC_PI_2,
             1.0,
@@ -389,6 +408,7 @@ impl ShadowScene {
         position: Vec3,
         cone: Option<(Vec3, f32)>,
         casters: &mut Vec<usize>,
+        receivers: &mut Vec<(usize, Aabb)>,
     ) -> Option<f32> {
         let in_cone = |b: &Aabb| match cone {
             Some((axis, half_angle)) => {
@@ -396,10 +416,8 @@ impl ShadowScene {
             }
             None => true,
         };
-        let receivers: Vec<(usize, Aabb)> = self
-            .visible_receivers()
-            .filter(|(_, b)| in_cone(b))
-            .collect();
+        receivers.clear();
+        receivers.extend(self.visible_receivers().filter(|(_, b)| in_cone(b)));
         let far = receivers
             .iter()
             .flat_map(|(_, b)| b.corners())
@@ -432,6 +450,7 @@ impl ShadowScene {
         direction: Vec3,
         size: u32,
         casters: &mut Vec<usize>,
+        receivers: &mut Vec<(usize, Aabb, (Vec3, Vec3))>,
     ) -> Option<MapProjection> {
         let view = Mat4::look_at_rh(Vec3::ZERO, direction, least_aligned_axis(direction));
         // Light space: x, y across the beam, depth = −z along it.
@@ -446,10 +465,8 @@ impl ShadowScene {
             }
             (min, max)
         };
-        let receivers: Vec<(usize, Aabb, (Vec3, Vec3))> = self
-            .visible_receivers()
-            .map(|(i, b)| (i, b, light_box(&b)))
-            .collect();
+        receivers.clear();
+        receivers.extend(self.visible_receivers().map(|(i, b)| (i, b, light_box(&b))));
         let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
         let (mut near, mut far) = (f32::INFINITY, f32::NEG_INFINITY);
         for (c, object) in self.objects.iter().enumerate() {
@@ -458,7 +475,7 @@ impl ShadowScene {
             }
             let (cmin, cmax) = light_box(&object.bounds);
             let mut reach: Option<(Vec2, Vec2)> = None;
-            for &(r, receiver, (rmin, rmax)) in &receivers {
+            for &(r, receiver, (rmin, rmax)) in receivers.iter() {
                 let overlap_lo = cmin.truncate().max(rmin.truncate());
                 let overlap_hi = cmax.truncate().min(rmax.truncate());
                 // A caster entirely beyond a receiver (farther from the

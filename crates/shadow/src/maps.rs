@@ -10,7 +10,7 @@ use umbra_scene::Camera;
 use crate::bias::ShadowBias;
 use crate::cache::MapKey;
 use crate::filter::ShadowFilter;
-use crate::fitting::{MapProjection, ShadowScene};
+use crate::fitting::{FitScratch, MapProjection, ShadowScene};
 use crate::light::{LightShape, ShadowLight};
 use crate::map::ShadowMap;
 use crate::pyramid::DepthPyramid;
@@ -85,6 +85,14 @@ pub struct ShadowMaps {
     spare: Vec<OwnedMap>,
     pass: DepthPass,
     casters: Vec<usize>,
+    /// The working lists of fitting, kept from frame to frame.
+    fitting: FitScratch,
+    /// The key of the map being updated: compared with the map's own,
+    /// and traded with it when the map is rendered again, so that keys
+    /// keep their memory.
+    key: MapKey,
+    /// One report per light of the last update.
+    reports: Vec<ShadowPassReport>,
     bias: ShadowBias,
     /// The shape of each slot's light, this frame.
     shapes: Vec<LightShape>,
@@ -117,6 +125,7 @@ impl ShadowMaps {
     /// Drops this frame's maps (kept for reuse by the next update).
     pub fn clear(&mut self) {
         self.shapes.clear();
+        self.reports.clear();
         self.spare.extend(self.maps.drain(..).flatten());
     }
 
@@ -140,21 +149,26 @@ impl ShadowMaps {
         aspect: f32,
         lights: &[ShadowLightEntry],
         rasterizer: &mut Rasterizer,
-    ) -> Vec<ShadowPassReport> {
+    ) -> &[ShadowPassReport] {
         self.scene.gather(world, camera, aspect);
         self.clear();
         self.shapes.clear();
         self.shapes
             .extend(lights.iter().map(|entry| entry.light.shape));
-        let mut reports = Vec::with_capacity(lights.len());
         for (slot, entry) in lights.iter().enumerate() {
             let (map, report) = self.update_one(slot, entry, rasterizer);
             self.maps.push(map);
-            reports.push(report);
+            self.reports.push(report);
         }
         // Maps of lights that are gone are dropped.
         self.spare.clear();
-        reports
+        &self.reports
+    }
+
+    /// One report per light of the last [`ShadowMaps::update`] (none
+    /// after [`ShadowMaps::clear`]).
+    pub fn reports(&self) -> &[ShadowPassReport] {
+        &self.reports
     }
 
     fn update_one(
@@ -171,7 +185,10 @@ impl ShadowMaps {
             outcome,
             casters: 0,
         };
-        let Some(projection) = self.scene.fit(&entry.light, size, &mut self.casters) else {
+        let Some(projection) =
+            self.scene
+                .fit(&entry.light, size, &mut self.casters, &mut self.fitting)
+        else {
             return (None, report(PassOutcome::NoCastersInReach));
         };
         let casters = self.casters.len();
@@ -180,8 +197,7 @@ impl ShadowMaps {
             .iter()
             .position(|m| m.entity == entry.entity && (m.entity.is_some() || m.slot == slot))
             .map(|i| self.spare.swap_remove(i));
-        let mut key = MapKey::default();
-        key.set(
+        self.key.set(
             entry.light.shape,
             size,
             projection,
@@ -193,7 +209,7 @@ impl ShadowMaps {
             owned.slot = slot;
             owned.map.filter = filter;
             owned.map.bias = self.bias;
-            if owned.map.key == key {
+            if owned.map.key == self.key {
                 return (
                     Some(owned),
                     ShadowPassReport {
@@ -202,7 +218,7 @@ impl ShadowMaps {
                     },
                 );
             }
-            owned.map.key = key;
+            std::mem::swap(&mut owned.map.key, &mut self.key);
             return match self.render(&mut owned.map, projection, size, rasterizer) {
                 Ok(()) => (
                     Some(owned),
@@ -222,7 +238,7 @@ impl ShadowMaps {
             pyramid: DepthPyramid::default(),
             filter,
             bias: self.bias,
-            key,
+            key: std::mem::take(&mut self.key),
         };
         match self.render(&mut map, projection, size, rasterizer) {
             Ok(()) => (
