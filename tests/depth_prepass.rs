@@ -4,10 +4,9 @@
 //! at the very same depth) the first drawn still wins. `Auto` draws one
 //! only where it pays: after a frame with overdraw, on filtered shadows.
 
-use std::path::Path;
+mod common;
 
 use glam::Vec3;
-use umbra::assets::{self, LoadOptions};
 use umbra::raster::Framebuffer;
 use umbra::scene::hecs::World;
 use umbra::scene::{Camera, Material, Mesh, MeshData, Transform};
@@ -17,15 +16,7 @@ use umbra::shade::{
 
 /// The showcase's world and camera.
 fn showcase() -> (World, Camera) {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(root.join("assets/scenes/showcase.toml")).unwrap();
-    let scene = assets::load_scene_str(
-        &text,
-        &root.join("assets/scenes"),
-        "showcase.toml",
-        &LoadOptions::default(),
-    )
-    .unwrap();
+    let scene = common::scenes::showcase();
     (scene.world, scene.camera)
 }
 

@@ -6,10 +6,10 @@
 //! of the process (it is the global allocator here; one test, so nothing
 //! else runs beside it).
 
-use std::path::Path;
+mod common;
+
 use std::time::Duration;
 
-use umbra::assets::{self, LoadOptions};
 use umbra::runtime::{
     ActiveCamera, FrameOutcome, OrbitController, Quality, Session, ShadowsArg, System, Turntable,
     orbit_camera, turn_table,
@@ -20,15 +20,7 @@ static ALLOC: dhat::Alloc = dhat::Alloc;
 
 /// The showcase orbiting at 30°/s, as `umbra view --turntable 30` runs it.
 fn showcase_session(shadows: ShadowsArg) -> Session {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(root.join("assets/scenes/showcase.toml")).unwrap();
-    let scene = assets::load_scene_str(
-        &text,
-        &root.join("assets/scenes"),
-        "showcase.toml",
-        &LoadOptions::default(),
-    )
-    .unwrap();
+    let scene = common::scenes::showcase();
     let mut world = scene.world;
     world.spawn((
         scene.camera,

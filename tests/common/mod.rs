@@ -5,3 +5,4 @@
 
 pub mod golden;
 pub mod kernels;
+pub mod scenes;

@@ -128,16 +128,9 @@ impl Rasterizer {
         state: &DrawState,
     ) -> Result<DrawStats, DrawError> {
         validate_indices(vertices.len(), triangles)?;
-        let scratch = &mut self.scratch;
-        let mut store = scratch.take_attr_store::<0>();
-        let stats = match &self.pool {
-            Some(pool) => pool.install(|| {
-                scratch.draw_depth_into(framebuffer, vertices, triangles, state, &mut store)
-            }),
-            None => scratch.draw_depth_into(framebuffer, vertices, triangles, state, &mut store),
-        };
-        scratch.attr_stores.push(store);
-        Ok(stats)
+        Ok(self.run_depth_only(|scratch, store| {
+            scratch.draw_depth_into(framebuffer, vertices, triangles, state, store)
+        }))
     }
 
     /// Draws `triangles` (indices into `vertices`) into a depth-only
@@ -157,16 +150,25 @@ impl Rasterizer {
         state: &DrawState,
     ) -> Result<DrawStats, DrawError> {
         validate_indices(vertices.len(), triangles)?;
+        Ok(self.run_depth_only(|scratch, store| {
+            scratch.draw_depth(target, vertices, triangles, state, store)
+        }))
+    }
+
+    /// Runs a depth-only draw on the rasterizer's threads with the
+    /// attribute store of no attributes.
+    fn run_depth_only(
+        &mut self,
+        draw: impl FnOnce(&mut Scratch, &mut AttrStore<0>) -> DrawStats + Send,
+    ) -> DrawStats {
         let scratch = &mut self.scratch;
         let mut store = scratch.take_attr_store::<0>();
         let stats = match &self.pool {
-            Some(pool) => {
-                pool.install(|| scratch.draw_depth(target, vertices, triangles, state, &mut store))
-            }
-            None => scratch.draw_depth(target, vertices, triangles, state, &mut store),
+            Some(pool) => pool.install(|| draw(scratch, &mut store)),
+            None => draw(scratch, &mut store),
         };
         scratch.attr_stores.push(store);
-        Ok(stats)
+        stats
     }
 }
 
@@ -214,13 +216,8 @@ impl Scratch {
         shader: &S,
         store: &mut AttrStore<N>,
     ) -> DrawStats {
-        let (width, height) = (framebuffer.width(), framebuffer.height());
-        let mut stats = self.set_up((width, height), vertices, triangles, state, store);
-        self.bins
-            .reset(framebuffer.tiles_x(), framebuffer.tiles_y());
-        for (index, tri) in self.triangles.iter().enumerate() {
-            self.bins.insert(index as u32, tri);
-        }
+        let size = (framebuffer.width(), framebuffer.height());
+        let mut stats = self.set_up_binned(size, vertices, triangles, state, store);
         let inputs = DrawInputs {
             triangles: &self.triangles,
             attrs: &store.attrs,
@@ -240,13 +237,8 @@ impl Scratch {
         state: &DrawState,
         store: &mut AttrStore<0>,
     ) -> DrawStats {
-        let (width, height) = (target.width(), target.height());
-        let mut stats = self.set_up((width, height), vertices, triangles, state, store);
-        let (tiles_x, tiles_y) = (width.div_ceil(TILE_SIZE), height.div_ceil(TILE_SIZE));
-        self.bins.reset(tiles_x, tiles_y);
-        for (index, tri) in self.triangles.iter().enumerate() {
-            self.bins.insert(index as u32, tri);
-        }
+        let size = (target.width(), target.height());
+        let mut stats = self.set_up_binned(size, vertices, triangles, state, store);
         let lists = self.bins.lists();
         let tiles = (target.tiles_mut())
             .filter(|(index, _, _, _)| !lists[*index].is_empty())
@@ -268,13 +260,8 @@ impl Scratch {
         state: &DrawState,
         store: &mut AttrStore<0>,
     ) -> DrawStats {
-        let (width, height) = (framebuffer.width(), framebuffer.height());
-        let mut stats = self.set_up((width, height), vertices, triangles, state, store);
-        self.bins
-            .reset(framebuffer.tiles_x(), framebuffer.tiles_y());
-        for (index, tri) in self.triangles.iter().enumerate() {
-            self.bins.insert(index as u32, tri);
-        }
+        let size = (framebuffer.width(), framebuffer.height());
+        let mut stats = self.set_up_binned(size, vertices, triangles, state, store);
         let counts = self.raster_depth_tiles(state.depth_test, framebuffer.depth_tiles_mut());
         stats.fragments_covered = counts.covered;
         stats.fragments_shaded = counts.shaded;
@@ -295,6 +282,25 @@ impl Scratch {
                 raster_depth_tile::<D>(depth, rect, &lists[index], triangles)
             })
             .reduce(TileCounts::default, |a, b| a + b)
+    }
+
+    /// [`Self::set_up`], then every set-up triangle into the bins of the
+    /// tile grid of a `width`×`height` target, in submission order.
+    fn set_up_binned<const N: usize>(
+        &mut self,
+        (width, height): (u32, u32),
+        vertices: &[ClipVertex<N>],
+        triangles: &[[u32; 3]],
+        state: &DrawState,
+        store: &mut AttrStore<N>,
+    ) -> DrawStats {
+        let stats = self.set_up((width, height), vertices, triangles, state, store);
+        self.bins
+            .reset(width.div_ceil(TILE_SIZE), height.div_ceil(TILE_SIZE));
+        for (index, tri) in self.triangles.iter().enumerate() {
+            self.bins.insert(index as u32, tri);
+        }
+        stats
     }
 
     /// Sets up every triangle into `self.triangles` and `store.attrs`, in

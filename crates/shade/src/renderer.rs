@@ -227,9 +227,23 @@ impl Renderer {
         let plan = plan_start.elapsed();
 
         let mut times = StageTimes::default();
-        let prepass = self
-            .wants_prepass(options.depth_prepass, options.view, &frame.state)
-            .then(|| self.depth_prepass(world, framebuffer, &frame, &mut times));
+        // Whether `Auto` weighs a pre-pass this frame (decided once: the
+        // plan and the maps are fixed for the frame).
+        let auto_weighs = options.depth_prepass == DepthPrepass::Auto
+            && Self::prepass_possible(&frame.state)
+            && self.shades_filtered_shadows(options.view);
+        let wanted = Self::prepass_possible(&frame.state)
+            && match options.depth_prepass {
+                DepthPrepass::On => true,
+                DepthPrepass::Off => false,
+                DepthPrepass::Auto => {
+                    auto_weighs
+                        && self
+                            .overdraw
+                            .is_some_and(|overdraw| overdraw >= DepthPrepass::AUTO_OVERDRAW)
+                }
+            };
+        let prepass = wanted.then(|| self.depth_prepass(world, framebuffer, &frame, &mut times));
         let mut raster = DrawStats::default();
         let mut draws = 0;
         for index in 0..self.plan.draws().len() {
@@ -262,10 +276,7 @@ impl Renderer {
             }
             // Counting the pixels drawn costs a pass over the depth
             // plane: only where the next frame may decide on it.
-            None if options.depth_prepass == DepthPrepass::Auto
-                && Self::prepass_possible(&frame.state)
-                && self.shades_filtered_shadows(options.view) =>
-            {
+            None if auto_weighs => {
                 let drawn = self
                     .rasterizer
                     .install(|| framebuffer.count_depth_other_than(DEPTH_CLEAR));
@@ -313,20 +324,6 @@ impl Renderer {
     /// fragment a single pass keeps is the first at the final depth.
     fn prepass_possible(state: &DrawState) -> bool {
         state.depth_test == DepthTest::Greater && state.depth_write
-    }
-
-    /// Whether this frame draws a depth pre-pass.
-    fn wants_prepass(&self, prepass: DepthPrepass, view: View, state: &DrawState) -> bool {
-        Self::prepass_possible(state)
-            && match prepass {
-                DepthPrepass::On => true,
-                DepthPrepass::Off => false,
-                DepthPrepass::Auto => {
-                    self.overdraw
-                        .is_some_and(|overdraw| overdraw >= DepthPrepass::AUTO_OVERDRAW)
-                        && self.shades_filtered_shadows(view)
-                }
-            }
     }
 
     /// Whether a Phong draw of the plan looks up shadows and some map is
