@@ -114,7 +114,13 @@ pub struct MeshData {
     triangles: Vec<[u32; 3]>,
     bounds: Option<Aabb>,
     repaired_normals: usize,
+    convex: bool,
 }
+
+/// Most vertex–triangle pairs [`MeshData::new`] tests for convexity: a
+/// few milliseconds. Larger meshes count as not convex, unless their
+/// maker knows (the built-in shapes).
+const CONVEXITY_PAIRS: usize = 1 << 22;
 
 impl MeshData {
     /// Validated mesh data. Without `normals`, smooth normals are computed
@@ -167,6 +173,8 @@ impl MeshData {
             None => (smooth_normals(&positions, &triangles), 0),
         };
         let bounds = Aabb::around(positions.iter().copied());
+        let convex = triangles.len().saturating_mul(positions.len()) <= CONVEXITY_PAIRS
+            && is_convex(&positions, &triangles, bounds);
         Ok(Self {
             positions,
             normals,
@@ -174,7 +182,28 @@ impl MeshData {
             triangles,
             bounds,
             repaired_normals,
+            convex,
         })
+    }
+
+    /// This mesh, known by its maker to be convex ([`Self::convex`]) even
+    /// where it is too large to be tested.
+    pub(crate) fn known_convex(self) -> Self {
+        Self {
+            convex: true,
+            ..self
+        }
+    }
+
+    /// Whether the mesh is the surface of a convex solid with its front
+    /// faces outward, or flat: every vertex lies on or behind the plane of
+    /// every triangle, within 10⁻⁵ of the mesh's size. Where its front
+    /// faces a light, such a surface cannot shadow itself (docs/MODEL.md
+    /// §8.8). Tested for meshes of up to 2²² vertex–triangle pairs;
+    /// larger ones are not convex unless made so (the built-in sphere,
+    /// cube and plane are).
+    pub fn convex(&self) -> bool {
+        self.convex
     }
 
     /// Vertex positions, in the mesh's local space.
@@ -213,6 +242,21 @@ impl MeshData {
         let [a, b, c] = self.triangles[index].map(|i| self.positions[i as usize]);
         (b - a).cross(c - a).normalize_or_zero()
     }
+}
+
+/// Whether every vertex lies on or behind every triangle's plane (its
+/// back side: the side away from its counter-clockwise normal), within
+/// 10⁻⁵ of the size of `bounds`. Degenerate triangles have no plane and
+/// are passed over; a mesh without triangles is not convex.
+fn is_convex(positions: &[Vec3], triangles: &[[u32; 3]], bounds: Option<Aabb>) -> bool {
+    let Some(bounds) = bounds else { return false };
+    let tolerance = 1e-5 * (bounds.max - bounds.min).length();
+    !triangles.is_empty()
+        && triangles.iter().all(|tri| {
+            let [a, b, c] = tri.map(|i| positions[i as usize]);
+            let normal = (b - a).cross(c - a).normalize_or_zero();
+            normal == Vec3::ZERO || positions.iter().all(|&p| normal.dot(p - a) <= tolerance)
+        })
 }
 
 /// Area-weighted sums of the face normals around each vertex, normalized.

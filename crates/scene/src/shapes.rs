@@ -50,7 +50,9 @@ pub fn sphere(radius: f32, segments: u32) -> Result<MeshData, FieldError> {
             }
         }
     }
-    Ok(mesh(positions, normals, uvs, triangles))
+    // Its quads are planar trapezoids between two rings: the convex hull
+    // of its vertices (a test checks the small ones).
+    Ok(mesh(positions, normals, uvs, triangles).known_convex())
 }
 
 /// A square of side `size` in the XZ plane facing +Y, split into
@@ -79,7 +81,7 @@ pub fn plane(size: f32, subdivisions: u32) -> Result<MeshData, FieldError> {
             triangles.push([a, c, b]);
         }
     }
-    Ok(mesh(positions, normals, uvs, triangles))
+    Ok(mesh(positions, normals, uvs, triangles).known_convex())
 }
 
 /// A cube of edge `size`, with flat faces (24 vertices).
@@ -114,7 +116,7 @@ pub fn cube(size: f32) -> Result<MeshData, FieldError> {
         triangles.push([base, base + 1, base + 2]);
         triangles.push([base, base + 2, base + 3]);
     }
-    Ok(mesh(positions, normals, uvs, triangles))
+    Ok(mesh(positions, normals, uvs, triangles).known_convex())
 }
 
 /// A torus around the Y axis: ring radius `major`, tube radius `minor`
@@ -246,6 +248,39 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The shapes marked convex pass the exact test (at sizes it runs
+    /// at), the torus does not, and neither does a cube with one corner
+    /// pushed in or a cube turned inside out.
+    #[test]
+    fn the_convex_shapes_are_convex() {
+        let tested = |m: &MeshData| {
+            MeshData::new(m.positions().to_vec(), None, None, m.triangles().to_vec())
+                .unwrap()
+                .convex()
+        };
+        for segments in [3, 4, 7, 14, 32, 48] {
+            let s = sphere(1.3, segments).unwrap();
+            assert!(s.convex() && tested(&s), "sphere of {segments} segments");
+        }
+        for mesh in [cube(2.0).unwrap(), plane(3.0, 5).unwrap()] {
+            assert!(mesh.convex() && tested(&mesh));
+        }
+        let t = torus(2.0, 0.5, 16, 8).unwrap();
+        assert!(!t.convex() && !tested(&t));
+        let c = cube(2.0).unwrap();
+        let mut dented = c.positions().to_vec();
+        for p in &mut dented {
+            if *p == Vec3::ONE {
+                *p = Vec3::splat(0.5);
+            }
+        }
+        let dented = MeshData::new(dented, None, None, c.triangles().to_vec()).unwrap();
+        assert!(!dented.convex(), "a corner pushed in");
+        let inverted: Vec<[u32; 3]> = c.triangles().iter().map(|&[a, b, c]| [a, c, b]).collect();
+        let inverted = MeshData::new(c.positions().to_vec(), None, None, inverted).unwrap();
+        assert!(!inverted.convex(), "front faces inward");
     }
 
     #[test]

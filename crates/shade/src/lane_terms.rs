@@ -10,7 +10,7 @@
 //! lookups stay scalar, one call per lane that the light reaches.
 
 use glam::Vec3;
-use umbra_shadow::ShadowMaps;
+use umbra_shadow::ShadowsOn;
 
 use crate::lights::{LightList, LightSet, MIN_LIGHT_DISTANCE};
 use crate::terms::{Eye, MaterialTerms};
@@ -51,7 +51,7 @@ pub(crate) fn illuminate_lanes<S: Simd>(
     ambient: Vec3,
     lights: &LightSet,
     list: LightList<'_>,
-    shadows: Option<&ShadowMaps>,
+    shadows: Option<ShadowsOn<'_>>,
     terms: LaneTerms,
     active: Mask<S>,
 ) -> Vec3Lanes<S> {
@@ -140,7 +140,7 @@ struct LightContext<'a, S: Simd> {
     material: &'a MaterialTerms,
     surface: &'a SurfaceLanes<S>,
     to_eye: &'a Vec3Lanes<S>,
-    shadows: Option<&'a ShadowMaps>,
+    shadows: Option<ShadowsOn<'a>>,
     active: Mask<S>,
 }
 
@@ -225,7 +225,7 @@ fn light_terms<S: Simd>(
 #[inline(always)]
 fn shadow_lanes<S: Simd>(
     simd: S,
-    shadows: &ShadowMaps,
+    shadows: ShadowsOn<'_>,
     slot: u32,
     context: &LightContext<'_, S>,
     added: &Vec3Lanes<S>,

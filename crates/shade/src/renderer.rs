@@ -13,7 +13,7 @@ use umbra_raster::{
     ClipVertex, CullMode, DepthTest, DrawState, DrawStats, FragmentShader, Framebuffer, Rasterizer,
 };
 use umbra_scene::{Camera, Material, MeshData, Shading, Transform};
-use umbra_shadow::{PassOutcome, ShadowMaps};
+use umbra_shadow::{PassOutcome, ShadowMaps, ShadowsOn};
 
 use crate::lights::{LightList, LightSet, TileLights};
 use crate::options::{DepthPrepass, Kernel, RenderOptions, ShadowQuality, View};
@@ -503,8 +503,9 @@ impl Renderer {
             buffers,
             ..
         } = self;
-        let receiver_shadows = planned.receives.then_some(&*shadows);
-        let lit_shadows = planned.terms.shadows.then_some(&*shadows);
+        let on_entity = shadows.on(Some(planned.entity), planned.double_sided);
+        let receiver_shadows = planned.receives.then_some(on_entity);
+        let lit_shadows = planned.terms.shadows.then_some(on_entity);
         let DrawBuffers {
             mesh: world_mesh,
             vertex_colors,
@@ -630,7 +631,7 @@ struct VertexLighting<'a> {
     material: &'a MaterialTerms,
     lights: &'a LightSet,
     list: LightList<'a>,
-    shadows: Option<&'a ShadowMaps>,
+    shadows: Option<ShadowsOn<'a>>,
     terms: DrawTerms,
 }
 
@@ -668,7 +669,7 @@ struct PhongDraw<'a> {
     eye: Eye,
     face_normals: &'a [Vec3],
     tiles: TileLights<'a>,
-    shadows: Option<&'a ShadowMaps>,
+    shadows: Option<ShadowsOn<'a>>,
     facing: &'a [f32],
     kernel: Kernel,
 }

@@ -24,7 +24,7 @@
 
 use glam::{Vec3, Vec4};
 use umbra_scene::{Camera, Material, Projection};
-use umbra_shadow::ShadowMaps;
+use umbra_shadow::ShadowsOn;
 
 use crate::lights::{LightList, LightSet, clamp_cos};
 
@@ -183,7 +183,7 @@ pub(crate) fn illuminate_planned<const DIFFUSE: bool, const SPECULAR: bool, cons
     ambient: Vec3,
     lights: &LightSet,
     list: LightList<'_>,
-    shadows: Option<&ShadowMaps>,
+    shadows: Option<ShadowsOn<'_>>,
 ) -> Vec3 {
     let mut color = ambient;
     if DIFFUSE || SPECULAR {
@@ -222,7 +222,7 @@ pub(crate) fn illuminate_planned<const DIFFUSE: bool, const SPECULAR: bool, cons
 /// none); a light the surface faces away from counts as 0 (the surface's
 /// own shadow). `point.normal_world` should be the geometric normal.
 #[inline]
-pub fn shadow_visibility(point: &SurfacePoint, lights: &LightSet, shadows: &ShadowMaps) -> f32 {
+pub fn shadow_visibility(point: &SurfacePoint, lights: &LightSet, shadows: ShadowsOn<'_>) -> f32 {
     let count = lights.shadowed();
     if count == 0 {
         return 1.0;

@@ -10,6 +10,7 @@ use umbra_scene::{
 };
 
 use crate::light::{LightShape, ShadowLight};
+use crate::pyramid::NOT_CONVEX;
 
 /// Largest spot half-angle a single perspective map covers; wider spots
 /// use a cube map like a point light.
@@ -36,10 +37,24 @@ pub struct SceneObject {
     /// The world plane a flat mesh lies in (`None` when not flat, or when
     /// its transform gives no plane): it shadows only what lies beyond it.
     pub plane: Option<FlatPlane>,
+    /// Whether the mesh is convex ([`MeshData::convex`]) or flat: it
+    /// cannot shadow itself where its front faces the light (either side,
+    /// when flat).
+    pub convex: bool,
     /// Its shadow flags.
     pub flags: ShadowFlags,
     /// Whether its bounds meet the camera's view volume.
     pub visible: bool,
+}
+
+impl SceneObject {
+    /// The id that its map claims and its own lookups share, where a
+    /// lookup on it may pass over texels only it drew (docs/MODEL.md
+    /// §8.8): `None` unless it is convex.
+    pub(crate) fn receiver_id(&self) -> Option<u32> {
+        let id = self.entity.id();
+        (self.convex && id < NOT_CONVEX).then_some(id)
+    }
 }
 
 /// The plane `normal · p = offset` (world space) of a flat mesh.
@@ -191,6 +206,41 @@ impl RadialDepth {
     }
 }
 
+/// The distance a map stores of a world point: along a direction, or
+/// from a position.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Measure {
+    Along(Vec3),
+    From(Vec3),
+}
+
+impl Measure {
+    /// A lower bound of the distance of every point of the triangle
+    /// `[a, b, c]`: exact along a direction (the distance is linear);
+    /// from a position, the larger of the distance to the triangle's
+    /// plane and the nearest corner's distance less the longest edge
+    /// (every point of a triangle lies within its longest edge of some
+    /// corner). Never above the true least distance, up to rounding.
+    #[inline(always)]
+    pub fn lower_bound(&self, [a, b, c]: [Vec3; 3]) -> f32 {
+        match *self {
+            Measure::Along(direction) => {
+                a.dot(direction).min(b.dot(direction)).min(c.dot(direction))
+            }
+            Measure::From(position) => {
+                let nearest = a
+                    .distance(position)
+                    .min(b.distance(position))
+                    .min(c.distance(position));
+                let longest = a.distance(b).max(b.distance(c)).max(c.distance(a));
+                let normal = (b - a).cross(c - a).normalize_or_zero();
+                let plane = normal.dot(position - a).abs();
+                (nearest - longest).max(plane).max(0.0)
+            }
+        }
+    }
+}
+
 /// How one face's stored depth becomes the distance the map stores.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum DistanceFromDepth {
@@ -241,6 +291,17 @@ impl MapProjection {
         faces.iter().map(move |&face| (face, conversion))
     }
 
+    /// What the map stores of a point, for bounds on a triangle's
+    /// distances.
+    pub fn measure(&self) -> Measure {
+        match *self {
+            MapProjection::Ortho { direction, .. } => Measure::Along(direction),
+            MapProjection::Perspective { position, .. } | MapProjection::Cube { position, .. } => {
+                Measure::From(position)
+            }
+        }
+    }
+
     /// Number of faces (square images) the map has.
     pub fn faces(&self) -> usize {
         match self {
@@ -285,12 +346,14 @@ impl ShadowScene {
                 continue;
             }
             let extent = local.max - local.min;
+            let flat = extent.min_element() <= 0.0;
             self.objects.push(SceneObject {
                 entity,
                 transform: *transform,
                 mesh: Arc::clone(&mesh.0),
                 bounds,
-                flat: extent.min_element() <= 0.0,
+                flat,
+                convex: flat || mesh.convex(),
                 plane: FlatPlane::of(&local, &model),
                 flags: flags.copied().unwrap_or_default(),
                 visible: bounds.may_meet_clip_volume(view_projection),
@@ -642,6 +705,54 @@ mod tests {
                 d.normalize().cross(least_aligned_axis(d)).length() > 0.5,
                 "{d}"
             );
+        }
+    }
+
+    /// A triangle's lower bound is at most the distance of every point of
+    /// it, for triangles large and small, near and far from the light,
+    /// and exact along a direction at the nearest corner.
+    #[test]
+    fn lower_bounds_hold_over_whole_triangles() {
+        let light = Vec3::new(0.3, 2.0, -0.4);
+        let triangles = [
+            [
+                Vec3::new(-5.0, 0.0, -5.0),
+                Vec3::new(5.0, 0.0, -5.0),
+                Vec3::new(0.0, 0.0, 6.0),
+            ],
+            [
+                Vec3::new(0.2, 1.9, -0.3),
+                Vec3::new(0.5, 1.7, -0.4),
+                Vec3::new(0.4, 2.2, -0.1),
+            ],
+            [
+                Vec3::new(9.0, -3.0, 2.0),
+                Vec3::new(9.5, -3.0, 2.0),
+                Vec3::new(9.0, -2.5, 2.5),
+            ],
+            [Vec3::ZERO, Vec3::X, Vec3::X * 2.0],
+        ];
+        let direction = Vec3::new(0.6, -0.55, -0.4).normalize();
+        for tri in triangles {
+            let radial = Measure::From(light).lower_bound(tri);
+            let along = Measure::Along(direction).lower_bound(tri);
+            assert_eq!(
+                along,
+                tri.map(|p| p.dot(direction))
+                    .into_iter()
+                    .fold(f32::INFINITY, f32::min)
+            );
+            for i in 0..=20 {
+                for j in 0..=20 - i {
+                    let (u, v) = (i as f32 / 20.0, j as f32 / 20.0);
+                    let p = tri[0] + u * (tri[1] - tri[0]) + v * (tri[2] - tri[0]);
+                    assert!(
+                        radial <= p.distance(light) + 1e-5,
+                        "{tri:?}: {radial} at {p}"
+                    );
+                    assert!(along <= p.dot(direction) + 1e-5, "{tri:?}: {along} at {p}");
+                }
+            }
         }
     }
 }

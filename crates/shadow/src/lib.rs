@@ -16,7 +16,9 @@
 //! lookup are stepped on the receiver's tangent plane in the map's texel
 //! space (one projection per lookup, not per tap; `taps.rs`), and a
 //! min/max pyramid of each map (`pyramid.rs`) tells when none or all of a
-//! lookup's taps can be occluded, so they need not be taken.
+//! lookup's taps can be occluded, so they need not be taken — or, on a
+//! convex receiver, that only its own surface can be, which cannot shadow
+//! it (docs/MODEL.md §8.8).
 //! [`ShadowMap::visibility_reference`] is the tap-by-tap reference they
 //! are tested against.
 //!
@@ -71,5 +73,5 @@ pub use bias::ShadowBias;
 pub use filter::ShadowFilter;
 pub use fitting::{FlatPlane, SceneObject, ShadowScene};
 pub use light::{LightShape, ShadowLight};
-pub use map::{MAX_PCSS_TEXELS, ShadowMap};
-pub use maps::{PassOutcome, ShadowLightEntry, ShadowMaps, ShadowPassReport};
+pub use map::{ConvexReceiver, MAX_PCSS_TEXELS, ShadowMap};
+pub use maps::{PassOutcome, ShadowLightEntry, ShadowMaps, ShadowPassReport, ShadowsOn};

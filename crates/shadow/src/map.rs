@@ -6,7 +6,7 @@ use crate::bias::ShadowBias;
 use crate::cache::MapKey;
 use crate::filter::ShadowFilter;
 use crate::fitting::{MapProjection, cube_face};
-use crate::pyramid::DepthPyramid;
+use crate::pyramid::{DepthPyramid, NO_OWNER};
 use crate::taps::TexelPlane;
 use crate::texels::FaceTexels;
 
@@ -42,6 +42,17 @@ pub struct ShadowMap {
     pub(crate) key: MapKey,
 }
 
+/// The object a lookup is for, where its lookups may pass over the
+/// texels it drew itself (docs/MODEL.md §8.8): a convex object, on the
+/// side of its surface that faces the light (either side, when flat).
+/// [`ShadowMaps::convex_receiver`](crate::ShadowMaps::convex_receiver)
+/// gives it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ConvexReceiver {
+    pub(crate) id: u32,
+    pub(crate) two_sided: bool,
+}
+
 /// A receiver point prepared for the taps: offset along its normal, its
 /// distance, its texel size, and the tangent plane it extends to each tap.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,6 +66,10 @@ pub(crate) struct Receiver {
     pub g1: f32,
     pub g2: f32,
     pub bias: f32,
+    /// The id of the convex object the point lies on, where the lookup
+    /// may pass over its texels (on its side facing the light); else
+    /// [`NO_OWNER`].
+    pub own: u32,
 }
 
 /// What is known of a lookup's taps before taking them.
@@ -142,7 +157,21 @@ impl ShadowMap {
     /// `normal_world`: 1 = lit, 0 = in shadow, in between in a filtered
     /// edge or penumbra. Always in [0, 1]; 1 outside the map.
     pub fn visibility(&self, pos_world: Vec3, normal_world: Vec3) -> f32 {
-        self.lookup(pos_world, normal_world, false)
+        self.lookup(pos_world, normal_world, None, false)
+    }
+
+    /// [`Self::visibility`] of a point on `receiver`: lit, without
+    /// taking taps, where the point's side of it faces the light and
+    /// every texel the taps could read was drawn by `receiver` or lies
+    /// beyond the taps (a convex surface cannot shadow itself;
+    /// docs/MODEL.md §8.8).
+    pub fn visibility_on(
+        &self,
+        pos_world: Vec3,
+        normal_world: Vec3,
+        receiver: Option<ConvexReceiver>,
+    ) -> f32 {
+        self.lookup(pos_world, normal_world, receiver, false)
     }
 
     /// [`Self::visibility`] with every tap projected through the map's
@@ -151,12 +180,18 @@ impl ShadowMap {
     /// two agree up to rounding (a tap within rounding error of a texel
     /// edge may land on the neighbouring texel).
     pub fn visibility_reference(&self, pos_world: Vec3, normal_world: Vec3) -> f32 {
-        self.lookup(pos_world, normal_world, true)
+        self.lookup(pos_world, normal_world, None, true)
     }
 
     #[inline(always)]
-    fn lookup(&self, pos_world: Vec3, normal_world: Vec3, reference: bool) -> f32 {
-        match self.receiver(pos_world, normal_world) {
+    fn lookup(
+        &self,
+        pos_world: Vec3,
+        normal_world: Vec3,
+        convex: Option<ConvexReceiver>,
+        reference: bool,
+    ) -> f32 {
+        match self.receiver(pos_world, normal_world, convex) {
             Some(receiver) => self.filtered(&receiver, reference),
             None => 1.0,
         }
@@ -236,15 +271,27 @@ impl ShadowMap {
         }
     }
 
-    pub(crate) fn receiver(&self, pos_world: Vec3, normal_world: Vec3) -> Option<Receiver> {
+    pub(crate) fn receiver(
+        &self,
+        pos_world: Vec3,
+        normal_world: Vec3,
+        convex: Option<ConvexReceiver>,
+    ) -> Option<Receiver> {
         if !pos_world.is_finite() {
             return None;
         }
         let (w, depth) = self.ray(pos_world)?;
         let mut n = normal_world.normalize_or_zero();
-        if n == Vec3::ZERO || !n.is_finite() {
+        let known = n != Vec3::ZERO && n.is_finite();
+        if !known {
             n = -w;
         }
+        // The side §8.8 exempts: the front, facing the light, or either
+        // side of a flat object.
+        let own = match convex {
+            Some(c) if known && (c.two_sided || n.dot(w) < 0.0) => c.id,
+            _ => NO_OWNER,
+        };
         // Light from behind: judge the side that faces the light.
         if n.dot(w) > 0.0 {
             n = -n;
@@ -273,6 +320,7 @@ impl ShadowMap {
             g1: slope(e1),
             g2: slope(e2),
             bias: texel * (self.bias.depth_texels + self.bias.slope_texels * tan),
+            own,
         })
     }
 
@@ -384,7 +432,10 @@ impl ShadowMap {
     /// the stored ones within the map's nearest distance or, on the plane
     /// path, the depth pyramid's bounds over the texels the taps read.
     /// Only `None` and `All` are promises, and both are exact: taking the
-    /// taps would give 1 and 0.
+    /// taps would give 1 and 0 — except that `None` is also the answer,
+    /// by docs/MODEL.md §8.8, where the receiver lies on the convex caster
+    /// nearest the light in those texels and every other caster there
+    /// lies beyond its farthest tap.
     fn occlusion(&self, r: &Receiver, path: &TapPath, half: f32) -> (Occlusion, bool) {
         let spread = half * (r.g1.abs() + r.g2.abs());
         let farthest = r.depth + spread - r.bias;
@@ -401,8 +452,11 @@ impl ShadowMap {
         let Some(([x0, y0, x1, y1], inside)) = footprint.rect else {
             return (Occlusion::Some, footprint.covered);
         };
-        let (stored_min, stored_max) = self.pyramid.bounds(plane.face(), x0, y0, x1, y1);
-        let occlusion = if farthest + margin <= stored_min {
+        let (stored_min, stored_max, owner) = self.pyramid.summary(plane.face(), x0, y0, x1, y1);
+        // §8.8: the receiver's own texels and texels beyond its taps.
+        let occlusion = if farthest + margin <= stored_min
+            || (r.own != NO_OWNER && owner.owner == r.own && farthest + margin <= owner.other)
+        {
             Occlusion::None
         } else if inside && nearest - margin > stored_max {
             Occlusion::All

@@ -20,8 +20,9 @@ use umbra_raster::lanes::{
 use crate::bias::ShadowBias;
 use crate::filter::ShadowFilter;
 use crate::fitting::MapProjection;
-use crate::map::{Receiver, ShadowMap, Step, TapPath, lit_fraction, settle};
+use crate::map::{ConvexReceiver, Receiver, ShadowMap, Step, TapPath, lit_fraction, settle};
 use crate::plane_lanes::{Blockers, PlaneTaps, clamp_texel, indexable, take_on_planes};
+use crate::pyramid::NO_OWNER;
 
 /// The receivers of a batch: [`Receiver`]'s fields per lane, and which
 /// lanes have one (a finite point that a ray from the light reaches).
@@ -35,6 +36,10 @@ struct ReceiverLanes<S: Simd> {
     g2: Lanes<S>,
     bias: Lanes<S>,
     valid: Mask<S>,
+    /// Where the lanes' side of a convex receiver is exempt
+    /// (docs/MODEL.md §8.8).
+    exempt: Mask<S>,
+    convex: Option<ConvexReceiver>,
 }
 
 impl<S: Simd> ReceiverLanes<S> {
@@ -42,6 +47,8 @@ impl<S: Simd> ReceiverLanes<S> {
     #[inline(always)]
     pub fn lanes(&self) -> [Option<Receiver>; LANES] {
         let valid = flags(self.depth.simd, self.valid);
+        let exempt = flags(self.depth.simd, self.exempt);
+        let id = self.convex.map_or(NO_OWNER, |c| c.id);
         let mut receivers = [None; LANES];
         for (i, receiver) in receivers.iter_mut().enumerate() {
             if !valid[i] {
@@ -56,6 +63,7 @@ impl<S: Simd> ReceiverLanes<S> {
                 g1: self.g1[i],
                 g2: self.g2[i],
                 bias: self.bias[i],
+                own: if exempt[i] { id } else { NO_OWNER },
             });
         }
         receivers
@@ -63,7 +71,7 @@ impl<S: Simd> ReceiverLanes<S> {
 }
 
 impl ShadowMap {
-    /// [`Self::visibility`] of each lane of a batch where `wanted`, 1
+    /// [`Self::visibility_on`] of each lane of a batch where `wanted`, 1
     /// elsewhere: the receivers on SIMD lanes, then each wanted lane's
     /// filter. Bit for bit the scalar lookups.
     #[inline(always)]
@@ -72,8 +80,9 @@ impl ShadowMap {
         pos_world: &Vec3Lanes<S>,
         normal_world: &Vec3Lanes<S>,
         wanted: [bool; LANES],
+        receiver: Option<ConvexReceiver>,
     ) -> [f32; LANES] {
-        let receivers = self.receiver_lanes(pos_world, normal_world);
+        let receivers = self.receiver_lanes(pos_world, normal_world, receiver);
         if self.filter == ShadowFilter::Hard {
             // One tap per lane: all on lanes, gathers aside.
             let mut lit: [f32; LANES] = self.hard_lanes(&receivers).into();
@@ -405,6 +414,7 @@ impl ShadowMap {
         &self,
         pos_world: &Vec3Lanes<S>,
         normal_world: &Vec3Lanes<S>,
+        convex: Option<ConvexReceiver>,
     ) -> ReceiverLanes<S> {
         let simd = pos_world.x.simd;
         let finite_point = is_finite(pos_world.x) & is_finite(pos_world.y) & is_finite(pos_world.z);
@@ -420,6 +430,13 @@ impl ShadowMap {
         let unusable = (n.x.simd_eq(0.0) & n.y.simd_eq(0.0) & n.z.simd_eq(0.0))
             | !(is_finite(n.x) & is_finite(n.y) & is_finite(n.z));
         let n = Vec3Lanes::select(unusable, &w.neg(), &n);
+        // The side §8.8 exempts: the front, facing the light, or either
+        // side of a flat object.
+        let exempt = match convex {
+            Some(c) if c.two_sided => !unusable,
+            Some(_) => !unusable & n.dot(&w).simd_lt(0.0),
+            None => simd.splat_mask32x8(false),
+        };
         // Light from behind: judge the side that faces the light.
         let n = Vec3Lanes::select(n.dot(&w).simd_gt(0.0), &n.neg(), &n);
         let cos = (-n.dot(&w)).max(1e-6).min(1.0);
@@ -452,6 +469,8 @@ impl ShadowMap {
             e2,
             bias,
             valid: finite_point & reached & reached_offset,
+            exempt,
+            convex,
         }
     }
 

@@ -12,8 +12,8 @@ use crate::cache::MapKey;
 use crate::filter::ShadowFilter;
 use crate::fitting::{FitScratch, MapProjection, ShadowScene};
 use crate::light::{LightShape, ShadowLight};
-use crate::map::ShadowMap;
-use crate::pyramid::DepthPyramid;
+use crate::map::{ConvexReceiver, ShadowMap};
+use crate::pyramid::{DepthPyramid, OwnerGrid};
 use crate::render::DepthPass;
 use crate::texels::FaceTexels;
 
@@ -96,6 +96,8 @@ pub struct ShadowMaps {
     bias: ShadowBias,
     /// The shape of each slot's light, this frame.
     shapes: Vec<LightShape>,
+    /// Who can have drawn where in the map being rendered.
+    owners: OwnerGrid,
 }
 
 impl ShadowMaps {
@@ -266,18 +268,22 @@ impl ShadowMaps {
         map.projection = projection;
         map.size = size;
         map.texels.reset(size);
+        self.owners.reset(size, projection.faces());
         self.pass.render(
             rasterizer,
             size,
             projection.face_views(),
+            projection.measure(),
             &self.scene.objects,
             &self.casters,
             &mut map.texels,
+            &mut self.owners,
         )?;
         let ShadowMap {
             texels, pyramid, ..
         } = map;
-        rasterizer.install(|| pyramid.build(texels));
+        let owners = &self.owners;
+        rasterizer.install(|| pyramid.build(texels, owners));
         map.nearest = map.pyramid.nearest().unwrap_or_else(|| {
             map.texels
                 .stored()
@@ -289,10 +295,38 @@ impl ShadowMaps {
         Ok(())
     }
 
+    /// The maps as the lookups on `entity` see them ([`ShadowsOn`]); on
+    /// no object for `None` (every texel counts).
+    pub fn on(&self, entity: Option<Entity>, double_sided: bool) -> ShadowsOn<'_> {
+        ShadowsOn {
+            maps: self,
+            receiver: entity.and_then(|e| self.convex_receiver(e, double_sided)),
+        }
+    }
+
+    /// What the lookups on `entity` may pass over (docs/MODEL.md §8.8):
+    /// `Some` where it is convex (or flat) in the last update's scene.
+    /// A draw that lights back faces (`double_sided`) passes its normals
+    /// turned, so only a flat object keeps the exemption there.
+    pub fn convex_receiver(&self, entity: Entity, double_sided: bool) -> Option<ConvexReceiver> {
+        let object = self.scene.objects.iter().find(|o| o.entity == entity)?;
+        let id = object.receiver_id()?;
+        (object.flat || !double_sided).then_some(ConvexReceiver {
+            id,
+            two_sided: object.flat,
+        })
+    }
+
     /// What the shadow-mask view shows for the light of `slot`: 0 where the
     /// surface faces away from the light (its own, attached shadow), else
-    /// [`Self::visibility`].
-    pub fn mask_visibility(&self, slot: usize, pos_world: Vec3, normal_world: Vec3) -> f32 {
+    /// [`Self::visibility_on`].
+    pub fn mask_visibility(
+        &self,
+        slot: usize,
+        pos_world: Vec3,
+        normal_world: Vec3,
+        receiver: Option<ConvexReceiver>,
+    ) -> f32 {
         let to_light = match self.shapes.get(slot) {
             Some(LightShape::Directional { direction }) => -*direction,
             Some(LightShape::Spot { position, .. } | LightShape::Point { position }) => {
@@ -301,14 +335,14 @@ impl ShadowMaps {
             None => return 1.0,
         };
         if normal_world.dot(to_light) > 0.0 {
-            self.visibility(slot, pos_world, normal_world)
+            self.visibility_on(slot, pos_world, normal_world, receiver)
         } else {
             0.0
         }
     }
 
-    /// [`Self::visibility`] of the light of `slot` for each lane of a batch
-    /// where `wanted`, 1 elsewhere (bit for bit the scalar lookups).
+    /// [`Self::visibility_on`] of the light of `slot` for each lane of a
+    /// batch where `wanted`, 1 elsewhere (bit for bit the scalar lookups).
     #[inline(always)]
     pub fn visibility_lanes<S: Simd>(
         &self,
@@ -316,10 +350,31 @@ impl ShadowMaps {
         pos_world: &Vec3Lanes<S>,
         normal_world: &Vec3Lanes<S>,
         wanted: [bool; LANES],
+        receiver: Option<ConvexReceiver>,
     ) -> [f32; LANES] {
         match self.maps.get(slot) {
-            Some(Some(owned)) => owned.map.visibility_lanes(pos_world, normal_world, wanted),
+            Some(Some(owned)) => {
+                owned
+                    .map
+                    .visibility_lanes(pos_world, normal_world, wanted, receiver)
+            }
             _ => [1.0; LANES],
+        }
+    }
+
+    /// [`Self::visibility`] of a point on `receiver`
+    /// ([`ShadowMap::visibility_on`]).
+    #[inline]
+    pub fn visibility_on(
+        &self,
+        slot: usize,
+        pos_world: Vec3,
+        normal_world: Vec3,
+        receiver: Option<ConvexReceiver>,
+    ) -> f32 {
+        match self.maps.get(slot) {
+            Some(Some(owned)) => owned.map.visibility_on(pos_world, normal_world, receiver),
+            _ => 1.0,
         }
     }
 
@@ -332,6 +387,48 @@ impl ShadowMaps {
             Some(Some(owned)) => owned.map.visibility(pos_world, normal_world),
             _ => 1.0,
         }
+    }
+}
+
+/// The shadow maps as the lookups on one object see them: a convex
+/// object's own texels do not shadow it (docs/MODEL.md §8.8).
+#[derive(Debug, Clone, Copy)]
+pub struct ShadowsOn<'a> {
+    maps: &'a ShadowMaps,
+    receiver: Option<ConvexReceiver>,
+}
+
+impl<'a> ShadowsOn<'a> {
+    /// The maps.
+    pub fn maps(&self) -> &'a ShadowMaps {
+        self.maps
+    }
+
+    /// [`ShadowMaps::visibility_on`] on this object.
+    #[inline(always)]
+    pub fn visibility(&self, slot: usize, pos_world: Vec3, normal_world: Vec3) -> f32 {
+        self.maps
+            .visibility_on(slot, pos_world, normal_world, self.receiver)
+    }
+
+    /// [`ShadowMaps::visibility_lanes`] on this object.
+    #[inline(always)]
+    pub fn visibility_lanes<S: Simd>(
+        &self,
+        slot: usize,
+        pos_world: &Vec3Lanes<S>,
+        normal_world: &Vec3Lanes<S>,
+        wanted: [bool; LANES],
+    ) -> [f32; LANES] {
+        self.maps
+            .visibility_lanes(slot, pos_world, normal_world, wanted, self.receiver)
+    }
+
+    /// [`ShadowMaps::mask_visibility`] on this object.
+    #[inline]
+    pub fn mask_visibility(&self, slot: usize, pos_world: Vec3, normal_world: Vec3) -> f32 {
+        self.maps
+            .mask_visibility(slot, pos_world, normal_world, self.receiver)
     }
 }
 

@@ -1,6 +1,9 @@
 //! The nearest and farthest stored distance over square blocks of a map,
 //! so that a lookup can tell that none (or all) of its taps are occluded
-//! without taking them (docs/MODEL.md §8, phase 2).
+//! without taking them (docs/MODEL.md §8, phase 2); and per block the one
+//! convex caster that can have drawn into it, so that a lookup on that
+//! caster can tell that its taps read only its own surface
+//! (docs/MODEL.md §8.8).
 
 use rayon::prelude::*;
 
@@ -21,6 +24,124 @@ const BLOCK: usize = 1 << FINEST_SHIFT;
 /// whole number of blocks, small enough for the stack.
 const STRIP: usize = 64;
 
+/// The owner id of nothing: no receiver has it.
+pub(crate) const NO_OWNER: u32 = u32::MAX;
+
+/// The owner id of every caster that is not convex: no receiver has it.
+pub(crate) const NOT_CONVEX: u32 = u32::MAX - 1;
+
+/// Who can have drawn into a region of a face: the **principal** — the
+/// caster with the nearest claim on it ([`NO_OWNER`] when none claimed
+/// it) — a lower bound `near` of the distances it drew there, and a lower
+/// bound `other` of every distance any other caster drew there (+∞ when
+/// none did). So a receiver on a convex principal, whose taps all lie
+/// nearer than `other`, can only be shadowed there by itself
+/// (docs/MODEL.md §8.8).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Ownership {
+    pub owner: u32,
+    pub near: f32,
+    pub other: f32,
+}
+
+impl Ownership {
+    /// A region no caster claimed.
+    pub const NONE: Self = Self {
+        owner: NO_OWNER,
+        near: f32::INFINITY,
+        other: f32::INFINITY,
+    };
+
+    /// A region anyone may have drawn into, at any distance.
+    pub const UNKNOWN: Self = Self {
+        owner: NOT_CONVEX,
+        near: f32::NEG_INFINITY,
+        other: f32::NEG_INFINITY,
+    };
+
+    /// The ownership of two regions together (or of a region and one
+    /// more claim): the nearer principal stays (the first on a tie), and
+    /// the other's distances join `other`.
+    #[inline(always)]
+    fn merge(self, b: Self) -> Self {
+        if b.owner == NO_OWNER {
+            self
+        } else if self.owner == NO_OWNER {
+            b
+        } else if self.owner == b.owner {
+            Self {
+                owner: self.owner,
+                near: self.near.min(b.near),
+                other: self.other.min(b.other),
+            }
+        } else {
+            let (principal, loser) = if b.near < self.near {
+                (b, self)
+            } else {
+                (self, b)
+            };
+            Self {
+                owner: principal.owner,
+                near: principal.near,
+                other: principal.other.min(loser.other).min(loser.near),
+            }
+        }
+    }
+}
+
+/// Per face and block of the pyramid's finest level, who can have drawn
+/// into it ([`Ownership`]). Phase 1 fills it; the pyramid keeps it with
+/// its coarser levels.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct OwnerGrid {
+    /// Blocks per side of a face.
+    side: usize,
+    faces: usize,
+    /// Whether its memory could be had: if not, nothing is known of any
+    /// block.
+    known: bool,
+    cells: Vec<Ownership>,
+}
+
+impl OwnerGrid {
+    /// Empties the grid for `faces` faces of `size`² texels (keeping its
+    /// memory).
+    pub fn reset(&mut self, size: u32, faces: usize) {
+        self.side = (size as usize).div_ceil(BLOCK);
+        self.faces = faces;
+        let len = faces * self.side * self.side;
+        self.cells.clear();
+        self.known = self.cells.try_reserve_exact(len).is_ok();
+        if self.known {
+            self.cells.resize(len, Ownership::NONE);
+        }
+    }
+
+    /// Claims the texels `x0..=x1` × `y0..=y1` of `face` for `owner`
+    /// (a receiver id or [`NOT_CONVEX`]), which draws there at distances
+    /// of at least `near`.
+    #[inline]
+    pub fn claim(&mut self, face: usize, [x0, y0, x1, y1]: [u32; 4], owner: u32, near: f32) {
+        let claim = Ownership {
+            owner,
+            near,
+            other: f32::INFINITY,
+        };
+        if !self.known || face >= self.faces {
+            return;
+        }
+        let last = self.side - 1;
+        let block = |v: u32| ((v as usize) >> FINEST_SHIFT).min(last);
+        let (bx0, by0, bx1, by1) = (block(x0), block(y0), block(x1), block(y1));
+        for by in by0..=by1 {
+            let row = (face * self.side + by) * self.side;
+            for cell in &mut self.cells[row + bx0..=row + bx1] {
+                *cell = cell.merge(claim);
+            }
+        }
+    }
+}
+
 /// Per face, levels 3, 4, … of a min/max pyramid: level k holds, per
 /// block of 2^k × 2^k texels, the smallest and largest stored distance
 /// (a block at the map's edge covers what is left); the last level is
@@ -33,15 +154,18 @@ pub(crate) struct DepthPyramid {
     faces: usize,
     min: Vec<f32>,
     max: Vec<f32>,
+    /// Per block, who can have drawn into it.
+    owner: Vec<Ownership>,
 }
 
 impl DepthPyramid {
-    /// Rebuilds the pyramid of `texels` (their faces, of their size);
+    /// Rebuilds the pyramid of `texels` (their faces, of their size) and
+    /// of the casters' claims on them, `owners`;
     /// leaves it empty (no early-outs) when its memory cannot be had. The
     /// finest level is built in parallel, one row of blocks per task; a
     /// block outside a face's window holds only +∞, and one that the
     /// window cuts has +∞ as its largest distance.
-    pub fn build(&mut self, texels: &FaceTexels) {
+    pub fn build(&mut self, texels: &FaceTexels, owners: &OwnerGrid) {
         let (size, faces) = (texels.size() as usize, texels.windows().len());
         self.levels.clear();
         self.faces = faces;
@@ -57,7 +181,11 @@ impl DepthPyramid {
         }
         if len > self.min.capacity()
             && (self.min.try_reserve_exact(len - self.min.len()).is_err()
-                || self.max.try_reserve_exact(len - self.max.len()).is_err())
+                || self.max.try_reserve_exact(len - self.max.len()).is_err()
+                || self
+                    .owner
+                    .try_reserve_exact(len - self.owner.len())
+                    .is_err())
         {
             self.levels.clear();
             return;
@@ -65,6 +193,7 @@ impl DepthPyramid {
         // Every entry is written below; the fill only sizes the vectors.
         self.min.resize(len, f32::INFINITY);
         self.max.resize(len, f32::NEG_INFINITY);
+        self.owner.resize(len, Ownership::NONE);
 
         // The finest level from the windows: per row of blocks, the rows'
         // element-wise minimum and maximum over a strip of the window's
@@ -127,16 +256,26 @@ impl DepthPyramid {
                 }
             });
 
+        // The finest level's owners, from the claims.
+        if owners.known && owners.side == side && owners.faces == faces {
+            self.owner[..finest].copy_from_slice(&owners.cells);
+        } else {
+            self.owner[..finest].fill(Ownership::UNKNOWN);
+        }
+
         // Each coarser block reads its (up to) 2×2 sources directly.
         let mut source_side = side;
         for level in 1..self.levels.len() {
             let (start, side) = self.levels[level];
             let (source_start, _) = self.levels[level - 1];
             let (lower, upper) = (self.min.split_at_mut(start), self.max.split_at_mut(start));
+            let owners = self.owner.split_at_mut(start);
             let (source_min, source_max) = (&lower.0[source_start..], &upper.0[source_start..]);
-            let (dst_min, dst_max) = (
+            let source_owner = &owners.0[source_start..];
+            let (dst_min, dst_max, dst_owner) = (
                 &mut lower.1[..faces * side * side],
                 &mut upper.1[..faces * side * side],
+                &mut owners.1[..faces * side * side],
             );
             for face in 0..faces {
                 let face_source = face * source_side * source_side;
@@ -145,16 +284,19 @@ impl DepthPyramid {
                     for bx in 0..side {
                         let cols = [2 * bx, (2 * bx + 1).min(source_side - 1)];
                         let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+                        let mut owner = Ownership::NONE;
                         for y in rows {
                             for x in cols {
                                 let i = face_source + y * source_side + x;
                                 lo = lo.min(source_min[i]);
                                 hi = hi.max(source_max[i]);
+                                owner = owner.merge(source_owner[i]);
                             }
                         }
                         let o = (face * side + by) * side + bx;
                         dst_min[o] = lo;
                         dst_max[o] = hi;
+                        dst_owner[o] = owner;
                     }
                 }
             }
@@ -177,10 +319,26 @@ impl DepthPyramid {
     /// The smallest and largest stored distance over the texels
     /// `x0..=x1` × `y0..=y1` of `face` (and possibly a few more around
     /// them); (−∞, +∞) when the pyramid is empty.
-    #[inline]
+    #[cfg(test)]
     pub fn bounds(&self, face: usize, x0: usize, y0: usize, x1: usize, y1: usize) -> (f32, f32) {
+        let (lo, hi, _) = self.summary(face, x0, y0, x1, y1);
+        (lo, hi)
+    }
+
+    /// [`Self::bounds`] and who can have drawn into the blocks that hold
+    /// them (nothing known of anyone when
+    /// the pyramid is empty).
+    #[inline]
+    pub fn summary(
+        &self,
+        face: usize,
+        x0: usize,
+        y0: usize,
+        x1: usize,
+        y1: usize,
+    ) -> (f32, f32, Ownership) {
         if self.levels.is_empty() || face >= self.faces {
-            return (f32::NEG_INFINITY, f32::INFINITY);
+            return (f32::NEG_INFINITY, f32::INFINITY, Ownership::UNKNOWN);
         }
         // The first level where the rectangle spans at most 2×2 blocks.
         let mut level = 0;
@@ -195,14 +353,16 @@ impl DepthPyramid {
         let (bx0, by0) = ((x0 >> shift).min(side - 1), (y0 >> shift).min(side - 1));
         let (bx1, by1) = ((x1 >> shift).min(side - 1), (y1 >> shift).min(side - 1));
         let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+        let mut owner = Ownership::NONE;
         for by in by0..=by1 {
             for bx in bx0..=bx1 {
                 let i = start + (face * side + by) * side + bx;
                 lo = lo.min(self.min[i]);
                 hi = hi.max(self.max[i]);
+                owner = owner.merge(self.owner[i]);
             }
         }
-        (lo, hi)
+        (lo, hi, owner)
     }
 }
 
@@ -243,7 +403,7 @@ mod tests {
         }
         texels.push_face((0, 0, 0, 0)).unwrap();
         let mut pyramid = DepthPyramid::default();
-        pyramid.build(&texels);
+        pyramid.build(&texels, &OwnerGrid::default());
         let mut rectangles = vec![(0, 0, 12, 12), (3, 4, 5, 4), (11, 0, 12, 9), (6, 6, 6, 6)];
         for y in 0..13 {
             for x in 0..13 {
@@ -269,5 +429,35 @@ mod tests {
             pyramid.bounds(2, 0, 0, 12, 12),
             (f32::INFINITY, f32::INFINITY)
         );
+    }
+
+    /// Claims merge into each block's principal — the caster of the
+    /// nearest claim — with a lower bound of the others' distances, at
+    /// every level: a block only the floor claims is the floor's; where a
+    /// nearer object claims too, the object is principal and the floor's
+    /// distance bounds the others; a farther caster leaves the floor
+    /// principal and bounds the others by its own distance.
+    #[test]
+    fn ownership_keeps_the_nearest_caster_and_bounds_the_others() {
+        let size = 64u32;
+        let mut texels = FaceTexels::default();
+        texels.reset(size);
+        texels.push_face((0, 0, size, size)).unwrap().fill(5.0);
+        let mut owners = OwnerGrid::default();
+        owners.reset(size, 1);
+        owners.claim(0, [0, 0, 63, 63], 7, 4.0);
+        owners.claim(0, [20, 20, 27, 27], 9, 2.0);
+        owners.claim(0, [40, 8, 47, 15], NOT_CONVEX, 6.0);
+        let mut pyramid = DepthPyramid::default();
+        pyramid.build(&texels, &owners);
+        let own = |x0, y0, x1, y1| pyramid.summary(0, x0, y0, x1, y1).2;
+        let ownership = |owner, near, other| Ownership { owner, near, other };
+        assert_eq!(own(0, 0, 7, 7), ownership(7, 4.0, f32::INFINITY));
+        assert_eq!(own(20, 20, 27, 27), ownership(9, 2.0, 4.0));
+        assert_eq!(own(40, 8, 47, 15), ownership(7, 4.0, 6.0));
+        assert_eq!(own(0, 0, 63, 63), ownership(9, 2.0, 4.0));
+        // A grid whose memory was not had knows nothing.
+        pyramid.build(&texels, &OwnerGrid::default());
+        assert_eq!(pyramid.summary(0, 0, 0, 7, 7).2, Ownership::UNKNOWN);
     }
 }

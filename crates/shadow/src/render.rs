@@ -17,7 +17,8 @@ use umbra_raster::{
     Rasterizer,
 };
 
-use crate::fitting::{DistanceFromDepth, RadialDepth, SceneObject};
+use crate::fitting::{DistanceFromDepth, Measure, RadialDepth, SceneObject};
+use crate::pyramid::{NOT_CONVEX, OwnerGrid};
 use crate::texels::FaceTexels;
 
 /// The working memory of phase 1, kept between maps.
@@ -32,6 +33,8 @@ pub(crate) struct DepthPass {
     vertices: Vec<ClipVertex<0>>,
     /// Their [`side_outcode`]s.
     outcodes: Vec<u8>,
+    /// Their [`texel_pos`]itions.
+    texel_pos: Vec<Option<(f32, f32)>>,
     /// The caster's triangles that can reach the face.
     face_triangles: Vec<[u32; 3]>,
     /// `(x_ndc · sx)²` per column of a radial face.
@@ -49,15 +52,21 @@ impl DepthPass {
     /// per face), one face after another as `faces` project them, each
     /// stored as the window of tiles some caster reached; +∞ where nothing
     /// was drawn. Both sides of every triangle are drawn (open meshes such
-    /// as planes cast too).
+    /// as planes cast too). `owners` (reset to the map's faces) gets, per
+    /// face and triangle drawn, the texels it can have reached and whose
+    /// they are (its caster's receiver id where the caster is convex), and
+    /// a lower bound of its distances in the map's `measure`.
+    #[allow(clippy::too_many_arguments)] // one pass: its inputs and its two outputs
     pub fn render(
         &mut self,
         rasterizer: &mut Rasterizer,
         size: u32,
         faces: impl Iterator<Item = (Mat4, DistanceFromDepth)>,
+        measure: Measure,
         objects: &[SceneObject],
         casters: &[usize],
         out: &mut FaceTexels,
+        owners: &mut OwnerGrid,
     ) -> Result<(), FramebufferError> {
         self.pos_world.clear();
         self.starts.clear();
@@ -82,7 +91,7 @@ impl DepthPass {
             interpolation: Interpolation::Perspective,
         };
         self.target.resize(size, size, 0.0)?;
-        for (view_projection, conversion) in faces {
+        for (face, (view_projection, conversion)) in faces.enumerate() {
             let target = &mut self.target;
             for (k, &c) in casters.iter().enumerate() {
                 let object = &objects[c];
@@ -92,10 +101,12 @@ impl DepthPass {
                 let world = &self.pos_world[self.starts[k]..self.starts[k + 1]];
                 self.vertices.clear();
                 self.outcodes.clear();
+                self.texel_pos.clear();
                 for &p in world {
                     let clip = view_projection * p.extend(1.0);
                     self.vertices.push(ClipVertex::new(clip, []));
                     self.outcodes.push(side_outcode(clip));
+                    self.texel_pos.push(texel_pos(clip, size));
                 }
                 // Only the triangles that can reach this face: one with all
                 // three corners beyond the same side plane covers no texel
@@ -108,6 +119,17 @@ impl DepthPass {
                         let [a, b, c] = t.map(|i| codes.get(i as usize).copied().unwrap_or(0));
                         a & b & c == 0
                     }));
+                let owner = object.receiver_id().unwrap_or(NOT_CONVEX);
+                for tri in &self.face_triangles {
+                    let corners = tri.map(|i| self.texel_pos.get(i as usize).copied());
+                    let (Some(rect), [Some(a), Some(b), Some(c)]) = (
+                        reach(corners, size),
+                        tri.map(|i| world.get(i as usize).copied()),
+                    ) else {
+                        continue;
+                    };
+                    owners.claim(face, rect, owner, measure.lower_bound([a, b, c]));
+                }
                 // Indices come from validated mesh data: a draw error cannot
                 // happen, and would only leave this caster out.
                 let _ = rasterizer.draw_depth(target, &self.vertices, &self.face_triangles, &state);
@@ -133,6 +155,46 @@ impl DepthPass {
         }
         Ok(())
     }
+}
+
+/// Where a clip-space point falls in a face of `size`² texels (the raster
+/// core's viewport: NDC y up, rows down), or `None` when it is not in
+/// front of the light (or not finite).
+#[inline(always)]
+fn texel_pos(clip: glam::Vec4, size: u32) -> Option<(f32, f32)> {
+    let size = size as f32;
+    let fx = (clip.x / clip.w * 0.5 + 0.5) * size;
+    let fy = (0.5 - clip.y / clip.w * 0.5) * size;
+    (clip.w > 0.0 && fx.is_finite() && fy.is_finite()).then_some((fx, fy))
+}
+
+/// The texels `[x0, y0, x1, y1]` (inclusive) a triangle with corners at
+/// `corners` ([`texel_pos`]) can cover: the rectangle around them,
+/// widened by a texel against rounding and snapping (the image of a
+/// triangle in front of the light is the triangle of its projected
+/// corners, and near-plane clipping only cuts it); the whole face when a
+/// corner is not in front; `None` when it holds no texel of the face.
+#[inline(always)]
+fn reach(corners: [Option<Option<(f32, f32)>>; 3], size: u32) -> Option<[u32; 4]> {
+    let last = size.saturating_sub(1) as f32;
+    let (mut lo, mut hi) = (
+        (f32::INFINITY, f32::INFINITY),
+        (f32::NEG_INFINITY, f32::NEG_INFINITY),
+    );
+    for corner in corners {
+        let Some(Some((x, y))) = corner else {
+            return Some([0, 0, last as u32, last as u32]);
+        };
+        lo = (lo.0.min(x), lo.1.min(y));
+        hi = (hi.0.max(x), hi.1.max(y));
+    }
+    let (x0, y0) = (lo.0.floor() - 1.0, lo.1.floor() - 1.0);
+    let (x1, y1) = (hi.0.floor() + 1.0, hi.1.floor() + 1.0);
+    if !(x0 <= last && y0 <= last && x1 >= 0.0 && y1 >= 0.0) {
+        return None;
+    }
+    let texel = |v: f32| v.clamp(0.0, last) as u32;
+    Some([texel(x0), texel(y0), texel(x1), texel(y1)])
 }
 
 /// Which of the four side planes of the clip volume (`−w ≤ x, y ≤ w`) a

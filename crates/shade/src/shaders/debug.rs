@@ -7,7 +7,7 @@ use umbra_raster::{Fragment, FragmentShader};
 
 use super::phong::{PHONG_ATTRS, phong_surface};
 use super::{face_normal, renormalized};
-use umbra_shadow::ShadowMaps;
+use umbra_shadow::ShadowsOn;
 
 use crate::lights::LightSet;
 use crate::terms::{Eye, MaterialTerms, count_contributing_lights, opaque, shadow_visibility};
@@ -130,7 +130,7 @@ impl FragmentShader<PHONG_ATTRS> for LightCountShader<'_> {
 #[derive(Debug, Clone, Copy)]
 pub struct ShadowMaskShader<'a> {
     lights: &'a LightSet,
-    shadows: Option<&'a ShadowMaps>,
+    shadows: Option<ShadowsOn<'a>>,
     face_normals: &'a [Vec3],
 }
 
@@ -140,7 +140,7 @@ impl<'a> ShadowMaskShader<'a> {
     /// normal of triangle `i`.
     pub fn new(
         lights: &'a LightSet,
-        shadows: Option<&'a ShadowMaps>,
+        shadows: Option<ShadowsOn<'a>>,
         face_normals: &'a [Vec3],
     ) -> Self {
         Self {

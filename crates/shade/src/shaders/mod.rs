@@ -19,7 +19,7 @@ pub use phong::{PHONG_ATTRS, PhongShader, phong_attrs};
 
 use glam::Vec3;
 
-use umbra_shadow::ShadowMaps;
+use umbra_shadow::ShadowsOn;
 
 use crate::lights::{LightList, LightSet};
 use crate::terms::{Eye, MaterialTerms, SurfacePoint, ambient_term, illuminate_planned};
@@ -56,7 +56,7 @@ pub(crate) fn light_vertices_planned<
     material: &MaterialTerms,
     lights: &LightSet,
     list: LightList<'_>,
-    shadows: Option<&ShadowMaps>,
+    shadows: Option<ShadowsOn<'_>>,
     out: &mut Vec<Vec3>,
 ) {
     let ambient = ambient_term(material, lights.ambient());

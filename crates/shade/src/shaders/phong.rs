@@ -3,7 +3,7 @@
 
 use glam::{Vec3, Vec4};
 use umbra_raster::{Fragment, FragmentBatch, FragmentShader};
-use umbra_shadow::ShadowMaps;
+use umbra_shadow::ShadowsOn;
 
 use super::{MIN_NORMAL_LENGTH_SQUARED, face_normal, renormalized};
 use crate::lane_terms::{LaneTerms, SurfaceLanes, illuminate_lanes};
@@ -46,7 +46,7 @@ pub struct PhongShader<
     ambient: Vec3,
     eye: Eye,
     face_normals: &'a [Vec3],
-    shadows: Option<&'a ShadowMaps>,
+    shadows: Option<ShadowsOn<'a>>,
     tiles: TileLights<'a>,
     /// Per triangle, 1 when its front faces the eye, −1 when its back does
     /// (read only when `DOUBLE_SIDED`).
@@ -88,7 +88,7 @@ impl<'a, const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool, const D
     /// This shader with shadows: the diffuse and specular terms of each
     /// shadowed light are multiplied by its visibility at the pixel
     /// (docs/MODEL.md §8); `None` lights without shadows.
-    pub fn with_shadows(self, shadows: Option<&'a ShadowMaps>) -> Self {
+    pub fn with_shadows(self, shadows: Option<ShadowsOn<'a>>) -> Self {
         Self { shadows, ..self }
     }
 
@@ -204,7 +204,7 @@ struct PhongView<'a> {
     eye: &'a Eye,
     face_normals: &'a [Vec3],
     /// `None` where the draw looks no shadows up.
-    shadows: Option<&'a ShadowMaps>,
+    shadows: Option<ShadowsOn<'a>>,
     tiles: &'a TileLights<'a>,
     /// Empty unless the draw is double-sided.
     facing: &'a [f32],
