@@ -215,6 +215,25 @@ pub(crate) enum Measure {
 }
 
 impl Measure {
+    /// A lower bound of the distance of every point in `bounds`: the
+    /// least over its corners along a direction (linear), the distance
+    /// to the box from a position (0 inside it).
+    pub fn box_lower_bound(&self, bounds: &Aabb) -> f32 {
+        match *self {
+            Measure::Along(direction) => bounds
+                .corners()
+                .iter()
+                .map(|c| c.dot(direction))
+                .fold(f32::INFINITY, f32::min),
+            Measure::From(position) => {
+                let outside = (bounds.min - position)
+                    .max(position - bounds.max)
+                    .max(Vec3::ZERO);
+                outside.length()
+            }
+        }
+    }
+
     /// A lower bound of the distance of every point of the triangle
     /// `[a, b, c]`: exact along a direction (the distance is linear);
     /// from a position, the larger of the distance to the triangle's
@@ -708,9 +727,9 @@ mod tests {
         }
     }
 
-    /// A triangle's lower bound is at most the distance of every point of
-    /// it, for triangles large and small, near and far from the light,
-    /// and exact along a direction at the nearest corner.
+    /// A triangle's lower bound, and its box's, are at most the distance
+    /// of every point of it, for triangles large and small, near and far
+    /// from the light; the triangle's is exact along a direction.
     #[test]
     fn lower_bounds_hold_over_whole_triangles() {
         let light = Vec3::new(0.3, 2.0, -0.4);
@@ -734,8 +753,12 @@ mod tests {
         ];
         let direction = Vec3::new(0.6, -0.55, -0.4).normalize();
         for tri in triangles {
-            let radial = Measure::From(light).lower_bound(tri);
+            let boxed = Aabb::around(tri).unwrap();
+            let radial = Measure::From(light)
+                .lower_bound(tri)
+                .min(Measure::From(light).box_lower_bound(&boxed));
             let along = Measure::Along(direction).lower_bound(tri);
+            assert!(Measure::Along(direction).box_lower_bound(&boxed) <= along + 1e-5);
             assert_eq!(
                 along,
                 tri.map(|p| p.dot(direction))

@@ -119,16 +119,58 @@ impl DepthPass {
                         let [a, b, c] = t.map(|i| codes.get(i as usize).copied().unwrap_or(0));
                         a & b & c == 0
                     }));
-                let owner = object.receiver_id().unwrap_or(NOT_CONVEX);
+                let Some(owner) = object.receiver_id() else {
+                    // A caster that is not convex is no receiver's own:
+                    // one claim for all of it (around all its vertices, at
+                    // its box's distance) bounds it for the others at a
+                    // fraction of the cost of one per triangle.
+                    let corners = self.texel_pos.iter().map(|&p| Some(p));
+                    match reach(corners, size) {
+                        Reach::Texels(rect) => {
+                            owners.claim(
+                                face,
+                                rect,
+                                NOT_CONVEX,
+                                measure.box_lower_bound(&object.bounds),
+                            );
+                        }
+                        Reach::WholeFace => {
+                            let last = size.saturating_sub(1);
+                            owners.claim(
+                                face,
+                                [0, 0, last, last],
+                                NOT_CONVEX,
+                                measure.box_lower_bound(&object.bounds),
+                            );
+                        }
+                        Reach::Nothing => {}
+                    }
+                    let _ =
+                        rasterizer.draw_depth(target, &self.vertices, &self.face_triangles, &state);
+                    continue;
+                };
+                // The triangles with a corner behind the light claim the
+                // whole face, once per caster, at their least distance.
+                let mut whole_face = f32::INFINITY;
                 for tri in &self.face_triangles {
                     let corners = tri.map(|i| self.texel_pos.get(i as usize).copied());
-                    let (Some(rect), [Some(a), Some(b), Some(c)]) = (
-                        reach(corners, size),
-                        tri.map(|i| world.get(i as usize).copied()),
-                    ) else {
+                    let [Some(a), Some(b), Some(c)] = tri.map(|i| world.get(i as usize).copied())
+                    else {
                         continue;
                     };
-                    owners.claim(face, rect, owner, measure.lower_bound([a, b, c]));
+                    match reach(corners.into_iter(), size) {
+                        Reach::Texels(rect) => {
+                            owners.claim(face, rect, owner, measure.lower_bound([a, b, c]));
+                        }
+                        Reach::WholeFace => {
+                            whole_face = whole_face.min(measure.lower_bound([a, b, c]));
+                        }
+                        Reach::Nothing => {}
+                    }
+                }
+                if whole_face < f32::INFINITY {
+                    let last = size.saturating_sub(1);
+                    owners.claim(face, [0, 0, last, last], owner, whole_face);
                 }
                 // Indices come from validated mesh data: a draw error cannot
                 // happen, and would only leave this caster out.
@@ -173,9 +215,10 @@ fn texel_pos(clip: glam::Vec4, size: u32) -> Option<(f32, f32)> {
 /// widened by a texel against rounding and snapping (the image of a
 /// triangle in front of the light is the triangle of its projected
 /// corners, and near-plane clipping only cuts it); the whole face when a
-/// corner is not in front; `None` when it holds no texel of the face.
+/// corner is not in front. Also of any set of points: the rectangle
+/// around them all holds the image of every triangle between them.
 #[inline(always)]
-fn reach(corners: [Option<Option<(f32, f32)>>; 3], size: u32) -> Option<[u32; 4]> {
+fn reach(corners: impl Iterator<Item = Option<Option<(f32, f32)>>>, size: u32) -> Reach {
     let last = size.saturating_sub(1) as f32;
     let (mut lo, mut hi) = (
         (f32::INFINITY, f32::INFINITY),
@@ -183,7 +226,7 @@ fn reach(corners: [Option<Option<(f32, f32)>>; 3], size: u32) -> Option<[u32; 4]
     );
     for corner in corners {
         let Some(Some((x, y))) = corner else {
-            return Some([0, 0, last as u32, last as u32]);
+            return Reach::WholeFace;
         };
         lo = (lo.0.min(x), lo.1.min(y));
         hi = (hi.0.max(x), hi.1.max(y));
@@ -191,10 +234,20 @@ fn reach(corners: [Option<Option<(f32, f32)>>; 3], size: u32) -> Option<[u32; 4]
     let (x0, y0) = (lo.0.floor() - 1.0, lo.1.floor() - 1.0);
     let (x1, y1) = (hi.0.floor() + 1.0, hi.1.floor() + 1.0);
     if !(x0 <= last && y0 <= last && x1 >= 0.0 && y1 >= 0.0) {
-        return None;
+        return Reach::Nothing;
     }
     let texel = |v: f32| v.clamp(0.0, last) as u32;
-    Some([texel(x0), texel(y0), texel(x1), texel(y1)])
+    Reach::Texels([texel(x0), texel(y0), texel(x1), texel(y1)])
+}
+
+/// What [`reach`] finds a triangle can cover.
+enum Reach {
+    /// These texels `[x0, y0, x1, y1]` (inclusive) of the face.
+    Texels([u32; 4]),
+    /// Any texel: a corner lies behind the light.
+    WholeFace,
+    /// No texel of the face.
+    Nothing,
 }
 
 /// Which of the four side planes of the clip volume (`−w ≤ x, y ≤ w`) a
