@@ -119,59 +119,10 @@ impl DepthPass {
                         let [a, b, c] = t.map(|i| codes.get(i as usize).copied().unwrap_or(0));
                         a & b & c == 0
                     }));
-                let Some(owner) = object.receiver_id() else {
-                    // A caster that is not convex is no receiver's own:
-                    // one claim for all of it (around all its vertices, at
-                    // its box's distance) bounds it for the others at a
-                    // fraction of the cost of one per triangle.
-                    let corners = self.texel_pos.iter().map(|&p| Some(p));
-                    match reach(corners, size) {
-                        Reach::Texels(rect) => {
-                            owners.claim(
-                                face,
-                                rect,
-                                NOT_CONVEX,
-                                measure.box_lower_bound(&object.bounds),
-                            );
-                        }
-                        Reach::WholeFace => {
-                            let last = size.saturating_sub(1);
-                            owners.claim(
-                                face,
-                                [0, 0, last, last],
-                                NOT_CONVEX,
-                                measure.box_lower_bound(&object.bounds),
-                            );
-                        }
-                        Reach::Nothing => {}
-                    }
-                    let _ =
-                        rasterizer.draw_depth(target, &self.vertices, &self.face_triangles, &state);
-                    continue;
-                };
-                // The triangles with a corner behind the light claim the
-                // whole face, once per caster, at their least distance.
-                let mut whole_face = f32::INFINITY;
-                for tri in &self.face_triangles {
-                    let corners = tri.map(|i| self.texel_pos.get(i as usize).copied());
-                    let [Some(a), Some(b), Some(c)] = tri.map(|i| world.get(i as usize).copied())
-                    else {
-                        continue;
-                    };
-                    match reach(corners.into_iter(), size) {
-                        Reach::Texels(rect) => {
-                            owners.claim(face, rect, owner, measure.lower_bound([a, b, c]));
-                        }
-                        Reach::WholeFace => {
-                            whole_face = whole_face.min(measure.lower_bound([a, b, c]));
-                        }
-                        Reach::Nothing => {}
-                    }
-                }
-                if whole_face < f32::INFINITY {
-                    let last = size.saturating_sub(1);
-                    owners.claim(face, [0, 0, last, last], owner, whole_face);
-                }
+                let (texel_pos, triangles) = (&self.texel_pos, &self.face_triangles);
+                claim(
+                    owners, face, size, measure, object, world, texel_pos, triangles,
+                );
                 // Indices come from validated mesh data: a draw error cannot
                 // happen, and would only leave this caster out.
                 let _ = rasterizer.draw_depth(target, &self.vertices, &self.face_triangles, &state);
@@ -196,6 +147,58 @@ impl DepthPass {
                 .install(|| depth_to_distance(size, conversion, target, rect, texels, columns))?;
         }
         Ok(())
+    }
+}
+
+/// Claims in `owners` the texels of `face` that `object` (its world
+/// positions `world`, projected into `texel_pos`) can reach with the
+/// triangles of `face_triangles`: per triangle for a convex caster,
+/// whose claims must tell it from what lies behind it; one claim
+/// around all its vertices, at its box's distance, for any other
+/// (no receiver's own, so a bound for the others is enough, at a
+/// fraction of the cost). Triangles with a corner behind the light
+/// claim the whole face, once per caster, at their least distance.
+#[allow(clippy::too_many_arguments)] // the pass's state for one caster and face
+fn claim(
+    owners: &mut OwnerGrid,
+    face: usize,
+    size: u32,
+    measure: Measure,
+    object: &SceneObject,
+    world: &[Vec3],
+    texel_pos: &[Option<(f32, f32)>],
+    face_triangles: &[[u32; 3]],
+) {
+    let last = size.saturating_sub(1);
+    let whole = [0, 0, last, last];
+    let Some(owner) = object.receiver_id() else {
+        let rect = match reach(texel_pos.iter().map(|&p| Some(p)), size) {
+            Reach::Texels(rect) => rect,
+            Reach::WholeFace => whole,
+            Reach::Nothing => return,
+        };
+        owners.claim(
+            face,
+            rect,
+            NOT_CONVEX,
+            measure.box_lower_bound(&object.bounds),
+        );
+        return;
+    };
+    let mut whole_face = f32::INFINITY;
+    for tri in face_triangles {
+        let corners = tri.map(|i| texel_pos.get(i as usize).copied());
+        let [Some(a), Some(b), Some(c)] = tri.map(|i| world.get(i as usize).copied()) else {
+            continue;
+        };
+        match reach(corners.into_iter(), size) {
+            Reach::Texels(rect) => owners.claim(face, rect, owner, measure.lower_bound([a, b, c])),
+            Reach::WholeFace => whole_face = whole_face.min(measure.lower_bound([a, b, c])),
+            Reach::Nothing => {}
+        }
+    }
+    if whole_face < f32::INFINITY {
+        owners.claim(face, whole, owner, whole_face);
     }
 }
 
