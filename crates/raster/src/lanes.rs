@@ -7,7 +7,10 @@
 //! the CPU has them, else the portable baseline: SSE2 on x86-64, NEON on
 //! AArch64, scalar elsewhere) and compiles the kernel for it. Everything
 //! between the dispatch and the vector operations is `#[inline(always)]`,
-//! so that it is compiled with the level's target features.
+//! so that it is compiled with the level's target features. A big kernel
+//! that many callers use (the shadow lookups) dispatches its own level
+//! behind a plain call taking a [`Vec3Batch`] instead: inlined into every
+//! caller, it would be compiled once per caller and level.
 //!
 //! Every operation is the scalar code's operation lane by lane, with one
 //! exception: [`pow`]. libm's `powf` has no vector form, so [`pow`]
@@ -254,6 +257,58 @@ impl<S: Simd> Vec3Lanes<S> {
             x: mask.select(a.x, b.x),
             y: mask.select(a.y, b.y),
             z: mask.select(a.z, b.z),
+        }
+    }
+
+    /// The lanes as plain arrays.
+    #[inline(always)]
+    pub fn to_batch(&self) -> Vec3Batch {
+        Vec3Batch {
+            x: self.x.into(),
+            y: self.y.into(),
+            z: self.z.into(),
+        }
+    }
+
+    /// The lanes of `batch`.
+    #[inline(always)]
+    pub fn from_batch(simd: S, batch: &Vec3Batch) -> Self {
+        Self {
+            x: load(simd, batch.x),
+            y: load(simd, batch.y),
+            z: load(simd, batch.z),
+        }
+    }
+}
+
+/// A [`Vec3Lanes`] as plain arrays, one per coordinate: how lane values
+/// cross into a kernel that dispatches its own SIMD level. Such a call is
+/// a boundary the caller's kernel does not inline, so that a big kernel
+/// (a shadow lookup with every filter) is compiled once per SIMD level
+/// where it is defined, not once per caller, light kind and level.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Vec3Batch {
+    /// The x coordinates.
+    pub x: [f32; LANES],
+    /// The y coordinates.
+    pub y: [f32; LANES],
+    /// The z coordinates.
+    pub z: [f32; LANES],
+}
+
+impl Vec3Batch {
+    /// Lane `i` as a [`Vec3`].
+    #[inline(always)]
+    pub fn lane(&self, i: usize) -> Vec3 {
+        Vec3::new(self.x[i], self.y[i], self.z[i])
+    }
+
+    /// The batch of `vectors`, lane `i` from `vectors[i]`.
+    pub fn from_vectors(vectors: [Vec3; LANES]) -> Self {
+        Self {
+            x: vectors.map(|v| v.x),
+            y: vectors.map(|v| v.y),
+            z: vectors.map(|v| v.z),
         }
     }
 }

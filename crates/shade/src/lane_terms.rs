@@ -235,8 +235,8 @@ fn shadow_lanes<S: Simd>(
     let wanted = flags(simd, context.active & arriving.arrives & something);
     let visibility = shadows.visibility_lanes(
         slot as usize,
-        &context.surface.pos_world,
-        &context.surface.geometric_normal,
+        &context.surface.pos_world.to_batch(),
+        &context.surface.geometric_normal.to_batch(),
         wanted,
     );
     umbra_raster::lanes::load(simd, visibility)

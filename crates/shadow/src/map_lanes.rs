@@ -12,9 +12,10 @@
 //! computes exactly what a scalar lookup computes (a test checks it).
 
 use glam::Vec3;
+use umbra_raster::dispatch_lanes;
 use umbra_raster::lanes::{
-    LANES, Lanes, Mask, Select, Simd, SimdBase, SimdCvtTruncate, SimdFloat, SimdMask, Vec3Lanes,
-    flags, i32x8, is_finite, load, splat,
+    LANES, Lanes, Mask, Select, Simd, SimdBase, SimdCvtTruncate, SimdFloat, SimdMask, Vec3Batch,
+    Vec3Lanes, flags, i32x8, is_finite, load, splat,
 };
 
 use crate::bias::ShadowBias;
@@ -72,10 +73,43 @@ impl<S: Simd> ReceiverLanes<S> {
 
 impl ShadowMap {
     /// [`Self::visibility_on`] of each lane of a batch where `wanted`, 1
-    /// elsewhere: the receivers on SIMD lanes, then each wanted lane's
-    /// filter. Bit for bit the scalar lookups.
+    /// elsewhere, bit for bit: on SIMD lanes at the best level of this CPU
+    /// ([`dispatch_lanes!`]), else lane by lane.
+    ///
+    /// Not inlined into the caller's kernel: the lookup, with every
+    /// filter, is compiled here once per SIMD level rather than into every
+    /// shader for every light kind (which made the shading crate take a
+    /// quarter of an hour to build), at the price of a call per light and
+    /// batch.
+    #[inline(never)]
+    pub fn visibility_lanes(
+        &self,
+        pos_world: &Vec3Batch,
+        normal_world: &Vec3Batch,
+        wanted: [bool; LANES],
+        receiver: Option<ConvexReceiver>,
+    ) -> [f32; LANES] {
+        dispatch_lanes!(
+            simd => self.visibility_in(
+                &Vec3Lanes::from_batch(simd, pos_world),
+                &Vec3Lanes::from_batch(simd, normal_world),
+                wanted,
+                receiver,
+            ),
+            else => std::array::from_fn(|i| {
+                if wanted[i] {
+                    self.visibility_on(pos_world.lane(i), normal_world.lane(i), receiver)
+                } else {
+                    1.0
+                }
+            })
+        )
+    }
+
+    /// [`Self::visibility_lanes`] at the SIMD level `S`: the receivers on
+    /// lanes, then each wanted lane's filter.
     #[inline(always)]
-    pub fn visibility_lanes<S: Simd>(
+    fn visibility_in<S: Simd>(
         &self,
         pos_world: &Vec3Lanes<S>,
         normal_world: &Vec3Lanes<S>,

@@ -3,7 +3,7 @@
 
 use glam::Vec3;
 use hecs::{Entity, World};
-use umbra_raster::lanes::{LANES, Simd, Vec3Lanes};
+use umbra_raster::lanes::{LANES, Vec3Batch};
 use umbra_raster::{FramebufferError, Rasterizer};
 use umbra_scene::Camera;
 
@@ -343,12 +343,12 @@ impl ShadowMaps {
 
     /// [`Self::visibility_on`] of the light of `slot` for each lane of a
     /// batch where `wanted`, 1 elsewhere (bit for bit the scalar lookups).
-    #[inline(always)]
-    pub fn visibility_lanes<S: Simd>(
+    #[inline]
+    pub fn visibility_lanes(
         &self,
         slot: usize,
-        pos_world: &Vec3Lanes<S>,
-        normal_world: &Vec3Lanes<S>,
+        pos_world: &Vec3Batch,
+        normal_world: &Vec3Batch,
         wanted: [bool; LANES],
         receiver: Option<ConvexReceiver>,
     ) -> [f32; LANES] {
@@ -412,12 +412,12 @@ impl<'a> ShadowsOn<'a> {
     }
 
     /// [`ShadowMaps::visibility_lanes`] on this object.
-    #[inline(always)]
-    pub fn visibility_lanes<S: Simd>(
+    #[inline]
+    pub fn visibility_lanes(
         &self,
         slot: usize,
-        pos_world: &Vec3Lanes<S>,
-        normal_world: &Vec3Lanes<S>,
+        pos_world: &Vec3Batch,
+        normal_world: &Vec3Batch,
         wanted: [bool; LANES],
     ) -> [f32; LANES] {
         self.maps

@@ -8,7 +8,7 @@ use glam::Vec3;
 use hecs::World;
 use umbra_raster::Rasterizer;
 use umbra_raster::dispatch_lanes;
-use umbra_raster::lanes::{LANES, Vec3Lanes, load};
+use umbra_raster::lanes::{LANES, Vec3Batch};
 use umbra_scene::Mesh;
 use umbra_shadow::{ConvexReceiver, ShadowBias, ShadowMaps};
 
@@ -114,6 +114,9 @@ fn lane_lookups_are_the_scalar_lookups_bit_for_bit() {
 }
 
 fn lane_lookups_match(on_objects: bool) {
+    // The lane lookups fall back to the scalar ones on a CPU with no SIMD
+    // level: this test is about the lanes.
+    dispatch_lanes!(simd => { let _ = simd; }, else => panic!("no SIMD level on this machine"));
     let (world, _) = scene(32);
     let mut rasterizer = Rasterizer::default();
     let mut points = receivers();
@@ -140,25 +143,9 @@ fn lane_lookups_match(on_objects: bool) {
                 // Every lane but one (a different one per chunk) is asked for.
                 let skipped = chunk_index % LANES;
                 let wanted: [bool; LANES] = std::array::from_fn(|i| i != skipped);
-                let got = dispatch_lanes!(
-                    simd => {
-                        let column = |f: &dyn Fn((Vec3, Vec3)) -> f32| {
-                            load(simd, std::array::from_fn(|i| f(lane(i))))
-                        };
-                        let pos = Vec3Lanes {
-                            x: column(&|p| p.0.x),
-                            y: column(&|p| p.0.y),
-                            z: column(&|p| p.0.z),
-                        };
-                        let normal = Vec3Lanes {
-                            x: column(&|p| p.1.x),
-                            y: column(&|p| p.1.y),
-                            z: column(&|p| p.1.z),
-                        };
-                        map.visibility_lanes(&pos, &normal, wanted, receiver)
-                    },
-                    else => panic!("no SIMD level on this machine")
-                );
+                let pos = Vec3Batch::from_vectors(std::array::from_fn(|i| lane(i).0));
+                let normal = Vec3Batch::from_vectors(std::array::from_fn(|i| lane(i).1));
+                let got = map.visibility_lanes(&pos, &normal, wanted, receiver);
                 for i in 0..LANES {
                     let (pos, normal) = lane(i);
                     let want = if wanted[i] {
