@@ -7,6 +7,64 @@ use crate::setup::{ScreenVertex, Setup, Triangle, Viewport, setup_triangle};
 use crate::state::{CullMode, DrawState};
 use crate::stats::DrawStats;
 
+/// Triangles per setup chunk: large enough to amortise a task, small enough
+/// to balance two cores on a mesh of a few thousand triangles.
+pub(crate) const SETUP_CHUNK: usize = 2048;
+
+/// Bits of a [`SetUpIndex`] that hold a triangle's place in its chunk.
+const LOCAL_BITS: u32 = 14;
+
+// Clipping turns one triangle into at most `MAX_CLIPPED_VERTICES - 2`.
+const _: () = assert!(SETUP_CHUNK * (MAX_CLIPPED_VERTICES - 2) <= 1 << LOCAL_BITS);
+
+/// The most triangles one draw may submit: every chunk's index must fit
+/// in the bits above [`LOCAL_BITS`] (2^29, half a billion).
+pub(crate) const MAX_DRAW_TRIANGLES: usize = SETUP_CHUNK << (32 - LOCAL_BITS);
+
+/// Where a set-up triangle is kept: its chunk in the high bits, its place
+/// in the chunk's output in the low [`LOCAL_BITS`]. Ordered as the
+/// triangles were submitted.
+pub(crate) fn set_up_index(chunk: usize, local: usize) -> u32 {
+    ((chunk << LOCAL_BITS) | local) as u32
+}
+
+/// A draw's set-up triangles (or their attributes) as setup left them:
+/// one vector per chunk, read through [`set_up_index`]es. The tiles
+/// read them in place, so a draw does not copy every chunk into one list
+/// first (a copy and as much fresh memory again, per draw).
+#[derive(Debug)]
+pub(crate) struct Chunked<'a, T>(pub &'a [Vec<T>]);
+
+impl<T> Clone for Chunked<'_, T> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<T> Copy for Chunked<'_, T> {}
+
+impl<'a, T> Chunked<'a, T> {
+    /// The entry at `index` (a [`set_up_index`] of an entry that exists).
+    #[inline(always)]
+    pub fn get(self, index: u32) -> &'a T {
+        let local = (index & ((1 << LOCAL_BITS) - 1)) as usize;
+        &self.0[(index >> LOCAL_BITS) as usize][local]
+    }
+
+    /// Every entry, with its index, in submission order.
+    pub fn iter(self) -> impl Iterator<Item = (u32, &'a T)> {
+        self.0.iter().enumerate().flat_map(|(chunk, entries)| {
+            (entries.iter().enumerate())
+                .map(move |(local, entry)| (set_up_index(chunk, local), entry))
+        })
+    }
+
+    /// How many entries there are.
+    pub fn len(self) -> usize {
+        self.0.iter().map(Vec::len).sum()
+    }
+}
+
 /// What setup needs to know about the target and the draw state.
 #[derive(Clone, Copy)]
 pub(crate) struct SetupContext {
@@ -99,5 +157,30 @@ impl SetupContext {
                 stats.empty += 1;
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Entries come back in submission order, chunk after chunk, each at
+    /// the index it is listed under; an empty chunk lists nothing.
+    #[test]
+    fn chunked_entries_are_read_back_where_they_were_listed() {
+        let chunks = vec![vec![10, 11], vec![], vec![20, 21, 22]];
+        let chunked = Chunked(&chunks);
+        let listed: Vec<(u32, i32)> = chunked.iter().map(|(i, &v)| (i, v)).collect();
+        let values: Vec<i32> = listed.iter().map(|&(_, v)| v).collect();
+        assert_eq!(values, [10, 11, 20, 21, 22]);
+        assert_eq!(chunked.len(), 5);
+        for (index, value) in listed {
+            assert_eq!(*chunked.get(index), value);
+        }
+        assert_eq!(set_up_index(2, 1), (2 << LOCAL_BITS) | 1);
+        // The last chunk a draw of the most triangles can have still fits.
+        let last_chunk = MAX_DRAW_TRIANGLES.div_ceil(SETUP_CHUNK) - 1;
+        let last = set_up_index(last_chunk, SETUP_CHUNK * (MAX_CLIPPED_VERTICES - 2) - 1);
+        assert_eq!((last >> LOCAL_BITS) as usize, last_chunk);
     }
 }

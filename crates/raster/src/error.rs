@@ -12,6 +12,13 @@ pub enum DrawError {
         /// How many vertices the draw call has.
         vertex_count: usize,
     },
+    /// A draw submits more triangles than one draw may hold.
+    TooManyTriangles {
+        /// How many the draw submits.
+        count: usize,
+        /// How many one draw may submit.
+        max: usize,
+    },
 }
 
 impl std::fmt::Display for DrawError {
@@ -24,6 +31,10 @@ impl std::fmt::Display for DrawError {
             } => write!(
                 f,
                 "triangle {triangle} uses vertex {index}, but there are only {vertex_count} vertices"
+            ),
+            Self::TooManyTriangles { count, max } => write!(
+                f,
+                "a draw of {count} triangles: one draw holds at most {max}"
             ),
         }
     }

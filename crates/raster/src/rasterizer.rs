@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 
-use crate::assembly::SetupContext;
+use crate::assembly::{Chunked, MAX_DRAW_TRIANGLES, SETUP_CHUNK, SetupContext};
 use crate::bin::Bins;
 use crate::clip::ClipVertex;
 use crate::depth::{Always, DepthCompare, Greater, GreaterEqual, Less, LessEqual};
@@ -33,12 +33,16 @@ pub struct Rasterizer {
 /// The working memory of draw calls, kept between them.
 #[derive(Default)]
 struct Scratch {
-    triangles: Vec<Triangle>,
+    /// The set-up triangles of the draw, per setup chunk: the first
+    /// `chunk_count` vectors (the others keep their memory for larger
+    /// draws).
+    chunks: Vec<Vec<Triangle>>,
+    /// The setup counts of each chunk.
+    chunk_stats: Vec<DrawStats>,
+    chunk_count: usize,
     /// One `AttrStore<N>` per `N` drawn with so far: a frame draws with
     /// several (Phong, Gouraud, depth only), and each keeps its memory.
     attr_stores: Vec<Box<dyn Any + Send>>,
-    /// Per-chunk output of parallel setup.
-    chunks: Vec<(Vec<Triangle>, DrawStats)>,
     bins: Bins,
 }
 
@@ -219,8 +223,8 @@ impl Scratch {
         let size = (framebuffer.width(), framebuffer.height());
         let mut stats = self.set_up_binned(size, vertices, triangles, state, store);
         let inputs = DrawInputs {
-            triangles: &self.triangles,
-            attrs: &store.attrs,
+            triangles: self.triangles(),
+            attrs: Chunked(&store.chunks[..self.chunk_count]),
             shader,
         };
         let counts = raster_all(framebuffer, &self.bins, &inputs, state);
@@ -275,7 +279,7 @@ impl Scratch {
         tiles: impl ParallelIterator<Item = (usize, (u32, u32, u32, u32), &'t mut [f32])>,
     ) -> TileCounts {
         let lists = self.bins.lists();
-        let triangles = &self.triangles;
+        let triangles = self.triangles();
         tiles
             .filter(|(index, _, _)| !lists[*index].is_empty())
             .map(|(index, rect, depth)| {
@@ -297,16 +301,22 @@ impl Scratch {
         let stats = self.set_up((width, height), vertices, triangles, state, store);
         self.bins
             .reset(width.div_ceil(TILE_SIZE), height.div_ceil(TILE_SIZE));
-        for (index, tri) in self.triangles.iter().enumerate() {
-            self.bins.insert(index as u32, tri);
+        let triangles = Chunked(&self.chunks[..self.chunk_count]);
+        for (index, tri) in triangles.iter() {
+            self.bins.insert(index, tri);
         }
         stats
     }
 
-    /// Sets up every triangle into `self.triangles` and `store.attrs`, in
-    /// submission order. Large draws are cut into fixed-size chunks set up
-    /// in parallel and concatenated in order, so the result does not depend
-    /// on the thread count.
+    /// The set-up triangles of the draw.
+    fn triangles(&self) -> Chunked<'_, Triangle> {
+        Chunked(&self.chunks[..self.chunk_count])
+    }
+
+    /// Sets up every triangle into `self.chunks` and `store.chunks`, in
+    /// submission order: the draw is cut into fixed-size chunks, set up in
+    /// parallel where there are several and read in chunk order
+    /// ([`Chunked`]), so the result does not depend on the thread count.
     fn set_up<const N: usize>(
         &mut self,
         (width, height): (u32, u32),
@@ -319,51 +329,56 @@ impl Scratch {
             submitted: triangles.len() as u64,
             ..DrawStats::default()
         };
-        self.triangles.clear();
-        store.attrs.clear();
+        // Chunks in order: each chunk's triangles set up in order, so the
+        // result does not depend on which thread set up which chunk.
         let setup = SetupContext::new(width, height, state);
         let chunk_count = triangles.len().div_ceil(SETUP_CHUNK);
-        if chunk_count <= 1 {
+        // Grown, never shrunk: the vectors keep their memory between draws.
+        if self.chunks.len() < chunk_count {
+            self.chunks.resize_with(chunk_count, Vec::new);
+            self.chunk_stats
+                .resize_with(chunk_count, DrawStats::default);
+        }
+        if store.chunks.len() < chunk_count {
+            store.chunks.resize_with(chunk_count, Vec::new);
+        }
+        self.chunk_count = chunk_count;
+        let set_up_chunk = |c: usize,
+                            chunk_triangles: &mut Vec<Triangle>,
+                            chunk_stats: &mut DrawStats,
+                            chunk_attrs: &mut Vec<[[f32; N]; 3]>| {
+            let first = c * SETUP_CHUNK;
+            let part = &triangles[first..(first + SETUP_CHUNK).min(triangles.len())];
+            chunk_triangles.clear();
+            chunk_attrs.clear();
+            *chunk_stats = DrawStats::default();
             setup.run(
                 vertices,
-                triangles,
-                0,
-                &mut self.triangles,
-                &mut store.attrs,
-                &mut stats,
+                part,
+                first,
+                chunk_triangles,
+                chunk_attrs,
+                chunk_stats,
             );
+        };
+        if chunk_count <= 1 {
+            let chunks = (self.chunks[..chunk_count].iter_mut())
+                .zip(&mut self.chunk_stats[..chunk_count])
+                .zip(&mut store.chunks[..chunk_count]);
+            for (c, ((t, s), a)) in chunks.enumerate() {
+                set_up_chunk(c, t, s, a);
+            }
         } else {
-            self.chunks.resize_with(chunk_count, Default::default);
-            store.chunks.resize_with(chunk_count, Vec::new);
-            self.chunks[..chunk_count]
-                .par_iter_mut()
+            (self.chunks[..chunk_count].par_iter_mut())
+                .zip(self.chunk_stats[..chunk_count].par_iter_mut())
                 .zip(store.chunks[..chunk_count].par_iter_mut())
                 .enumerate()
-                .for_each(|(c, ((chunk_triangles, chunk_stats), chunk_attrs))| {
-                    let first = c * SETUP_CHUNK;
-                    let part = &triangles[first..(first + SETUP_CHUNK).min(triangles.len())];
-                    chunk_triangles.clear();
-                    chunk_attrs.clear();
-                    *chunk_stats = DrawStats::default();
-                    setup.run(
-                        vertices,
-                        part,
-                        first,
-                        chunk_triangles,
-                        chunk_attrs,
-                        chunk_stats,
-                    );
-                });
-            for ((chunk_triangles, chunk_stats), chunk_attrs) in self.chunks[..chunk_count]
-                .iter()
-                .zip(&store.chunks[..chunk_count])
-            {
-                self.triangles.extend_from_slice(chunk_triangles);
-                store.attrs.extend_from_slice(chunk_attrs);
-                stats += *chunk_stats;
-            }
+                .for_each(|(c, ((t, s), a))| set_up_chunk(c, t, s, a));
         }
-        stats.rasterized = self.triangles.len() as u64;
+        for chunk_stats in &self.chunk_stats[..chunk_count] {
+            stats += *chunk_stats;
+        }
+        stats.rasterized = self.triangles().len() as u64;
         stats
     }
 
@@ -381,28 +396,26 @@ impl Scratch {
     }
 }
 
-/// Triangles per setup chunk: large enough to amortise a task, small enough
-/// to balance two cores on a mesh of a few thousand triangles.
-const SETUP_CHUNK: usize = 2048;
-
 /// Per-vertex attributes of the set-up triangles, for one `N`.
 struct AttrStore<const N: usize> {
-    /// Three attribute vectors per triangle in `Rasterizer::triangles`.
-    attrs: Vec<[[f32; N]; 3]>,
-    /// Per-chunk output of parallel setup.
+    /// Three attribute vectors per set-up triangle, per setup chunk as
+    /// `Scratch::chunks` holds the triangles.
     chunks: Vec<Vec<[[f32; N]; 3]>>,
 }
 
 impl<const N: usize> Default for AttrStore<N> {
     fn default() -> Self {
-        Self {
-            attrs: Vec::new(),
-            chunks: Vec::new(),
-        }
+        Self { chunks: Vec::new() }
     }
 }
 
 fn validate_indices(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<(), DrawError> {
+    if triangles.len() > MAX_DRAW_TRIANGLES {
+        return Err(DrawError::TooManyTriangles {
+            count: triangles.len(),
+            max: MAX_DRAW_TRIANGLES,
+        });
+    }
     for (triangle, tri) in triangles.iter().enumerate() {
         for &index in tri {
             if index as usize >= vertex_count {

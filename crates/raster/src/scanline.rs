@@ -2,6 +2,7 @@
 //! covered span is found exactly from the edges, then walked left to right
 //! with the depth test, attribute interpolation and the fragment shader.
 
+use crate::assembly::Chunked;
 use crate::depth::DepthCompare;
 use crate::framebuffer::{TILE_SIZE, TileMut};
 use crate::setup::{SUBPIXEL_ONE, Triangle};
@@ -30,9 +31,9 @@ impl std::ops::Add for TileCounts {
 
 /// Everything a tile needs from its draw call.
 pub(crate) struct DrawInputs<'a, const N: usize, S> {
-    pub triangles: &'a [Triangle],
-    /// Three attribute vectors per triangle, in setup order.
-    pub attrs: &'a [[[f32; N]; 3]],
+    pub triangles: Chunked<'a, Triangle>,
+    /// Three attribute vectors per triangle, stored as the triangles are.
+    pub attrs: Chunked<'a, [[f32; N]; 3]>,
     pub shader: &'a S,
 }
 
@@ -54,8 +55,8 @@ pub(crate) fn raster_tile<
 ) -> TileCounts {
     let mut counts = TileCounts::default();
     for &index in bin {
-        let tri = &inputs.triangles[index as usize];
-        let attrs = &inputs.attrs[index as usize];
+        let tri = inputs.triangles.get(index);
+        let attrs = inputs.attrs.get(index);
         counts = counts
             + raster_triangle::<N, S, D, WRITE, PERSPECTIVE>(&mut tile, tri, attrs, inputs.shader);
     }
@@ -178,11 +179,11 @@ pub(crate) fn raster_depth_tile<D: DepthCompare>(
     depth: &mut [f32],
     (x0, y0, x1, y1): (u32, u32, u32, u32),
     bin: &[u32],
-    triangles: &[Triangle],
+    triangles: Chunked<'_, Triangle>,
 ) -> TileCounts {
     let mut counts = TileCounts::default();
     for &index in bin {
-        let tri = &triangles[index as usize];
+        let tri = triangles.get(index);
         let depth_dx = tri.depth_dx as f32;
         for_each_span(tri, (x0, y0, x1, y1), |row, first, last| {
             counts.covered += u64::from(last - first + 1);
