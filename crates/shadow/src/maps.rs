@@ -268,7 +268,8 @@ impl ShadowMaps {
         map.projection = projection;
         map.size = size;
         map.texels.reset(size);
-        self.owners.reset(size, projection.faces());
+        let owners = &mut self.owners;
+        rasterizer.install(|| owners.reset(size, projection.faces()));
         self.pass.render(
             rasterizer,
             size,

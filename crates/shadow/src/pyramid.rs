@@ -7,7 +7,7 @@
 
 use rayon::prelude::*;
 
-use crate::texels::FaceTexels;
+use crate::texels::{FaceTexels, resize_in_parallel};
 
 /// log2 of the side of the finest level's blocks: 8×8 texels. Finer
 /// levels cost memory and build time (half the map's size per side would
@@ -113,7 +113,7 @@ impl OwnerGrid {
         self.cells.clear();
         self.known = self.cells.try_reserve_exact(len).is_ok();
         if self.known {
-            self.cells.resize(len, Ownership::NONE);
+            resize_in_parallel(&mut self.cells, len, Ownership::NONE);
         }
     }
 
@@ -191,9 +191,9 @@ impl DepthPyramid {
             return;
         }
         // Every entry is written below; the fill only sizes the vectors.
-        self.min.resize(len, f32::INFINITY);
-        self.max.resize(len, f32::NEG_INFINITY);
-        self.owner.resize(len, Ownership::NONE);
+        resize_in_parallel(&mut self.min, len, f32::INFINITY);
+        resize_in_parallel(&mut self.max, len, f32::NEG_INFINITY);
+        resize_in_parallel(&mut self.owner, len, Ownership::NONE);
 
         // The finest level from the windows: per row of blocks, the rows'
         // element-wise minimum and maximum over a strip of the window's

@@ -133,7 +133,7 @@ impl DepthPass {
             } else {
                 target.touched_rect().unwrap_or_default()
             };
-            let texels = match out.push_face(rect) {
+            let texels = match rasterizer.install(|| out.push_face(rect)) {
                 Ok(texels) => texels,
                 Err(error) => {
                     // The next map must not depth-test against these

@@ -9,7 +9,18 @@
 //! same distance either way, bit for bit: the window only decides where
 //! the +∞ comes from.
 
+use rayon::prelude::*;
 use umbra_raster::FramebufferError;
+
+/// Resizes `values` to `len`, new entries `value`, written by the calling
+/// pool's threads: in a fresh process (`umbra render`), the first write
+/// to a page costs the kernel more than the fill, and on every thread at
+/// once it costs the frame a fraction of that.
+pub(crate) fn resize_in_parallel<T: Copy + Send + Sync>(values: &mut Vec<T>, len: usize, value: T) {
+    values.truncate(len);
+    let extra = len - values.len();
+    values.par_extend(rayon::iter::repeat_n(value, extra));
+}
 
 /// One face's stored texels: the face texels `x0..x0 + width` ×
 /// `y0..y0 + height`, row-major from `start` in the stored distances.
@@ -56,7 +67,7 @@ impl FaceTexels {
 
     /// Adds the next face, storing the texels `x0..x1` × `y0..y1` (ends
     /// exclusive, within the face), and returns their storage (row-major,
-    /// +∞ until written).
+    /// +∞ until written). Filled on the calling pool's threads.
     pub fn push_face(
         &mut self,
         (x0, y0, x1, y1): (u32, u32, u32, u32),
@@ -67,7 +78,7 @@ impl FaceTexels {
         self.stored
             .try_reserve(len)
             .map_err(|_| FramebufferError::OutOfMemory { bytes: len * 4 })?;
-        self.stored.resize(start + len, f32::INFINITY);
+        resize_in_parallel(&mut self.stored, start + len, f32::INFINITY);
         self.windows.push(Window {
             start,
             x0,
