@@ -37,8 +37,6 @@ struct Scratch {
     /// `chunk_count` vectors (the others keep their memory for larger
     /// draws).
     chunks: Vec<Vec<Triangle>>,
-    /// The setup counts of each chunk.
-    chunk_stats: Vec<DrawStats>,
     chunk_count: usize,
     /// One `AttrStore<N>` per `N` drawn with so far: a frame draws with
     /// several (Phong, Gouraud, depth only), and each keeps its memory.
@@ -325,59 +323,54 @@ impl Scratch {
         state: &DrawState,
         store: &mut AttrStore<N>,
     ) -> DrawStats {
-        let mut stats = DrawStats {
-            submitted: triangles.len() as u64,
-            ..DrawStats::default()
-        };
-        // Chunks in order: each chunk's triangles set up in order, so the
-        // result does not depend on which thread set up which chunk.
         let setup = SetupContext::new(width, height, state);
         let chunk_count = triangles.len().div_ceil(SETUP_CHUNK);
         // Grown, never shrunk: the vectors keep their memory between draws.
         if self.chunks.len() < chunk_count {
             self.chunks.resize_with(chunk_count, Vec::new);
-            self.chunk_stats
-                .resize_with(chunk_count, DrawStats::default);
         }
         if store.chunks.len() < chunk_count {
             store.chunks.resize_with(chunk_count, Vec::new);
         }
         self.chunk_count = chunk_count;
+        // Sets up chunk `c` and returns its counts: whole numbers, whose
+        // sum is the same in any order, on any number of threads.
         let set_up_chunk = |c: usize,
-                            chunk_triangles: &mut Vec<Triangle>,
-                            chunk_stats: &mut DrawStats,
-                            chunk_attrs: &mut Vec<[[f32; N]; 3]>| {
+                            (chunk_triangles, chunk_attrs): (
+            &mut Vec<Triangle>,
+            &mut Vec<[[f32; N]; 3]>,
+        )| {
             let first = c * SETUP_CHUNK;
             let part = &triangles[first..(first + SETUP_CHUNK).min(triangles.len())];
             chunk_triangles.clear();
             chunk_attrs.clear();
-            *chunk_stats = DrawStats::default();
+            let mut chunk_stats = DrawStats::default();
             setup.run(
                 vertices,
                 part,
                 first,
                 chunk_triangles,
                 chunk_attrs,
-                chunk_stats,
+                &mut chunk_stats,
             );
+            chunk_stats
         };
-        if chunk_count <= 1 {
-            let chunks = (self.chunks[..chunk_count].iter_mut())
-                .zip(&mut self.chunk_stats[..chunk_count])
-                .zip(&mut store.chunks[..chunk_count]);
-            for (c, ((t, s), a)) in chunks.enumerate() {
-                set_up_chunk(c, t, s, a);
-            }
+        let sum = |mut a: DrawStats, b: DrawStats| {
+            a += b;
+            a
+        };
+        let chunks = &mut self.chunks[..chunk_count];
+        let attrs = &mut store.chunks[..chunk_count];
+        let mut stats = if chunk_count <= 1 {
+            (chunks.iter_mut().zip(attrs).enumerate())
+                .map(|(c, chunk)| set_up_chunk(c, chunk))
+                .fold(DrawStats::default(), sum)
         } else {
-            (self.chunks[..chunk_count].par_iter_mut())
-                .zip(self.chunk_stats[..chunk_count].par_iter_mut())
-                .zip(store.chunks[..chunk_count].par_iter_mut())
-                .enumerate()
-                .for_each(|(c, ((t, s), a))| set_up_chunk(c, t, s, a));
-        }
-        for chunk_stats in &self.chunk_stats[..chunk_count] {
-            stats += *chunk_stats;
-        }
+            (chunks.par_iter_mut().zip(attrs.par_iter_mut()).enumerate())
+                .map(|(c, chunk)| set_up_chunk(c, chunk))
+                .reduce(DrawStats::default, sum)
+        };
+        stats.submitted = triangles.len() as u64;
         stats.rasterized = self.triangles().len() as u64;
         stats
     }
