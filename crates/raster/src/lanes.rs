@@ -25,6 +25,7 @@ pub use fearless_simd::{
 };
 use glam::Vec3;
 
+use crate::shader::FragmentBatch;
 pub use crate::shader::LANES;
 
 /// One `f32` per lane.
@@ -313,6 +314,47 @@ impl Vec3Batch {
     }
 }
 
+/// The attributes of every lane of `batch`, one [`Lanes`] per attribute:
+/// loaded as stored, or, where the batch carries
+/// [`AttrPlanes`](crate::AttrPlanes), computed from them in `f32`
+/// (docs/MODEL.md §3.6) — operation for operation
+/// [`AttrPlanes::attrs_at`](crate::AttrPlanes::attrs_at), so each lane is
+/// the scalar value bit for bit.
+#[inline(always)]
+pub fn interpolate_lanes<S: Simd, const N: usize>(
+    simd: S,
+    batch: &FragmentBatch<N>,
+) -> [Lanes<S>; N] {
+    // No closures here: a closure is not inlined into the caller's
+    // target features, so its vector operations would be calls.
+    let mut out = [splat(simd, 0.0); N];
+    let Some(planes) = &batch.planes else {
+        for (out, attr) in out.iter_mut().zip(&batch.attrs) {
+            *out = load(simd, *attr);
+        }
+        return out;
+    };
+    let offset = load(simd, batch.span_offset);
+    let mut mu = [splat(simd, 0.0); 3];
+    for (k, mu) in mu.iter_mut().enumerate() {
+        *mu = (load(simd, batch.span_weights[k]) + offset * planes.per_x[k]).max(0.0);
+    }
+    if let Some(inv_w) = planes.inv_w {
+        for (mu, inv_w) in mu.iter_mut().zip(inv_w) {
+            *mu *= inv_w;
+        }
+        let inverse_sum = splat(simd, 1.0) / (mu[0] + mu[1] + mu[2]);
+        for mu in &mut mu {
+            *mu *= inverse_sum;
+        }
+    }
+    let a = &planes.vertex_attrs;
+    for (c, out) in out.iter_mut().enumerate() {
+        *out = mu[0] * a[0][c] + mu[1] * a[1][c] + mu[2] * a[2][c];
+    }
+    out
+}
+
 /// `x^e` per lane (docs/MODEL.md §6.4) for `x` in [0, 1] (a clamped cosine)
 /// and one exponent
 /// `e ≥ 0`, with `0^0 = 1` and `0^e = 0` for `e > 0`, as `powf` gives.
@@ -387,6 +429,62 @@ const ROUND_MAGIC: f32 = 12_582_912.0;
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::shader::AttrPlanes;
+
+    /// The weight planes on lanes are [`AttrPlanes::attrs_at`] bit for
+    /// bit, perspective-correct and affine, at offsets either side of the
+    /// origin; and a batch without planes loads its attributes as stored.
+    #[test]
+    fn lane_interpolation_is_the_scalar_formula_bit_for_bit() {
+        let mut batch = FragmentBatch::<4>::new(7);
+        let spans = [
+            ([0.3, 0.45, 0.25], 0.0),
+            ([0.3, 0.45, 0.25], 1.0),
+            ([0.3, 0.45, 0.25], 7.0),
+            ([0.0, 1.0, 0.0], 0.0),
+            ([0.9, 0.05, 0.05], 30.0),
+            ([0.1, 0.2, 0.7], 63.0),
+            ([1e-7, 0.5, 0.5], 2.0),
+            ([0.3, 0.3, 0.4], 12.0),
+        ];
+        for (l, (weights, offset)) in spans.iter().enumerate() {
+            batch.push_on_span((l as u32, 3, 0.5), *weights, *offset);
+        }
+        let vertex_attrs = [
+            [0.25, -3.5, 1e4, 0.0],
+            [1.0, 2.0, -7.25, 1e-3],
+            [-0.5, 0.125, 3.0, 9.0],
+        ];
+        for inv_w in [Some([1.0, 0.031, 0.47]), None] {
+            batch.planes = Some(AttrPlanes {
+                per_x: [-0.011, 0.0073, 0.0037],
+                inv_w,
+                vertex_attrs,
+            });
+            let lanes = dispatch_lanes!(
+                simd => Some(interpolate_lanes(simd, &batch).map(<[f32; LANES]>::from)),
+                else => None
+            )
+            .expect("a SIMD level on the machines Umbra is tested on");
+            let planes = batch.planes.unwrap();
+            for (l, &(weights, offset)) in spans.iter().enumerate() {
+                let want = planes.attrs_at(weights, offset);
+                assert_eq!(batch.attrs_of(l), want);
+                for c in 0..4 {
+                    assert_eq!(lanes[c][l].to_bits(), want[c].to_bits(), "lane {l}");
+                }
+            }
+        }
+        batch.planes = None;
+        batch.attrs[2][5] = 42.0;
+        let lanes = dispatch_lanes!(
+            simd => Some(interpolate_lanes(simd, &batch).map(<[f32; LANES]>::from)),
+            else => None
+        )
+        .expect("a SIMD level");
+        assert_eq!(lanes[2][5], 42.0);
+        assert_eq!(batch.attrs_of(5)[2], 42.0);
+    }
 
     /// Relative error of `pow` against libm's `powf`, over bases across
     /// [0, 1] (subnormals, tiny, near 1, exactly 0 and 1) and the

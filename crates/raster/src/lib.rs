@@ -51,7 +51,7 @@ pub use error::{DrawError, ThreadPoolError};
 pub use framebuffer::{Framebuffer, FramebufferError, MAX_FRAMEBUFFER_SIZE, TILE_SIZE};
 pub use rasterizer::{Rasterizer, Workers};
 pub use setup::SUBPIXEL_BITS;
-pub use shader::{Fragment, FragmentBatch, FragmentShader, LANES};
+pub use shader::{AttrPlanes, Fragment, FragmentBatch, FragmentShader, LANES};
 pub use state::{CullMode, DepthTest, DrawState, Interpolation};
 pub use stats::DrawStats;
 pub use triangulate::{TriangulateError, triangulate_polygon_2d, triangulate_polygon_3d};

@@ -8,7 +8,7 @@ use crate::framebuffer::{TILE_SIZE, TileMut};
 use crate::setup::{SUBPIXEL_ONE, Triangle};
 use glam::Vec4;
 
-use crate::shader::{Fragment, FragmentBatch, FragmentShader, LANES};
+use crate::shader::{AttrPlanes, Fragment, FragmentBatch, FragmentShader, LANES};
 
 /// Fragment counts of one tile.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -90,6 +90,13 @@ fn raster_triangle<
     let edge_step: [f64; 3] = std::array::from_fn(|k| (tri.a(k) * SUBPIXEL_ONE) as f64);
     let rect = (tile.x0, tile.y0, tile.x1, tile.y1);
     let mut batch = FragmentBatch::<N>::new(tri.primitive);
+    // A shader that interpolates on lanes gets the weights as planes; the
+    // others get each fragment's attributes from the exact weights.
+    let on_lanes = S::BATCHED && N > 0 && shader.interpolates_on_lanes();
+    let exact = N > 0 && !on_lanes;
+    if on_lanes {
+        batch.planes = Some(attr_planes::<N, PERSPECTIVE>(tri, attrs));
+    }
     // Where in the tile's colour plane each lane of `batch` goes.
     let mut slots = [0usize; LANES];
     for_each_span(tri, rect, |row, first, last| {
@@ -101,8 +108,15 @@ fn raster_triangle<
         // Integer edge values held in f64 and stepped by integers: exact,
         // so no drift along the span, and exact weights at vertices that
         // sit on pixel centres.
-        let mut edges = if N > 0 {
+        let mut edges = if exact {
             tri.edge_values(first, row)
+        } else {
+            [0.0; 3]
+        };
+        // The weights at the span's first pixel, for the planes.
+        let span_weights = if on_lanes {
+            tri.edge_values(first, row)
+                .map(|e| (e * tri.inv_area) as f32)
         } else {
             [0.0; 3]
         };
@@ -113,13 +127,22 @@ fn raster_triangle<
                 if WRITE {
                     *stored_depth = depth;
                 }
-                let attrs = if N > 0 {
+                let x = first + k as u32;
+                if on_lanes {
+                    slots[batch.len] = row_start + k;
+                    if batch.push_on_span((x, row, depth), span_weights, k as f32) {
+                        shade_batch(&mut *tile.color, &mut batch, &slots, shader);
+                    }
+                    counts.shaded += 1;
+                    continue;
+                }
+                let attrs = if exact {
                     interpolate::<N, PERSPECTIVE>(tri, &edges, attrs)
                 } else {
                     [0.0; N]
                 };
                 let fragment = Fragment {
-                    x: first + k as u32,
+                    x,
                     y: row,
                     depth,
                     primitive: tri.primitive,
@@ -135,7 +158,7 @@ fn raster_triangle<
                 }
                 counts.shaded += 1;
             }
-            if N > 0 {
+            if exact {
                 for (e, step) in edges.iter_mut().zip(edge_step) {
                     *e += step;
                 }
@@ -259,6 +282,22 @@ pub(crate) fn weights<const PERSPECTIVE: bool>(tri: &Triangle, edges: &[f64; 3])
         q.map(|q| (q * inv_sum) as f32)
     } else {
         edges.map(|e| (e * tri.inv_area) as f32)
+    }
+}
+
+/// The [`AttrPlanes`] of `tri` and its vertices' `attrs`: the weights'
+/// slopes per pixel along a row from the exact edge slopes, in `f64` and
+/// rounded once.
+#[inline(always)]
+fn attr_planes<const N: usize, const PERSPECTIVE: bool>(
+    tri: &Triangle,
+    attrs: &[[f32; N]; 3],
+) -> AttrPlanes<N> {
+    let per_pixel = SUBPIXEL_ONE as f64 * tri.inv_area;
+    AttrPlanes {
+        per_x: std::array::from_fn(|k| (tri.a(k) as f64 * per_pixel) as f32),
+        inv_w: PERSPECTIVE.then_some(tri.inv_w),
+        vertex_attrs: *attrs,
     }
 }
 

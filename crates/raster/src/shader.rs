@@ -45,8 +45,70 @@ pub struct FragmentBatch<const N: usize> {
     /// Interpolated `z_clip / w_clip` at each pixel centre.
     pub depth: [f32; LANES],
     /// The interpolated attributes: `attrs[c][lane]` is attribute `c` of
-    /// fragment `lane`.
+    /// fragment `lane`. Not filled when [`Self::planes`] is set.
     pub attrs: [[f32; LANES]; N],
+    /// Set for a shader that [interpolates on
+    /// lanes](FragmentShader::interpolates_on_lanes): what the attributes
+    /// are computed from, with [`Self::span_weights`] and
+    /// [`Self::span_offset`], by [`Self::attrs_of`] (and, on SIMD lanes,
+    /// [`interpolate_lanes`](crate::lanes::interpolate_lanes)); `attrs` is
+    /// then left unfilled.
+    pub planes: Option<AttrPlanes<N>>,
+    /// With [`Self::planes`]: the screen-space weights `λ_k` at the first
+    /// pixel of each fragment's span (its row within the tile), exact
+    /// from the integer edge values and rounded to `f32`;
+    /// `span_weights[k][lane]`.
+    pub span_weights: [[f32; LANES]; 3],
+    /// With [`Self::planes`]: each fragment's distance in pixels from the
+    /// first pixel of its span.
+    pub span_offset: [f32; LANES],
+}
+
+/// What a batch's attributes are computed from in `f32` (docs/MODEL.md
+/// §3.6), in place of the exact per-fragment weights: the slopes of a
+/// triangle's screen-space weights along a row, its vertices' `1/w` and
+/// attributes.
+///
+/// A fragment `d` pixels right of the start of its span, where the
+/// weights are `λ_k⁰` ([`FragmentBatch::span_weights`]), has the weights
+/// `λ_k = max(λ_k⁰ + per_x[k] · d, 0)`; perspective-correct ones are then
+/// `μ_k = (λ_k / w_k) / Σ_j (λ_j / w_j)`, affine ones `μ_k = λ_k`, and the
+/// attributes `Σ μ_k a_k`. Every value depends only on the triangle and
+/// the pixel (not on which fragments share a batch), and the offsets stay
+/// within a tile row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AttrPlanes<const N: usize> {
+    /// `∂λ_k/∂x` per pixel.
+    pub per_x: [f32; 3],
+    /// `1/w_k` per vertex for perspective-correct weights (scaled by a
+    /// common factor, which cancels), `None` for affine ones.
+    pub inv_w: Option<[f32; 3]>,
+    /// The attributes of the triangle's three vertices.
+    pub vertex_attrs: [[f32; N]; 3],
+}
+
+impl<const N: usize> AttrPlanes<N> {
+    /// The attributes of a fragment `offset` pixels right of a span start
+    /// with weights `span_weights`: the formula of [`AttrPlanes`],
+    /// operation for operation as
+    /// [`interpolate_lanes`](crate::lanes::interpolate_lanes) computes it
+    /// on lanes (a multiply and an add, never fused), so the two agree bit
+    /// for bit.
+    #[inline(always)]
+    pub fn attrs_at(&self, span_weights: [f32; 3], offset: f32) -> [f32; N] {
+        let lambda: [f32; 3] =
+            std::array::from_fn(|k| (span_weights[k] + self.per_x[k] * offset).max(0.0));
+        let mu = match self.inv_w {
+            Some(inv_w) => {
+                let q: [f32; 3] = std::array::from_fn(|k| lambda[k] * inv_w[k]);
+                let inverse_sum = 1.0 / (q[0] + q[1] + q[2]);
+                q.map(|q| q * inverse_sum)
+            }
+            None => lambda,
+        };
+        let a = &self.vertex_attrs;
+        std::array::from_fn(|c| a[0][c] * mu[0] + a[1][c] * mu[1] + a[2][c] * mu[2])
+    }
 }
 
 impl<const N: usize> FragmentBatch<N> {
@@ -59,6 +121,22 @@ impl<const N: usize> FragmentBatch<N> {
             y: [0; LANES],
             depth: [0.0; LANES],
             attrs: [[0.0; LANES]; N],
+            planes: None,
+            span_weights: [[0.0; LANES]; 3],
+            span_offset: [0.0; LANES],
+        }
+    }
+
+    /// The attributes of fragment `lane`: from [`Self::planes`] where set,
+    /// else as stored.
+    #[inline(always)]
+    pub fn attrs_of(&self, lane: usize) -> [f32; N] {
+        match &self.planes {
+            Some(planes) => planes.attrs_at(
+                std::array::from_fn(|k| self.span_weights[k][lane]),
+                self.span_offset[lane],
+            ),
+            None => std::array::from_fn(|c| self.attrs[c][lane]),
         }
     }
 
@@ -70,7 +148,7 @@ impl<const N: usize> FragmentBatch<N> {
             y: self.y[lane],
             depth: self.depth[lane],
             primitive: self.primitive,
-            attrs: std::array::from_fn(|c| self.attrs[c][lane]),
+            attrs: self.attrs_of(lane),
         }
     }
 
@@ -89,6 +167,29 @@ impl<const N: usize> FragmentBatch<N> {
         self.len == LANES
     }
 
+    /// Appends the pixel `(x, y)` at `depth` to a batch that is not full,
+    /// `offset` pixels right of the start of its span, where the weights
+    /// are `span_weights`, leaving its attributes to [`Self::planes`];
+    /// returns whether it is full now.
+    #[inline(always)]
+    pub fn push_on_span(
+        &mut self,
+        (x, y, depth): (u32, u32, f32),
+        span_weights: [f32; 3],
+        offset: f32,
+    ) -> bool {
+        let lane = self.len;
+        self.x[lane] = x;
+        self.y[lane] = y;
+        self.depth[lane] = depth;
+        for (column, weight) in self.span_weights.iter_mut().zip(span_weights) {
+            column[lane] = weight;
+        }
+        self.span_offset[lane] = offset;
+        self.len += 1;
+        self.len == LANES
+    }
+
     /// Fills lanes `len..` with copies of lane 0.
     #[inline(always)]
     pub fn pad(&mut self) {
@@ -96,8 +197,15 @@ impl<const N: usize> FragmentBatch<N> {
             self.x[lane] = self.x[0];
             self.y[lane] = self.y[0];
             self.depth[lane] = self.depth[0];
-            for column in &mut self.attrs {
-                column[lane] = column[0];
+            if self.planes.is_none() {
+                for column in &mut self.attrs {
+                    column[lane] = column[0];
+                }
+            } else {
+                for column in &mut self.span_weights {
+                    column[lane] = column[0];
+                }
+                self.span_offset[lane] = self.span_offset[0];
             }
         }
     }
@@ -114,6 +222,17 @@ pub trait FragmentShader<const N: usize>: Sync {
     /// fragment as it passes the depth test. Only shaders with a batch
     /// kernel set it: batching costs a little per fragment.
     const BATCHED: bool = false;
+
+    /// Whether this shader's batches carry their attributes as
+    /// [`AttrPlanes`] ([`FragmentBatch::planes`]) instead of values: the
+    /// raster core then skips the exact per-fragment interpolation and the
+    /// shader computes the attributes, in `f32` on SIMD lanes
+    /// ([`interpolate_lanes`](crate::lanes::interpolate_lanes)) or with
+    /// [`FragmentBatch::attrs_of`]. Read only for [`Self::BATCHED`]
+    /// shaders.
+    fn interpolates_on_lanes(&self) -> bool {
+        false
+    }
 
     /// The colour of `fragment`, in linear light.
     fn shade(&self, fragment: &Fragment<N>) -> Vec4;

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{AttributesAsColor, Rng, counting_state, ray_triangle, screen_vertex};
+use common::{AttributesAsColor, PlanesAsColor, Rng, counting_state, ray_triangle, screen_vertex};
 use glam::{DVec3, Vec4};
 use proptest::prelude::*;
 use umbra_raster::{
@@ -24,6 +24,21 @@ const MAX_ATTRIBUTE_ERROR: f64 = 6e-7;
 /// Worst depth (`z_clip / w_clip`) error allowed. Measured 1.23e-7; 4×
 /// margin.
 const MAX_DEPTH_ERROR: f64 = 5e-7;
+
+/// Worst attribute error of the `f32` weight planes (the SIMD kernel's
+/// interpolation, docs/MODEL.md §3.6), perspective-correct, relative to
+/// the largest vertex value. Measured 9.00e-7 (the exact weights: 1.42e-7);
+/// 4× margin.
+const MAX_PLANE_ATTRIBUTE_ERROR: f64 = 3.6e-6;
+
+/// How a test draw computes its weights.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Weights {
+    /// Exactly, per fragment, in `f64` (the reference).
+    Exact,
+    /// From the triangle's weight planes in `f32`, a batch at a time.
+    Planes,
+}
 
 /// One test triangle: screen positions on the sub-pixel grid, clip w (the
 /// view depth), depth z/w and three attributes per vertex.
@@ -52,18 +67,24 @@ impl Tri {
     }
 
     /// A fresh framebuffer with this triangle drawn in `state`, its
-    /// corners taken in the order `winding`.
+    /// corners taken in the order `winding`, with the exact weights.
     fn draw(&self, state: DrawState, winding: [u32; 3]) -> Framebuffer {
+        self.draw_on(state, winding, Weights::Exact)
+    }
+
+    /// [`Self::draw`] with the weights of `path`.
+    fn draw_on(&self, state: DrawState, winding: [u32; 3], path: Weights) -> Framebuffer {
         let mut fb = Framebuffer::new(W, H).unwrap();
-        Rasterizer::default()
-            .draw(
-                &mut fb,
-                &self.vertices(),
-                &[winding],
-                &state,
-                &AttributesAsColor,
-            )
-            .unwrap();
+        let (vertices, mut rasterizer) = (self.vertices(), Rasterizer::default());
+        match path {
+            Weights::Exact => {
+                rasterizer.draw(&mut fb, &vertices, &[winding], &state, &AttributesAsColor)
+            }
+            Weights::Planes => {
+                rasterizer.draw(&mut fb, &vertices, &[winding], &state, &PlanesAsColor)
+            }
+        }
+        .unwrap();
         fb
     }
 
@@ -109,11 +130,20 @@ impl Tri {
 /// The largest error of interpolated attributes (relative to the largest
 /// vertex attribute) and of depth, over all fragments of `tri`.
 fn interpolation_errors(tri: &Tri, interpolation: Interpolation) -> (f64, f64, usize) {
+    interpolation_errors_on(tri, interpolation, Weights::Exact)
+}
+
+/// [`interpolation_errors`] with the weights of `path`.
+fn interpolation_errors_on(
+    tri: &Tri,
+    interpolation: Interpolation,
+    path: Weights,
+) -> (f64, f64, usize) {
     let state = DrawState {
         interpolation,
         ..counting_state()
     };
-    let fb = tri.draw(state, [0, 1, 2]);
+    let fb = tri.draw_on(state, [0, 1, 2], path);
     let colors = fb.color_rows();
     let depths = fb.depth_rows();
     let scale = tri
@@ -187,6 +217,44 @@ fn perspective_correct_attributes_match_an_f64_ray_cast() {
     assert!(worst.1 < MAX_DEPTH_ERROR, "depth error {:e}", worst.1);
 }
 
+/// The `f32` weight planes of the SIMD kernel (docs/MODEL.md §3.6) match
+/// the f64 ray cast to [`MAX_PLANE_ATTRIBUTE_ERROR`] on the triangles of
+/// [`perspective_correct_attributes_match_an_f64_ray_cast`], and cover
+/// the very pixels the exact path covers.
+#[test]
+fn weight_planes_match_an_f64_ray_cast() {
+    let mut rng = Rng::new(21);
+    let (mut worst, mut worst_exact, mut total) = (0.0f64, 0.0f64, 0);
+    for _ in 0..60 {
+        let tri = Tri::random(&mut rng, (0.1, 4.0));
+        let (err, _, fragments) =
+            interpolation_errors_on(&tri, Interpolation::Perspective, Weights::Planes);
+        let (exact_err, _, exact_fragments) =
+            interpolation_errors(&tri, Interpolation::Perspective);
+        assert_eq!(fragments, exact_fragments, "coverage differs");
+        let state = counting_state();
+        let (planes, exact) = (
+            tri.draw_on(state, [0, 1, 2], Weights::Planes),
+            tri.draw(state, [0, 1, 2]),
+        );
+        let written = |fb: &Framebuffer| -> Vec<bool> {
+            fb.color_rows().iter().map(|c| *c != Vec4::ZERO).collect()
+        };
+        assert_eq!(written(&planes), written(&exact), "coverage differs");
+        worst = worst.max(err);
+        worst_exact = worst_exact.max(exact_err);
+        total += fragments;
+    }
+    eprintln!(
+        "weight planes: worst attribute error {worst:.2e} (exact weights: {worst_exact:.2e}) over {total} fragments"
+    );
+    assert!(total > 10_000, "only {total} fragments checked");
+    assert!(
+        worst < MAX_PLANE_ATTRIBUTE_ERROR,
+        "attribute error {worst:e}"
+    );
+}
+
 fn max_depth_error(tri: &Tri, fb: &Framebuffer) -> f64 {
     let depths = fb.depth_rows();
     let mut err = 0.0f64;
@@ -228,6 +296,14 @@ fn affine_interpolation_is_exact_only_without_perspective() {
             let tri = Tri::random(&mut rng, w_range);
             let (err, _, _) = interpolation_errors(&tri, Interpolation::Affine);
             worst = worst.max(err);
+            // The weight planes compute the same affine weights, rounded
+            // differently.
+            let (plane_err, _, _) =
+                interpolation_errors_on(&tri, Interpolation::Affine, Weights::Planes);
+            assert!(
+                (plane_err - err).abs() < MAX_PLANE_ATTRIBUTE_ERROR,
+                "{name}: planes {plane_err:e}, exact {err:e}"
+            );
             let (exact_err, _, _) = interpolation_errors(&tri, Interpolation::Perspective);
             assert!(
                 exact_err < MAX_ATTRIBUTE_ERROR,

@@ -4,9 +4,10 @@
 pub mod polygons;
 
 use glam::{DVec3, Mat4, Vec3, Vec4};
+use umbra_raster::lanes::interpolate_lanes;
 use umbra_raster::{
-    ClipVertex, CullMode, DepthTest, DrawState, DrawStats, Fragment, FragmentShader, Framebuffer,
-    Interpolation, Rasterizer,
+    ClipVertex, CullMode, DepthTest, DrawState, DrawStats, Fragment, FragmentBatch, FragmentShader,
+    Framebuffer, Interpolation, LANES, Rasterizer, dispatch_lanes,
 };
 
 /// Adds 1 to the red channel per fragment: with the depth test off, the red
@@ -30,6 +31,38 @@ impl<const N: usize> FragmentShader<N> for AttributesAsColor {
     fn shade(&self, f: &Fragment<N>) -> Vec4 {
         let a = |i: usize| f.attrs.get(i).copied().unwrap_or(0.0);
         Vec4::new(a(0), a(1), a(2), f.primitive as f32)
+    }
+}
+
+/// [`AttributesAsColor`] through the batch path, its attributes from the
+/// triangle's weight planes in `f32` (on SIMD lanes where the CPU has
+/// them, else lane by lane): what the Phong shader's SIMD kernel gets.
+pub struct PlanesAsColor;
+
+impl<const N: usize> FragmentShader<N> for PlanesAsColor {
+    const BATCHED: bool = true;
+
+    fn interpolates_on_lanes(&self) -> bool {
+        true
+    }
+
+    fn shade(&self, f: &Fragment<N>) -> Vec4 {
+        AttributesAsColor.shade(f)
+    }
+
+    fn shade_batch(&self, batch: &FragmentBatch<N>, out: &mut [Vec4; LANES]) {
+        assert!(batch.planes.is_some(), "a batch without planes");
+        let attrs: [[f32; LANES]; N] = dispatch_lanes!(
+            simd => interpolate_lanes(simd, batch).map(Into::into),
+            else => {
+                let lanes: [[f32; N]; LANES] = std::array::from_fn(|l| batch.attrs_of(l));
+                std::array::from_fn(|c| std::array::from_fn(|l| lanes[l][c]))
+            }
+        );
+        for (lane, out) in out.iter_mut().enumerate().take(batch.len) {
+            let a = |c: usize| attrs.get(c).map_or(0.0, |a| a[lane]);
+            *out = Vec4::new(a(0), a(1), a(2), batch.primitive as f32);
+        }
     }
 }
 

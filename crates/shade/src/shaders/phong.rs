@@ -10,7 +10,8 @@ use crate::lane_terms::{LaneTerms, SurfaceLanes, illuminate_lanes};
 use crate::options::Kernel;
 use umbra_raster::dispatch_lanes;
 use umbra_raster::lanes::{
-    LANES, Simd, SimdBase, SimdFloat, Vec3Lanes, flags, is_finite, lanes_equal, load, splat,
+    LANES, Simd, SimdBase, SimdFloat, Vec3Lanes, flags, interpolate_lanes, is_finite, lanes_equal,
+    splat,
 };
 
 use crate::lights::{LightSet, TileLights};
@@ -103,6 +104,12 @@ impl<const DIFFUSE: bool, const SPECULAR: bool, const SHADOWS: bool, const DOUBL
     FragmentShader<PHONG_ATTRS> for PhongShader<'_, DIFFUSE, SPECULAR, SHADOWS, DOUBLE_SIDED>
 {
     const BATCHED: bool = true;
+
+    /// The SIMD kernel interpolates in `f32` on lanes (docs/MODEL.md
+    /// §3.6); the scalar reference takes the exact weights.
+    fn interpolates_on_lanes(&self) -> bool {
+        self.kernel == Kernel::Simd
+    }
 
     #[inline]
     fn shade(&self, fragment: &Fragment<PHONG_ATTRS>) -> Vec4 {
@@ -224,9 +231,7 @@ fn shade_lanes<S: Simd>(
     batch: &FragmentBatch<PHONG_ATTRS>,
     out: &mut [Vec4; LANES],
 ) {
-    let [nx, ny, nz, px, py, pz] = &batch.attrs;
-    let [nx, ny, nz] = [load(simd, *nx), load(simd, *ny), load(simd, *nz)];
-    let [px, py, pz] = [load(simd, *px), load(simd, *py), load(simd, *pz)];
+    let [nx, ny, nz, px, py, pz] = interpolate_lanes(simd, batch);
     // 1, or −1 for a double-sided triangle seen from behind (multiplying
     // by 1 changes no bit).
     let sign = view
