@@ -112,17 +112,26 @@ impl TexelPlane {
     /// unknown: a corner behind the light, or taps leaving a cube face.
     pub fn footprint(&self, extent: f32) -> Footprint {
         let size = self.size as f32;
-        let (mut covered, mut known) = (true, true);
-        let (mut lo_x, mut lo_y) = (f32::INFINITY, f32::INFINITY);
-        let (mut hi_x, mut hi_y) = (f32::NEG_INFINITY, f32::NEG_INFINITY);
-        for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)] {
-            let h = self.h0 + (a * extent) * self.h1 + (b * extent) * self.h2;
-            let (x, y) = (h.x / h.z, h.y / h.z);
-            covered &= h.z > 0.0 && x >= 0.0 && x <= size && y >= 0.0 && y <= size;
-            known &= h.z > 0.0 && x.is_finite() && y.is_finite();
-            (lo_x, hi_x) = (lo_x.min(x), hi_x.max(x));
-            (lo_y, hi_y) = (lo_y.min(y), hi_y.max(y));
-        }
+        // The four corners at once, one per lane of a `Vec4` (every CPU
+        // has 4-wide vectors): (−e, −e), (e, −e), (−e, e), (e, e), each
+        // `h0 + o1 · h1 + o2 · h2` as the taps compute it.
+        let o1 = Vec4::new(-extent, extent, -extent, extent);
+        let o2 = Vec4::new(-extent, -extent, extent, extent);
+        let corner = |c0: f32, c1: f32, c2: f32| Vec4::splat(c0) + o1 * c1 + o2 * c2;
+        let hx = corner(self.h0.x, self.h1.x, self.h2.x);
+        let hy = corner(self.h0.y, self.h1.y, self.h2.y);
+        let w = corner(self.h0.z, self.h1.z, self.h2.z);
+        let (x, y) = (hx / w, hy / w);
+        let in_front = w.cmpgt(Vec4::ZERO);
+        let covered = (in_front
+            & x.cmpge(Vec4::ZERO)
+            & x.cmple(Vec4::splat(size))
+            & y.cmpge(Vec4::ZERO)
+            & y.cmple(Vec4::splat(size)))
+        .all();
+        // Finite (NaN is not): below +∞ in magnitude.
+        let finite = |v: Vec4| v.abs().cmplt(Vec4::INFINITY);
+        let known = (in_front & finite(x) & finite(y)).all();
         let covered = covered || !self.cube;
         if !(known && covered) {
             return Footprint {
@@ -133,6 +142,9 @@ impl TexelPlane {
         // Truncation, not floor (a library call here): trunc(v) − 2 ≤
         // floor(v) − 1 and trunc(v) + 2 ≥ floor(v) + 1, so the rectangle
         // holds at least the texels of floor(v) ± 1.
+        // Every corner is finite here, so the extremes are plain.
+        let (lo_x, hi_x) = (x.min_element(), x.max_element());
+        let (lo_y, hi_y) = (y.min_element(), y.max_element());
         let last = self.size as i64 - 1;
         let (x0, y0) = (
             (lo_x as i64).saturating_sub(2),
@@ -186,6 +198,78 @@ impl TexelPlane {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The footprint's rectangle holds the texel of every tap within the
+    /// extent (sampled on a grid reaching the corners), and a covering
+    /// plane puts every tap in front of the light and on the face: over
+    /// perspective, orthographic and cube-face planes, near and grazing.
+    #[test]
+    fn the_footprint_holds_every_tap() {
+        let size = 128u32;
+        let whole = Window {
+            start: 0,
+            x0: 0,
+            y0: 0,
+            width: size,
+            height: size,
+        };
+        let view = Mat4::look_at_rh(Vec3::new(1.0, 4.0, 2.0), Vec3::ZERO, Vec3::Y);
+        let projections = [
+            Mat4::perspective_rh(1.2, 1.0, 20.0, 0.01),
+            Mat4::perspective_rh(std::f32::consts::FRAC_PI_2, 1.0, 20.0, 0.01),
+            Mat4::orthographic_rh(-3.0, 3.0, -3.0, 3.0, 20.0, 0.01),
+        ];
+        let mut seed = 0x2545_f491_u32;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            seed as f32 / u32::MAX as f32 - 0.5
+        };
+        let (mut checked, mut with_rect) = (0, 0);
+        for projection in projections {
+            let view_projection = projection * view;
+            for cube in [false, true] {
+                for _ in 0..200 {
+                    let pos = Vec3::new(3.0 * next(), 0.5 * next(), 3.0 * next());
+                    let scale = 0.05 * (next() + 0.6);
+                    let step1 = Vec3::new(next(), next(), next()) * scale;
+                    let step2 = Vec3::new(next(), next(), next()) * scale;
+                    let plane =
+                        TexelPlane::new(view_projection, 0, whole, cube, size, pos, step1, step2);
+                    let extent = 24.0 * (next() + 0.5);
+                    let footprint = plane.footprint(extent);
+                    with_rect += usize::from(footprint.rect.is_some());
+                    for j in 0..=8 {
+                        for i in 0..=8 {
+                            let o1 = extent * (i as f32 / 4.0 - 1.0);
+                            let o2 = extent * (j as f32 / 4.0 - 1.0);
+                            let h = plane.row(o2) + o1 * plane.coordinates()[1];
+                            if footprint.covered && cube {
+                                assert!(h.z > 0.0, "a covered tap behind the light");
+                            }
+                            let Some(index) = plane.texel_index(plane.row(o2), o1) else {
+                                continue;
+                            };
+                            checked += 1;
+                            let (x, y) = (index % size as usize, index / size as usize);
+                            if let Some(([x0, y0, x1, y1], _)) = footprint.rect {
+                                assert!(
+                                    (x0..=x1).contains(&x) && (y0..=y1).contains(&y),
+                                    "tap ({x}, {y}) outside {:?}",
+                                    [x0, y0, x1, y1]
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            checked > 50_000 && with_rect > 600,
+            "{checked} taps, {with_rect} rectangles"
+        );
+    }
 
     /// The plane's texel is the one the full projection gives, for taps
     /// away from texel edges.
