@@ -116,8 +116,9 @@ impl ShadowMap {
         wanted: [bool; LANES],
         receiver: Option<ConvexReceiver>,
     ) -> [f32; LANES] {
-        let receivers = self.receiver_lanes(pos_world, normal_world, receiver);
-        if self.filter == ShadowFilter::Hard {
+        let hard = self.filter == ShadowFilter::Hard;
+        let receivers = self.receiver_lanes(pos_world, normal_world, receiver, !hard);
+        if hard {
             // One tap per lane: all on lanes, gathers aside.
             let mut lit: [f32; LANES] = self.hard_lanes(&receivers).into();
             let valid = flags(receivers.depth.simd, receivers.valid);
@@ -255,22 +256,18 @@ impl ShadowMap {
     }
 
     /// The one-tap (hard) visibility per lane, 1 lit or 0 in shadow: the
-    /// scalar one-tap PCF at the receiver, operation for operation (the
-    /// tap offsets are +0, as the scalar loop computes them). Lanes without
-    /// a receiver hold garbage.
+    /// scalar one-tap PCF at the receiver. Its one tap lies at offset +0,
+    /// so the scalar loop's `pos + (0 · e1 + 0 · e2) · texel` and `depth +
+    /// 0 · g1 + 0 · g2` are the receiver's own point and distance exactly
+    /// (the tangents, slopes and texel size of a lane with a receiver are
+    /// finite), and no tangent frame is needed. Lanes without a receiver
+    /// hold garbage.
     #[inline(always)]
     fn hard_lanes<S: Simd>(&self, r: &ReceiverLanes<S>) -> Lanes<S> {
         let simd = r.depth.simd;
-        let zero = splat(simd, 0.0);
-        let tap = Vec3Lanes {
-            x: r.pos.x + (zero * r.e1.x + zero * r.e2.x) * r.texel,
-            y: r.pos.y + (zero * r.e1.y + zero * r.e2.y) * r.texel,
-            z: r.pos.z + (zero * r.e1.z + zero * r.e2.z) * r.texel,
-        };
-        let expected = r.depth + zero * r.g1 + zero * r.g2;
-        let (stored, found) = self.sample_lanes(&tap);
-        let occluded = found & (expected - r.bias).simd_gt(stored);
-        occluded.select(zero, splat(simd, 1.0))
+        let (stored, found) = self.sample_lanes(&r.pos);
+        let occluded = found & (r.depth - r.bias).simd_gt(stored);
+        occluded.select(splat(simd, 0.0), splat(simd, 1.0))
     }
 
     /// The exact path of [`ShadowMap::take`] (each tap through the map's
@@ -442,13 +439,16 @@ impl ShadowMap {
         (load(simd, stored), found)
     }
 
-    /// [`ShadowMap::receiver`] per lane.
+    /// [`ShadowMap::receiver`] per lane; without `tangents` (a hard
+    /// lookup, whose one tap needs none) the tangent frame and the slopes
+    /// are left zero.
     #[inline(always)]
     fn receiver_lanes<S: Simd>(
         &self,
         pos_world: &Vec3Lanes<S>,
         normal_world: &Vec3Lanes<S>,
         convex: Option<ConvexReceiver>,
+        tangents: bool,
     ) -> ReceiverLanes<S> {
         let simd = pos_world.x.simd;
         let finite_point = is_finite(pos_world.x) & is_finite(pos_world.y) & is_finite(pos_world.z);
@@ -485,17 +485,27 @@ impl ShadowMap {
         };
         let (w, depth, reached_offset) = self.ray_lanes(&pos);
         let texel = self.texel_lanes(depth);
+        let zero = Vec3Lanes::splat(simd, Vec3::ZERO);
         let (e1, e2) = match self.projection {
+            _ if !tangents => (zero, zero),
             MapProjection::Ortho { right, up, .. } => {
                 (Vec3Lanes::splat(simd, right), Vec3Lanes::splat(simd, up))
             }
             _ => orthonormal_pair(&w),
         };
-        let n_dot_w = n.dot(&w).min(-1e-6);
+        let (g1, g2) = if tangents {
+            let n_dot_w = n.dot(&w).min(-1e-6);
+            (
+                slope(&n, &e1, n_dot_w, texel),
+                slope(&n, &e2, n_dot_w, texel),
+            )
+        } else {
+            (zero.x, zero.x)
+        };
         let bias = texel * (tan * self.bias.slope_texels + self.bias.depth_texels);
         ReceiverLanes {
-            g1: slope(&n, &e1, n_dot_w, texel),
-            g2: slope(&n, &e2, n_dot_w, texel),
+            g1,
+            g2,
             pos,
             depth,
             texel,
