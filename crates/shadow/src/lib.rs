@@ -50,6 +50,7 @@
 //! - `cache`: the key that tells when a map must be re-rendered;
 //! - `render`: phase 1, drawing the casters' depth;
 //! - `map`: one map and its lookups (phase 2);
+//! - `steps_lanes`: the filters' early-out tests of a batch on SIMD lanes;
 //! - `map_lanes`: one map's lookups for a batch, receivers on SIMD lanes;
 //! - `maps`: every shadowed light's map, kept between frames.
 #![warn(missing_docs)]
@@ -66,6 +67,7 @@ mod maps;
 mod plane_lanes;
 mod pyramid;
 mod render;
+mod steps_lanes;
 mod taps;
 mod texels;
 

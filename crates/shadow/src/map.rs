@@ -7,7 +7,7 @@ use crate::cache::MapKey;
 use crate::filter::ShadowFilter;
 use crate::fitting::{MapProjection, cube_face};
 use crate::pyramid::{DepthPyramid, NO_OWNER};
-use crate::taps::TexelPlane;
+use crate::taps::{Footprint, TexelPlane};
 use crate::texels::FaceTexels;
 
 /// Widest PCSS filter, in texels either side of the receiver.
@@ -74,7 +74,7 @@ pub(crate) struct Receiver {
 
 /// What is known of a lookup's taps before taking them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Occlusion {
+pub(crate) enum Occlusion {
     /// No tap can be occluded.
     None,
     /// Every tap is occluded.
@@ -437,25 +437,39 @@ impl ShadowMap {
     /// nearest the light in those texels and every other caster there
     /// lies beyond its farthest tap.
     fn occlusion(&self, r: &Receiver, path: &TapPath, half: f32) -> (Occlusion, bool) {
-        let spread = half * (r.g1.abs() + r.g2.abs());
-        let farthest = r.depth + spread - r.bias;
-        let nearest = r.depth - spread - r.bias;
-        // Rounding of the per-tap expected distance.
-        let margin = 1e-5 * (r.depth.abs() + spread + r.bias.abs());
-        if farthest + margin <= self.nearest {
+        let reach = TapReach::of(r.depth, r.g1, r.g2, r.bias, half);
+        if reach.beyond_every_caster(self.nearest) {
             return (Occlusion::None, false);
         }
         let TapPath::Plane(plane) = path else {
             return (Occlusion::Some, false);
         };
-        let footprint = plane.footprint(half);
+        self.occlusion_in(&reach, r.own, plane.face(), plane.footprint(half))
+    }
+
+    /// The end of [`Self::occlusion`] on the plane path, once the taps'
+    /// `reach` lies nearer than the nearest caster and their `footprint`
+    /// is known: the pyramid's bounds over the footprint's rectangle.
+    #[inline(always)]
+    pub(crate) fn occlusion_in(
+        &self,
+        reach: &TapReach,
+        own: u32,
+        face: usize,
+        footprint: Footprint,
+    ) -> (Occlusion, bool) {
         let Some(([x0, y0, x1, y1], inside)) = footprint.rect else {
             return (Occlusion::Some, footprint.covered);
         };
-        let (stored_min, stored_max, owner) = self.pyramid.summary(plane.face(), x0, y0, x1, y1);
+        let (stored_min, stored_max, owner) = self.pyramid.summary(face, x0, y0, x1, y1);
+        let TapReach {
+            farthest,
+            nearest,
+            margin,
+        } = *reach;
         // §8.8: the receiver's own texels and texels beyond its taps.
         let occlusion = if farthest + margin <= stored_min
-            || (r.own != NO_OWNER && owner.owner == r.own && farthest + margin <= owner.other)
+            || (own != NO_OWNER && owner.owner == own && farthest + margin <= owner.other)
         {
             Occlusion::None
         } else if inside && nearest - margin > stored_max {
@@ -477,17 +491,8 @@ impl ShadowMap {
     /// The first step of [`Self::pcf`]: its value where the pyramid knows
     /// it, else the taps to take (one at the receiver for `taps` ≤ 1).
     pub(crate) fn pcf_step(&self, r: &Receiver, path: &TapPath, half: f32, taps: u32) -> Step {
-        let taps = taps.max(1);
-        let half = if taps == 1 { 0.0 } else { half };
-        match self.occlusion(r, path, half) {
-            (Occlusion::None, _) => Step::Done(1.0),
-            (Occlusion::All, _) => Step::Done(0.0),
-            (Occlusion::Some, covered) => Step::Taps {
-                half,
-                taps,
-                covered,
-            },
-        }
+        let (half, taps) = pcf_kernel(half, taps);
+        pcf_decision(self.occlusion(r, path, half), half, taps)
     }
 
     /// The number of occluded taps of `taps`² taps over ±`half` texels
@@ -522,22 +527,23 @@ impl ShadowMap {
     /// The blocker search of [`Self::pcss`]: lit where the pyramid shows
     /// that no tap of the search can be occluded, else its taps.
     pub(crate) fn pcss_search(&self, r: &Receiver, path: &TapPath, radius: f32) -> Step {
+        let search = self.pcss_search_half(r.depth, r.texel, radius);
+        search_decision(self.occlusion(r, path, search), search)
+    }
+
+    /// The half width in texels of the PCSS blocker search of a receiver
+    /// at `depth` with texels of world size `texel`: the penumbra the
+    /// nearest caster would throw, within [1, MAX_SEARCH_TEXELS].
+    #[inline(always)]
+    pub(crate) fn pcss_search_half(&self, depth: f32, texel: f32, radius: f32) -> f32 {
         let directional = matches!(self.projection, MapProjection::Ortho { .. });
-        let gap = (r.depth - self.nearest).max(0.0);
+        let gap = (depth - self.nearest).max(0.0);
         let search_world = if directional {
             radius * gap
         } else {
             radius * gap / self.nearest.max(1e-6)
         };
-        let search = (search_world / r.texel).clamp(1.0, MAX_SEARCH_TEXELS);
-        match self.occlusion(r, path, search) {
-            (Occlusion::None, _) => Step::Done(1.0),
-            (_, covered) => Step::Taps {
-                half: search,
-                taps: SEARCH_TAPS,
-                covered,
-            },
-        }
+        (search_world / texel).clamp(1.0, MAX_SEARCH_TEXELS)
     }
 
     /// The filter of [`Self::pcss`] after a search that found `count`
@@ -551,12 +557,30 @@ impl ShadowMap {
         count: u32,
         sum: f32,
     ) -> Step {
+        match self.pcss_kernel(r.depth, r.texel, radius, count, sum) {
+            None => Step::Done(1.0),
+            Some((half, taps)) => pcf_decision(self.occlusion(r, path, half), half, taps),
+        }
+    }
+
+    /// The PCF kernel `(half, taps)` of [`Self::pcss_filter`] for a
+    /// receiver at `depth` with texels of world size `texel` (normalized
+    /// as [`pcf_kernel`] gives it), or `None` (lit) without blockers.
+    #[inline(always)]
+    pub(crate) fn pcss_kernel(
+        &self,
+        depth: f32,
+        texel: f32,
+        radius: f32,
+        count: u32,
+        sum: f32,
+    ) -> Option<(f32, u32)> {
         if count == 0 {
-            return Step::Done(1.0);
+            return None;
         }
         let directional = matches!(self.projection, MapProjection::Ortho { .. });
         let blocker = sum / count as f32;
-        let gap = (r.depth - blocker).max(0.0);
+        let gap = (depth - blocker).max(0.0);
         // The full width of the penumbra: the light's diameter 2R seen
         // past the blocker's edge (similar triangles).
         let penumbra_world = if directional {
@@ -564,11 +588,81 @@ impl ShadowMap {
         } else {
             2.0 * radius * gap / blocker.max(1e-6)
         };
-        let half = (0.5 * penumbra_world / r.texel).min(MAX_PCSS_TEXELS);
+        let half = (0.5 * penumbra_world / texel).min(MAX_PCSS_TEXELS);
         let taps = ((2.0 * half).ceil() as u32).clamp(1, MAX_PCSS_TAPS);
-        if half < 0.5 {
-            return self.pcf_step(r, path, 0.0, 1);
+        Some(if half < 0.5 {
+            pcf_kernel(0.0, 1)
+        } else {
+            pcf_kernel(half, taps)
+        })
+    }
+}
+
+/// How far a lookup's taps reach in stored distance, less the bias: the
+/// expected distances of taps within ±`half` texels lie within `half ·
+/// (|g1| + |g2|)` of the receiver's, and `margin` covers the rounding of
+/// the per-tap expected distance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct TapReach {
+    pub farthest: f32,
+    pub nearest: f32,
+    pub margin: f32,
+}
+
+impl TapReach {
+    /// The reach of taps within ±`half` texels of a receiver at `depth`
+    /// with slopes `g1`, `g2` and `bias`.
+    #[inline(always)]
+    pub fn of(depth: f32, g1: f32, g2: f32, bias: f32, half: f32) -> Self {
+        let spread = half * (g1.abs() + g2.abs());
+        Self {
+            farthest: depth + spread - bias,
+            nearest: depth - spread - bias,
+            margin: 1e-5 * (depth.abs() + spread + bias.abs()),
         }
-        self.pcf_step(r, path, half, taps)
+    }
+
+    /// Whether every tap lies nearer the light than `nearest_caster`, so
+    /// that none can be occluded.
+    #[inline(always)]
+    pub fn beyond_every_caster(&self, nearest_caster: f32) -> bool {
+        self.farthest + self.margin <= nearest_caster
+    }
+}
+
+/// A PCF kernel of `taps`² taps over ±`half` texels as a step takes it:
+/// at least one tap, and a single tap at the receiver.
+#[inline(always)]
+pub(crate) fn pcf_kernel(half: f32, taps: u32) -> (f32, u32) {
+    let taps = taps.max(1);
+    (if taps == 1 { 0.0 } else { half }, taps)
+}
+
+/// The step of a PCF kernel (normalized by [`pcf_kernel`]) from what
+/// the pyramid tells of its taps.
+#[inline(always)]
+pub(crate) fn pcf_decision((occlusion, covered): (Occlusion, bool), half: f32, taps: u32) -> Step {
+    match occlusion {
+        Occlusion::None => Step::Done(1.0),
+        Occlusion::All => Step::Done(0.0),
+        Occlusion::Some => Step::Taps {
+            half,
+            taps,
+            covered,
+        },
+    }
+}
+
+/// The step of a PCSS blocker search over ±`search` texels from what the
+/// pyramid tells of its taps: lit where none can be occluded.
+#[inline(always)]
+pub(crate) fn search_decision((occlusion, covered): (Occlusion, bool), search: f32) -> Step {
+    match occlusion {
+        Occlusion::None => Step::Done(1.0),
+        _ => Step::Taps {
+            half: search,
+            taps: SEARCH_TAPS,
+            covered,
+        },
     }
 }

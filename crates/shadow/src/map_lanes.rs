@@ -21,9 +21,13 @@ use umbra_raster::lanes::{
 use crate::bias::ShadowBias;
 use crate::filter::ShadowFilter;
 use crate::fitting::MapProjection;
-use crate::map::{ConvexReceiver, Receiver, ShadowMap, Step, TapPath, lit_fraction, settle};
+use crate::map::{
+    ConvexReceiver, Receiver, ShadowMap, Step, TapPath, lit_fraction, pcf_decision, pcf_kernel,
+    search_decision, settle,
+};
 use crate::plane_lanes::{Blockers, PlaneTaps, clamp_texel, indexable, take_on_planes};
 use crate::pyramid::NO_OWNER;
+use crate::steps_lanes::ReachLanes;
 
 /// The receivers of a batch: [`Receiver`]'s fields per lane, and which
 /// lanes have one (a finite point that a ray from the light reaches).
@@ -129,52 +133,104 @@ impl ShadowMap {
             }
             return lit;
         }
-        self.filtered_lanes(receivers.depth.simd, &receivers.lanes(), wanted)
+        self.filtered_lanes(&receivers, &receivers.lanes(), wanted)
     }
 
     /// [`ShadowMap::filtered`] of each wanted lane with a receiver, 1
-    /// elsewhere: each lane's steps (the pyramid's early-outs, the PCSS
-    /// penumbra) as the scalar lookup takes them, and the taps of every
-    /// lane on a tangent plane on SIMD lanes together.
+    /// elsewhere: each lane's steps as the scalar lookup takes them — the
+    /// tangent planes and the pyramid's early-out tests on SIMD lanes
+    /// (`steps_lanes.rs`), the PCSS blocker mean and penumbra lane by lane
+    /// through the scalar functions — and the taps of every lane on a
+    /// tangent plane on SIMD lanes together.
     #[inline(always)]
     fn filtered_lanes<S: Simd>(
         &self,
-        simd: S,
+        lanes: &ReceiverLanes<S>,
         receivers: &[Option<Receiver>; LANES],
         wanted: [bool; LANES],
     ) -> [f32; LANES] {
+        let simd = lanes.depth.simd;
         let mut paths = [TapPath::Exact; LANES];
         let mut steps = [Step::Done(1.0); LANES];
+        let mut active = [false; LANES];
+        // Per lane, the half width of the first test and its PCF kernel.
+        let mut half = [0.0f32; LANES];
+        let mut kernel = [(0.0f32, 1u32); LANES];
+        let mut own = [NO_OWNER; LANES];
         for (l, receiver) in receivers.iter().enumerate() {
             let (true, Some(r)) = (wanted[l], receiver) else {
                 continue;
             };
-            steps[l] = match self.filter {
-                ShadowFilter::Hard => self.pcf_step(r, &paths[l], 0.0, 1),
-                ShadowFilter::Pcf { kernel } => {
-                    paths[l] = TapPath::Plane(self.texel_plane(r));
-                    self.pcf_step(r, &paths[l], 0.5 * kernel as f32, kernel.max(1))
+            own[l] = r.own;
+            match self.filter {
+                ShadowFilter::Hard => steps[l] = self.pcf_step(r, &paths[l], 0.0, 1),
+                ShadowFilter::Pcf { kernel: k } => {
+                    kernel[l] = pcf_kernel(0.5 * k as f32, k.max(1));
+                    half[l] = kernel[l].0;
+                    active[l] = true;
                 }
                 ShadowFilter::Pcss { radius } => {
-                    paths[l] = TapPath::Plane(self.texel_plane(r));
-                    self.pcss_search(r, &paths[l], radius)
+                    half[l] = self.pcss_search_half(r.depth, r.texel, radius);
+                    active[l] = true;
                 }
+            }
+        }
+        if !active.contains(&true) {
+            return self.settled(&steps, &[0; LANES]);
+        }
+        let planes = self.texel_planes_lanes(&lanes.pos, &lanes.e1, &lanes.e2, lanes.texel);
+        let reach = ReachLanes {
+            depth: lanes.depth,
+            g1: lanes.g1,
+            g2: lanes.g2,
+            bias: lanes.bias,
+            own,
+        };
+        let first = self.occlusion_lanes(&planes, &reach, half, active);
+        for l in 0..LANES {
+            if !active[l] {
+                continue;
+            }
+            paths[l] = TapPath::Plane(self.plane_of(&planes, l));
+            steps[l] = match self.filter {
+                ShadowFilter::Pcss { .. } => search_decision(first[l], half[l]),
+                _ => pcf_decision(first[l], kernel[l].0, kernel[l].1),
             };
         }
         let (mut count, sum) = self.take_lanes(simd, receivers, &paths, &steps);
         if let ShadowFilter::Pcss { radius } = self.filter {
+            let mut filter = [false; LANES];
             for (l, receiver) in receivers.iter().enumerate() {
-                if let (Step::Taps { .. }, Some(r)) = (steps[l], receiver) {
-                    steps[l] = self.pcss_filter(r, &paths[l], radius, count[l], sum[l]);
+                let (Step::Taps { .. }, Some(r)) = (steps[l], receiver) else {
+                    continue;
+                };
+                match self.pcss_kernel(r.depth, r.texel, radius, count[l], sum[l]) {
+                    None => steps[l] = Step::Done(1.0),
+                    Some(k) => {
+                        (kernel[l], half[l], filter[l]) = (k, k.0, true);
+                    }
+                }
+            }
+            let second = self.occlusion_lanes(&planes, &reach, half, filter);
+            for l in 0..LANES {
+                if filter[l] {
+                    steps[l] = pcf_decision(second[l], kernel[l].0, kernel[l].1);
                 }
             }
             (count, _) = self.take_lanes(simd, receivers, &paths, &steps);
         }
+        self.settled(&steps, &count)
+    }
+
+    /// Each lane's visibility once its `steps` are done or their taps
+    /// counted (`count` occluded).
+    #[inline(always)]
+    fn settled(&self, steps: &[Step; LANES], count: &[u32; LANES]) -> [f32; LANES] {
         let mut visibility = [1.0; LANES];
         for ((v, step), count) in visibility.iter_mut().zip(steps).zip(count) {
-            *v = settle(match step {
+            *v = settle(match *step {
                 Step::Done(v) => v,
-                Step::Taps { taps, .. } => lit_fraction(count, taps),
+                Step::Taps { taps, .. } => lit_fraction(*count, taps),
             });
         }
         visibility

@@ -78,6 +78,27 @@ impl TexelPlane {
         }
     }
 
+    /// The plane with homogeneous texel coordinates `[h0, h1, h2]` (as
+    /// [`Self::coordinates`] gives them) on face `face`, stored as
+    /// `window`, of a cube map or not of `size`² texels per face.
+    pub fn from_coordinates(
+        [h0, h1, h2]: [Vec3; 3],
+        face: usize,
+        window: Window,
+        cube: bool,
+        size: u32,
+    ) -> Self {
+        Self {
+            h0,
+            h1,
+            h2,
+            face,
+            window,
+            size,
+            cube,
+        }
+    }
+
     /// Whether every tap within ±`extent` texels of the receiver can be
     /// looked up on this plane: always for a single-face map (taps outside
     /// it are checked one by one); for a cube map when the four corners of
