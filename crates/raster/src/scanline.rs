@@ -246,14 +246,25 @@ fn for_each_span(
     }
     // Inside a tile the triangle covers entirely (common for large
     // triangles), every row's span is the whole tile row.
-    let covers_all = tri.covers_all(col_lo, row_first, col_hi, row_last);
+    if tri.covers_all(col_lo, row_first, col_hi, row_last) {
+        for row in row_first..=row_last {
+            f(row, col_lo, col_hi);
+        }
+        return;
+    }
+    // Rows stepped without a division per row, for triangles over more
+    // than a few rows here; the walk's set-up costs two rows' divisions.
+    if row_last - row_first >= 2 {
+        let mut spans = tri.spans_from(row_first, col_lo, col_hi);
+        for row in row_first..=row_last {
+            if let Some((first, last)) = spans.next_span() {
+                f(row, first, last);
+            }
+        }
+        return;
+    }
     for row in row_first..=row_last {
-        let span = if covers_all {
-            Some((col_lo, col_hi))
-        } else {
-            tri.row_span(row, col_lo, col_hi)
-        };
-        if let Some((first, last)) = span {
+        if let Some((first, last)) = tri.row_span(row, col_lo, col_hi) {
             f(row, first, last);
         }
     }

@@ -109,6 +109,66 @@ pub(crate) struct Triangle {
     pub primitive: u32,
 }
 
+/// One edge's bound on the spans of successive rows ([`SpanWalker`]):
+/// its value at column 0 of the current row, and that value's quotient
+/// and remainder by the edge's step per column.
+#[derive(Debug, Clone, Copy)]
+struct EdgeWalk {
+    /// The sign of the step per column: 1 bounds the first column, −1 the
+    /// last, 0 (a horizontal edge) the whole row.
+    kind: i64,
+    value: i64,
+    per_row: i64,
+    quotient: i64,
+    remainder: i64,
+    per_row_quotient: i64,
+    per_row_remainder: i64,
+    divisor: i64,
+}
+
+impl EdgeWalk {
+    /// Moves to the next row: the value grows by `per_row`, and the
+    /// quotient by its quotient plus the carry of the remainders (both in
+    /// `[0, divisor)`), so it stays `floor(value / divisor)`.
+    #[inline(always)]
+    fn step(&mut self) {
+        self.value += self.per_row;
+        self.quotient += self.per_row_quotient;
+        self.remainder += self.per_row_remainder;
+        if self.remainder >= self.divisor {
+            self.remainder -= self.divisor;
+            self.quotient += 1;
+        }
+    }
+}
+
+/// The covered spans of a triangle's successive rows
+/// ([`Triangle::spans_from`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SpanWalker {
+    edges: [EdgeWalk; 3],
+    x_lo: i64,
+    x_hi: i64,
+}
+
+impl SpanWalker {
+    /// The current row's span (as [`Triangle::row_span`] gives it), then
+    /// a step to the next row.
+    #[inline(always)]
+    pub fn next_span(&mut self) -> Option<(u32, u32)> {
+        let (mut first, mut last, mut empty) = (self.x_lo, self.x_hi, false);
+        for edge in &mut self.edges {
+            match edge.kind {
+                1 => first = first.max(-edge.quotient),
+                -1 => last = last.min(edge.quotient),
+                _ => empty |= edge.value < 0,
+            }
+            edge.step();
+        }
+        (!empty && first <= last).then_some((first as u32, last as u32))
+    }
+}
+
 /// What setup made of a triangle.
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum Setup {
@@ -357,6 +417,44 @@ impl Triangle {
         (first <= last).then_some((first as u32, last as u32))
     }
 
+    /// The spans of rows `row`, `row + 1`, … clipped to `[x_lo, x_hi]`,
+    /// each exactly [`Self::row_span`], without a division per row: each
+    /// edge's bound is a quotient kept with its remainder and stepped from
+    /// row to row (docs/MODEL.md §3.4).
+    #[inline]
+    pub fn spans_from(&self, row: u32, x_lo: u32, x_hi: u32) -> SpanWalker {
+        let py = i64::from(row) * SUBPIXEL_ONE + SUBPIXEL_HALF;
+        let edges = std::array::from_fn(|k| {
+            let from = (k + 1) % 3;
+            let at_zero = self.a(k) * (SUBPIXEL_HALF - self.x(from))
+                + self.b(k) * (py - self.y(from))
+                + self.bias(k);
+            let step = self.a(k) * SUBPIXEL_ONE;
+            let per_row = self.b(k) * SUBPIXEL_ONE;
+            // The bound is floor(±at_zero / |step|): for step > 0 the first
+            // column is −floor(at_zero / step); for step < 0 the last is
+            // floor(at_zero / −step). A horizontal edge keeps its value.
+            let divisor = step.abs().max(1);
+            let quotient = floor_div(at_zero, divisor);
+            let per_row_quotient = floor_div(per_row, divisor);
+            EdgeWalk {
+                kind: step.signum(),
+                value: at_zero,
+                per_row,
+                quotient,
+                remainder: at_zero - quotient * divisor,
+                per_row_quotient,
+                per_row_remainder: per_row - per_row_quotient * divisor,
+                divisor,
+            }
+        });
+        SpanWalker {
+            edges,
+            x_lo: i64::from(x_lo),
+            x_hi: i64::from(x_hi),
+        }
+    }
+
     /// The unbiased edge values at the centre of pixel (`col`, `row`), as
     /// `f64`: they are integers below 2^51, so the conversion and any
     /// stepping by whole multiples of `a_k` stay exact.
@@ -425,6 +523,47 @@ mod tests {
         for (v, expected) in cases {
             assert_eq!(round_to_i64(v), expected, "{v}");
         }
+    }
+
+    #[test]
+    fn span_walks_match_row_spans() {
+        // A xorshift generator: the triangles are fixed by the seed.
+        let mut seed = 0x9e37_79b9_u64;
+        let mut next = |range: i64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % (2 * range as u64 + 1)) as i64 - range
+        };
+        let (mut rows, mut covered) = (0, 0);
+        for case in 0..3000 {
+            // Small, large, thin and clipped triangles, snapped anywhere.
+            let scale = [40, 300, 6000][case % 3];
+            let centre = (next(200) * SUBPIXEL_ONE, next(200) * SUBPIXEL_ONE);
+            let v = [0, 1, 2].map(|_| ScreenVertex {
+                x: 300 * SUBPIXEL_ONE + centre.0 + next(scale * SUBPIXEL_ONE / 16),
+                y: 300 * SUBPIXEL_ONE + centre.1 + next(scale * SUBPIXEL_ONE / 16),
+                depth: 0.5,
+                inv_w: 1.0,
+            });
+            let Setup::Ready { triangle, .. } = setup_triangle(v, CullMode::None, 640, 640, 0)
+            else {
+                continue;
+            };
+            let (lo, hi) = (triangle.px_min(), triangle.px_max());
+            let (x_lo, x_hi) = (lo[0] + (case as u32 % 3), hi[0]);
+            let mut walk = triangle.spans_from(lo[1], x_lo, x_hi);
+            for row in lo[1]..=hi[1] {
+                let span = triangle.row_span(row, x_lo, x_hi);
+                assert_eq!(walk.next_span(), span, "case {case}, row {row}");
+                rows += 1;
+                covered += usize::from(span.is_some());
+            }
+        }
+        assert!(
+            rows > 100_000 && covered > 50_000,
+            "{rows} rows, {covered} spans"
+        );
     }
 
     #[test]
