@@ -14,8 +14,8 @@
 use glam::Vec3;
 use umbra_raster::dispatch_lanes;
 use umbra_raster::lanes::{
-    LANES, Lanes, Mask, Select, Simd, SimdBase, SimdCvtTruncate, SimdFloat, SimdMask, Vec3Batch,
-    Vec3Lanes, flags, i32x8, is_finite, load, splat,
+    LANES, Lanes, Mask, Select, Simd, SimdBase, SimdCvtTruncate, SimdFloat, SimdFrom, SimdMask,
+    Vec3Batch, Vec3Lanes, flags, i32x8, is_finite, load, splat,
 };
 
 use crate::bias::ShadowBias;
@@ -25,7 +25,9 @@ use crate::map::{
     ConvexReceiver, Receiver, ShadowMap, Step, TapPath, lit_fraction, pcf_decision, pcf_kernel,
     search_decision, settle,
 };
-use crate::plane_lanes::{Blockers, PlaneTaps, clamp_texel, indexable, take_on_planes};
+use crate::plane_lanes::{
+    Blockers, PlaneTaps, clamp_texel, indexable, read_texels, take_on_planes,
+};
 use crate::pyramid::NO_OWNER;
 use crate::steps_lanes::ReachLanes;
 
@@ -479,20 +481,80 @@ impl ShadowMap {
         };
         let found = in_front & inside;
         // Truncation of values in [0, size): `as u32` of the scalar code.
-        let column: [i32; LANES] = i32x8::truncate_from(fx.max(0.0)).into();
-        let row: [i32; LANES] = i32x8::truncate_from(fy.max(0.0)).into();
+        let column = i32x8::truncate_from(fx.max(0.0));
+        let row = i32x8::truncate_from(fy.max(0.0));
+        let stored = if indexable(self.texels.stored().len()) {
+            // `FaceTexels::get` on lanes: the texel's offset in its face's
+            // window, +∞ outside the window (a negative offset is outside,
+            // as the scalar's wrapping one is) or past the stored texels.
+            let [start, x0, y0, width, height] = self.window_lanes(simd, face, clamp);
+            let (column, row) = (column - x0, row - y0);
+            let reads = found
+                & column.simd_ge(0)
+                & column.simd_lt(width)
+                & row.simd_ge(0)
+                & row.simd_lt(height);
+            let index = start + row * width + column;
+            read_texels(
+                self.texels.stored(),
+                reads.select(index, i32x8::splat(simd, -1)).into(),
+            )
+        } else {
+            let (column, row, face): ([i32; LANES], [i32; LANES], [i32; LANES]) =
+                (column.into(), row.into(), face.into());
+            let found_lanes = found.to_bitmask();
+            let mut stored = [f32::INFINITY; LANES];
+            for (l, stored) in stored.iter_mut().enumerate() {
+                if found_lanes & (1 << l) != 0 {
+                    *stored = self
+                        .texels
+                        .get(face[l] as usize, column[l] as u32, row[l] as u32);
+                }
+            }
+            stored
+        };
+        (load(simd, stored), found)
+    }
+
+    /// The window of each lane's face (of a cube map where `cube`, else of
+    /// the one face) as i32 lanes: start, first column and row, width and
+    /// height. Only for maps whose indices fit an i32 ([`indexable`]).
+    #[inline(always)]
+    fn window_lanes<S: Simd>(&self, simd: S, face: i32x8<S>, cube: bool) -> [i32x8<S>; 5] {
+        let fields = |w: crate::texels::Window| {
+            [
+                w.start as i32,
+                w.x0 as i32,
+                w.y0 as i32,
+                w.width as i32,
+                w.height as i32,
+            ]
+        };
+        if !cube {
+            let w = fields(self.texels.window(0));
+            return [
+                i32x8::splat(simd, w[0]),
+                i32x8::splat(simd, w[1]),
+                i32x8::splat(simd, w[2]),
+                i32x8::splat(simd, w[3]),
+                i32x8::splat(simd, w[4]),
+            ];
+        }
         let face: [i32; LANES] = face.into();
-        let found_lanes = found.to_bitmask();
-        // Each lane's face has its own window: the reads are per lane.
-        let mut stored = [f32::INFINITY; LANES];
-        for (l, stored) in stored.iter_mut().enumerate() {
-            if found_lanes & (1 << l) != 0 {
-                *stored = self
-                    .texels
-                    .get(face[l] as usize, column[l] as u32, row[l] as u32);
+        let mut lanes = [[0i32; LANES]; 5];
+        for (l, &face) in face.iter().enumerate() {
+            let w = fields(self.texels.window(face as usize));
+            for (lane, value) in lanes.iter_mut().zip(w) {
+                lane[l] = value;
             }
         }
-        (load(simd, stored), found)
+        [
+            i32x8::simd_from(simd, lanes[0]),
+            i32x8::simd_from(simd, lanes[1]),
+            i32x8::simd_from(simd, lanes[2]),
+            i32x8::simd_from(simd, lanes[3]),
+            i32x8::simd_from(simd, lanes[4]),
+        ]
     }
 
     /// [`ShadowMap::receiver`] per lane; without `tangents` (a hard
