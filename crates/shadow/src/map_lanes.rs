@@ -26,10 +26,10 @@ use crate::map::{
     search_decision, settle,
 };
 use crate::plane_lanes::{
-    Blockers, PlaneTaps, clamp_texel, indexable, read_texels, take_on_planes,
+    Blockers, PlaneTaps, clamp_texel, indexable, read_in_windows, take_on_planes,
 };
 use crate::pyramid::NO_OWNER;
-use crate::steps_lanes::ReachLanes;
+use crate::steps_lanes::{ReachLanes, cube_face_lanes};
 
 /// The receivers of a batch: [`Receiver`]'s fields per lane, and which
 /// lanes have one (a finite point that a ray from the light reaches).
@@ -422,18 +422,7 @@ impl ShadowMap {
             MapProjection::Cube {
                 faces, position, ..
             } => {
-                // cube_face per lane: the major axis, then its sign.
-                let v = pos.offset_from(position);
-                let (ax, ay, az) = (v.x.abs(), v.y.abs(), v.z.abs());
-                let on_x = ax.simd_ge(ay) & ax.simd_ge(az);
-                let on_y = !on_x & ay.simd_ge(az);
-                let face = on_x.select(
-                    face_of(simd, 0, v.x.simd_lt(0.0)),
-                    on_y.select(
-                        face_of(simd, 2, v.y.simd_lt(0.0)),
-                        face_of(simd, 4, v.z.simd_lt(0.0)),
-                    ),
-                );
+                let face = cube_face_lanes(pos, position);
                 // Each lane has one face; neighbouring points mostly share
                 // it, so only the faces some lane has are projected.
                 let mut clip = [splat(simd, 0.0); 3];
@@ -487,18 +476,8 @@ impl ShadowMap {
             // `FaceTexels::get` on lanes: the texel's offset in its face's
             // window, +∞ outside the window (a negative offset is outside,
             // as the scalar's wrapping one is) or past the stored texels.
-            let [start, x0, y0, width, height] = self.window_lanes(simd, face, clamp);
-            let (column, row) = (column - x0, row - y0);
-            let reads = found
-                & column.simd_ge(0)
-                & column.simd_lt(width)
-                & row.simd_ge(0)
-                & row.simd_lt(height);
-            let index = start + row * width + column;
-            read_texels(
-                self.texels.stored(),
-                reads.select(index, i32x8::splat(simd, -1)).into(),
-            )
+            let window = self.window_lanes(simd, face, clamp);
+            read_in_windows(self.texels.stored(), &window, column, row, found)
         } else {
             let (column, row, face): ([i32; LANES], [i32; LANES], [i32; LANES]) =
                 (column.into(), row.into(), face.into());
@@ -521,39 +500,32 @@ impl ShadowMap {
     /// height. Only for maps whose indices fit an i32 ([`indexable`]).
     #[inline(always)]
     fn window_lanes<S: Simd>(&self, simd: S, face: i32x8<S>, cube: bool) -> [i32x8<S>; 5] {
-        let fields = |w: crate::texels::Window| {
-            [
-                w.start as i32,
-                w.x0 as i32,
-                w.y0 as i32,
-                w.width as i32,
-                w.height as i32,
-            ]
-        };
+        // No closures here: their vector operations would be calls.
         if !cube {
-            let w = fields(self.texels.window(0));
+            let [start, x0, y0, width, height] = self.texels.window(0).lane_fields();
             return [
-                i32x8::splat(simd, w[0]),
-                i32x8::splat(simd, w[1]),
-                i32x8::splat(simd, w[2]),
-                i32x8::splat(simd, w[3]),
-                i32x8::splat(simd, w[4]),
+                i32x8::splat(simd, start),
+                i32x8::splat(simd, x0),
+                i32x8::splat(simd, y0),
+                i32x8::splat(simd, width),
+                i32x8::splat(simd, height),
             ];
         }
         let face: [i32; LANES] = face.into();
         let mut lanes = [[0i32; LANES]; 5];
         for (l, &face) in face.iter().enumerate() {
-            let w = fields(self.texels.window(face as usize));
+            let w = self.texels.window(face as usize).lane_fields();
             for (lane, value) in lanes.iter_mut().zip(w) {
                 lane[l] = value;
             }
         }
+        let [start, x0, y0, width, height] = lanes;
         [
-            i32x8::simd_from(simd, lanes[0]),
-            i32x8::simd_from(simd, lanes[1]),
-            i32x8::simd_from(simd, lanes[2]),
-            i32x8::simd_from(simd, lanes[3]),
-            i32x8::simd_from(simd, lanes[4]),
+            i32x8::simd_from(simd, start),
+            i32x8::simd_from(simd, x0),
+            i32x8::simd_from(simd, y0),
+            i32x8::simd_from(simd, width),
+            i32x8::simd_from(simd, height),
         ]
     }
 
@@ -702,12 +674,6 @@ fn slope<S: Simd>(
         .max(-ShadowBias::MAX_SLOPE)
         .min(ShadowBias::MAX_SLOPE)
         * texel
-}
-
-/// Cube face `axis` (0 x, 2 y, 4 z), plus one where `negative`.
-#[inline(always)]
-fn face_of<S: Simd>(simd: S, axis: i32, negative: Mask<S>) -> i32x8<S> {
-    negative.select(i32x8::splat(simd, axis + 1), i32x8::splat(simd, axis))
 }
 
 /// `glam`'s `Vec3::any_orthonormal_pair` per lane (Duff et al., "Building

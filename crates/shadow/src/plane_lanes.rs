@@ -80,14 +80,7 @@ impl Fields {
             f.taps[l] = job.taps as f32;
             // The caller checked that the map's indices fit an i32 (and
             // the face's sides are far smaller).
-            let w = job.plane.window();
-            for (field, v) in f.window.iter_mut().zip([
-                w.start as i32,
-                w.x0 as i32,
-                w.y0 as i32,
-                w.width as i32,
-                w.height as i32,
-            ]) {
+            for (field, v) in f.window.iter_mut().zip(job.plane.window().lane_fields()) {
                 field[l] = v;
             }
             f.most_taps = f.most_taps.max(job.taps);
@@ -128,8 +121,7 @@ pub(crate) fn take_on_planes<S: Simd>(
     );
     let half = load(simd, f.half);
     let taps = load(simd, f.taps);
-    let [start, window_x0, window_y0, window_width, window_height] =
-        f.window.map(|w| i32x8::simd_from(simd, w));
+    let window = f.window.map(|w| i32x8::simd_from(simd, w));
     let step = half * 2.0 / taps;
     let neg_half = -half;
     let size_f = size as f32;
@@ -161,16 +153,12 @@ pub(crate) fn take_on_planes<S: Simd>(
                     fx.simd_ge(0.0) & fx.simd_lt(size_f) & fy.simd_ge(0.0) & fy.simd_lt(size_f);
                 (fx, fy, on & in_front & inside)
             };
-            let column = i32x8::truncate_from(fx.max(0.0)) - window_x0;
-            let texel_row = i32x8::truncate_from(fy.max(0.0)) - window_y0;
-            let reads = reads
-                & column.simd_ge(0)
-                & column.simd_lt(window_width)
-                & texel_row.simd_ge(0)
-                & texel_row.simd_lt(window_height);
-            let index = start + texel_row * window_width + column;
-            let index: [i32; LANES] = reads.select(index, i32x8::splat(simd, -1)).into();
-            let stored = load(simd, read_texels(texels, index));
+            let column = i32x8::truncate_from(fx.max(0.0));
+            let texel_row = i32x8::truncate_from(fy.max(0.0));
+            let stored = load(
+                simd,
+                read_in_windows(texels, &window, column, texel_row, reads),
+            );
             let expected = ((depth + o1 * g1) + o2 * g2) - bias;
             blockers.add(expected.simd_gt(stored), stored);
         }
@@ -226,10 +214,33 @@ fn vec3_lanes<S: Simd>(simd: S, xyz: &[[f32; LANES]; 3]) -> Vec3Lanes<S> {
     }
 }
 
+/// The stored distance of face texel (`column`, `row`) of each lane where
+/// `reads`, +∞ elsewhere: its offset in the lane's face window `[start,
+/// x0, y0, width, height]` ([`Window::lane_fields`](crate::texels::Window::lane_fields)),
+/// +∞ outside the window (a texel left of or above it has a negative
+/// offset) or past the stored texels — `FaceTexels::get` on lanes.
+#[inline(always)]
+pub(crate) fn read_in_windows<S: Simd>(
+    texels: &[f32],
+    [start, x0, y0, width, height]: &[i32x8<S>; 5],
+    column: i32x8<S>,
+    row: i32x8<S>,
+    reads: Mask<S>,
+) -> [f32; LANES] {
+    let (column, row) = (column - *x0, row - *y0);
+    let reads =
+        reads & column.simd_ge(0) & column.simd_lt(*width) & row.simd_ge(0) & row.simd_lt(*height);
+    let index = *start + row * *width + column;
+    read_texels(
+        texels,
+        reads.select(index, i32x8::splat(column.simd, -1)).into(),
+    )
+}
+
 /// The texel at each index, +∞ (occluding nothing) at a negative index or
 /// past the end.
 #[inline(always)]
-pub(crate) fn read_texels(texels: &[f32], index: [i32; LANES]) -> [f32; LANES] {
+fn read_texels(texels: &[f32], index: [i32; LANES]) -> [f32; LANES] {
     let mut stored = [f32::INFINITY; LANES];
     for (stored, index) in stored.iter_mut().zip(index) {
         if let Ok(index) = usize::try_from(index)

@@ -65,18 +65,7 @@ impl ShadowMap {
             MapProjection::Cube {
                 faces, position, ..
             } => {
-                // cube_face per lane, as `sample_lanes` selects it.
-                let v = pos.offset_from(position);
-                let (ax, ay, az) = (v.x.abs(), v.y.abs(), v.z.abs());
-                let on_x = ax.simd_ge(ay) & ax.simd_ge(az);
-                let on_y = !on_x & ay.simd_ge(az);
-                let face = on_x.select(
-                    face_of(simd, 0, v.x.simd_lt(0.0)),
-                    on_y.select(
-                        face_of(simd, 2, v.y.simd_lt(0.0)),
-                        face_of(simd, 4, v.z.simd_lt(0.0)),
-                    ),
-                );
+                let face = cube_face_lanes(pos, position);
                 let zero = Vec3Lanes::splat(simd, Vec3::ZERO);
                 let mut h = [zero, zero, zero];
                 for (k, matrix) in faces.iter().enumerate() {
@@ -192,37 +181,28 @@ impl ShadowMap {
         let cube = matches!(self.projection, MapProjection::Cube { .. });
         let covered = flags(simd, in_front & in_range);
         let known = flags(simd, in_front & finite);
-        // The scalar truncates to i64 and clamps into the map; truncating
-        // values first clamped into [−4, size + 4] (where i32 holds them)
-        // gives the same clamped rectangle and the same inside test.
+        // The scalar truncates to i64; truncating values first clamped
+        // into [−4, size + 4] (where i32 holds them) gives the same
+        // clamped rectangle and the same inside test.
         let (lo_x, lo_y, hi_x, hi_y) = (
             rect_edge(lo_x, size),
             rect_edge(lo_y, size),
             rect_edge(hi_x, size),
             rect_edge(hi_y, size),
         );
-        let last = self.size as i64 - 1;
-        let clamp = |v: i64| v.clamp(0, last.max(0)) as usize;
+        // A loop, not `array::from_fn`: its closure is not inlined.
         let mut out = [Footprint {
             covered: false,
             rect: None,
         }; LANES];
         for (l, out) in out.iter_mut().enumerate() {
-            let covered = covered[l] || !cube;
-            if !(known[l] && covered) {
-                *out = Footprint {
-                    covered,
-                    rect: None,
-                };
-                continue;
-            }
-            let (x0, y0) = (i64::from(lo_x[l]) - 2, i64::from(lo_y[l]) - 2);
-            let (x1, y1) = (i64::from(hi_x[l]) + 2, i64::from(hi_y[l]) + 2);
-            let inside = cube || (x0 >= 0 && y0 >= 0 && x1 <= last && y1 <= last);
-            *out = Footprint {
-                covered,
-                rect: Some(([clamp(x0), clamp(y0), clamp(x1), clamp(y1)], inside)),
-            };
+            let extremes = [
+                i64::from(lo_x[l]),
+                i64::from(lo_y[l]),
+                i64::from(hi_x[l]),
+                i64::from(hi_y[l]),
+            ];
+            *out = Footprint::from_extremes(covered[l], known[l], extremes, self.size, cube);
         }
         out
     }
@@ -290,6 +270,25 @@ fn rect_edge<S: Simd>(v: Lanes<S>, size: f32) -> [i32; LANES] {
 #[inline(always)]
 fn below_infinity<S: Simd>(v: Lanes<S>) -> Mask<S> {
     v.abs().simd_lt(f32::INFINITY)
+}
+
+/// `cube_face` per lane of the points `pos` seen from a cube map's
+/// `position`: the major axis, then its sign (a NaN falls to z, as in the
+/// scalar).
+#[inline(always)]
+pub(crate) fn cube_face_lanes<S: Simd>(pos: &Vec3Lanes<S>, position: Vec3) -> i32x8<S> {
+    let simd = pos.x.simd;
+    let v = pos.offset_from(position);
+    let (ax, ay, az) = (v.x.abs(), v.y.abs(), v.z.abs());
+    let on_x = ax.simd_ge(ay) & ax.simd_ge(az);
+    let on_y = !on_x & ay.simd_ge(az);
+    on_x.select(
+        face_of(simd, 0, v.x.simd_lt(0.0)),
+        on_y.select(
+            face_of(simd, 2, v.y.simd_lt(0.0)),
+            face_of(simd, 4, v.z.simd_lt(0.0)),
+        ),
+    )
 }
 
 /// Cube face `axis` (0 x, 2 y, 4 z), plus one where `negative`.

@@ -26,6 +26,44 @@ pub(crate) struct Footprint {
     pub rect: Option<([usize; 4], bool)>,
 }
 
+impl Footprint {
+    /// The footprint of a tap square from its four corners: `covered`
+    /// when all lie in front of the light and on the face (a single-face
+    /// map, not `cube`, covers any taps: those off it are checked one by
+    /// one), `known` when all project to finite texel coordinates, whose
+    /// truncated extremes are `[lo_x, lo_y, hi_x, hi_y]`, on a map of
+    /// `size`² texels per face.
+    ///
+    /// Truncation, not floor (a library call): trunc(v) − 2 ≤ floor(v) − 1
+    /// and trunc(v) + 2 ≥ floor(v) + 1, so the rectangle holds at least
+    /// the texels of floor(v) ± 1.
+    #[inline(always)]
+    pub fn from_extremes(
+        covered: bool,
+        known: bool,
+        [lo_x, lo_y, hi_x, hi_y]: [i64; 4],
+        size: u32,
+        cube: bool,
+    ) -> Self {
+        let covered = covered || !cube;
+        if !(known && covered) {
+            return Self {
+                covered,
+                rect: None,
+            };
+        }
+        let last = size as i64 - 1;
+        let (x0, y0) = (lo_x.saturating_sub(2), lo_y.saturating_sub(2));
+        let (x1, y1) = (hi_x.saturating_add(2), hi_y.saturating_add(2));
+        let inside = cube || (x0 >= 0 && y0 >= 0 && x1 <= last && y1 <= last);
+        let clamp = |v: i64| v.clamp(0, last.max(0)) as usize;
+        Self {
+            covered,
+            rect: Some(([clamp(x0), clamp(y0), clamp(x1), clamp(y1)], inside)),
+        }
+    }
+}
+
 /// The homogeneous texel coordinates of a receiver's taps: `h0 + o1 · h1 +
 /// o2 · h2`, on one face of a map.
 #[derive(Debug, Clone, Copy)]
@@ -153,34 +191,17 @@ impl TexelPlane {
         // Finite (NaN is not): below +∞ in magnitude.
         let finite = |v: Vec4| v.abs().cmplt(Vec4::INFINITY);
         let known = (in_front & finite(x) & finite(y)).all();
-        let covered = covered || !self.cube;
-        if !(known && covered) {
-            return Footprint {
-                covered,
-                rect: None,
-            };
-        }
-        // Truncation, not floor (a library call here): trunc(v) − 2 ≤
-        // floor(v) − 1 and trunc(v) + 2 ≥ floor(v) + 1, so the rectangle
-        // holds at least the texels of floor(v) ± 1.
-        // Every corner is finite here, so the extremes are plain.
+        // Every corner is finite where the rectangle is used, so the
+        // extremes are plain.
         let (lo_x, hi_x) = (x.min_element(), x.max_element());
         let (lo_y, hi_y) = (y.min_element(), y.max_element());
-        let last = self.size as i64 - 1;
-        let (x0, y0) = (
-            (lo_x as i64).saturating_sub(2),
-            (lo_y as i64).saturating_sub(2),
-        );
-        let (x1, y1) = (
-            (hi_x as i64).saturating_add(2),
-            (hi_y as i64).saturating_add(2),
-        );
-        let inside = self.cube || (x0 >= 0 && y0 >= 0 && x1 <= last && y1 <= last);
-        let clamp = |v: i64| v.clamp(0, last.max(0)) as usize;
-        Footprint {
+        Footprint::from_extremes(
             covered,
-            rect: Some(([clamp(x0), clamp(y0), clamp(x1), clamp(y1)], inside)),
-        }
+            known,
+            [lo_x as i64, lo_y as i64, hi_x as i64, hi_y as i64],
+            self.size,
+            self.cube,
+        )
     }
 
     /// The part of a tap's coordinates shared by one row of taps (offset
@@ -227,13 +248,7 @@ mod tests {
     #[test]
     fn the_footprint_holds_every_tap() {
         let size = 128u32;
-        let whole = Window {
-            start: 0,
-            x0: 0,
-            y0: 0,
-            width: size,
-            height: size,
-        };
+        let whole = Window::whole(size);
         let view = Mat4::look_at_rh(Vec3::new(1.0, 4.0, 2.0), Vec3::ZERO, Vec3::Y);
         let projections = [
             Mat4::perspective_rh(1.2, 1.0, 20.0, 0.01),
@@ -306,13 +321,7 @@ mod tests {
         let (step1, step2) = (Vec3::new(0.011, 0.0, 0.002), Vec3::new(0.0, 0.003, 0.013));
         for projection in projections {
             let view_projection = projection * view;
-            let whole = Window {
-                start: 0,
-                x0: 0,
-                y0: 0,
-                width: size,
-                height: size,
-            };
+            let whole = Window::whole(size);
             let plane = TexelPlane::new(view_projection, 0, whole, false, size, pos, step1, step2);
             for (o1, o2) in [(0.0, 0.0), (-7.5, 3.25), (12.0, -9.0), (2.5, 2.5)] {
                 let clip = view_projection * (pos + o1 * step1 + o2 * step2).extend(1.0);

@@ -35,6 +35,32 @@ pub(crate) struct Window {
 }
 
 impl Window {
+    /// A window covering a whole face of `size`² texels, stored first.
+    #[cfg(test)]
+    pub fn whole(size: u32) -> Self {
+        Self {
+            start: 0,
+            x0: 0,
+            y0: 0,
+            width: size,
+            height: size,
+        }
+    }
+
+    /// Start, first column and row, width and height as `i32`, as the lane
+    /// code indexes with them (for maps whose indices fit an i32:
+    /// `plane_lanes::indexable`).
+    #[inline(always)]
+    pub fn lane_fields(&self) -> [i32; 5] {
+        [
+            self.start as i32,
+            self.x0 as i32,
+            self.y0 as i32,
+            self.width as i32,
+            self.height as i32,
+        ]
+    }
+
     /// Where the face texel (`x`, `y`) is stored, `None` outside the
     /// window (its distance is +∞).
     #[inline(always)]
