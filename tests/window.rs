@@ -45,8 +45,59 @@ fn require_tools() {
     }
 }
 
+/// What a client prints when the X server `xvfb-run` started cannot be
+/// reached: a fault of the machine's test setup (seen under heavy load),
+/// not of the program under test.
+const NO_X_SERVER: &str = "Failed to open connection to X server";
+
+/// Runs the command `make` builds under X ([`xvfb_run`]) with
+/// [`run_bounded`], again (at most three times in all) when the run could
+/// not reach its X server ([`NO_X_SERVER`]); every other outcome is the
+/// first run's.
+fn run_under_x(make: impl Fn() -> Command, what: &str) -> Output {
+    for _ in 0..2 {
+        match try_run_bounded(make(), what) {
+            Ok(output) => return output,
+            Err(stderr) if stderr.contains(NO_X_SERVER) => {
+                eprintln!("{what}: no X server reached, retrying: {stderr}")
+            }
+            Err(stderr) => panic!("{what}: {stderr}"),
+        }
+    }
+    run_bounded(make(), what)
+}
+
+/// [`run_bounded`], returning a failed run's exit and output as text
+/// instead of panicking.
+fn try_run_bounded(command: Command, what: &str) -> Result<Output, String> {
+    let output = run_to_exit(command, what);
+    if output.status.success() {
+        Ok(output)
+    } else {
+        Err(failure(&output))
+    }
+}
+
+/// A failed run's exit status and output, for a panic message.
+fn failure(output: &Output) -> String {
+    format!(
+        "exit {:?}\nstdout: {}\nstderr: {}",
+        output.status.code(),
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    )
+}
+
 /// Runs `command` to completion, killing it after [`TIMEOUT`].
-fn run_bounded(mut command: Command, what: &str) -> Output {
+fn run_bounded(command: Command, what: &str) -> Output {
+    let output = run_to_exit(command, what);
+    assert!(output.status.success(), "{what}: {}", failure(&output));
+    output
+}
+
+/// Runs `command` until it exits, killing it (and failing) after
+/// [`TIMEOUT`].
+fn run_to_exit(mut command: Command, what: &str) -> Output {
     // winit prefers Wayland whenever these are set, with no X11 fallback.
     command
         .env_remove("WAYLAND_DISPLAY")
@@ -71,15 +122,7 @@ fn run_bounded(mut command: Command, what: &str) -> Output {
             Err(e) => panic!("{what}: {e}"),
         }
     }
-    let output = child.wait_with_output().expect("an exited child is reaped");
-    assert!(
-        output.status.success(),
-        "{what}: exit {:?}\nstdout: {}\nstderr: {}",
-        output.status.code(),
-        String::from_utf8_lossy(&output.stdout),
-        String::from_utf8_lossy(&output.stderr)
-    );
-    output
+    child.wait_with_output().expect("an exited child is reaped")
 }
 
 /// `xvfb-run` starting its own virtual X server with a 24-bit screen
@@ -174,8 +217,8 @@ fn window_matches_headless(program: &Path, extra: &[&str], test: &str) -> image:
     let mut args: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
     args.extend(frame_args(30, &windowed));
     let args_ref: Vec<&str> = args.iter().map(String::as_str).collect();
-    run_bounded(
-        under_xvfb(program, &args_ref, test),
+    run_under_x(
+        || under_xvfb(program, &args_ref, test),
         &format!("{test} in a window"),
     );
 
@@ -252,13 +295,16 @@ fn the_x_window_holds_exactly_the_presented_frame() {
         xdotool windowclose "$wid"
         wait "$pid"
     "#;
-    let mut command = xvfb_run("xwd");
-    command
-        .args(["sh", "-c", script])
-        .env("UMBRA", umbra())
-        .env("SHOT", &screenshot)
-        .env("GRAB", &grab);
-    run_bounded(command, "view with an xwd grab");
+    let command = || {
+        let mut command = xvfb_run("xwd");
+        command
+            .args(["sh", "-c", script])
+            .env("UMBRA", umbra())
+            .env("SHOT", &screenshot)
+            .env("GRAB", &grab);
+        command
+    };
+    run_under_x(command, "view with an xwd grab");
     let (grabbed, saved) = (rgb(&grab), rgb(&screenshot));
     assert_is_a_scene(&grabbed, "xwd grab");
     let (worst, off) = difference(&grabbed, &saved);
@@ -320,12 +366,15 @@ fn the_window_answers_keys_drags_and_resizes() {
         xdotool key Escape
         wait "$pid"
     "#;
-    let mut command = xvfb_run("input");
-    command
-        .args(["sh", "-c", script])
-        .env("UMBRA", umbra())
-        .env("OUT", &dir);
-    run_bounded(command, "view answering input");
+    let command = || {
+        let mut command = xvfb_run("input");
+        command
+            .args(["sh", "-c", script])
+            .env("UMBRA", umbra())
+            .env("OUT", &dir);
+        command
+    };
+    run_under_x(command, "view answering input");
     let start = rgb(&dir.join("start.png"));
     let flat = rgb(&dir.join("flat.png"));
     let turned = rgb(&dir.join("turned.png"));
