@@ -18,6 +18,8 @@ use glam::Vec4;
 use umbra_raster::Framebuffer;
 use umbra_scene::Encoding;
 
+use crate::encode_lanes::{BUCKET_SHIFT, PackedTable, TABLE_SIZE, srgb_words, table_byte};
+
 /// The framebuffer's colours as 8-bit RGBA, row-major, top row first.
 pub fn encode_rgba8(framebuffer: &Framebuffer, encoding: Encoding) -> Vec<u8> {
     let mut out = Vec::new();
@@ -49,14 +51,6 @@ pub fn encode_rgb8_into(framebuffer: &Framebuffer, encoding: Encoding, out: &mut
 ///
 /// Bands of rows are encoded in parallel (the window encodes every frame).
 pub fn encode_xrgb8888_into(framebuffer: &Framebuffer, encoding: Encoding, out: &mut Vec<u32>) {
-    fn words(framebuffer: &Framebuffer, out: &mut [u32], byte: impl Fn(f32) -> u8 + Sync) {
-        framebuffer.convert_colors_into(out, |colors, words| {
-            for (word, color) in words.iter_mut().zip(colors) {
-                let [r, g, b] = [color.x, color.y, color.z].map(|c| u32::from(byte(c)));
-                *word = (r << 16) | (g << 8) | b;
-            }
-        });
-    }
     // Every word is written below; the old contents (or zeros) are kept
     // only until then, and the memory is kept from frame to frame.
     out.resize(
@@ -65,11 +59,27 @@ pub fn encode_xrgb8888_into(framebuffer: &Framebuffer, encoding: Encoding, out: 
     );
     match encoding {
         Encoding::Srgb => {
-            let table = srgb_table();
-            words(framebuffer, out, |c| table.byte(c));
+            // On SIMD lanes, reading the same table (`encode_lanes.rs`).
+            let table = &srgb_table().words;
+            framebuffer.convert_colors_into(out, |colors, words| {
+                srgb_words(table, colors, words);
+            });
         }
-        Encoding::Linear => words(framebuffer, out, linear_byte),
+        Encoding::Linear => {
+            framebuffer.convert_colors_into(out, |colors, words| {
+                for (word, &color) in words.iter_mut().zip(colors) {
+                    *word = xrgb_word(color, linear_byte);
+                }
+            });
+        }
     }
+}
+
+/// The `0x00RRGGBB` word of `color`, each channel's byte by `byte`.
+#[inline(always)]
+fn xrgb_word(color: Vec4, byte: impl Fn(f32) -> u8) -> u32 {
+    let (r, g, b) = (byte(color.x), byte(color.y), byte(color.z));
+    (u32::from(r) << 16) | (u32::from(g) << 8) | u32::from(b)
 }
 
 /// One linear colour channel as an 8-bit value in `encoding`.
@@ -161,34 +171,36 @@ fn srgb_byte_searched(c: f32) -> u8 {
 }
 
 /// The sRGB bytes of all `f32` in (0, 1), bucketed by their top 16 bits
-/// (sign, exponent and 7 mantissa bits): `base[b]` is the byte of the
-/// bucket's smallest value and `next[b]` the threshold of the byte after.
-/// A bucket spans at most 1/128 of its value, over which the transfer
-/// curve rises by less than one byte (at most 0.9 near 1, where its slope
-/// in bytes is smallest relative to its value), so one comparison
-/// finishes the lookup; a test checks this for every bucket.
+/// (sign, exponent and 7 mantissa bits). A bucket spans at most 1/128 of
+/// its value, over which the transfer curve rises by less than one byte
+/// (at most 0.9 near 1, where its slope in bytes is smallest relative to
+/// its value), so each bucket holds at most one threshold and one
+/// comparison finishes the lookup; a test checks this for every bucket.
+///
+/// One word per bucket ([`PackedTable`]), so that a channel costs one
+/// load: the byte of the bucket's smallest value in the top 8 bits, and
+/// in the low 17 the low 16 bits of the threshold where the byte after it
+/// starts, or 2^16 when that threshold lies beyond the bucket (a value's
+/// low 16 bits never reach it).
 struct SrgbTable {
-    base: Vec<u8>,
-    next: Vec<f32>,
+    words: Box<PackedTable>,
 }
 
 impl SrgbTable {
-    const SHIFT: u32 = 16;
+    const SHIFT: u32 = BUCKET_SHIFT;
     /// Buckets below 1.0.
     const LEN: usize = (0x3f80_0000 >> Self::SHIFT) as usize;
 
-    /// The sRGB byte of `c`.
+    /// The sRGB byte of `c`, without a branch.
     #[inline(always)]
     fn byte(&self, c: f32) -> u8 {
-        if c > 0.0 && c < 1.0 {
-            let bucket = (c.to_bits() >> Self::SHIFT) as usize;
-            self.base[bucket] + u8::from(c >= self.next[bucket])
-        } else if c >= 1.0 {
-            255
-        } else {
-            // Zero, negative or NaN.
-            0
-        }
+        table_byte(&self.words, c)
+    }
+
+    /// The byte of bucket `bucket`'s smallest value.
+    #[cfg(test)]
+    fn base(&self, bucket: usize) -> u8 {
+        (self.words[bucket] >> 24) as u8
     }
 }
 
@@ -196,18 +208,20 @@ fn srgb_table() -> &'static SrgbTable {
     static TABLE: OnceLock<SrgbTable> = OnceLock::new();
     TABLE.get_or_init(|| {
         let thresholds = srgb_thresholds();
-        let (base, next) = (0..SrgbTable::LEN)
-            .map(|bucket| {
-                let start = f32::from_bits((bucket as u32) << SrgbTable::SHIFT);
-                let byte = srgb_byte_searched(start);
-                let next = thresholds
-                    .get(usize::from(byte))
-                    .copied()
-                    .unwrap_or(f32::INFINITY);
-                (byte, next)
-            })
-            .unzip();
-        SrgbTable { base, next }
+        let mut words = Box::new([0u32; TABLE_SIZE]);
+        for (bucket, word) in words.iter_mut().enumerate().take(SrgbTable::LEN) {
+            let start = f32::from_bits((bucket as u32) << SrgbTable::SHIFT);
+            let byte = srgb_byte_searched(start);
+            let low = match thresholds.get(usize::from(byte)) {
+                Some(next) if next.to_bits() >> SrgbTable::SHIFT == bucket as u32 => {
+                    next.to_bits() & 0xffff
+                }
+                // Beyond the bucket (or no byte after 255).
+                _ => 1 << 16,
+            };
+            *word = (u32::from(byte) << 24) | low;
+        }
+        SrgbTable { words }
     })
 }
 
@@ -290,16 +304,19 @@ mod tests {
         let table = srgb_table();
         for bucket in 0..SrgbTable::LEN {
             let last = f32::from_bits(((bucket as u32 + 1) << SrgbTable::SHIFT) - 1);
-            let byte = usize::from(table.base[bucket]);
+            let byte = usize::from(table.base(bucket));
             // The threshold after `next` lies beyond the bucket's last value.
             if let Some(&after) = srgb_thresholds().get(byte + 1) {
                 assert!(after > last, "bucket {bucket} spans two thresholds");
             }
-            assert_eq!(
-                srgb_byte(last),
-                srgb_byte_searched(last),
-                "end of bucket {bucket}"
-            );
+            let first = f32::from_bits((bucket as u32) << SrgbTable::SHIFT);
+            for c in [first, last] {
+                assert_eq!(
+                    srgb_byte(c),
+                    srgb_byte_searched(c),
+                    "bucket {bucket}: {c:e}"
+                );
+            }
         }
     }
 

@@ -45,8 +45,10 @@
 //!
 //! Modules, lowest layer first (each uses only those above it in this
 //! list):
-//! - `options`, `stats`, `encode`: render options, frame statistics, the
-//!   output encoding — no dependency inside the crate;
+//! - `options`, `stats`, `encode_lanes`: render options, frame
+//!   statistics, the sRGB table lookup on SIMD lanes — no dependency
+//!   inside the crate;
+//! - `encode`: the output encoding;
 //! - `reads`: what a frame reads of a world (the one definition);
 //! - `frame_inputs`: the capture of those reads, to detect a change;
 //! - `lights`: the light set, its kinds, light lists and tile lists;
@@ -60,6 +62,7 @@
 #![forbid(unsafe_code)]
 
 mod encode;
+mod encode_lanes;
 mod frame_inputs;
 mod lane_terms;
 mod lights;
