@@ -14,8 +14,9 @@
 //!
 //! Every operation is the scalar code's operation lane by lane, with one
 //! exception: [`pow`]. libm's `powf` has no vector form, so [`pow`]
-//! computes `2^(e · log2 x)` with polynomials, to a few units in the last
-//! place (tested against `powf` below). There is no fused multiply-add
+//! squares its way to a whole power up to [`MAX_SQUARED_EXPONENT`] and
+//! computes any other as `2^(e · log2 x)` with polynomials, both to a few
+//! units in the last place per multiply (tested against `powf` below). There is no fused multiply-add
 //! anywhere: it rounds differently from a multiply and an add, so every
 //! level gives the same bits.
 
@@ -359,20 +360,54 @@ pub fn interpolate_lanes<S: Simd, const N: usize>(
 /// and one exponent
 /// `e ≥ 0`, with `0^0 = 1` and `0^e = 0` for `e > 0`, as `powf` gives.
 ///
-/// `2^(e · log2 x)`: log2 from the exponent bits and an odd series in
-/// `t = (m − 1)/(m + 1)` for the mantissa `m ∈ [√½, √2)`; exp2 of the
-/// fraction by a Taylor polynomial on [−½, ½], scaled by the integer part
-/// in two steps so that results down to the subnormals stay right. Both
-/// series are truncated below 10⁻⁸ relative; the rounding of the f32
-/// arithmetic dominates (a few ulp, times `|e · log2 x|`).
+/// A whole exponent up to [`MAX_SQUARED_EXPONENT`] is taken by repeated
+/// squaring ([`pow_whole`]): a handful of multiplies in a short chain,
+/// where the general path is about fifty operations in two long ones (and
+/// the specular and spot powers were half the Phong kernel's time).
+///
+/// Any other exponent: `2^(e · log2 x)`, log2 from the exponent bits and
+/// an odd series in `t = (m − 1)/(m + 1)` for the mantissa `m ∈ [√½,
+/// √2)`; exp2 of the fraction by a Taylor polynomial on [−½, ½], scaled by
+/// the integer part in two steps so that results down to the subnormals
+/// stay right. Both series are truncated below 10⁻⁸ relative; the
+/// rounding of the f32 arithmetic dominates (a few ulp, times `|e · log2
+/// x|`).
 #[inline(always)]
 pub fn pow<S: Simd>(x: Lanes<S>, e: f32) -> Lanes<S> {
     let simd = x.simd;
     if e == 0.0 {
         return splat(simd, 1.0);
     }
+    if e.fract() == 0.0 && (1.0..=MAX_SQUARED_EXPONENT).contains(&e) {
+        return pow_whole(x, e as u32);
+    }
     let powered = exp2(log2(x) * e);
     x.simd_gt(0.0).select(powered, splat(simd, 0.0))
+}
+
+/// The largest exponent [`pow`] takes by repeated squaring: its relative
+/// error, below `(n − 1) · 2⁻²⁴` for `x^n`, stays under 1.6 · 10⁻⁵ (a
+/// few thousandths of an 8-bit level on a highlight).
+pub const MAX_SQUARED_EXPONENT: f32 = 256.0;
+
+/// `x^n` for `n ≥ 1` by binary powering, lowest bit first: each rounding
+/// of a product of the chain enters the result's relative error at most
+/// as often as its bits are used, `n − 1` times in all.
+#[inline(always)]
+fn pow_whole<S: Simd>(x: Lanes<S>, mut n: u32) -> Lanes<S> {
+    // Multiplying by the first 1.0 is exact.
+    let mut result = splat(x.simd, 1.0);
+    let mut power = x;
+    loop {
+        if n & 1 == 1 {
+            result *= power;
+        }
+        n >>= 1;
+        if n == 0 {
+            return result;
+        }
+        power = power * power;
+    }
 }
 
 /// log2 of positive finite values (0 gives about −151).
@@ -496,9 +531,9 @@ mod tests {
         bases.extend((0..=4000).map(|i| i as f32 / 4000.0));
         bases.extend((1..200).map(|i| 1.0 - i as f32 * 1e-7));
         bases.extend((0..300).map(|i| 10f32.powf(-(i as f32) / 10.0)));
-        let exponents = [
-            0.0, 0.01, 0.5, 1.0, 2.0, 3.7, 8.0, 12.0, 24.0, 90.0, 128.0, 10_000.0,
-        ];
+        // The exponents of the general path (whole ones up to
+        // MAX_SQUARED_EXPONENT are squared: `whole_powers_are_within_their_bound`).
+        let exponents = [0.0, 0.01, 0.5, 3.7, 12.5, 90.25, 300.0, 10_000.0];
         let run = |pow_of: &dyn Fn([f32; LANES], f32) -> [f32; LANES]| {
             let mut worst: f32 = 0.0;
             for &e in &exponents {
@@ -531,6 +566,46 @@ mod tests {
         assert_eq!(pow_of(0.0, 0.0), [1.0; LANES]);
         assert_eq!(pow_of(1.0, 10_000.0), [1.0; LANES]);
         assert_eq!(pow_of(0.0, 0.5), [0.0; LANES]);
+    }
+
+    /// Whole exponents up to [`MAX_SQUARED_EXPONENT`] (squared) stay
+    /// within `(n − 1) · 2⁻²⁴` of `powf` relative, over the bases of
+    /// [`pow_matches_powf_to_a_few_ulp`]; the measured worst is at least a
+    /// tenth of that bound (so the bound is the error's, not a loose one).
+    #[test]
+    fn whole_powers_are_within_their_bound() {
+        let mut bases: Vec<f32> = vec![0.0, 1.0, f32::MIN_POSITIVE, 1e-40, 0.5];
+        bases.extend((0..=4000).map(|i| i as f32 / 4000.0));
+        bases.extend((1..200).map(|i| 1.0 - i as f32 * 1e-7));
+        for n in [1u32, 2, 3, 8, 12, 16, 24, 40, 90, 128, 255, 256] {
+            let bound = (n - 1) as f64 * 2f64.powi(-24);
+            let mut worst = 0.0f64;
+            for chunk in bases.chunks(LANES) {
+                let mut x = [chunk[0]; LANES];
+                x[..chunk.len()].copy_from_slice(chunk);
+                let got: [f32; LANES] = dispatch_lanes!(
+                    simd => pow(load(simd, x), n as f32).into(),
+                    else => no_simd()
+                );
+                for (&x, &got) in x.iter().zip(&got) {
+                    let want = f64::from(x).powi(n as i32);
+                    assert!(got.is_finite() && got >= 0.0, "{x}^{n} = {got}");
+                    if want < 1e-30 {
+                        assert!(got < 1e-29, "{x}^{n} = {got}, want {want}");
+                        continue;
+                    }
+                    worst = worst.max((f64::from(got) - want).abs() / want);
+                }
+            }
+            // f32 rounding of the result itself is half an ulp more.
+            assert!(
+                worst <= bound + 2f64.powi(-24),
+                "x^{n}: worst relative error {worst:e}, bound {bound:e}"
+            );
+            if n >= 8 {
+                assert!(worst >= bound / 10.0, "x^{n}: {worst:e} against {bound:e}");
+            }
+        }
     }
 
     /// These tests run where the machine has a SIMD level.
