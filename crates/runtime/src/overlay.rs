@@ -41,21 +41,8 @@ pub fn draw_lines(
 ) {
     let scale = scale.max(1);
     let line_height = (GLYPH + 2) * scale;
-    let widest = (lines.iter())
-        .map(|l| l.as_ref().chars().count())
-        .max()
-        .unwrap_or(0) as u32;
     let pad = 2 * scale;
-    darken(
-        pixels,
-        width,
-        height,
-        (x, y),
-        (
-            widest * GLYPH * scale + 2 * pad,
-            lines.len() as u32 * line_height + 2 * pad,
-        ),
-    );
+    darken(pixels, width, height, (x, y), lines_extent(lines, scale));
     for (i, line) in lines.iter().enumerate() {
         let y0 = y + pad + i as u32 * line_height;
         for (j, c) in line.as_ref().chars().enumerate() {
@@ -63,6 +50,23 @@ pub fn draw_lines(
             draw_glyph(pixels, width, height, (x0, y0), scale, c, color);
         }
     }
+}
+
+/// The width and height in pixels of the band [`draw_lines`] draws
+/// `lines` on at `scale`: every pixel it changes lies inside.
+pub(crate) fn lines_extent(lines: &[impl AsRef<str>], scale: u32) -> (u32, u32) {
+    let scale = scale.max(1);
+    let widest = (lines.iter())
+        .map(|l| l.as_ref().chars().count())
+        .max()
+        .unwrap_or(0) as u32;
+    let pad = 2 * scale;
+    (
+        widest.saturating_mul(GLYPH * scale).saturating_add(2 * pad),
+        (lines.len() as u32)
+            .saturating_mul((GLYPH + 2) * scale)
+            .saturating_add(2 * pad),
+    )
 }
 
 /// Joins `items` with two spaces into lines of at most `max_chars`

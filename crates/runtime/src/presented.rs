@@ -4,8 +4,15 @@
 use std::path::Path;
 
 use crate::error::RuntimeError;
-use crate::overlay::{GLYPH, draw_lines};
+use crate::overlay::{GLYPH, draw_lines, lines_extent};
 use crate::overlay_lines::{MARGIN, OverlayLines};
+
+/// How far down the next block of text starts after one of `lines`
+/// lines: its band (as [`lines_extent`] has it, with the band's padding)
+/// and a gap.
+fn block_step(lines: usize, ui_scale: u32) -> u32 {
+    ((lines as u32).saturating_mul(GLYPH + 2) + 8).saturating_mul(ui_scale)
+}
 
 /// Text colour of the statistics.
 const STATS_COLOR: u32 = 0x00f0_f0a0;
@@ -14,6 +21,10 @@ const STATS_COLOR: u32 = 0x00f0_f0a0;
 const HUD_COLOR: u32 = 0x00ff_ffff;
 
 /// The presented image and the text drawn into it.
+///
+/// A newly rendered scene image is taken over whole (its buffer swapped
+/// in, not copied), and the scene's pixels under the text are kept, so
+/// that new text over the same image only puts those back first.
 #[derive(Debug, Default)]
 pub(crate) struct PresentedImage {
     /// Row-major `0x00RRGGBB`.
@@ -21,6 +32,11 @@ pub(crate) struct PresentedImage {
     size: (u32, u32),
     /// The text in `pixels`.
     drawn: OverlayLines,
+    /// The scene's pixels of rows `under_rows` and columns
+    /// `0..under_width` before the text was drawn over them, row by row.
+    under: Vec<u32>,
+    under_rows: (u32, u32),
+    under_width: u32,
 }
 
 impl PresentedImage {
@@ -30,21 +46,70 @@ impl PresentedImage {
         self.drawn == *lines
     }
 
-    /// Composes the image: `scene` (`width` × `height` words) with `lines`
-    /// drawn over it at `ui_scale`.
+    /// Presents a newly rendered scene image, `scene` (`width` × `height`
+    /// words), with `lines` drawn over it at `ui_scale`: `scene`'s buffer
+    /// becomes the image, and `scene` gets the previous image's buffer
+    /// back (to be written over by the next encode).
     pub(crate) fn compose(
         &mut self,
-        scene: &[u32],
+        scene: &mut Vec<u32>,
         (width, height): (u32, u32),
         lines: &OverlayLines,
         ui_scale: u32,
     ) {
-        self.pixels.clear();
-        self.pixels.extend_from_slice(scene);
+        std::mem::swap(&mut self.pixels, scene);
         self.size = (width, height);
+        self.under_rows = (0, 0);
+        self.draw(lines, ui_scale);
+    }
+
+    /// Draws `lines` over the same scene image instead of the text it
+    /// shows.
+    pub(crate) fn redraw(&mut self, lines: &OverlayLines, ui_scale: u32) {
+        let width = self.size.0 as usize;
+        let (y0, y1) = self.under_rows;
+        let columns = self.under_width as usize;
+        for (row, saved) in (y0 as usize..y1 as usize).zip(self.under.chunks_exact(columns.max(1)))
+        {
+            if let Some(pixels) = self.pixels.get_mut(row * width..row * width + columns) {
+                pixels.copy_from_slice(saved);
+            }
+        }
+        self.under_rows = (0, 0);
+        self.draw(lines, ui_scale);
+    }
+
+    /// Keeps the pixels the text of `lines` will cover, then draws it.
+    fn draw(&mut self, lines: &OverlayLines, ui_scale: u32) {
+        let (width, height) = self.size;
         let margin = MARGIN * ui_scale;
+        let blocks = [(&lines.stats, STATS_COLOR), (&lines.hud, HUD_COLOR)];
+        // The rectangle every block's band lies in.
+        let (mut y, mut right) = (margin, 0u32);
+        for (text, _) in blocks {
+            let text = text.lines();
+            if text.is_empty() {
+                continue;
+            }
+            right = right.max(margin.saturating_add(lines_extent(text, ui_scale).0));
+            y = y.saturating_add(block_step(text.len(), ui_scale));
+        }
+        let (rows, columns) = (margin.min(height)..y.min(height), right.min(width));
+        self.under.clear();
+        if !rows.is_empty() && columns > 0 {
+            for row in rows.clone() {
+                let start = (row * width) as usize;
+                if let Some(pixels) = self.pixels.get(start..start + columns as usize) {
+                    self.under.extend_from_slice(pixels);
+                }
+            }
+            if self.under.len() == rows.len() * columns as usize {
+                self.under_rows = (rows.start, rows.end);
+                self.under_width = columns;
+            }
+        }
         let mut y = margin;
-        for (text, color) in [(&lines.stats, STATS_COLOR), (&lines.hud, HUD_COLOR)] {
+        for (text, color) in blocks {
             let text = text.lines();
             if text.is_empty() {
                 continue;
@@ -58,7 +123,7 @@ impl PresentedImage {
                 text,
                 color,
             );
-            y += (text.len() as u32 * (GLYPH + 2) + 8) * ui_scale;
+            y = y.saturating_add(block_step(text.len(), ui_scale));
         }
         self.drawn.copy_from(lines);
     }

@@ -18,7 +18,8 @@ pub(crate) struct SceneImage {
     renderer: Renderer,
     /// Kept between frames of one size, remade for a new one.
     framebuffer: Option<Framebuffer>,
-    /// The last rendered image, row-major `0x00RRGGBB`.
+    /// The last rendered image, row-major `0x00RRGGBB`, until the
+    /// presented image takes its buffer.
     pixels: Vec<u32>,
     stats: FrameStats,
     encode_ms: f64,
@@ -58,9 +59,11 @@ impl SceneImage {
         Ok(())
     }
 
-    /// The last rendered image, row-major `0x00RRGGBB`.
-    pub(crate) fn pixels(&self) -> &[u32] {
-        &self.pixels
+    /// The buffer of the last rendered image (row-major `0x00RRGGBB`),
+    /// to take it over: the next render writes every word of whatever
+    /// buffer is left in its place.
+    pub(crate) fn pixels_mut(&mut self) -> &mut Vec<u32> {
+        &mut self.pixels
     }
 
     /// The statistics of the last rendered frame.

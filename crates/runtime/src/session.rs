@@ -190,16 +190,18 @@ impl Session {
         self.refresh_overlay_lines(next.key.size);
         if outcome == FrameOutcome::Rendered || !self.presented.shows(&self.lines) {
             let compose_start = Instant::now();
-            self.presented.compose(
-                self.scene.pixels(),
-                next.key.size,
-                &self.lines,
-                self.ui_scale,
-            );
-            self.compose_ms = compose_start.elapsed().as_secs_f64() * 1e3;
-            if outcome == FrameOutcome::Unchanged {
+            if outcome == FrameOutcome::Rendered {
+                self.presented.compose(
+                    self.scene.pixels_mut(),
+                    next.key.size,
+                    &self.lines,
+                    self.ui_scale,
+                );
+            } else {
+                self.presented.redraw(&self.lines, self.ui_scale);
                 outcome = FrameOutcome::OverlayRedrawn;
             }
+            self.compose_ms = compose_start.elapsed().as_secs_f64() * 1e3;
         }
         self.end_frame(outcome);
         Ok(outcome)
@@ -596,6 +598,37 @@ mod tests {
             FrameOutcome::Rendered,
             "camera"
         );
+    }
+
+    /// New text over an unchanged image puts back the scene's pixels under
+    /// the old text first: turning the statistics off (F1) without a new
+    /// render shows exactly the image a session that never drew them shows,
+    /// and turning them on again draws them over the same image.
+    #[test]
+    fn redrawn_text_leaves_no_trace_of_the_old() {
+        let mut toggled = shadowed_scene(Vec::new());
+        toggled.quality.overlay = true;
+        assert_eq!(toggled.render(96, 64).unwrap(), FrameOutcome::Rendered);
+        let with_stats = toggled.pixels().0.to_vec();
+        toggled.press(KeyCode::F1);
+        assert_eq!(
+            toggled.render(96, 64).unwrap(),
+            FrameOutcome::OverlayRedrawn
+        );
+        let mut plain = shadowed_scene(Vec::new());
+        plain.render(96, 64).unwrap();
+        assert_ne!(with_stats, plain.pixels().0, "the statistics show");
+        assert_eq!(toggled.pixels().0, plain.pixels().0);
+        toggled.press(KeyCode::F1);
+        assert_eq!(
+            toggled.render(96, 64).unwrap(),
+            FrameOutcome::OverlayRedrawn
+        );
+        let changed = (toggled.pixels().0.iter())
+            .zip(plain.pixels().0)
+            .filter(|(a, b)| a != b)
+            .count();
+        assert!(changed > 100, "{changed} pixels of text");
     }
 
     #[test]
