@@ -5,7 +5,14 @@
 //! (row-major inside the tile), and tiles follow each other row-major. This is
 //! what makes tile-parallel rasterization safe without `unsafe`: each tile is
 //! a disjoint `&mut` chunk, handed to one worker. Edge tiles are padded to a
-//! full tile; the padding is never written and never read back.
+//! full tile; the padding is never read back.
+//!
+//! A clear is deferred, per tile and plane: it records the value, and the
+//! tile's pixels are written with it when a draw first reaches the tile,
+//! by the worker that draws it, just before it draws (the pixels are in its
+//! cache then). Every read sees the cleared value. So a tile no draw
+//! reaches — the sky behind a scene — is never written, and the window's
+//! encode reads no memory for it.
 
 use glam::Vec4;
 use rayon::prelude::*;
@@ -109,6 +116,12 @@ pub struct Framebuffer {
     tiles_y: u32,
     color: Vec<Vec4>,
     depth: Vec<f32>,
+    /// Per tile, the value every pixel of its colour plane holds since
+    /// the last clear when no draw has reached it since (its stored
+    /// pixels are stale then).
+    color_cleared: Vec<Option<Vec4>>,
+    /// The same for the depth plane.
+    depth_cleared: Vec<Option<f32>>,
 }
 
 impl std::fmt::Debug for Framebuffer {
@@ -135,6 +148,7 @@ impl Framebuffer {
         let pixels = tiles_x as usize * tiles_y as usize * TILE_AREA;
         let color = filled_vec(pixels, Vec4::ZERO)?;
         let depth = filled_vec(pixels, 0.0f32)?;
+        let tiles = tiles_x as usize * tiles_y as usize;
         Ok(Self {
             width,
             height,
@@ -142,6 +156,8 @@ impl Framebuffer {
             tiles_y,
             color,
             depth,
+            color_cleared: filled_vec(tiles, None)?,
+            depth_cleared: filled_vec(tiles, None)?,
         })
     }
 
@@ -165,51 +181,50 @@ impl Framebuffer {
         self.tiles_y
     }
 
-    /// Sets every pixel's colour, bands of tiles in parallel on the
-    /// current rayon pool.
+    /// Sets every pixel's colour: deferred, per tile, to the first draw
+    /// that reaches the tile (see the module's documentation), so it costs
+    /// one flag per tile.
     pub fn clear_color(&mut self, color: Vec4) {
-        self.color
-            .par_chunks_mut(CLEAR_CHUNK)
-            .for_each(|chunk| chunk.fill(color));
+        self.color_cleared.fill(Some(color));
     }
 
     /// Sets every pixel's depth, like [`Self::clear_color`].
     pub fn clear_depth(&mut self, depth: f32) {
-        self.depth
-            .par_chunks_mut(CLEAR_CHUNK)
-            .for_each(|chunk| chunk.fill(depth));
+        self.depth_cleared.fill(Some(depth));
     }
 
     /// The colour of pixel (`x`, `y`), or `None` outside the image.
     pub fn color(&self, x: u32, y: u32) -> Option<Vec4> {
-        self.index(x, y).map(|i| self.color[i])
+        self.index(x, y)
+            .map(|i| self.color_cleared[i / TILE_AREA].unwrap_or(self.color[i]))
     }
 
     /// The depth of pixel (`x`, `y`), or `None` outside the image.
     pub fn depth(&self, x: u32, y: u32) -> Option<f32> {
-        self.index(x, y).map(|i| self.depth[i])
+        self.index(x, y)
+            .map(|i| self.depth_cleared[i / TILE_AREA].unwrap_or(self.depth[i]))
     }
 
     /// Copies row `y`'s colours into `out` (left to right; `out.len()` must
     /// be the width). Returns `false` and copies nothing when `y` is outside
     /// the image or `out` has the wrong length.
     pub fn read_color_row(&self, y: u32, out: &mut [Vec4]) -> bool {
-        self.read_row(&self.color, y, out)
+        self.read_row(&self.color, &self.color_cleared, y, out)
     }
 
     /// Copies row `y`'s depths into `out`, like [`Self::read_color_row`].
     pub fn read_depth_row(&self, y: u32, out: &mut [f32]) -> bool {
-        self.read_row(&self.depth, y, out)
+        self.read_row(&self.depth, &self.depth_cleared, y, out)
     }
 
     /// The colour plane in row-major order (width × height values).
     pub fn color_rows(&self) -> Vec<Vec4> {
-        self.plane_rows(&self.color)
+        self.plane_rows(&self.color, &self.color_cleared)
     }
 
     /// The depth plane in row-major order (width × height values).
     pub fn depth_rows(&self) -> Vec<f32> {
-        self.plane_rows(&self.depth)
+        self.plane_rows(&self.depth, &self.depth_cleared)
     }
 
     /// Readies the depth plane, after a depth pre-pass, for the full draws
@@ -227,15 +242,21 @@ impl Framebuffer {
     /// exactly one step nearer the clear value may be shaded and then
     /// covered. NaN depths are left as they are.
     pub fn step_depth_towards(&mut self, clear: f32) {
-        self.depth.par_chunks_mut(CLEAR_CHUNK).for_each(|chunk| {
-            for depth in chunk {
-                if *depth > clear {
-                    *depth = next_down(*depth);
-                } else if *depth < clear {
-                    *depth = next_up(*depth);
-                }
+        let step = |depth: &mut f32| {
+            if *depth > clear {
+                *depth = next_down(*depth);
+            } else if *depth < clear {
+                *depth = next_up(*depth);
             }
-        });
+        };
+        self.depth
+            .par_chunks_mut(TILE_AREA)
+            .zip(self.depth_cleared.par_iter_mut())
+            .for_each(|(tile, cleared)| match cleared {
+                // A tile still at its cleared value steps that value.
+                Some(value) => step(value),
+                None => tile.iter_mut().for_each(step),
+            });
     }
 
     /// The number of pixels whose depth is not `clear`: those some
@@ -243,21 +264,33 @@ impl Framebuffer {
     /// never writes `clear` itself).
     pub fn count_depth_other_than(&self, clear: f32) -> u64 {
         self.depth
-            .par_chunks(CLEAR_CHUNK)
-            .map(|chunk| chunk.iter().filter(|&&d| d != clear).count() as u64)
+            .par_chunks(TILE_AREA)
+            .zip(self.depth_cleared.par_iter())
+            .map(|(tile, cleared)| match cleared {
+                Some(value) => u64::from(*value != clear) * TILE_AREA as u64,
+                None => tile.iter().filter(|&&d| d != clear).count() as u64,
+            })
             .sum()
     }
 
-    /// Mutable views of the depth plane's tiles, in tile-major order, as
-    /// `(index, (x0, y0, x1, y1), depths)`, for depth-only draws.
-    pub(crate) fn depth_tiles_mut(
+    /// Mutable views of the depth plane's tiles that `wanted` (called
+    /// with a tile's index) picks, in tile-major order, as `(index, (x0,
+    /// y0, x1, y1), depths)`, for depth-only draws: a deferred clear of
+    /// each is carried out first.
+    pub(crate) fn depth_tiles_where(
         &mut self,
-    ) -> impl IndexedParallelIterator<Item = (usize, (u32, u32, u32, u32), &mut [f32])> {
+        wanted: impl Fn(usize) -> bool + Sync + Send,
+    ) -> impl ParallelIterator<Item = (usize, (u32, u32, u32, u32), &mut [f32])> {
         let (width, height, tiles_x) = (self.width, self.height, self.tiles_x);
         self.depth
             .par_chunks_exact_mut(TILE_AREA)
+            .zip(self.depth_cleared.par_iter_mut())
             .enumerate()
-            .map(move |(index, depth)| {
+            .filter(move |(index, _)| wanted(*index))
+            .map(move |(index, (depth, cleared))| {
+                if let Some(value) = cleared.take() {
+                    depth.fill(value);
+                }
                 let x0 = (index as u32 % tiles_x) * TILE_SIZE;
                 let y0 = (index as u32 / tiles_x) * TILE_SIZE;
                 let rect = (
@@ -270,26 +303,45 @@ impl Framebuffer {
             })
     }
 
-    /// Mutable views of all tiles, in tile-major order, for the raster stage.
-    pub(crate) fn tiles_mut(&mut self) -> impl IndexedParallelIterator<Item = TileMut<'_>> {
+    /// Mutable views of the tiles that `wanted` (called with a tile's
+    /// index) picks, in tile-major order, for the raster stage: a
+    /// deferred clear of each plane of each is carried out first.
+    pub(crate) fn tiles_where(
+        &mut self,
+        wanted: impl Fn(usize) -> bool + Sync + Send,
+    ) -> impl ParallelIterator<Item = TileMut<'_>> {
         let (width, height, tiles_x) = (self.width, self.height, self.tiles_x);
         self.color
             .par_chunks_exact_mut(TILE_AREA)
             .zip(self.depth.par_chunks_exact_mut(TILE_AREA))
+            .zip(
+                self.color_cleared
+                    .par_iter_mut()
+                    .zip(self.depth_cleared.par_iter_mut()),
+            )
             .enumerate()
-            .map(move |(index, (color, depth))| {
-                let x0 = (index as u32 % tiles_x) * TILE_SIZE;
-                let y0 = (index as u32 / tiles_x) * TILE_SIZE;
-                TileMut {
-                    index,
-                    x0,
-                    y0,
-                    x1: (x0 + TILE_SIZE).min(width),
-                    y1: (y0 + TILE_SIZE).min(height),
-                    color,
-                    depth,
-                }
-            })
+            .filter(move |(index, _)| wanted(*index))
+            .map(
+                move |(index, ((color, depth), (color_cleared, depth_cleared)))| {
+                    if let Some(value) = color_cleared.take() {
+                        color.fill(value);
+                    }
+                    if let Some(value) = depth_cleared.take() {
+                        depth.fill(value);
+                    }
+                    let x0 = (index as u32 % tiles_x) * TILE_SIZE;
+                    let y0 = (index as u32 / tiles_x) * TILE_SIZE;
+                    TileMut {
+                        index,
+                        x0,
+                        y0,
+                        x1: (x0 + TILE_SIZE).min(width),
+                        y1: (y0 + TILE_SIZE).min(height),
+                        color,
+                        depth,
+                    }
+                },
+            )
     }
 
     fn index(&self, x: u32, y: u32) -> Option<usize> {
@@ -318,18 +370,31 @@ impl Framebuffer {
             return false;
         }
         let tile = TILE_SIZE as usize;
-        let band_tiles = self.tiles_x as usize * TILE_AREA;
+        let tiles_x = self.tiles_x as usize;
+        let band_tiles = tiles_x * TILE_AREA;
         out.par_chunks_mut(tile * width)
             .zip(self.color.par_chunks(band_tiles))
+            .zip(self.color_cleared.par_chunks(tiles_x))
             .enumerate()
-            .for_each(|(ty, (out_band, color_band))| {
+            .for_each(|(ty, ((out_band, color_band), cleared_band))| {
                 let rows = (height - ty * tile).min(tile);
                 for (tx, tile_colors) in color_band.chunks_exact(TILE_AREA).enumerate() {
                     let x0 = tx * tile;
                     let columns = (width - x0).min(tile);
+                    // A tile still at its cleared value: that value, from
+                    // a row of it rather than the stale pixels.
+                    let cleared_row = cleared_band
+                        .get(tx)
+                        .copied()
+                        .flatten()
+                        .map(|value| [value; TILE_SIZE as usize]);
                     for r in 0..rows {
+                        let colors = match &cleared_row {
+                            Some(row) => &row[..columns],
+                            None => &tile_colors[r * tile..r * tile + columns],
+                        };
                         convert(
-                            &tile_colors[r * tile..r * tile + columns],
+                            colors,
                             &mut out_band[r * width + x0..r * width + x0 + columns],
                         );
                     }
@@ -338,32 +403,34 @@ impl Framebuffer {
         true
     }
 
-    fn read_row<T: Copy>(&self, plane: &[T], y: u32, out: &mut [T]) -> bool {
+    fn read_row<T: Copy>(&self, plane: &[T], cleared: &[Option<T>], y: u32, out: &mut [T]) -> bool {
         if y >= self.height || out.len() != self.width as usize {
             return false;
         }
         let tile_row = (y / TILE_SIZE) * self.tiles_x;
         let local_row = ((y % TILE_SIZE) * TILE_SIZE) as usize;
         for (tile_col, chunk) in out.chunks_mut(TILE_SIZE as usize).enumerate() {
-            let start = (tile_row as usize + tile_col) * TILE_AREA + local_row;
-            chunk.copy_from_slice(&plane[start..start + chunk.len()]);
+            let tile = tile_row as usize + tile_col;
+            match cleared[tile] {
+                Some(value) => chunk.fill(value),
+                None => {
+                    let start = tile * TILE_AREA + local_row;
+                    chunk.copy_from_slice(&plane[start..start + chunk.len()]);
+                }
+            }
         }
         true
     }
 
-    fn plane_rows<T: Copy + Default>(&self, plane: &[T]) -> Vec<T> {
+    fn plane_rows<T: Copy + Default>(&self, plane: &[T], cleared: &[Option<T>]) -> Vec<T> {
         let width = self.width as usize;
         let mut rows = vec![T::default(); width * self.height as usize];
         for (y, row) in rows.chunks_exact_mut(width).enumerate() {
-            self.read_row(plane, y as u32, row);
+            self.read_row(plane, cleared, y as u32, row);
         }
         rows
     }
 }
-
-/// Pixels per task of a parallel clear: 16 tiles (a 1280×720 frame is
-/// 15 tasks), large enough to amortise a task.
-const CLEAR_CHUNK: usize = 16 * TILE_AREA;
 
 /// One tile's pixels, borrowed mutably for rasterization.
 pub(crate) struct TileMut<'a> {
@@ -426,11 +493,69 @@ mod tests {
         assert_eq!(fb.depth(n, 0), None);
     }
 
+    /// A deferred clear reads as done everywhere — in pixels, rows, the
+    /// row-major conversion, the depth steps and counts — and is carried
+    /// out on a tile's first draw, which then sees the cleared values under
+    /// what it writes; a later clear covers drawn tiles again.
+    #[test]
+    fn deferred_clears_read_as_done_and_land_on_the_first_draw() {
+        let mut fb = Framebuffer::new(130, 70).unwrap();
+        let (sky, floor) = (Vec4::new(0.1, 0.2, 0.3, 1.0), Vec4::new(0.7, 0.6, 0.5, 1.0));
+        fb.clear_color(sky);
+        fb.clear_depth(0.25);
+        // Draw one pixel of tile 1 (x 64..128, y 0..64): (70, 3).
+        let seen: Vec<usize> = fb
+            .tiles_where(|index| index == 1)
+            .map(|tile| {
+                let local = (3 * TILE_SIZE + (70 - tile.x0)) as usize;
+                let local_neighbour = local + 1;
+                // The tile's other pixels hold the cleared values by now.
+                assert_eq!(
+                    (tile.color[local_neighbour], tile.depth[local_neighbour]),
+                    (sky, 0.25)
+                );
+                tile.color[local] = floor;
+                tile.depth[local] = 0.5;
+                tile.index
+            })
+            .collect();
+        assert_eq!(seen, [1]);
+        assert_eq!(fb.color(70, 3), Some(floor));
+        assert_eq!(fb.color(71, 3), Some(sky));
+        assert_eq!(fb.color(0, 0), Some(sky), "an undrawn tile");
+        assert_eq!(fb.color(129, 69), Some(sky));
+        assert_eq!(fb.depth(70, 3), Some(0.5));
+        assert_eq!(fb.depth(3, 66), Some(0.25));
+        let rows = fb.color_rows();
+        assert_eq!(rows[3 * 130 + 70], floor);
+        assert_eq!(rows.iter().filter(|&&c| c == sky).count(), 130 * 70 - 1);
+        let mut marks = vec![0u8; 130 * 70];
+        fb.convert_colors_into(&mut marks, |colors, out| {
+            for (m, c) in out.iter_mut().zip(colors) {
+                *m = if *c == floor { 2 } else { u8::from(*c == sky) };
+            }
+        });
+        assert_eq!(marks[3 * 130 + 70], 2);
+        assert_eq!(marks.iter().filter(|&&m| m == 1).count(), 130 * 70 - 1);
+        // Every stored depth but the one drawn is the clear value (the
+        // padding of the edge tiles too, as the planes always held).
+        assert_eq!(fb.count_depth_other_than(0.25), 1);
+        fb.step_depth_towards(0.0);
+        assert_eq!(fb.depth(3, 66), Some(next_down(0.25)));
+        assert_eq!(fb.depth(70, 3), Some(next_down(0.5)));
+        fb.clear_color(floor);
+        assert_eq!(fb.color(71, 3), Some(floor));
+        assert_eq!(
+            fb.color_rows().iter().filter(|&&c| c == floor).count(),
+            130 * 70
+        );
+    }
+
     #[test]
     fn rows_read_back_what_was_stored_across_tile_borders() {
         let mut fb = Framebuffer::new(130, 70).unwrap();
         let (w, h) = (fb.width(), fb.height());
-        fb.tiles_mut().for_each(|tile| {
+        fb.tiles_where(|_| true).for_each(|tile| {
             for y in tile.y0..tile.y1 {
                 for x in tile.x0..tile.x1 {
                     let local = ((y - tile.y0) * TILE_SIZE + (x - tile.x0)) as usize;

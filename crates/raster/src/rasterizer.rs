@@ -264,7 +264,11 @@ impl Scratch {
     ) -> DrawStats {
         let size = (framebuffer.width(), framebuffer.height());
         let mut stats = self.set_up_binned(size, vertices, triangles, state, store);
-        let counts = self.raster_depth_tiles(state.depth_test, framebuffer.depth_tiles_mut());
+        let lists = self.bins.lists();
+        let counts = self.raster_depth_tiles(
+            state.depth_test,
+            framebuffer.depth_tiles_where(|index| !lists[index].is_empty()),
+        );
         stats.fragments_covered = counts.covered;
         stats.fragments_shaded = counts.shaded;
         stats
@@ -451,8 +455,7 @@ fn raster_with<const N: usize, S: FragmentShader<N>, D: DepthCompare>(
     let perspective = state.interpolation == Interpolation::Perspective;
     let lists = bins.lists();
     framebuffer
-        .tiles_mut()
-        .filter(|tile| !lists[tile.index].is_empty())
+        .tiles_where(|index| !lists[index].is_empty())
         .map(|tile| {
             let bin = &lists[tile.index];
             match (state.depth_write, perspective) {
