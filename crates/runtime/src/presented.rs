@@ -59,7 +59,6 @@ impl PresentedImage {
     ) {
         std::mem::swap(&mut self.pixels, scene);
         self.size = (width, height);
-        self.under_rows = (0, 0);
         self.draw(lines, ui_scale);
     }
 
@@ -75,7 +74,6 @@ impl PresentedImage {
                 pixels.copy_from_slice(saved);
             }
         }
-        self.under_rows = (0, 0);
         self.draw(lines, ui_scale);
     }
 
@@ -96,6 +94,7 @@ impl PresentedImage {
         }
         let (rows, columns) = (margin.min(height)..y.min(height), right.min(width));
         self.under.clear();
+        self.under_rows = (0, 0);
         if !rows.is_empty() && columns > 0 {
             for row in rows.clone() {
                 let start = (row * width) as usize;

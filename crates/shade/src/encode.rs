@@ -18,7 +18,9 @@ use glam::Vec4;
 use umbra_raster::Framebuffer;
 use umbra_scene::Encoding;
 
-use crate::encode_lanes::{BUCKET_SHIFT, PackedTable, TABLE_SIZE, srgb_words, table_byte};
+use crate::encode_lanes::{
+    BUCKET_SHIFT, PackedTable, TABLE_SIZE, srgb_words, table_byte, xrgb_word,
+};
 
 /// The framebuffer's colours as 8-bit RGBA, row-major, top row first.
 pub fn encode_rgba8(framebuffer: &Framebuffer, encoding: Encoding) -> Vec<u8> {
@@ -73,13 +75,6 @@ pub fn encode_xrgb8888_into(framebuffer: &Framebuffer, encoding: Encoding, out: 
             });
         }
     }
-}
-
-/// The `0x00RRGGBB` word of `color`, each channel's byte by `byte`.
-#[inline(always)]
-fn xrgb_word(color: Vec4, byte: impl Fn(f32) -> u8) -> u32 {
-    let (r, g, b) = (byte(color.x), byte(color.y), byte(color.z));
-    (u32::from(r) << 16) | (u32::from(g) << 8) | u32::from(b)
 }
 
 /// One linear colour channel as an 8-bit value in `encoding`.

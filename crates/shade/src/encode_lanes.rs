@@ -55,15 +55,17 @@ pub(crate) fn srgb_words(table: &PackedTable, colors: &[Vec4], words: &mut [u32]
     )
 }
 
+/// The `0x00RRGGBB` word of `color`, each channel's byte by `byte`.
+#[inline(always)]
+pub(crate) fn xrgb_word(color: Vec4, byte: impl Fn(f32) -> u8) -> u32 {
+    let (r, g, b) = (byte(color.x), byte(color.y), byte(color.z));
+    (u32::from(r) << 16) | (u32::from(g) << 8) | u32::from(b)
+}
+
 /// One pixel's word with [`table_byte`].
 #[inline(always)]
 fn word_of(table: &PackedTable, color: Vec4) -> u32 {
-    let [r, g, b] = [
-        table_byte(table, color.x),
-        table_byte(table, color.y),
-        table_byte(table, color.z),
-    ];
-    (u32::from(r) << 16) | (u32::from(g) << 8) | u32::from(b)
+    xrgb_word(color, |c| table_byte(table, c))
 }
 
 /// [`srgb_words`] at the SIMD level `S`; a remainder of fewer than
