@@ -60,6 +60,11 @@ struct RenderFlags {
     /// Texels per side of every shadow map (overrides the scene's; 16 to 4096).
     #[arg(long, value_parser = clap::value_parser!(u32).range(16..=4096))]
     shadow_map_size: Option<u32>,
+    /// The soft-shadow budget: most taps per side of every PCSS filter
+    /// (overrides each light's `pcss_taps`; 2 to 48, where 48 takes one
+    /// tap per texel of the widest penumbra).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(2..=48))]
+    pcss_taps: Option<u32>,
     /// Skip nothing: no culling, no light or term skipping (to check or time
     /// the planner).
     #[arg(long)]
@@ -103,6 +108,7 @@ impl RenderFlags {
             shadows: ShadowOverrides {
                 quality: self.shadows.quality(),
                 map_size: self.shadow_map_size,
+                pcss_taps: self.pcss_taps,
             },
             exhaustive: self.exhaustive,
             depth_prepass: match self.prepass {

@@ -168,6 +168,23 @@ fn each_override_renders_the_scene_authored_that_way() {
         ShadowOverrides::default(),
     );
     assert!(image == expected, "soft: differs from the authored scene");
+    // The soft-shadow budget: the scene authored with that budget, and
+    // a budget that changes the image (the scene's penumbrae are wide
+    // enough to be sampled more coarsely).
+    let budget = ShadowOverrides {
+        pcss_taps: Some(3),
+        ..ShadowOverrides::default()
+    };
+    let (image, _) = render_with(&world, budget);
+    let (expected, _) = render_with(
+        &scene(|kind| authored(kind).with_pcss_taps(3).unwrap()),
+        ShadowOverrides::default(),
+    );
+    assert!(
+        image == expected,
+        "pcss taps: differs from the authored scene"
+    );
+    assert!(image != scene_image, "3 taps per side change nothing");
 }
 
 #[test]
@@ -196,6 +213,13 @@ fn the_map_cache_follows_the_overrides() {
         assert_eq!(renderer.shadows().map(slot).map(|m| m.size()), Some(256));
     }
     assert_eq!(frame(&mut renderer, size(256)), all("cached"));
+    // The budget is the lookups' alone: the maps stay.
+    let budget = ShadowOverrides {
+        map_size: Some(256),
+        pcss_taps: Some(4),
+        ..ShadowOverrides::default()
+    };
+    assert_eq!(frame(&mut renderer, budget), all("cached"));
     // Clamped into the allowed sizes.
     assert_eq!(frame(&mut renderer, size(1)), all("rendered"));
     assert_eq!(

@@ -164,6 +164,9 @@ impl App {
         if let Some(shadows) = self.args.shadows {
             quality.shadows.quality = shadows.quality();
         }
+        if let Some(taps) = self.args.pcss_taps {
+            quality.shadows.pcss_taps = Some(taps);
+        }
         quality.exhaustive |= self.args.exhaustive;
         if self.args.no_overlay {
             quality.overlay = false;

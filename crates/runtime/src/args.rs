@@ -37,6 +37,10 @@ pub struct RunArgs {
     /// (F4 cycles them live).
     #[arg(long, value_enum, value_name = "QUALITY")]
     pub shadows: Option<ShadowsArg>,
+    /// Start with this soft-shadow budget: most taps per side of every
+    /// PCSS filter, 2 to 48 (F11 steps through 3, 5, 9 and 48 live).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(2..=48))]
+    pub pcss_taps: Option<u32>,
     /// Write every frame's record (rendered, overlay_redrawn or unchanged,
     /// and the rendered frames' counts, timings, passes and plan) as JSON
     /// to this file on exit.
@@ -66,6 +70,7 @@ impl Default for RunArgs {
             threads: None,
             turntable: None,
             shadows: None,
+            pcss_taps: None,
             stats: None,
             exhaustive: false,
             no_overlay: false,

@@ -10,6 +10,8 @@
 //! | F5 / F6 | shadow map size: halve / double (from the scene's, 1024 if unknown) |
 //! | F7 / F8 | render threads − / + |
 //! | F9 | view: color → depth → normals → overdraw → light count → shadow mask |
+//! | F10 | Phong kernel: SIMD ↔ scalar reference |
+//! | F11 | soft-shadow budget (PCSS taps per side): scene's own → 3 → 5 → 9 → 48 |
 //! | F12 | screenshot |
 //! | Esc | quit |
 
@@ -135,6 +137,12 @@ impl Quality {
                     Kernel::Scalar => Kernel::Simd,
                 }
             }
+            KeyCode::F11 => {
+                self.shadows.pcss_taps = match self.shadows.pcss_taps {
+                    None => Some(3),
+                    Some(taps) => PCSS_BUDGETS.into_iter().find(|&b| b > taps),
+                }
+            }
             KeyCode::F12 => return KeyAction::Screenshot,
             KeyCode::Escape => return KeyAction::Quit,
             _ => {}
@@ -208,11 +216,24 @@ impl Quality {
         item(format_args!("F9 view {}", self.view.name()));
         item(format_args!("F7/F8 threads {}", self.threads));
         item(format_args!("F10 kernel {}", kernel_name(self.kernel)));
+        match self.shadows.pcss_taps {
+            Some(taps) => item(format_args!("F11 soft taps {taps}")),
+            None => item(format_args!("F11 soft taps scene")),
+        }
         item(format_args!("F1 overlay"));
         item(format_args!("F12 screenshot"));
         item(format_args!("Esc quit"));
     }
 }
+
+/// The soft-shadow budgets F11 steps through after the scene's own: from
+/// the cheapest to one tap per texel of the widest penumbra.
+const PCSS_BUDGETS: [u32; 4] = [
+    3,
+    5,
+    LightShadows::DEFAULT_PCSS_TAPS,
+    LightShadows::MAX_PCSS_TAPS,
+];
 
 /// The overlay's (and the command line's) name of a kernel.
 pub fn kernel_name(kernel: Kernel) -> &'static str {
@@ -225,6 +246,19 @@ pub fn kernel_name(kernel: Kernel) -> &'static str {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_soft_shadow_budget_cycles_and_reaches_the_options() {
+        let mut q = Quality::new(2);
+        let mut seen = Vec::new();
+        for _ in 0..5 {
+            q.press(KeyCode::F11, 2);
+            seen.push(q.render_options(Vec3::ZERO).shadows.pcss_taps);
+        }
+        assert_eq!(seen, [Some(3), Some(5), Some(9), Some(48), None]);
+        q.press(KeyCode::F11, 2);
+        assert!(q.describe().contains(&"F11 soft taps 3".to_owned()));
+    }
 
     #[test]
     fn the_kernel_toggles_and_reaches_the_options() {

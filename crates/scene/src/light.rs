@@ -50,6 +50,13 @@ pub struct LightShadows {
     /// Side of the PCF kernel in texels, odd, in [1,
     /// `LightShadows::MAX_PCF_KERNEL`]; 1 = hard. Default 3.
     pub pcf_kernel: u32,
+    /// The soft-shadow budget: most taps per side of the PCSS filter, in
+    /// [`LightShadows::MIN_PCSS_TAPS`, `LightShadows::MAX_PCSS_TAPS`]
+    /// (docs/MODEL.md §8.6); the blocker search takes about two thirds
+    /// as many. Fewer cost less and sample wide penumbrae more coarsely;
+    /// the largest takes one tap per texel of the widest penumbra.
+    /// Default 9.
+    pub pcss_taps: u32,
 }
 
 impl Default for LightShadows {
@@ -62,6 +69,7 @@ impl Default for LightShadows {
             map_size: Self::DEFAULT_MAP_SIZE,
             soft: true,
             pcf_kernel: 3,
+            pcss_taps: Self::DEFAULT_PCSS_TAPS,
         }
     }
 }
@@ -75,6 +83,13 @@ impl LightShadows {
     pub const DEFAULT_MAP_SIZE: u32 = 1024;
     /// Largest PCF kernel side, in texels.
     pub const MAX_PCF_KERNEL: u32 = 15;
+    /// Fewest taps per side of the PCSS filter.
+    pub const MIN_PCSS_TAPS: u32 = 2;
+    /// Most taps per side of the PCSS filter: one per texel of the widest
+    /// penumbra (±24 texels, docs/MODEL.md §8.6), the exhaustive setting.
+    pub const MAX_PCSS_TAPS: u32 = 48;
+    /// Taps per side of the PCSS filter unless a light says otherwise.
+    pub const DEFAULT_PCSS_TAPS: u32 = 9;
 
     /// Shadows on or off, with a light radius (finite, ≥ 0), default map
     /// size and filter.
@@ -117,6 +132,20 @@ impl LightShadows {
             pcf_kernel,
             ..self
         })
+    }
+
+    /// These settings with a soft-shadow budget of at most `pcss_taps`
+    /// taps per side of the PCSS filter (in [`Self::MIN_PCSS_TAPS`,
+    /// `Self::MAX_PCSS_TAPS`]).
+    pub fn with_pcss_taps(self, pcss_taps: u32) -> Result<Self, FieldError> {
+        if !(Self::MIN_PCSS_TAPS..=Self::MAX_PCSS_TAPS).contains(&pcss_taps) {
+            return Err(FieldError::new(
+                "pcss_taps",
+                pcss_taps,
+                "must lie in [2, 48]",
+            ));
+        }
+        Ok(Self { pcss_taps, ..self })
     }
 }
 
@@ -309,7 +338,15 @@ mod tests {
 
     #[test]
     fn out_of_range_parameters_name_their_field() {
-        let cases: [(Result<(), FieldError>, &str); 12] = [
+        let cases: [(Result<(), FieldError>, &str); 14] = [
+            (
+                LightShadows::default().with_pcss_taps(1).map(drop),
+                "pcss_taps",
+            ),
+            (
+                LightShadows::default().with_pcss_taps(49).map(drop),
+                "pcss_taps",
+            ),
             (Attenuation::new(0.5, 0.0).map(drop), "C_1"),
             (Attenuation::new(1.0, -0.1).map(drop), "C_2"),
             (Attenuation::new(f32::NAN, 0.0).map(drop), "C_1"),

@@ -230,6 +230,11 @@ pub struct ShadowOverrides {
     /// [`LightShadows::MIN_MAP_SIZE`, `LightShadows::MAX_MAP_SIZE`];
     /// `None` keeps each light's `map_size`.
     pub map_size: Option<u32>,
+    /// Most taps per side of every PCSS filter (the soft-shadow budget,
+    /// `LightShadows::pcss_taps`), clamped into
+    /// [`LightShadows::MIN_PCSS_TAPS`, `LightShadows::MAX_PCSS_TAPS`];
+    /// `None` keeps each light's own.
+    pub pcss_taps: Option<u32>,
 }
 
 impl ShadowOverrides {
@@ -252,6 +257,10 @@ impl ShadowOverrides {
         let mut settings = authored;
         if let Some(size) = self.map_size {
             settings.map_size = size.clamp(LightShadows::MIN_MAP_SIZE, LightShadows::MAX_MAP_SIZE);
+        }
+        if let Some(taps) = self.pcss_taps {
+            settings.pcss_taps =
+                taps.clamp(LightShadows::MIN_PCSS_TAPS, LightShadows::MAX_PCSS_TAPS);
         }
         match self.quality {
             ShadowQuality::Scene => {}
@@ -297,7 +306,11 @@ mod tests {
             .unwrap()
             .with_filter(false, 5)
             .unwrap();
-        let with = |quality, map_size| ShadowOverrides { quality, map_size };
+        let with = |quality, map_size| ShadowOverrides {
+            quality,
+            map_size,
+            pcss_taps: None,
+        };
         // (overrides, authored, directional, expected (enabled, soft, kernel, radius, size))
         let cases = [
             (
@@ -369,5 +382,22 @@ mod tests {
                 "{overrides:?}"
             );
         }
+    }
+
+    #[test]
+    fn the_soft_shadow_budget_is_overridden_within_its_range() {
+        let authored = LightShadows::new(true, 0.3).unwrap();
+        let budget = |pcss_taps| {
+            ShadowOverrides {
+                pcss_taps,
+                ..ShadowOverrides::default()
+            }
+            .apply(authored, false)
+            .pcss_taps
+        };
+        assert_eq!(budget(None), LightShadows::DEFAULT_PCSS_TAPS);
+        assert_eq!(budget(Some(5)), 5);
+        assert_eq!(budget(Some(0)), LightShadows::MIN_PCSS_TAPS);
+        assert_eq!(budget(Some(1000)), LightShadows::MAX_PCSS_TAPS);
     }
 }

@@ -13,11 +13,14 @@ pub enum ShadowFilter {
         kernel: u32,
     },
     /// Percentage-closer soft shadows: a blocker search, a penumbra width
-    /// `radius · (d_receiver − d_blocker) / d_blocker` (directional:
-    /// `radius · (d_receiver − d_blocker)`), then PCF of that width.
+    /// `2 · radius · (d_receiver − d_blocker) / d_blocker` (directional:
+    /// `2 · radius · (d_receiver − d_blocker)`), then PCF of that width
+    /// (docs/MODEL.md §8.6).
     Pcss {
         /// The light's radius (world units; directional: at unit distance).
         radius: f32,
+        /// The budget: most filter taps per side (`LightShadows::pcss_taps`).
+        taps: u32,
     },
 }
 
@@ -28,6 +31,9 @@ impl ShadowFilter {
         if settings.soft && settings.radius > 0.0 && settings.radius.is_finite() {
             ShadowFilter::Pcss {
                 radius: settings.radius,
+                taps: settings
+                    .pcss_taps
+                    .clamp(LightShadows::MIN_PCSS_TAPS, LightShadows::MAX_PCSS_TAPS),
             }
         } else if settings.pcf_kernel > 1 {
             // Even kernels are rounded up, so there is a centre tap.
@@ -60,7 +66,20 @@ mod tests {
         let cases = [
             (base, ShadowFilter::Pcf { kernel: 3 }),
             (base.with_filter(true, 1).unwrap(), ShadowFilter::Hard),
-            (soft, ShadowFilter::Pcss { radius: 0.2 }),
+            (
+                soft,
+                ShadowFilter::Pcss {
+                    radius: 0.2,
+                    taps: LightShadows::DEFAULT_PCSS_TAPS,
+                },
+            ),
+            (
+                soft.with_pcss_taps(48).unwrap(),
+                ShadowFilter::Pcss {
+                    radius: 0.2,
+                    taps: 48,
+                },
+            ),
             (
                 soft.with_filter(false, 5).unwrap(),
                 ShadowFilter::Pcf { kernel: 5 },

@@ -16,12 +16,9 @@ pub const MAX_PCSS_TEXELS: f32 = 24.0;
 /// Widest PCSS blocker search, in texels either side of the receiver.
 const MAX_SEARCH_TEXELS: f32 = 16.0;
 
-/// Taps per side of the PCSS blocker search.
-const SEARCH_TAPS: u32 = 6;
-
-/// Most taps per side of the PCSS filter: wide penumbrae are sampled
-/// sparsely rather than slowly.
-const MAX_PCSS_TAPS: u32 = 9;
+/// Most taps per side of the PCSS blocker search: one per texel of the
+/// widest search.
+const MAX_SEARCH_TAPS: u32 = 32;
 
 /// The distances from one light to its casters, per texel, and how to look
 /// them up.
@@ -212,7 +209,7 @@ impl ShadowMap {
             ShadowFilter::Pcf { kernel } => {
                 self.pcf(&receiver, &path, 0.5 * kernel as f32, kernel.max(1))
             }
-            ShadowFilter::Pcss { radius } => self.pcss(&receiver, &path, radius),
+            ShadowFilter::Pcss { radius, taps } => self.pcss(&receiver, &path, radius, taps),
         };
         settle(v)
     }
@@ -512,13 +509,13 @@ impl ShadowMap {
     /// d_b` (directional: `2 · radius · (d_r − d_b)`) from similar
     /// triangles — `radius` is the light's radius, so 2 · radius its
     /// diameter — then PCF over `w`.
-    fn pcss(&self, r: &Receiver, path: &TapPath, radius: f32) -> f32 {
-        let (half, taps) = match self.pcss_search(r, path, radius) {
+    fn pcss(&self, r: &Receiver, path: &TapPath, radius: f32, budget: u32) -> f32 {
+        let (half, taps) = match self.pcss_search(r, path, radius, budget) {
             Step::Done(v) => return v,
             Step::Taps { half, taps, .. } => (half, taps),
         };
         let (count, sum) = self.take(r, path, half, taps);
-        match self.pcss_filter(r, path, radius, count, sum) {
+        match self.pcss_filter(r, path, radius, budget, count, sum) {
             Step::Done(v) => v,
             Step::Taps { half, taps, .. } => lit_fraction(self.take(r, path, half, taps).0, taps),
         }
@@ -526,9 +523,15 @@ impl ShadowMap {
 
     /// The blocker search of [`Self::pcss`]: lit where the pyramid shows
     /// that no tap of the search can be occluded, else its taps.
-    pub(crate) fn pcss_search(&self, r: &Receiver, path: &TapPath, radius: f32) -> Step {
+    pub(crate) fn pcss_search(
+        &self,
+        r: &Receiver,
+        path: &TapPath,
+        radius: f32,
+        budget: u32,
+    ) -> Step {
         let search = self.pcss_search_half(r.depth, r.texel, radius);
-        search_decision(self.occlusion(r, path, search), search)
+        search_decision(self.occlusion(r, path, search), search, budget)
     }
 
     /// The half width in texels of the PCSS blocker search of a receiver
@@ -548,16 +551,18 @@ impl ShadowMap {
 
     /// The filter of [`Self::pcss`] after a search that found `count`
     /// blockers whose stored distances sum to `sum`: lit without
-    /// blockers, else the PCF over the penumbra.
+    /// blockers, else the PCF over the penumbra, with at most `budget`
+    /// taps per side.
     pub(crate) fn pcss_filter(
         &self,
         r: &Receiver,
         path: &TapPath,
         radius: f32,
+        budget: u32,
         count: u32,
         sum: f32,
     ) -> Step {
-        match self.pcss_kernel(r.depth, r.texel, radius, count, sum) {
+        match self.pcss_kernel(r.depth, r.texel, radius, budget, count, sum) {
             None => Step::Done(1.0),
             Some((half, taps)) => pcf_decision(self.occlusion(r, path, half), half, taps),
         }
@@ -565,13 +570,15 @@ impl ShadowMap {
 
     /// The PCF kernel `(half, taps)` of [`Self::pcss_filter`] for a
     /// receiver at `depth` with texels of world size `texel` (normalized
-    /// as [`pcf_kernel`] gives it), or `None` (lit) without blockers.
+    /// as [`pcf_kernel`] gives it) of at most `budget` taps per side, or
+    /// `None` (lit) without blockers.
     #[inline(always)]
     pub(crate) fn pcss_kernel(
         &self,
         depth: f32,
         texel: f32,
         radius: f32,
+        budget: u32,
         count: u32,
         sum: f32,
     ) -> Option<(f32, u32)> {
@@ -589,7 +596,8 @@ impl ShadowMap {
             2.0 * radius * gap / blocker.max(1e-6)
         };
         let half = (0.5 * penumbra_world / texel).min(MAX_PCSS_TEXELS);
-        let taps = ((2.0 * half).ceil() as u32).clamp(1, MAX_PCSS_TAPS);
+        // A wide penumbra is sampled more sparsely within the budget.
+        let taps = ((2.0 * half).ceil() as u32).clamp(1, budget.max(1));
         Some(if half < 0.5 {
             pcf_kernel(0.0, 1)
         } else {
@@ -656,13 +664,26 @@ pub(crate) fn pcf_decision((occlusion, covered): (Occlusion, bool), half: f32, t
 /// The step of a PCSS blocker search over ±`search` texels from what the
 /// pyramid tells of its taps: lit where none can be occluded.
 #[inline(always)]
-pub(crate) fn search_decision((occlusion, covered): (Occlusion, bool), search: f32) -> Step {
+pub(crate) fn search_decision(
+    (occlusion, covered): (Occlusion, bool),
+    search: f32,
+    budget: u32,
+) -> Step {
     match occlusion {
         Occlusion::None => Step::Done(1.0),
         _ => Step::Taps {
             half: search,
-            taps: SEARCH_TAPS,
+            taps: search_taps(budget),
             covered,
         },
     }
+}
+
+/// Taps per side of the blocker search of a PCSS filter of at most
+/// `budget` taps per side: ⌈2 · budget / 3⌉ (6 for the default 9), at
+/// least 2 and at most one per texel of the widest search
+/// (docs/MODEL.md §8.6).
+#[inline(always)]
+pub(crate) fn search_taps(budget: u32) -> u32 {
+    (2 * budget).div_ceil(3).clamp(2, MAX_SEARCH_TAPS)
 }

@@ -171,7 +171,7 @@ impl ShadowMap {
                     half[l] = kernel[l].0;
                     active[l] = true;
                 }
-                ShadowFilter::Pcss { radius } => {
+                ShadowFilter::Pcss { radius, .. } => {
                     half[l] = self.pcss_search_half(r.depth, r.texel, radius);
                     active[l] = true;
                 }
@@ -195,18 +195,18 @@ impl ShadowMap {
             }
             paths[l] = TapPath::Plane(self.plane_of(&planes, l));
             steps[l] = match self.filter {
-                ShadowFilter::Pcss { .. } => search_decision(first[l], half[l]),
+                ShadowFilter::Pcss { taps, .. } => search_decision(first[l], half[l], taps),
                 _ => pcf_decision(first[l], kernel[l].0, kernel[l].1),
             };
         }
         let (mut count, sum) = self.take_lanes(simd, receivers, &paths, &steps);
-        if let ShadowFilter::Pcss { radius } = self.filter {
+        if let ShadowFilter::Pcss { radius, taps } = self.filter {
             let mut filter = [false; LANES];
             for (l, receiver) in receivers.iter().enumerate() {
                 let (Step::Taps { .. }, Some(r)) = (steps[l], receiver) else {
                     continue;
                 };
-                match self.pcss_kernel(r.depth, r.texel, radius, count[l], sum[l]) {
+                match self.pcss_kernel(r.depth, r.texel, radius, taps, count[l], sum[l]) {
                     None => steps[l] = Step::Done(1.0),
                     Some(k) => {
                         (kernel[l], half[l], filter[l]) = (k, k.0, true);

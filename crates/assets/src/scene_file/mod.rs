@@ -542,7 +542,7 @@ impl Builder<'_> {
         let def = light.get_ref();
         let kind = *def.kind.get_ref();
         let entity = format!("light[{index}]");
-        let keys: [(&str, Option<Range<usize>>); 10] = [
+        let keys: [(&str, Option<Range<usize>>); 11] = [
             ("direction", def.direction.as_ref().map(S::span)),
             ("position", def.position.as_ref().map(S::span)),
             ("attenuation", def.attenuation.as_ref().map(S::span)),
@@ -553,13 +553,15 @@ impl Builder<'_> {
             ("shadow_map_size", def.shadow_map_size.as_ref().map(S::span)),
             ("shadow_filter", def.shadow_filter.as_ref().map(S::span)),
             ("pcf_kernel", def.pcf_kernel.as_ref().map(S::span)),
+            ("pcss_taps", def.pcss_taps.as_ref().map(S::span)),
         ];
-        const SHADOW_KEYS: [&str; 5] = [
+        const SHADOW_KEYS: [&str; 6] = [
             "shadows",
             "radius",
             "shadow_map_size",
             "shadow_filter",
             "pcf_kernel",
+            "pcss_taps",
         ];
         let (own, required): (&[&str], &[(&str, &str)]) = match kind {
             LightKind::Directional => (
@@ -647,6 +649,7 @@ impl Builder<'_> {
         )
         .and_then(|s| s.with_map_size(value(&def.shadow_map_size).unwrap_or(defaults.map_size)))
         .and_then(|s| s.with_filter(soft, kernel))
+        .and_then(|s| s.with_pcss_taps(value(&def.pcss_taps).unwrap_or(defaults.pcss_taps)))
         .map_err(fail)?;
         let name = Name::new(
             def.name

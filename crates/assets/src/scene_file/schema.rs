@@ -94,6 +94,7 @@ pub(crate) struct LightDef {
     pub shadow_map_size: Option<S<u32>>,
     pub shadow_filter: Option<S<ShadowFilterDef>>,
     pub pcf_kernel: Option<S<u32>>,
+    pub pcss_taps: Option<S<u32>>,
 }
 
 /// `shadow_filter = "hard" | "pcf" | "pcss"`.
@@ -399,6 +400,7 @@ pub(crate) const TABLES: &[(&str, &[&str])] = &[
             "shadow_map_size",
             "shadow_filter",
             "pcf_kernel",
+            "pcss_taps",
         ],
     ),
     (

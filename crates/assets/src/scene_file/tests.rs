@@ -229,6 +229,11 @@ fn broken_snippets_name_the_line_entity_and_key() {
             &["light[0]: pcf_kernel = 4", "odd"],
         ),
         (
+            format!("{cube}[[light]]\nkind = \"point\"\nposition = [0, 1, 0]\npcss_taps = 64\n"),
+            "snippet.toml:6:",
+            &["light[0]: pcss_taps = 64", "[2, 48]"],
+        ),
+        (
             format!(
                 "{cube}[[light]]\nkind = \"point\"\nposition = [0, 1, 0]\nshadow_filter = \"soft\"\n"
             ),
@@ -375,6 +380,7 @@ fn built_in_shapes_and_every_key_reach_the_world() {
         shadow_map_size = 512
         shadow_filter = "pcf"
         pcf_kernel = 5
+        pcss_taps = 5
 
         [[object]]
         name = "ball"
@@ -461,9 +467,10 @@ fn built_in_shapes_and_every_key_reach_the_world() {
         (
             spot.shadows.map_size,
             spot.shadows.soft,
-            spot.shadows.pcf_kernel
+            spot.shadows.pcf_kernel,
+            spot.shadows.pcss_taps
         ),
-        (512, false, 5)
+        (512, false, 5, 5)
     );
     drop(spots);
     let mut ambient = scene.world.query::<&AmbientLight>();
