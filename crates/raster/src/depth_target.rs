@@ -4,14 +4,24 @@
 //! plane, so a tile is one contiguous 16 KiB chunk: a triangle's rows in a
 //! tile stay within a few pages (row-major storage 2048 texels wide put
 //! every row of a tile on another page, and the depth loop waited on the
-//! memory). [`DepthTarget::resolve_into`] hands the depths out row-major,
-//! through a conversion, and clears them for the next use in the same
-//! pass, so a target that is always resolved never needs a clear of its
-//! own.
+//! memory). [`DepthTarget::resolve_into`] hands the depths out row-major
+//! (or, [`DepthTarget::resolve_rect_into_blocks`], in
+//! [`texel_blocks`](crate::texel_blocks)' order), through a conversion,
+//! and clears them for the next use in the same pass, so a target that is
+//! always resolved never needs a clear of its own.
 
 use rayon::prelude::*;
 
 use crate::framebuffer::{FramebufferError, MAX_FRAMEBUFFER_SIZE, TILE_AREA, TILE_SIZE};
+use crate::texel_blocks::{BLOCK_SIDE, BLOCK_TEXELS, block_row_len, blocked_len};
+
+/// How a resolve lays its values out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Order {
+    RowMajor,
+    /// [`crate::texel_blocks`]' order.
+    Blocks,
+}
 
 /// `width × height` depths, tile-major.
 ///
@@ -174,6 +184,35 @@ impl DepthTarget {
         untouched: f32,
         convert: impl Fn(u32, u32, &[f32], &mut [f32]) + Sync,
     ) -> Result<(), FramebufferError> {
+        self.resolve(rect, out, Order::RowMajor, clear, untouched, convert)
+    }
+
+    /// [`Self::resolve_rect_into`], written in
+    /// [`texel_blocks`](crate::texel_blocks)' order instead of row-major:
+    /// `out` holds [`blocked_len`]`(x1 − x0, y1 − y0)` values, and
+    /// texel (`x`, `y`) of the rectangle lands at `blocked_index(x, y, x1
+    /// − x0)`; the padding is left as it was.
+    pub fn resolve_rect_into_blocks(
+        &mut self,
+        rect: (u32, u32, u32, u32),
+        out: &mut [f32],
+        clear: f32,
+        untouched: f32,
+        convert: impl Fn(u32, u32, &[f32], &mut [f32]) + Sync,
+    ) -> Result<(), FramebufferError> {
+        self.resolve(rect, out, Order::Blocks, clear, untouched, convert)
+    }
+
+    /// The resolve of `rect` into `out` in `order`.
+    fn resolve(
+        &mut self,
+        rect: (u32, u32, u32, u32),
+        out: &mut [f32],
+        order: Order,
+        clear: f32,
+        untouched: f32,
+        convert: impl Fn(u32, u32, &[f32], &mut [f32]) + Sync,
+    ) -> Result<(), FramebufferError> {
         let (x0, y0, x1, y1) = rect;
         let tile = TILE_SIZE;
         let aligned = |v: u32, limit: u32| v == limit || v % tile == 0;
@@ -214,7 +253,10 @@ impl DepthTarget {
             });
         }
         let width = (x1 - x0) as usize;
-        let expected = width * (y1 - y0) as usize;
+        let expected = match order {
+            Order::RowMajor => width * (y1 - y0) as usize,
+            Order::Blocks => blocked_len(x1 - x0, y1 - y0),
+        };
         if out.len() != expected {
             return Err(FramebufferError::StorageLength {
                 expected,
@@ -235,8 +277,16 @@ impl DepthTarget {
                 }
             }
         }
+        // A band of tile rows is a whole number of block rows (the tile
+        // side is a multiple of the block side), so the bands are disjoint
+        // chunks in either order.
+        const _: () = assert!(TILE_SIZE % BLOCK_SIDE == 0);
+        let band_len = match order {
+            Order::RowMajor => tile * width,
+            Order::Blocks => (tile / BLOCK_SIDE as usize) * block_row_len(x1 - x0),
+        };
         if !empty {
-            out.par_chunks_mut(tile * width)
+            out.par_chunks_mut(band_len)
                 .zip(self.depth.par_chunks_mut(band_tiles).skip(ty0))
                 .zip(self.touched.par_chunks_mut(tiles_x).skip(ty0))
                 .enumerate()
@@ -249,14 +299,23 @@ impl DepthTarget {
                         let columns = (x1 as usize - first).min(tile);
                         let at = first - x0 as usize;
                         let empty = skip_untouched && !touched_band[tx];
+                        let mut part = [0.0f32; TILE_SIZE as usize];
                         for r in 0..rows {
-                            let out_row = &mut out_band[r * width + at..r * width + at + columns];
+                            let out_row = match order {
+                                Order::RowMajor => {
+                                    &mut out_band[r * width + at..r * width + at + columns]
+                                }
+                                Order::Blocks => &mut part[..columns],
+                            };
                             if empty {
                                 out_row.fill(untouched);
                             } else {
                                 let depths = &mut tile_depths[r * tile..r * tile + columns];
                                 convert((ty * tile + r) as u32, first as u32, depths, out_row);
                                 depths.fill(clear);
+                            }
+                            if order == Order::Blocks {
+                                scatter_row(&part[..columns], r, at, x1 - x0, out_band);
                             }
                         }
                         touched_band[tx] = false;
@@ -297,5 +356,19 @@ impl DepthTarget {
                 );
                 (index, rect, depth, touched)
             })
+    }
+}
+
+/// Writes `values`, texels `at..at + values.len()` of row `row` of a band
+/// of tile rows, into the band's blocks (`width` texels wide). `at` is a
+/// tile's first column, so the values fall into whole runs of a block
+/// row but for a last partial block.
+#[inline(always)]
+fn scatter_row(values: &[f32], row: usize, at: usize, width: u32, band: &mut [f32]) {
+    let side = BLOCK_SIDE as usize;
+    let base = (row / side) * block_row_len(width) + (row % side) * side;
+    for (k, run) in values.chunks(side).enumerate() {
+        let start = base + (at / side + k) * BLOCK_TEXELS;
+        band[start..start + run.len()].copy_from_slice(run);
     }
 }

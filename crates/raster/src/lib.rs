@@ -12,13 +12,14 @@
 //! This crate knows nothing of lights, materials or the ECS, and does no I/O.
 //!
 //! Modules, lowest layer first (each uses only those above it):
-//! - `error`, `state`, `stats`, `shader`, `depth`: errors, the draw state,
-//!   counters, the fragment-shader interface, depth tests — no dependency
-//!   inside the crate;
+//! - `error`, `state`, `stats`, `shader`, `depth`, `texel_blocks`: errors,
+//!   the draw state, counters, the fragment-shader interface, depth tests,
+//!   the blocked texel order — no dependency inside the crate;
 //! - `lanes`: arithmetic on SIMD lanes, with run-time dispatch (public:
 //!   the shaders and shadow lookups above compute on it);
 //! - `framebuffer`: colour and depth, stored tile-major;
-//! - `depth_target`: a depth-only target, tile-major, resolved row-major;
+//! - `depth_target`: a depth-only target, tile-major, resolved row-major
+//!   or in blocks;
 //! - `clip`: homogeneous clipping;
 //! - `setup`: projection, snapping, edge functions, culling;
 //! - `assembly`: a draw's triangles clipped and set up, in order;
@@ -43,6 +44,7 @@ mod setup;
 mod shader;
 mod state;
 mod stats;
+pub mod texel_blocks;
 mod triangulate;
 
 pub use clip::ClipVertex;

@@ -323,3 +323,53 @@ fn a_partial_resolve_keeps_untouched_tiles_at_the_clear_value() {
     );
     assert_eq!(target.depth(199, 5), Some(0.5));
 }
+
+/// The blocked resolve writes each texel where `blocked_index` says, the
+/// same value the row-major resolve writes, and leaves the padding alone.
+#[test]
+fn a_blocked_resolve_puts_each_texel_where_its_index_says() {
+    use umbra_raster::texel_blocks::{blocked_index, blocked_len};
+    // A rectangle two tiles across and two down, the second of each
+    // partial and not a whole number of blocks (70 = 64 + 6, 67 = 64 + 3).
+    let (width, height) = (134, 131);
+    let rect = (64, 64, width, height);
+    let (w, h) = (width - 64, height - 64);
+    let position = |row: u32, first: u32, i: usize| (row * 1000 + first + i as u32) as f32;
+    let convert = |row: u32, first: u32, depths: &[f32], out: &mut [f32]| {
+        for (i, (depth, out)) in depths.iter().zip(out).enumerate() {
+            *out = depth + position(row, first, i);
+        }
+    };
+    // The target holds 0.5, not the 0.0 the resolve clears to: every tile
+    // is converted.
+    let resolve = |blocked: bool| {
+        let mut target = DepthTarget::new(width, height, 0.5).unwrap();
+        let len = if blocked {
+            blocked_len(w, h)
+        } else {
+            (w * h) as usize
+        };
+        let mut out = vec![f32::NAN; len];
+        if blocked {
+            target.resolve_rect_into_blocks(rect, &mut out, 0.0, -1.0, convert)
+        } else {
+            target.resolve_rect_into(rect, &mut out, 0.0, -1.0, convert)
+        }
+        .unwrap();
+        out
+    };
+    let (row_major, blocked) = (resolve(false), resolve(true));
+    let mut addressed = vec![false; blocked.len()];
+    for y in 0..h {
+        for x in 0..w {
+            let i = blocked_index(x, y, w);
+            addressed[i] = true;
+            let expected = row_major[(y * w + x) as usize];
+            assert_eq!(expected, 0.5 + position(64 + y, 64 + x, 0));
+            assert_eq!(blocked[i].to_bits(), expected.to_bits(), "({x}, {y})");
+        }
+    }
+    for (value, addressed) in blocked.iter().zip(addressed) {
+        assert!(addressed || value.is_nan(), "the padding was written");
+    }
+}

@@ -218,7 +218,8 @@ fn vec3_lanes<S: Simd>(simd: S, xyz: &[[f32; LANES]; 3]) -> Vec3Lanes<S> {
 /// `reads`, +∞ elsewhere: its offset in the lane's face window `[start,
 /// x0, y0, width, height]` ([`Window::lane_fields`](crate::texels::Window::lane_fields)),
 /// +∞ outside the window (a texel left of or above it has a negative
-/// offset) or past the stored texels — `FaceTexels::get` on lanes.
+/// offset) or past the stored texels — `FaceTexels::get` on lanes, the
+/// window stored in blocks.
 #[inline(always)]
 pub(crate) fn read_in_windows<S: Simd>(
     texels: &[f32],
@@ -230,7 +231,12 @@ pub(crate) fn read_in_windows<S: Simd>(
     let (column, row) = (column - *x0, row - *y0);
     let reads =
         reads & column.simd_ge(0) & column.simd_lt(*width) & row.simd_ge(0) & row.simd_lt(*height);
-    let index = *start + row * *width + column;
+    // `blocked_index` (umbra_raster::texel_blocks) on lanes, for the
+    // lanes that read (the others' garbage is masked below): 4 × 4 blocks
+    // of 16 texels, a row of blocks `⌈width / 4⌉ · 16` long.
+    let block_row = ((*width + 3) >> 2) << 4;
+    let index =
+        *start + (row >> 2) * block_row + ((column >> 2) << 4) + ((row & 3) << 2) + (column & 3);
     read_texels(
         texels,
         reads.select(index, i32x8::splat(column.simd, -1)).into(),

@@ -218,8 +218,7 @@ impl DepthPyramid {
                     return;
                 }
                 let rows_whole = rows == block_rows;
-                let stored = &texels.stored()[window.start..];
-                let width = window.width as usize;
+                let mut texel_row = [0.0f32; STRIP];
                 // Strips start on block boundaries, so that a strip's
                 // blocks are whole blocks of the face.
                 let first_block = wx0 / BLOCK;
@@ -228,10 +227,10 @@ impl DepthPyramid {
                     let (from, to) = (x0.max(wx0), strip_end);
                     let (mut lo, mut hi) = ([f32::INFINITY; STRIP], [f32::NEG_INFINITY; STRIP]);
                     for y in rows.clone() {
-                        let at = (y - wy0) * width + (from - wx0);
-                        let texel_row = &stored[at..at + (to - from)];
+                        let texel_row = &mut texel_row[..to - from];
+                        texels.read_row(&window, (y - wy0) as u32, (from - wx0) as u32, texel_row);
                         let (lo, hi) = (&mut lo[from - x0..], &mut hi[from - x0..]);
-                        for ((lo, hi), &d) in lo.iter_mut().zip(hi.iter_mut()).zip(texel_row) {
+                        for ((lo, hi), &d) in lo.iter_mut().zip(hi.iter_mut()).zip(&*texel_row) {
                             *lo = lo.min(d);
                             *hi = hi.max(d);
                         }

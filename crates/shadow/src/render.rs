@@ -283,8 +283,12 @@ fn depth_to_distance(
 ) -> Result<(), FramebufferError> {
     let ndc = |i: usize| (i as f32 + 0.5) * 2.0 / size as f32 - 1.0;
     match conversion {
-        DistanceFromDepth::Along { a, b } => {
-            target.resolve_rect_into(rect, texels, 0.0, f32::INFINITY, |_, _, depths, out| {
+        DistanceFromDepth::Along { a, b } => target.resolve_rect_into_blocks(
+            rect,
+            texels,
+            0.0,
+            f32::INFINITY,
+            |_, _, depths, out| {
                 for (out, &depth) in out.iter_mut().zip(depths) {
                     *out = if depth > 0.0 {
                         b + a * depth
@@ -292,14 +296,14 @@ fn depth_to_distance(
                         f32::INFINITY
                     };
                 }
-            })
-        }
+            },
+        ),
         DistanceFromDepth::Radial(radial) => {
             column_terms.clear();
             column_terms
                 .extend((0..size as usize).map(|i| (ndc(i) * radial.sx) * (ndc(i) * radial.sx)));
             let columns = &*column_terms;
-            target.resolve_rect_into(
+            target.resolve_rect_into_blocks(
                 rect,
                 texels,
                 0.0,
@@ -378,6 +382,7 @@ fn radial_lanes<S: Simd>(
 mod tests {
     use super::*;
     use crate::fitting::RadialDepth;
+    use umbra_raster::texel_blocks::{blocked_index, blocked_len};
 
     /// A point's depth, converted, is its distance: along the axis for an
     /// orthographic map, from the light for a perspective one, at texel
@@ -415,7 +420,7 @@ mod tests {
         for (view_projection, conversion, light) in [perspective, ortho] {
             let inverse = view_projection.inverse();
             let mut target = DepthTarget::new(size, size, 0.0).unwrap();
-            let mut texels = vec![f32::NAN; (size * size) as usize];
+            let mut texels = vec![f32::NAN; blocked_len(size, size)];
             let mut expected = vec![f32::INFINITY; texels.len()];
             // A point on the ray of every third texel, at several depths.
             for j in (0..size as usize).step_by(3) {
@@ -443,11 +448,17 @@ mod tests {
             )
             .unwrap();
             let mut worst = 0.0f32;
-            for (got, want) in texels.iter().zip(&expected) {
+            // The texels are stored in blocks; `expected` is row-major.
+            let position = |k: usize| (k as u32 % size, k as u32 / size);
+            let got = (0..expected.len()).map(|k| {
+                let (x, y) = position(k);
+                texels[blocked_index(x, y, size)]
+            });
+            for (got, want) in got.zip(&expected) {
                 if want.is_finite() {
                     worst = worst.max((got - want).abs() / want.abs().max(1.0));
                 } else {
-                    assert_eq!(*got, f32::INFINITY);
+                    assert_eq!(got, f32::INFINITY);
                 }
             }
             // Measured: 4.1e-7 (radial) and 6.5e-7 (along) relative to

@@ -240,6 +240,7 @@ impl TexelPlane {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use umbra_raster::texel_blocks::{blocked_index, blocked_position};
 
     /// The footprint's rectangle holds the texel of every tap within the
     /// extent (sampled on a grid reaching the corners), and a covering
@@ -288,7 +289,8 @@ mod tests {
                                 continue;
                             };
                             checked += 1;
-                            let (x, y) = (index % size as usize, index / size as usize);
+                            let (x, y) = blocked_position(index, size);
+                            let (x, y) = (x as usize, y as usize);
                             if let Some(([x0, y0, x1, y1], _)) = footprint.rect {
                                 assert!(
                                     (x0..=x1).contains(&x) && (y0..=y1).contains(&y),
@@ -327,7 +329,7 @@ mod tests {
                 let clip = view_projection * (pos + o1 * step1 + o2 * step2).extend(1.0);
                 let fx = (clip.x / clip.w * 0.5 + 0.5) * size as f32;
                 let fy = (0.5 - clip.y / clip.w * 0.5) * size as f32;
-                let expected = fy as usize * size as usize + fx as usize;
+                let expected = blocked_index(fx as u32, fy as u32, size);
                 assert_eq!(plane.texel_index(plane.row(o2), o1), Some(expected));
             }
         }

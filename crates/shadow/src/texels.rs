@@ -4,13 +4,21 @@
 //! A texel no caster reaches holds +∞, and most texels of a cube map are
 //! such: a sphere seen from a light covers parts of one or two faces of
 //! six. So each face stores the rectangle of raster tiles a caster was
-//! drawn into (its window), row-major, and every texel outside it reads
-//! as +∞ without being stored, written or paged in. A lookup finds the
-//! same distance either way, bit for bit: the window only decides where
-//! the +∞ comes from.
+//! drawn into (its window), and every texel outside it reads as +∞
+//! without being stored, written or paged in. A lookup finds the same
+//! distance either way, bit for bit: the window only decides where the
+//! +∞ comes from.
+//!
+//! A window is stored in 4 × 4 blocks of texels, one cache line each
+//! (`umbra_raster::texel_blocks`): the lookups of neighbouring pixels
+//! read neighbouring texels in whatever direction the map runs across
+//! the screen, and in blocks they share lines either way (row-major, a
+//! step down the map was a new line every time: a third of the hard
+//! lookups' texel reads missed the first-level cache).
 
 use rayon::prelude::*;
 use umbra_raster::FramebufferError;
+use umbra_raster::texel_blocks::{BLOCK_SIDE, blocked_index, blocked_len};
 
 /// Resizes `values` to `len`, new entries `value`, written by the calling
 /// pool's threads: in a fresh process (`umbra render`), the first write
@@ -23,8 +31,9 @@ pub(crate) fn resize_in_parallel<T: Copy + Send + Sync>(values: &mut Vec<T>, len
 }
 
 /// One face's stored texels: the face texels `x0..x0 + width` ×
-/// `y0..y0 + height`, row-major from `start` in the stored distances.
-/// An empty window (width or height 0) stores nothing.
+/// `y0..y0 + height`, in blocks from `start` in the stored distances
+/// (texel (`x0 + dx`, `y0 + dy`) at `start + blocked_index(dx, dy,
+/// width)`). An empty window (width or height 0) stores nothing.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub(crate) struct Window {
     pub start: usize,
@@ -69,7 +78,7 @@ impl Window {
         // offset, outside like one to its right or below.
         let (dx, dy) = (x.wrapping_sub(self.x0), y.wrapping_sub(self.y0));
         (dx < self.width && dy < self.height)
-            .then(|| self.start + dy as usize * self.width as usize + dx as usize)
+            .then(|| self.start + blocked_index(dx, dy, self.width))
     }
 }
 
@@ -92,15 +101,16 @@ impl FaceTexels {
     }
 
     /// Adds the next face, storing the texels `x0..x1` × `y0..y1` (ends
-    /// exclusive, within the face), and returns their storage (row-major,
-    /// +∞ until written). Filled on the calling pool's threads.
+    /// exclusive, within the face), and returns their storage (in blocks,
+    /// as [`Window`] says; +∞ until written, the padding of partial blocks
+    /// too). Filled on the calling pool's threads.
     pub fn push_face(
         &mut self,
         (x0, y0, x1, y1): (u32, u32, u32, u32),
     ) -> Result<&mut [f32], FramebufferError> {
         let (width, height) = (x1.saturating_sub(x0), y1.saturating_sub(y0));
         let start = self.stored.len();
-        let len = width as usize * height as usize;
+        let len = blocked_len(width, height);
         self.stored
             .try_reserve(len)
             .map_err(|_| FramebufferError::OutOfMemory { bytes: len * 4 })?;
@@ -146,6 +156,20 @@ impl FaceTexels {
             .unwrap_or(f32::INFINITY)
     }
 
+    /// Copies texels `dx..dx + out.len()` of row `dy` of `window` (all
+    /// within it) into `out`, a block's run at a time.
+    pub fn read_row(&self, window: &Window, dy: u32, dx: u32, out: &mut [f32]) {
+        let stored = &self.stored[window.start..];
+        let mut k = 0;
+        while k < out.len() {
+            let x = dx + k as u32;
+            let at = blocked_index(x, dy, window.width);
+            let run = ((BLOCK_SIDE - x % BLOCK_SIDE) as usize).min(out.len() - k);
+            out[k..k + run].copy_from_slice(&stored[at..at + run]);
+            k += run;
+        }
+    }
+
     /// The distance at `index` in [`Self::stored`], +∞ past the end.
     #[inline(always)]
     pub fn at(&self, index: usize) -> f32 {
@@ -163,10 +187,13 @@ mod tests {
     fn outside_the_window_every_texel_is_infinitely_far() {
         let mut texels = FaceTexels::default();
         texels.reset(8);
+        // 4 × 3 texels: one block, its last row padding.
         let window = texels.push_face((2, 4, 6, 7)).unwrap();
-        assert_eq!(window.len(), 12);
-        for (i, t) in window.iter_mut().enumerate() {
-            *t = i as f32;
+        assert_eq!(window.len(), 16);
+        for dy in 0..3 {
+            for dx in 0..4 {
+                window[blocked_index(dx, dy, 4)] = (dy * 4 + dx) as f32;
+            }
         }
         texels.push_face((0, 0, 0, 0)).unwrap();
         for y in 0..8 {
@@ -182,5 +209,28 @@ mod tests {
             }
         }
         assert_eq!(texels.get(2, 3, 5), f32::INFINITY, "a face not added");
+    }
+
+    /// A row read across partial blocks gives the texels of the row.
+    #[test]
+    fn a_row_read_gives_the_row_across_its_blocks() {
+        let mut texels = FaceTexels::default();
+        texels.reset(16);
+        let (width, height) = (11, 6);
+        let stored = texels.push_face((1, 2, 1 + width, 2 + height)).unwrap();
+        for dy in 0..height {
+            for dx in 0..width {
+                stored[blocked_index(dx, dy, width)] = (dy * 100 + dx) as f32;
+            }
+        }
+        let window = texels.window(0);
+        for dy in 0..height {
+            for dx in 0..width {
+                let mut out = vec![0.0; (width - dx) as usize];
+                texels.read_row(&window, dy, dx, &mut out);
+                let expected: Vec<f32> = (dx..width).map(|x| (dy * 100 + x) as f32).collect();
+                assert_eq!(out, expected, "row {dy} from {dx}");
+            }
+        }
     }
 }
