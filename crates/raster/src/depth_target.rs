@@ -367,8 +367,19 @@ impl DepthTarget {
 fn scatter_row(values: &[f32], row: usize, at: usize, width: u32, band: &mut [f32]) {
     let side = BLOCK_SIDE as usize;
     let base = (row / side) * block_row_len(width) + (row % side) * side;
-    for (k, run) in values.chunks(side).enumerate() {
-        let start = base + (at / side + k) * BLOCK_TEXELS;
-        band[start..start + run.len()].copy_from_slice(run);
+    let whole = values.chunks_exact(side);
+    let rest = whole.remainder();
+    let block = |k: usize| base + (at / side + k) * BLOCK_TEXELS;
+    let runs = whole.len();
+    for (k, run) in whole.enumerate() {
+        // A run of a constant length is a move, not a call to `memcpy`.
+        let start = block(k);
+        band[start..start + BLOCK_SIDE as usize].copy_from_slice(run);
+    }
+    if !rest.is_empty() {
+        let start = block(runs);
+        for (out, &value) in band[start..start + rest.len()].iter_mut().zip(rest) {
+            *out = value;
+        }
     }
 }

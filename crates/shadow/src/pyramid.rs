@@ -7,7 +7,9 @@
 
 use rayon::prelude::*;
 
-use crate::texels::{FaceTexels, resize_in_parallel};
+use umbra_raster::texel_blocks::{BLOCK_SIDE, BLOCK_TEXELS, block_row_len};
+
+use crate::texels::{FaceTexels, Window, resize_in_parallel};
 
 /// log2 of the side of the finest level's blocks: 8×8 texels. Finer
 /// levels cost memory and build time (half the map's size per side would
@@ -218,6 +220,11 @@ impl DepthPyramid {
                     return;
                 }
                 let rows_whole = rows == block_rows;
+                if wx0 % BLOCK == 0 && wy0 % BLOCK == 0 {
+                    let bounds = (row_min, row_max);
+                    aligned_row(texels.stored(), &window, by, size, rows_whole, bounds);
+                    return;
+                }
                 let mut texel_row = [0.0f32; STRIP];
                 // Strips start on block boundaries, so that a strip's
                 // blocks are whole blocks of the face.
@@ -365,9 +372,60 @@ impl DepthPyramid {
     }
 }
 
+/// Row `by` of the finest level (each block's least distance, and its
+/// largest where the window holds the whole block, +∞ elsewhere) for a
+/// face whose window starts on a block corner, as the general strip
+/// reduction finds it: each 8 × 8 block is then 2 × 2 of the window's
+/// 4 × 4 storage blocks (`umbra_raster::texel_blocks`), read whole. Their
+/// padding is +∞, which changes no least distance, and lies only in
+/// blocks the window cuts, whose largest is +∞ anyway.
+fn aligned_row(
+    stored: &[f32],
+    window: &Window,
+    by: usize,
+    size: usize,
+    rows_whole: bool,
+    (row_min, row_max): (&mut [f32], &mut [f32]),
+) {
+    let side = BLOCK_SIDE as usize;
+    let (wx0, wy0) = (window.x0 as usize, window.y0 as usize);
+    let wx1 = wx0 + window.width as usize;
+    let row_len = block_row_len(window.width);
+    let storage_rows = (window.height as usize).div_ceil(side);
+    let storage_columns = (window.width as usize).div_ceil(side);
+    let r0 = (by * BLOCK - wy0) / side;
+    for bx in wx0 / BLOCK..wx1.div_ceil(BLOCK) {
+        let c0 = (bx * BLOCK - wx0) / side;
+        // Element-wise over the storage blocks (vector code), then across.
+        let (mut lo, mut hi) = (
+            [f32::INFINITY; BLOCK_TEXELS],
+            [f32::NEG_INFINITY; BLOCK_TEXELS],
+        );
+        for r in r0..(r0 + BLOCK / side).min(storage_rows) {
+            for c in c0..(c0 + BLOCK / side).min(storage_columns) {
+                let at = window.start + r * row_len + c * BLOCK_TEXELS;
+                let Some(texels) = stored.get(at..at + BLOCK_TEXELS) else {
+                    continue;
+                };
+                for ((lo, hi), &d) in lo.iter_mut().zip(hi.iter_mut()).zip(texels) {
+                    *lo = lo.min(d);
+                    *hi = hi.max(d);
+                }
+            }
+        }
+        let lo = lo.iter().fold(f32::INFINITY, |a, &d| a.min(d));
+        let hi = hi.iter().fold(f32::NEG_INFINITY, |a, &d| a.max(d));
+        let face_columns = bx * BLOCK..((bx + 1) * BLOCK).min(size);
+        let whole = rows_whole && face_columns.end <= wx1;
+        row_min[bx] = lo;
+        row_max[bx] = if whole { hi } else { f32::INFINITY };
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use umbra_raster::texel_blocks::blocked_index;
 
     /// Bounds over every rectangle of a small odd-sized three-face map
     /// contain the exact min and max of the rectangle: a face stored
@@ -384,22 +442,19 @@ mod tests {
         };
         let mut texels = FaceTexels::default();
         texels.reset(size);
-        for (i, t) in texels
-            .push_face((0, 0, size, size))
-            .unwrap()
-            .iter_mut()
-            .enumerate()
-        {
-            *t = value(i);
-        }
-        for (i, t) in texels
-            .push_face((3, 5, 12, 11))
-            .unwrap()
-            .iter_mut()
-            .enumerate()
-        {
-            *t = value(i + 1);
-        }
+        // Each texel of a window by its place, the padding left +∞.
+        let mut fill = |(x0, y0, x1, y1): (u32, u32, u32, u32), offset: usize| {
+            let stored = texels.push_face((x0, y0, x1, y1)).unwrap();
+            let width = x1 - x0;
+            for y in 0..y1 - y0 {
+                for x in 0..width {
+                    let i = blocked_index(x, y, width);
+                    stored[i] = value(i + offset);
+                }
+            }
+        };
+        fill((0, 0, size, size), 0);
+        fill((3, 5, 12, 11), 1);
         texels.push_face((0, 0, 0, 0)).unwrap();
         let mut pyramid = DepthPyramid::default();
         pyramid.build(&texels, &OwnerGrid::default());
@@ -428,6 +483,38 @@ mod tests {
             pyramid.bounds(2, 0, 0, 12, 12),
             (f32::INFINITY, f32::INFINITY)
         );
+        // Each finest block holds exactly its least stored distance, and
+        // its largest where the window holds it whole (+∞ elsewhere),
+        // through the aligned window (face 0) and the other (face 1).
+        for face in 0..2 {
+            let window = texels.window(face);
+            for by in 0..2 {
+                for bx in 0..2 {
+                    let (x0, y0) = (bx * BLOCK, by * BLOCK);
+                    let (x1, y1) = ((x0 + BLOCK).min(13) - 1, (y0 + BLOCK).min(13) - 1);
+                    let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+                    for y in y0..=y1 {
+                        for x in x0..=x1 {
+                            let d = texels.get(face, x as u32, y as u32);
+                            (lo, hi) = (lo.min(d), hi.max(d));
+                        }
+                    }
+                    let inside = |v: usize, start: u32, len: u32| {
+                        (start as usize..(start + len) as usize).contains(&v)
+                    };
+                    let whole = inside(x0, window.x0, window.width)
+                        && inside(x1, window.x0, window.width)
+                        && inside(y0, window.y0, window.height)
+                        && inside(y1, window.y0, window.height);
+                    let expected = (lo, if whole { hi } else { f32::INFINITY });
+                    assert_eq!(
+                        pyramid.bounds(face, x0, y0, x1, y1),
+                        expected,
+                        "face {face}, block ({bx}, {by})"
+                    );
+                }
+            }
+        }
     }
 
     /// Claims merge into each block's principal — the caster of the

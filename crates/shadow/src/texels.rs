@@ -102,8 +102,9 @@ impl FaceTexels {
 
     /// Adds the next face, storing the texels `x0..x1` × `y0..y1` (ends
     /// exclusive, within the face), and returns their storage (in blocks,
-    /// as [`Window`] says; +∞ until written, the padding of partial blocks
-    /// too). Filled on the calling pool's threads.
+    /// as [`Window`] says; +∞ until written). The padding of partial
+    /// blocks must stay +∞: the pyramid reads blocks whole. Filled on the
+    /// calling pool's threads.
     pub fn push_face(
         &mut self,
         (x0, y0, x1, y1): (u32, u32, u32, u32),
@@ -157,7 +158,8 @@ impl FaceTexels {
     }
 
     /// Copies texels `dx..dx + out.len()` of row `dy` of `window` (all
-    /// within it) into `out`, a block's run at a time.
+    /// within it) into `out`, a block's run at a time (the pyramid's path
+    /// for a window that does not start on one of its blocks' corners).
     pub fn read_row(&self, window: &Window, dy: u32, dx: u32, out: &mut [f32]) {
         let stored = &self.stored[window.start..];
         let mut k = 0;
