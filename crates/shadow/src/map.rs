@@ -684,6 +684,6 @@ pub(crate) fn search_decision(
 /// least 2 and at most one per texel of the widest search
 /// (docs/MODEL.md §8.6).
 #[inline(always)]
-pub(crate) fn search_taps(budget: u32) -> u32 {
+fn search_taps(budget: u32) -> u32 {
     (2 * budget).div_ceil(3).clamp(2, MAX_SEARCH_TAPS)
 }

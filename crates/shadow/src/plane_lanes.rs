@@ -197,7 +197,8 @@ impl<S: Simd> Blockers<S> {
         let count: [f32; LANES] = self.count.into();
         let mut counts = [0u32; LANES];
         for (n, c) in counts.iter_mut().zip(count) {
-            // Whole numbers up to 15² (a 15×15 PCF), exact in f32.
+            // Whole numbers up to 48² (the exhaustive soft-shadow budget),
+            // exact in f32.
             *n = c as u32;
         }
         (counts, self.sum.into())
