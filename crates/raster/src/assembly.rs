@@ -65,6 +65,37 @@ impl<'a, T> Chunked<'a, T> {
     }
 }
 
+/// A vertex as every triangle that has it as a corner sees it before
+/// clipping: its outcode and, inside the clip volume, its projection —
+/// computed once per vertex rather than once per corner. Only a triangle
+/// with every corner inside uses the projection (any other is clipped and
+/// its polygon projected), and inside the guard band the snapped
+/// coordinates lie below 2^24, so they are kept as `i32`: 32 bytes a
+/// vertex.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Corner {
+    x: i32,
+    y: i32,
+    depth: f64,
+    inv_w: f64,
+    code: u8,
+    /// Whether the fields above hold the projection.
+    projected: bool,
+}
+
+impl Corner {
+    /// The projection of a corner inside the clip volume.
+    #[inline(always)]
+    fn screen(&self) -> Option<ScreenVertex> {
+        self.projected.then_some(ScreenVertex {
+            x: i64::from(self.x),
+            y: i64::from(self.y),
+            depth: self.depth,
+            inv_w: self.inv_w,
+        })
+    }
+}
+
 /// What setup needs to know about the target and the draw state.
 #[derive(Clone, Copy)]
 pub(crate) struct SetupContext {
@@ -83,12 +114,48 @@ impl SetupContext {
         }
     }
 
+    /// `vertex` as a corner: its outcode against the clip volume and its
+    /// projection, exactly as [`Self::run`] would compute them for each
+    /// triangle it is a corner of.
+    #[inline]
+    pub fn corner<const N: usize>(&self, vertex: &ClipVertex<N>) -> Corner {
+        let pos = vertex.pos_clip.as_dvec4();
+        let code = self.volume.outcode(pos);
+        let screen = (code == 0)
+            .then(|| self.viewport.project_pos(pos))
+            .flatten();
+        let fits = |v: i64| i32::try_from(v).ok();
+        match screen.and_then(|s| Some((fits(s.x)?, fits(s.y)?, s))) {
+            Some((x, y, s)) => Corner {
+                x,
+                y,
+                depth: s.depth,
+                inv_w: s.inv_w,
+                code,
+                projected: true,
+            },
+            // Never inside the volume (clipping bounds the coordinates);
+            // were it so, `run` would project the corner itself.
+            None => Corner {
+                x: 0,
+                y: 0,
+                depth: 0.0,
+                inv_w: 0.0,
+                code,
+                projected: false,
+            },
+        }
+    }
+
     /// Clips, projects and sets up `triangles` (the first of which is
     /// triangle `first_primitive` of the draw), appending to `out` and
-    /// `out_attrs` in order.
+    /// `out_attrs` in order. `corners` holds [`Self::corner`] of each of
+    /// `vertices`.
+    #[allow(clippy::too_many_arguments)] // one chunk of a draw's setup
     pub fn run<const N: usize>(
         &self,
         vertices: &[ClipVertex<N>],
+        corners: &[Corner],
         triangles: &[[u32; 3]],
         first_primitive: usize,
         out: &mut Vec<Triangle>,
@@ -101,31 +168,39 @@ impl SetupContext {
 
         for (offset, tri) in triangles.iter().enumerate() {
             let primitive = (first_primitive + offset) as u32;
-            let corners = tri.map(|i| &vertices[i as usize]);
-            if !corners.iter().all(|v| v.pos_clip.is_finite()) {
+            let corners_of = tri.map(|i| &vertices[i as usize]);
+            if !corners_of.iter().all(|v| v.pos_clip.is_finite()) {
                 stats.rejected += 1;
                 continue;
             }
-            let points = corners.map(ClipPoint::from);
-            let codes = points.map(|p| self.volume.outcode(p.pos));
+            let seen = tri.map(|i| corners[i as usize]);
+            let codes = seen.map(|c| c.code);
             if codes[0] & codes[1] & codes[2] != 0 {
                 stats.outside += 1;
                 continue;
             }
+            let points = corners_of.map(ClipPoint::from);
             let crossed = codes[0] | codes[1] | codes[2];
             let len = if crossed == 0 {
                 polygon[..3].copy_from_slice(&points);
+                for ((slot, corner), point) in projected.iter_mut().zip(seen).zip(&points) {
+                    *slot = match corner.screen() {
+                        Some(screen) => Some(screen),
+                        None => self.viewport.project(point),
+                    };
+                }
                 3
             } else {
                 stats.clipped += 1;
-                self.volume.clip_triangle(points, crossed, &mut polygon)
+                let len = self.volume.clip_triangle(points, crossed, &mut polygon);
+                for (slot, point) in projected.iter_mut().zip(&polygon[..len]) {
+                    *slot = self.viewport.project(point);
+                }
+                len
             };
             if len < 3 {
                 stats.outside += 1;
                 continue;
-            }
-            for (slot, point) in projected.iter_mut().zip(&polygon[..len]) {
-                *slot = self.viewport.project(point);
             }
             let before = out.len();
             let mut culled = false;

@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 
-use crate::assembly::{Chunked, MAX_DRAW_TRIANGLES, SETUP_CHUNK, SetupContext};
+use crate::assembly::{Chunked, Corner, MAX_DRAW_TRIANGLES, SETUP_CHUNK, SetupContext};
 use crate::bin::Bins;
 use crate::clip::ClipVertex;
 use crate::depth::{Always, DepthCompare, Greater, GreaterEqual, Less, LessEqual};
@@ -42,6 +42,9 @@ struct Scratch {
     /// several (Phong, Gouraud, depth only), and each keeps its memory.
     attr_stores: Vec<Box<dyn Any + Send>>,
     bins: Bins,
+    /// The draw's vertices as triangle corners see them
+    /// ([`SetupContext::corner`]), kept between draws.
+    corners: Vec<Corner>,
 }
 
 impl std::fmt::Debug for Rasterizer {
@@ -328,6 +331,17 @@ impl Scratch {
         store: &mut AttrStore<N>,
     ) -> DrawStats {
         let setup = SetupContext::new(width, height, state);
+        // Each vertex's outcode and projection once, not once per corner
+        // (a mesh's vertex is the corner of about six triangles).
+        self.corners.clear();
+        if vertices.len() < SETUP_CHUNK {
+            self.corners
+                .extend(vertices.iter().map(|v| setup.corner(v)));
+        } else {
+            self.corners
+                .par_extend(vertices.par_iter().map(|v| setup.corner(v)));
+        }
+        let corners = &self.corners[..];
         let chunk_count = triangles.len().div_ceil(SETUP_CHUNK);
         // Grown, never shrunk: the vectors keep their memory between draws.
         if self.chunks.len() < chunk_count {
@@ -351,6 +365,7 @@ impl Scratch {
             let mut chunk_stats = DrawStats::default();
             setup.run(
                 vertices,
+                corners,
                 part,
                 first,
                 chunk_triangles,

@@ -49,12 +49,18 @@ impl Viewport {
     /// any finite input; this is the last line of defence).
     #[inline]
     pub fn project<const N: usize>(&self, p: &ClipPoint<N>) -> Option<ScreenVertex> {
-        let inv_w = 1.0 / p.pos.w;
-        let x_ndc = p.pos.x * inv_w;
-        let y_ndc = p.pos.y * inv_w;
+        self.project_pos(p.pos)
+    }
+
+    /// [`Self::project`] of a clip-space position.
+    #[inline]
+    pub fn project_pos(&self, pos: glam::DVec4) -> Option<ScreenVertex> {
+        let inv_w = 1.0 / pos.w;
+        let x_ndc = pos.x * inv_w;
+        let y_ndc = pos.y * inv_w;
         let x_px = (x_ndc + 1.0) * 0.5 * f64::from(self.width);
         let y_px = (1.0 - y_ndc) * 0.5 * f64::from(self.height);
-        let depth = p.pos.z * inv_w;
+        let depth = pos.z * inv_w;
         if !(x_px.is_finite() && y_px.is_finite() && depth.is_finite() && inv_w > 0.0) {
             return None;
         }
