@@ -15,6 +15,7 @@ use umbra_raster::lanes::{
     LANES, Lanes, Mask, Select, Simd, SimdBase, SimdCvtTruncate, SimdFrom, Vec3Lanes, i32x8, load,
     splat,
 };
+use umbra_raster::texel_blocks::{BLOCK_SIDE, BLOCK_TEXELS};
 
 use crate::taps::TexelPlane;
 
@@ -235,6 +236,7 @@ pub(crate) fn read_in_windows<S: Simd>(
     // `blocked_index` (umbra_raster::texel_blocks) on lanes, for the
     // lanes that read (the others' garbage is masked below): 4 × 4 blocks
     // of 16 texels, a row of blocks `⌈width / 4⌉ · 16` long.
+    const _: () = assert!(BLOCK_SIDE == 4 && BLOCK_TEXELS == 16, "the shifts below");
     let block_row = ((*width + 3) >> 2) << 4;
     let index =
         *start + (row >> 2) * block_row + ((column >> 2) << 4) + ((row & 3) << 2) + (column & 3);
