@@ -306,6 +306,14 @@ fn render(args: &RenderArgs) -> Result<(), String> {
             eprintln!("umbra: {what}");
         }
     };
+    if let Some(stats) = &args.stats {
+        if assets::same_destination(stats, &args.output) {
+            return Err(format!(
+                "--stats and -o both name {}; give the statistics their own file",
+                stats.display()
+            ));
+        }
+    }
     say("loading");
     let scene = load(args.scene.as_deref(), args.allow_outside_paths)?;
     for warning in &scene.warnings {
@@ -337,16 +345,23 @@ fn render(args: &RenderArgs) -> Result<(), String> {
         None => view_encoding(view, scene.settings.encoding),
     };
     let rgba = umbra::shade::encode_rgba8(&framebuffer, encoding);
-    assets::write_png(&args.output, width, height, &rgba).map_err(|e| e.to_string())?;
-    say(&format!("wrote {}", args.output.display()));
+    // The image and the statistics appear together or not at all.
+    let mut outputs = assets::Outputs::default();
+    outputs
+        .png(&args.output, width, height, &rgba)
+        .map_err(|e| e.to_string())?;
     if let Some(path) = &args.stats {
         // The one frame's record, as `view --stats` writes each frame's.
         let record = frame_record(0, FrameOutcome::Rendered, || {
             frame_stats_json(&stats, renderer.plan(), &scene.world)
         });
         let json = serde_json::to_string_pretty(&record).expect("JSON values always serialize");
-        assets::write_text(path, &(json + "\n")).map_err(|e| e.to_string())?;
+        outputs
+            .text(path, &(json + "\n"))
+            .map_err(|e| e.to_string())?;
     }
+    outputs.commit().map_err(|e| e.to_string())?;
+    say(&format!("wrote {}", args.output.display()));
     Ok(())
 }
 

@@ -75,6 +75,26 @@ impl fmt::Display for At {
     }
 }
 
+/// A byte count for messages: exact below a kibibyte, else in KiB, MiB or
+/// GiB with one decimal.
+pub(crate) struct Bytes(pub u64);
+
+impl fmt::Display for Bytes {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        const UNITS: [&str; 3] = ["KiB", "MiB", "GiB"];
+        if self.0 < 1024 {
+            return write!(f, "{} bytes", self.0);
+        }
+        let mut value = self.0 as f64 / 1024.0;
+        let mut unit = 0;
+        while value >= 1024.0 && unit + 1 < UNITS.len() {
+            value /= 1024.0;
+            unit += 1;
+        }
+        write!(f, "{value:.1} {}", UNITS[unit])
+    }
+}
+
 /// Why a path inside a file was refused (see [`LoadOptions`]).
 ///
 /// [`LoadOptions`]: crate::LoadOptions
@@ -86,6 +106,9 @@ pub enum PathRefusal {
     ClimbsOut,
     /// A URI with a scheme other than `data:` (glTF), e.g. `http:`.
     Scheme(String),
+    /// A path that leaves the referencing file's folder through a symbolic
+    /// link: where it leads, every link followed.
+    LinksOut(PathBuf),
 }
 
 impl fmt::Display for PathRefusal {
@@ -102,6 +125,12 @@ impl fmt::Display for PathRefusal {
             Self::Scheme(scheme) => write!(
                 f,
                 "\"{scheme}:\" URIs are not read; only relative paths and data: URIs are"
+            ),
+            Self::LinksOut(target) => write!(
+                f,
+                "through a symbolic link it leads to {}, outside the folder of the file that names it \
+                 (`umbra --allow-outside-paths` or LoadOptions::allow_outside_paths permits it)",
+                target.display()
             ),
         }
     }
@@ -131,6 +160,41 @@ pub enum AssetError {
         reference: String,
         /// The path it resolved to.
         resolved: PathBuf,
+    },
+    /// A file to be read is not a regular file: a directory, a FIFO, a
+    /// device or a socket (named directly or through a link).
+    #[error("{}: cannot read: it is {what}, not a regular file", file.display())]
+    NotAFile {
+        /// The file.
+        file: PathBuf,
+        /// What it is instead: "a directory", "a FIFO", "a character device".
+        what: &'static str,
+    },
+    /// A file refers to a path that exists but is not a regular file.
+    #[error("{}{}: referenced file \"{reference}\" is {what}, not a regular file ({})", file.display(), At(*at), resolved.display())]
+    NotAFileReferenced {
+        /// The referencing file.
+        file: PathBuf,
+        /// Where in it the reference is.
+        at: Option<Location>,
+        /// The path as written in the file.
+        reference: String,
+        /// The path it resolved to.
+        resolved: PathBuf,
+        /// What it is instead: "a directory", "a FIFO", "a character device".
+        what: &'static str,
+    },
+    /// A file is larger than its kind may be.
+    #[error("{}: {size} bytes is over the {} limit for {kind}", file.display(), Bytes(*limit))]
+    TooLarge {
+        /// The file.
+        file: PathBuf,
+        /// Its size in bytes (or the size it declares).
+        size: u64,
+        /// The limit in bytes.
+        limit: u64,
+        /// The kind of file: "a scene file", "a glTF buffer".
+        kind: &'static str,
     },
     /// A path inside a file breaks the path rules.
     #[error("{}{}: refusing path \"{reference}\": {reason}", file.display(), At(*at))]
@@ -255,6 +319,21 @@ mod tests {
                 (line, Some(column)),
                 "offset {offset}"
             );
+        }
+    }
+
+    #[test]
+    fn byte_counts_print_in_binary_units() {
+        let cases = [
+            (0, "0 bytes"),
+            (1023, "1023 bytes"),
+            (1024, "1.0 KiB"),
+            (16 << 20, "16.0 MiB"),
+            ((1 << 30) + (1 << 29), "1.5 GiB"),
+            (5 << 40, "5120.0 GiB"),
+        ];
+        for (n, text) in cases {
+            assert_eq!(Bytes(n).to_string(), text);
         }
     }
 

@@ -45,8 +45,8 @@
 //! - `scene_file`: the TOML scene file reader (its serde schema and error
 //!   messages in modules of their own).
 //! - `load`: the entry points [`load()`] and [`load_scene_str`].
-//! - `text`: writing text files ([`write_text`]).
-//! - `png`: writing PNG images ([`write_png`]).
+//! - `output`: writing output files, each whole or not at all
+//!   ([`Outputs`], [`write_png`], [`write_text`]).
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
@@ -61,17 +61,15 @@ mod mtl;
 mod names;
 mod obj;
 mod options;
+mod output;
 mod paths;
-mod png;
 mod scene_file;
-mod text;
 
 pub use error::{AssetError, Location, PathRefusal};
 pub use load::{load, load_scene_str};
 pub use loaded_scene::LoadedScene;
 pub use options::LoadOptions;
-pub use png::write_png;
-pub use text::write_text;
+pub use output::{Outputs, same_destination, write_png, write_text};
 
 #[cfg(test)]
 mod tests;

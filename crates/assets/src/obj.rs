@@ -25,7 +25,7 @@ use crate::model::{Model, Part};
 use crate::mtl;
 use crate::names::make_names_unique;
 use crate::options::LoadOptions;
-use crate::paths::{self, Reference};
+use crate::paths::{self, FileKind, Reference};
 
 /// One face of the file with at least three corners, in file order.
 #[derive(Debug, Clone, Copy)]
@@ -296,19 +296,30 @@ fn load_library(
             base_dir: paths::folder_of(obj_file),
             at: None,
         };
-        let mtl_file = reference.resolve(&written.to_string_lossy(), options)?;
-        let text = paths::read_text(&mtl_file)?;
-        let sanitized = mtl::sanitize(&text).map_err(|(at, message)| AssetError::Syntax {
-            file: mtl_file.clone(),
-            at: Some(at),
-            message,
+        let written = written.to_string_lossy();
+        let mtl_file = reference.resolve(&written, options)?;
+        // The library's own errors name it; the chain names the OBJ too.
+        let referenced = |inner: AssetError| AssetError::Referenced {
+            file: obj_file.to_owned(),
+            at: None,
+            entity: format!("mtllib \"{written}\""),
+            inner: Box::new(inner),
+        };
+        let text = paths::read_text(&mtl_file, FileKind::MaterialLibrary).map_err(referenced)?;
+        let sanitized = mtl::sanitize(&text).map_err(|(at, message)| {
+            referenced(AssetError::Syntax {
+                file: mtl_file.clone(),
+                at: Some(at),
+                message,
+            })
         })?;
-        let (materials, names) =
-            tobj::load_mtl_buf(&mut sanitized.as_bytes()).map_err(|e| AssetError::Syntax {
+        let (materials, names) = tobj::load_mtl_buf(&mut sanitized.as_bytes()).map_err(|e| {
+            referenced(AssetError::Syntax {
                 file: mtl_file.clone(),
                 at: None,
                 message: format!("not a valid material library: {e}"),
-            })?;
+            })
+        })?;
         let mut report = mtl::MappingReport::default();
         let mut libraries = libraries.borrow_mut();
         for m in &materials {
@@ -326,7 +337,7 @@ fn load_library(
 
 /// Loads an OBJ file and the MTL libraries it names.
 pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetError> {
-    let text = paths::read_text(file)?;
+    let text = paths::read_text(file, FileKind::Model)?;
     let syntax = |at: Option<Location>, message: String| AssetError::Syntax {
         file: file.to_owned(),
         at,

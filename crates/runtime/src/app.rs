@@ -129,6 +129,15 @@ impl App {
     /// reached; then writes the screenshot if one was asked for.
     pub fn run(self) -> Result<(), RuntimeError> {
         let (mut world, camera, settings) = self.scene?.ok_or(RuntimeError::NoScene)?;
+        if let (Some(screenshot), Some(stats)) = (&self.args.screenshot, &self.args.stats) {
+            if umbra_assets::same_destination(screenshot, stats) {
+                return Err(RuntimeError::SameOutput {
+                    first: "--screenshot",
+                    second: "--stats",
+                    path: stats.clone(),
+                });
+            }
+        }
         // The controller runs first, so systems see this step's camera.
         let mut systems: Vec<System> = Vec::with_capacity(self.systems.len() + 1);
         let camera_entity = world

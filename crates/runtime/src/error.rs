@@ -28,6 +28,16 @@ pub enum RuntimeError {
     /// The app was run without a scene.
     #[error("no scene: call App::scene or App::world before App::run")]
     NoScene,
+    /// Two output flags name the same file.
+    #[error("{first} and {second} both name {}; give each its own file", path.display())]
+    SameOutput {
+        /// The first flag, e.g. `--screenshot`.
+        first: &'static str,
+        /// The second flag, e.g. `--stats`.
+        second: &'static str,
+        /// The file they name.
+        path: PathBuf,
+    },
     /// A screenshot was asked for before any frame was presented.
     #[error("{}: no frame was presented to save", .0.display())]
     NoFrame(PathBuf),

@@ -29,11 +29,6 @@ pub fn run(mut session: Session, args: &RunArgs) -> Result<(), RuntimeError> {
     if let Some(summary) = session.summary() {
         eprintln!("{summary}");
     }
-    if let Some(path) = &args.screenshot {
-        session.screenshot(path)?;
-    }
-    if let Some(path) = &args.stats {
-        session.write_frame_log(path)?;
-    }
+    session.write_run_files(args.screenshot.as_deref(), args.stats.as_deref())?;
     Ok(())
 }

@@ -3,6 +3,8 @@
 
 use std::path::Path;
 
+use umbra_assets::Outputs;
+
 use crate::error::RuntimeError;
 use crate::overlay::{GLYPH, draw_lines, lines_extent};
 use crate::overlay_lines::{MARGIN, OverlayLines};
@@ -140,6 +142,13 @@ impl PresentedImage {
 
     /// Writes the image to a PNG at `path`.
     pub(crate) fn write_png(&self, path: &Path) -> Result<(), RuntimeError> {
+        let mut outputs = Outputs::default();
+        self.stage_png(&mut outputs, path)?;
+        Ok(outputs.commit()?)
+    }
+
+    /// Writes the image as a PNG to appear at `path` with `outputs`.
+    pub(crate) fn stage_png(&self, outputs: &mut Outputs, path: &Path) -> Result<(), RuntimeError> {
         if self.pixels.is_empty() {
             return Err(RuntimeError::NoFrame(path.to_owned()));
         }
@@ -151,7 +160,7 @@ impl PresentedImage {
                 [r, g, b, 255]
             })
             .collect();
-        umbra_assets::write_png(path, self.size.0, self.size.1, &rgba)?;
+        outputs.png(path, self.size.0, self.size.1, &rgba)?;
         Ok(())
     }
 }

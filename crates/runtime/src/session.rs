@@ -14,6 +14,7 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 use hecs::World;
+use umbra_assets::Outputs;
 use umbra_scene::{Camera, RenderSettings};
 use umbra_shade::FrameStats;
 
@@ -234,13 +235,23 @@ impl Session {
         self.log.as_ref()
     }
 
-    /// Writes the frame record to `path` as JSON, if one is kept.
-    pub fn write_frame_log(&self, path: &Path) -> Result<(), RuntimeError> {
-        let Some(log) = &self.log else {
-            return Ok(());
-        };
-        umbra_assets::write_text(path, &log.to_json())?;
-        Ok(())
+    /// Writes the files of the end of a run, both or neither: the presented
+    /// image to `screenshot` as a PNG, and the frame record (if one is kept)
+    /// to `frame_log` as JSON. Each is written in full before either
+    /// replaces a file (see [`Outputs`]).
+    pub fn write_run_files(
+        &self,
+        screenshot: Option<&Path>,
+        frame_log: Option<&Path>,
+    ) -> Result<(), RuntimeError> {
+        let mut outputs = Outputs::default();
+        if let Some(path) = screenshot {
+            self.presented.stage_png(&mut outputs, path)?;
+        }
+        if let (Some(path), Some(log)) = (frame_log, &self.log) {
+            outputs.text(path, &log.to_json())?;
+        }
+        Ok(outputs.commit()?)
     }
 
     /// Frames rendered (not kept from the frame before) so far.

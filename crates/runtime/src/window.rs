@@ -81,12 +81,9 @@ pub fn run(session: Session, args: &RunArgs) -> Result<(), RuntimeError> {
     if let Some(summary) = driver.session.summary() {
         eprintln!("{summary}");
     }
-    if let Some(path) = &args.screenshot {
-        driver.session.screenshot(path)?;
-    }
-    if let Some(path) = &args.stats {
-        driver.session.write_frame_log(path)?;
-    }
+    driver
+        .session
+        .write_run_files(args.screenshot.as_deref(), args.stats.as_deref())?;
     Ok(())
 }
 

@@ -30,11 +30,11 @@ use crate::error::{AssetError, Location, PathRefusal};
 use crate::model::{Model, ModelLight, Part};
 use crate::names::make_names_unique;
 use crate::options::LoadOptions;
-use crate::paths::{self, Reference};
+use crate::paths::{self, FileKind, Reference};
 
 /// Loads a `.gltf` or `.glb` file.
 pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetError> {
-    let data = paths::read_bytes(file)?;
+    let data = paths::read_bytes(file, FileKind::Model)?;
     let syntax = |at: Option<Location>, message: String| AssetError::Syntax {
         file: file.to_owned(),
         at,
@@ -198,7 +198,20 @@ fn load_buffers(
                 .to_vec(),
             gltf::buffer::Source::Uri(uri) => match uri::decode_data_uri(uri) {
                 Some(decoded) => decoded.map_err(|m| entity_error(index, m))?,
-                None => paths::read_bytes(&external_path(file, uri, options)?)?,
+                None => {
+                    let path = external_path(file, uri, options)?;
+                    // Only the declared bytes: a buffer file's tail is
+                    // never read, however long the file.
+                    let length = buffer.length() as u64;
+                    paths::read_prefix(&path, FileKind::Buffer, length).map_err(|inner| {
+                        AssetError::Referenced {
+                            file: file.to_owned(),
+                            at: None,
+                            entity: format!("buffer {index} (\"{uri}\")"),
+                            inner: Box::new(inner),
+                        }
+                    })?
+                }
             },
         };
         if bytes.len() < buffer.length() {

@@ -28,7 +28,7 @@ use crate::framing;
 use crate::loaded_scene::LoadedScene;
 use crate::model::{self, Model, Part};
 use crate::options::LoadOptions;
-use crate::paths::{self, Reference};
+use crate::paths::{self, FileKind, Reference};
 use schema::*;
 
 #[cfg(test)]
@@ -51,7 +51,7 @@ const DEFAULT_FOV_Y_DEG: f32 = 50.0;
 
 /// Loads a scene file.
 pub(crate) fn load_file(file: &Path, options: &LoadOptions) -> Result<LoadedScene, AssetError> {
-    let text = paths::read_text(file)?;
+    let text = paths::read_text(file, FileKind::Scene)?;
     build(&text, file, paths::folder_of(file), options)
 }
 
