@@ -12,11 +12,14 @@ use clap::{Parser, Subcommand, ValueEnum};
 use umbra::assets::{self, LoadOptions, LoadedScene};
 use umbra::raster::{Framebuffer, Interpolation};
 use umbra::runtime::{
-    FrameOutcome, OrbitController, ShadowsArg, frame_record, frame_stats_json, parse_size,
-    parse_turntable, view_encoding,
+    FrameOutcome, OrbitController, ShadowsArg, flag_error_line, frame_record, frame_stats_json,
+    one_line, option_values_as_given, parse_frames, parse_size, parse_turntable, view_encoding,
 };
 use umbra::scene::{Encoding, RenderSettings, Shading};
 use umbra::shade::{DepthPrepass, Kernel, RenderOptions, Renderer, ShadowOverrides, View};
+
+/// The widest and tallest image, as `i64` for clap's range parsers.
+const MAX_SIDE: i64 = umbra::raster::MAX_FRAMEBUFFER_SIZE as i64;
 
 /// The embedded showcase scene, rendered when no scene is given.
 const SHOWCASE: &str = include_str!("../assets/scenes/showcase.toml");
@@ -126,7 +129,7 @@ struct BenchArgs {
     /// scene when omitted.
     scene: Option<PathBuf>,
     /// Timed frames (after the untimed warm-up frames).
-    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    #[arg(long, default_value_t = 30, value_parser = parse_frames)]
     frames: u64,
     /// Render every shadow map every frame, as renderers without a shadow
     /// cache do (by default maps are reused while their light and casters
@@ -141,7 +144,7 @@ struct BenchArgs {
     size: (u32, u32),
     /// Turn the camera about its target at this many degrees per second,
     /// frames 1/30 s apart, so that every frame differs.
-    #[arg(long, value_name = "DEG_PER_S", allow_negative_numbers = true, value_parser = parse_turntable)]
+    #[arg(long, value_name = "DEG_PER_S", value_parser = parse_turntable)]
     turntable: Option<f32>,
     #[command(flatten)]
     render: RenderFlags,
@@ -170,11 +173,11 @@ struct RenderArgs {
     /// Output PNG.
     #[arg(short, long, default_value = "frame.png")]
     output: PathBuf,
-    /// Image width in pixels (overrides the scene's).
-    #[arg(long)]
+    /// Image width in pixels (overrides the scene's; 1 to 8192).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_SIDE))]
     width: Option<u32>,
-    /// Image height in pixels (overrides the scene's).
-    #[arg(long)]
+    /// Image height in pixels (overrides the scene's; 1 to 8192).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_SIDE))]
     height: Option<u32>,
     /// Attribute interpolation.
     #[arg(long, value_enum, default_value_t = InterpolationArg::Perspective)]
@@ -249,19 +252,10 @@ enum EncodingArg {
 fn main() -> ExitCode {
     // Bad flags exit with 1 like every other user error (clap's own
     // default is 2); `--help` and `--version` print and exit 0.
-    let cli = match Cli::try_parse() {
+    let cli = match parse_cli(std::env::args_os()) {
         Ok(cli) => cli,
         Err(error) if error.use_stderr() => {
-            // One line, like every other error: clap's first paragraph
-            // names the flag, the value and the choices; the usage hint
-            // after it is what `--help` shows anyway.
-            let rendered = error.render().to_string();
-            let paragraph: Vec<&str> = rendered
-                .lines()
-                .map(str::trim)
-                .take_while(|line| !line.is_empty())
-                .collect();
-            eprintln!("umbra: {}", paragraph.join(" "));
+            eprintln!("umbra: {}", flag_error_line(&error));
             return ExitCode::FAILURE;
         }
         Err(help) => {
@@ -279,10 +273,27 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
-            eprintln!("umbra: error: {message}");
+            eprintln!("umbra: error: {}", one_line(&message));
             ExitCode::FAILURE
         }
     }
+}
+
+/// The command line `args` (the program's name first), each flag's value
+/// taken as given (see [`option_values_as_given`]).
+fn parse_cli<I, T>(args: I) -> Result<Cli, clap::Error>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    use clap::{CommandFactory, FromArgMatches};
+    let matches = option_values_as_given(Cli::command()).try_get_matches_from(args)?;
+    Cli::from_arg_matches(&matches)
+}
+
+/// Prints `warning` to stderr as one line.
+fn warn(warning: &impl std::fmt::Display) {
+    eprintln!("umbra: warning: {}", one_line(&warning.to_string()));
 }
 
 fn load(scene: Option<&Path>, allow_outside_paths: bool) -> Result<LoadedScene, String> {
@@ -317,7 +328,7 @@ fn render(args: &RenderArgs) -> Result<(), String> {
     say("loading");
     let scene = load(args.scene.as_deref(), args.allow_outside_paths)?;
     for warning in &scene.warnings {
-        eprintln!("umbra: warning: {warning}");
+        warn(warning);
     }
     let width = args.width.unwrap_or(scene.settings.width);
     let height = args.height.unwrap_or(scene.settings.height);
@@ -389,7 +400,7 @@ const BENCH_FRAME_SECONDS: f32 = 1.0 / 30.0;
 fn bench(args: &BenchArgs) -> Result<(), String> {
     let scene = load(args.scene.as_deref(), args.allow_outside_paths)?;
     for warning in &scene.warnings {
-        eprintln!("umbra: warning: {warning}");
+        warn(warning);
     }
     let (width, height) = args.size;
     let mut framebuffer = Framebuffer::new(width, height).map_err(|e| format!("--size: {e}"))?;
@@ -453,7 +464,7 @@ fn info(args: &InfoArgs) -> Result<(), String> {
         }
     }
     let count = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
-    println!("{}", args.file.display());
+    println!("{}", one_line(&args.file.display().to_string()));
     println!(
         "  {}, {}",
         count(objects, "object"),
@@ -482,7 +493,75 @@ fn info(args: &InfoArgs) -> Result<(), String> {
     );
     println!("  {}", count(scene.warnings.len(), "warning"));
     for warning in &scene.warnings {
-        println!("    {warning}");
+        println!("    {}", one_line(&warning.to_string()));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    /// Every flag of every subcommand that takes a value, with its long
+    /// name.
+    fn value_flags() -> Vec<(String, String)> {
+        let cli = Cli::command();
+        let mut flags = Vec::new();
+        for sub in cli.get_subcommands() {
+            for arg in sub.get_arguments() {
+                let takes_value = arg.get_num_args().is_some_and(|n| n.takes_values())
+                    || arg.get_action().takes_values();
+                if let (Some(long), true) = (arg.get_long(), takes_value) {
+                    flags.push((sub.get_name().to_string(), long.to_string()));
+                }
+            }
+        }
+        flags
+    }
+
+    #[test]
+    fn a_bad_value_for_any_flag_is_one_line_that_names_the_flag() {
+        let flags = value_flags();
+        // Sanity: the walk found the flags this test is about.
+        for expected in ["width", "threads", "frames", "size", "shadow-map-size"] {
+            assert!(flags.iter().any(|(_, f)| f == expected), "{expected}");
+        }
+        for (sub, flag) in &flags {
+            for bad in ["-1", "-5x3", "1e99", "\u{1b}[2J\nnext"] {
+                let args = ["umbra", sub.as_str(), &format!("--{flag}"), bad];
+                let numeric = ["width", "height", "threads", "frames", "size", "fixed-dt"];
+                let error = match parse_cli(args) {
+                    Err(error) => error,
+                    Ok(_) if bad == "-1" && numeric.contains(&flag.as_str()) => {
+                        panic!("{sub} --{flag} -1 was accepted")
+                    }
+                    // Paths take any text.
+                    Ok(_) => continue,
+                };
+                let line = flag_error_line(&error);
+                assert!(
+                    line.contains(&format!("--{flag}")),
+                    "{sub} --{flag} {bad:?}: {line}"
+                );
+                assert!(
+                    !line.chars().any(char::is_control),
+                    "{sub} --{flag} {bad:?}: {line}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn thread_counts_are_bounded() {
+        for sub in ["render", "bench", "view"] {
+            for bad in ["0", "257", "100000"] {
+                let Err(error) = parse_cli(["umbra", sub, "--threads", bad]) else {
+                    panic!("{sub} --threads {bad} was accepted");
+                };
+                let line = flag_error_line(&error);
+                assert!(line.contains("1..=256"), "{line}");
+            }
+        }
+    }
 }

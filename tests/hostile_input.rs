@@ -55,6 +55,11 @@ fn assert_refused(output: &Output, what: &str, needles: &[&str]) -> String {
     assert_eq!(output.status.code(), Some(1), "{what}: {stderr}");
     assert!(stderr.starts_with("umbra: error: "), "{what}: {stderr}");
     assert_eq!(stderr.lines().count(), 1, "{what}: not one line: {stderr}");
+    let body = stderr.strip_suffix('\n').unwrap_or(&stderr);
+    assert!(
+        !body.chars().any(char::is_control),
+        "{what}: raw control characters: {stderr:?}"
+    );
     for needle in needles {
         assert!(stderr.contains(needle), "{what}: no {needle:?} in {stderr}");
     }
@@ -229,4 +234,72 @@ fn the_image_and_its_statistics_appear_together_or_not_at_all() {
     );
     assert_refused(&output, "view", &["--screenshot and --stats both name"]);
     assert!(!dir.join("shot.png").exists());
+}
+
+/// Whether `text`'s lines hold any control character (other than the
+/// newlines that end them).
+fn has_raw_controls(text: &str) -> bool {
+    text.lines().any(|line| line.chars().any(char::is_control))
+}
+
+#[cfg(unix)]
+#[test]
+fn control_characters_in_names_keys_and_values_are_echoed_escaped() {
+    let dir = out_dir("controls");
+    // A file name with a newline and an escape that would clear the screen.
+    let name = "evil\n\u{1b}[2Jname.toml";
+    std::fs::write(dir.join(name), "mesh = 1\n").unwrap();
+    let line = assert_refused(
+        &umbra_in(&dir, &["info", name]),
+        "file name",
+        &["evil\\n\\u{1b}[2Jname.toml"],
+    );
+    assert!(!line.contains('\u{1b}'));
+    // A key and a path value with a NUL, a carriage return and a bidi
+    // override.
+    std::fs::write(
+        dir.join("keys.toml"),
+        "[[object]]\n\"sh\\u0000ape\\r\" = \"sphere\"\n",
+    )
+    .unwrap();
+    assert_refused(
+        &umbra_in(&dir, &["info", "keys.toml"]),
+        "key",
+        &["sh\\0ape\\r"],
+    );
+    std::fs::write(
+        dir.join("path.toml"),
+        "[[object]]\nmesh = \"a\\nb\\u202Ec.obj\"\n",
+    )
+    .unwrap();
+    assert_refused(
+        &umbra_in(&dir, &["info", "path.toml"]),
+        "path",
+        &["a\\nb\\u{202e}c.obj"],
+    );
+    // A warning that echoes a material name, on stderr (render) and on
+    // stdout (info).
+    std::fs::write(
+        dir.join("warn.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\u{1b}[31m\nf 1 2 3\n",
+    )
+    .unwrap();
+    let rendered = umbra_in(
+        &dir,
+        &["render", "warn.obj", "--width", "8", "--height", "8"],
+    );
+    let stderr = String::from_utf8_lossy(&rendered.stderr);
+    assert_eq!(rendered.status.code(), Some(0), "{stderr}");
+    assert!(stderr.contains("red\\u{1b}[31m"), "{stderr}");
+    assert!(!has_raw_controls(&stderr), "{stderr:?}");
+    let info = umbra_in(&dir, &["info", "warn.obj"]);
+    let stdout = String::from_utf8_lossy(&info.stdout);
+    assert!(stdout.contains("red\\u{1b}[31m"), "{stdout}");
+    assert!(!has_raw_controls(&stdout), "{stdout:?}");
+    // A flag's value (clap drops the escape sequence itself).
+    assert_refused(
+        &umbra_in(&dir, &["render", "--shading", "flat\nsmooth\u{1b}[2J"]),
+        "flag value",
+        &["--shading", "flat\\nsmooth", "possible values"],
+    );
 }

@@ -35,6 +35,7 @@ use crate::fly::FlyController;
 use crate::orbit::OrbitController;
 use crate::quality::{Quality, available_threads};
 use crate::session::Session;
+use crate::terminal::one_line;
 
 /// A scene, its systems and how to run them; [`App::run`] opens the window
 /// (or runs headless) and returns when the user quits or the frame count
@@ -76,7 +77,10 @@ impl App {
     /// Runs a loaded scene file or model.
     pub fn scene(mut self, scene: LoadedScene) -> Self {
         for warning in &scene.warnings {
-            eprintln!("{}: warning: {warning}", self.title);
+            eprintln!(
+                "{}",
+                one_line(&format!("{}: warning: {warning}", self.title))
+            );
         }
         self.scene = Ok(Some((scene.world, scene.camera, scene.settings)));
         self
@@ -198,7 +202,7 @@ impl App {
         match self.run() {
             Ok(()) => ExitCode::SUCCESS,
             Err(error) => {
-                eprintln!("{title}: error: {error}");
+                eprintln!("{}", one_line(&format!("{title}: error: {error}")));
                 ExitCode::FAILURE
             }
         }

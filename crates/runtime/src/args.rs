@@ -5,14 +5,16 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
+use crate::terminal::one_line;
+
 /// How a run is driven and when it ends.
 ///
 /// Parse it on its own with [`RunArgs::from_env`] (the examples) or
 /// flatten it into a larger clap command (`umbra view`).
 #[derive(Debug, Clone, PartialEq, clap::Args)]
 pub struct RunArgs {
-    /// Quit after this many displayed frames.
-    #[arg(long, value_name = "N")]
+    /// Quit after this many displayed frames (1 to 1000000).
+    #[arg(long, value_name = "N", value_parser = parse_frames)]
     pub frames: Option<u64>,
     /// Write the last presented frame to this PNG on exit (F12 writes
     /// `umbra-<frame>.png` at any time).
@@ -31,7 +33,7 @@ pub struct RunArgs {
     /// Turn the orbit camera about its target at this many degrees per
     /// second (a turntable: for demos, and to measure the frame rate of a
     /// scene that changes every frame).
-    #[arg(long, value_name = "DEG_PER_S", allow_negative_numbers = true, value_parser = parse_turntable)]
+    #[arg(long, value_name = "DEG_PER_S", value_parser = parse_turntable)]
     pub turntable: Option<f32>,
     /// Start with these shadows for every light instead of the scene's
     /// (F4 cycles them live).
@@ -119,16 +121,53 @@ impl RunArgs {
     /// The flags of this process's command line; on a bad flag, prints
     /// clap's message and exits with 1 (`--help` exits with 0).
     pub fn from_env() -> Self {
-        use clap::Parser;
-        match RunOnly::try_parse() {
+        use clap::{CommandFactory, FromArgMatches};
+        let parsed = option_values_as_given(RunOnly::command())
+            .try_get_matches()
+            .and_then(|matches| RunOnly::from_arg_matches(&matches));
+        match parsed {
             Ok(parsed) => parsed.run,
-            Err(error) => {
-                let code = if error.use_stderr() { 1 } else { 0 };
-                let _ = error.print();
-                std::process::exit(code);
+            Err(error) if error.use_stderr() => {
+                let program = std::env::args().next().unwrap_or_default();
+                eprintln!("{}: {}", one_line(&program), flag_error_line(&error));
+                std::process::exit(1);
+            }
+            Err(help) => {
+                // Printing to a closed pipe is not worth a panic.
+                let _ = help.print();
+                std::process::exit(0);
             }
         }
     }
+}
+
+/// `command` with every flag that takes a value taking the next word as
+/// it, whatever it starts with, as `getopt` does: `--width -1` is then a
+/// bad value for `--width` (and its error says so) rather than an unknown
+/// flag `-1`, and `-o -out.png` names a file. Applies to every subcommand.
+pub fn option_values_as_given(command: clap::Command) -> clap::Command {
+    command
+        .mut_args(|arg| {
+            let is_option = arg.get_long().is_some() || arg.get_short().is_some();
+            if is_option && arg.get_action().takes_values() {
+                arg.allow_hyphen_values(true)
+            } else {
+                arg
+            }
+        })
+        .mut_subcommands(option_values_as_given)
+}
+
+/// A bad flag's error as one line, escaped for the terminal: clap's first
+/// paragraph, which names the flag, the value and what it accepts (the
+/// usage hint after it is what `--help` shows anyway). clap breaks that
+/// paragraph with an indented newline; any other newline is the user's
+/// and is escaped with the rest.
+pub fn flag_error_line(error: &clap::Error) -> String {
+    let rendered = error.render().to_string();
+    let paragraph = rendered.split("\n\n").next().unwrap_or_default();
+    let joined = paragraph.trim_end().replace("\n  ", " ");
+    one_line(&joined).into_owned()
 }
 
 /// A positive, finite number of seconds.
@@ -140,6 +179,21 @@ fn parse_seconds(text: &str) -> Result<Duration, String> {
         return Err(format!("{text} must be above 0 and at most 10 seconds"));
     }
     Ok(Duration::from_secs_f64(seconds))
+}
+
+/// The most frames a run can be asked for: `--frames` of `view` and of
+/// `umbra bench` (whose per-frame samples it bounds).
+pub const MAX_FRAMES: u64 = 1_000_000;
+
+/// A whole number of frames from 1 to [`MAX_FRAMES`]: the `--frames`
+/// parser, shared with `umbra bench`.
+pub fn parse_frames(text: &str) -> Result<u64, String> {
+    match text.trim().parse::<u64>() {
+        Ok(n) if (1..=MAX_FRAMES).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "{text:?} is not a whole number from 1 to {MAX_FRAMES}"
+        )),
+    }
 }
 
 /// A finite rate of at most 3600 degrees per second either way: the
@@ -171,10 +225,12 @@ pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::Parser;
 
     fn parse(args: &[&str]) -> Result<RunArgs, clap::Error> {
-        RunOnly::try_parse_from(std::iter::once("prog").chain(args.iter().copied())).map(|p| p.run)
+        use clap::{CommandFactory, FromArgMatches};
+        let matches = option_values_as_given(RunOnly::command())
+            .try_get_matches_from(std::iter::once("prog").chain(args.iter().copied()))?;
+        RunOnly::from_arg_matches(&matches).map(|p| p.run)
     }
 
     #[test]

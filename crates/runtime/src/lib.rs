@@ -11,6 +11,7 @@
 //! window would show.
 //!
 //! Modules, lowest layer first (each uses only modules listed before it):
+//! - `terminal` — [`one_line`]: text made safe to print as one line.
 //! - `error` — [`RuntimeError`], what went wrong.
 //! - `input` — [`Input`]: keys, buttons, mouse motion and wheel.
 //! - `context` — what a [`System`] sees: [`Context`] and [`Time`].
@@ -60,12 +61,16 @@ mod scene_image;
 mod session;
 mod simulation;
 mod stats_json;
+mod terminal;
 #[cfg(test)]
 mod test_camera;
 mod window;
 
 pub use app::App;
-pub use args::{RunArgs, ShadowsArg, parse_size, parse_turntable};
+pub use args::{
+    RunArgs, ShadowsArg, flag_error_line, option_values_as_given, parse_frames, parse_size,
+    parse_turntable,
+};
 pub use camera::{
     ActiveCamera, CameraControl, Turntable, active_camera, fly_camera, orbit_camera, turn_table,
 };
@@ -83,3 +88,4 @@ pub use quality::{KeyAction, Quality, available_threads, view_encoding};
 pub use session::Session;
 pub use simulation::{MAX_STEPS_PER_FRAME, STEP_RATE_HZ};
 pub use stats_json::{frame_record, frame_stats_json};
+pub use terminal::one_line;

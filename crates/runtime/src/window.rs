@@ -28,6 +28,7 @@ use crate::args::RunArgs;
 use crate::error::RuntimeError;
 use crate::quality::KeyAction;
 use crate::session::Session;
+use crate::terminal::one_line;
 
 /// Pixels of a wheel's pixel delta counted as one line.
 const PIXELS_PER_LINE: f64 = 40.0;
@@ -186,7 +187,9 @@ impl Driver<'_> {
                         let path = format!("umbra-{:05}.png", self.session.frame());
                         match self.session.screenshot(path.as_ref()) {
                             Ok(()) => eprintln!("saved {path}"),
-                            Err(error) => eprintln!("screenshot: {error}"),
+                            Err(error) => {
+                                eprintln!("{}", one_line(&format!("screenshot: {error}")))
+                            }
                         }
                     }
                 }
