@@ -26,7 +26,7 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<LoadedScene, AssetErro
         Format::Scene => scene_file::load_file(path, options),
         Format::Obj | Format::Gltf => {
             let model = format::load_model(path, options)?;
-            Ok(bare_model(path, model))
+            bare_model(path, model)
         }
     }
 }
@@ -46,29 +46,27 @@ pub fn load_scene_str(
 }
 
 /// A scene of one model: its parts, its lights or the rig, its camera or a
-/// framing one.
-fn bare_model(path: &Path, model: Model) -> LoadedScene {
+/// framing one. A part that cannot be placed (its vertices leave f32 under
+/// the file's own transforms) is an error, as it is in a scene file.
+fn bare_model(path: &Path, model: Model) -> Result<LoadedScene, AssetError> {
     let mut world = World::new();
     let settings = RenderSettings::default();
-    let mut warnings = model.warnings;
+    let warnings = model.warnings;
     for part in &model.parts {
-        match model::place(&Transform::default(), part) {
-            Ok((transform, mesh)) => {
-                world.spawn((
-                    Name::new(part.name.clone()),
-                    transform,
-                    mesh,
-                    part.material,
-                    Shading::default(),
-                    ShadowFlags::default(),
-                ));
-            }
-            Err(error) => warnings.push(format!(
-                "{}: part \"{}\" skipped: {error}",
-                path.display(),
-                part.name
-            )),
-        }
+        let (transform, mesh) =
+            model::place(&Transform::default(), part).map_err(|error| AssetError::Mesh {
+                file: path.to_owned(),
+                mesh: part.name.clone(),
+                error,
+            })?;
+        world.spawn((
+            Name::new(part.name.clone()),
+            transform,
+            mesh,
+            part.material,
+            Shading::default(),
+            ShadowFlags::default(),
+        ));
     }
     let bounds = framing::world_bounds(&world).unwrap_or(framing::FALLBACK_BOUNDS);
     if model.lights.is_empty() {
@@ -81,11 +79,11 @@ fn bare_model(path: &Path, model: Model) -> LoadedScene {
         Some((_, camera)) => camera,
         None => framing::framing_camera(&bounds, settings.aspect()),
     };
-    LoadedScene {
+    Ok(LoadedScene {
         world,
         camera,
         settings,
         warnings,
         source: path.to_owned(),
-    }
+    })
 }

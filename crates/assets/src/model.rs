@@ -1,10 +1,14 @@
 //! What a model file (OBJ or glTF) holds, independent of its format, and how
 //! its parts are placed in a world.
 
-use glam::{Mat3, Mat4};
+use std::path::Path;
+
+use glam::{DVec3, Mat3, Mat4, Vec3};
 use umbra_scene::{
     Camera, DirectionalLight, Material, Mesh, MeshData, MeshError, PointLight, SpotLight, Transform,
 };
+
+use crate::error::AssetError;
 
 /// The contents of one model file.
 #[derive(Debug, Clone)]
@@ -62,6 +66,91 @@ impl LightComponent {
             Self::Spot(l) => world.spawn((name, l)),
         }
     }
+}
+
+/// A part of a model file left out because it has nothing to draw.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Dropped {
+    /// The part, as messages name it (`object "hull"`, `mesh 0 primitive 1`).
+    pub part: String,
+    /// Why it has nothing to draw.
+    pub why: String,
+}
+
+/// Whether `triangle` of `positions` spans a nonzero area: distinct
+/// corners whose edge vectors' cross product is not zero. Computed in f64,
+/// where the product of two f32 differences neither overflows nor
+/// underflows, so a triangle too small or too large for f32 arithmetic
+/// still counts. A corner index past `positions` has no area.
+pub(crate) fn has_area(positions: &[Vec3], triangle: [u32; 3]) -> bool {
+    let corner = |i: u32| positions.get(i as usize).map(|p| p.as_dvec3());
+    let (Some(a), Some(b), Some(c)) = (
+        corner(triangle[0]),
+        corner(triangle[1]),
+        corner(triangle[2]),
+    ) else {
+        return false;
+    };
+    let cross: DVec3 = (b - a).cross(c - a);
+    cross.is_finite() && cross != DVec3::ZERO
+}
+
+/// Why a part of `count` faces or triangles (`what`) was dropped when none
+/// has area.
+pub(crate) fn zero_area(count: usize, what: &str) -> String {
+    match count {
+        1 => format!("its one {what} has zero area"),
+        n => format!("all {n} of its {what}s have zero area"),
+    }
+}
+
+/// Most dropped parts a message lists by name before it counts the rest.
+const LISTED_DROPS: usize = 3;
+
+/// The rule for what a model file must hold (SCENE_FORMAT.md, "Nothing to
+/// draw"): every part with nothing to draw is dropped, with one warning
+/// that names each and why; a file left with no part at all is refused,
+/// with the same reasons (or `empty_why` when no part was even tried),
+/// rather than drawn as an empty image.
+pub(crate) fn require_something_to_draw(
+    file: &Path,
+    parts_left: usize,
+    dropped: &[Dropped],
+    empty_why: &str,
+    warnings: &mut Vec<String>,
+) -> Result<(), AssetError> {
+    let list = || {
+        let mut named: Vec<String> = dropped
+            .iter()
+            .take(LISTED_DROPS)
+            .map(|d| format!("{} ({})", d.part, d.why))
+            .collect();
+        if dropped.len() > LISTED_DROPS {
+            named.push(format!("and {} more", dropped.len() - LISTED_DROPS));
+        }
+        named.join("; ")
+    };
+    if parts_left == 0 {
+        let message = if dropped.is_empty() {
+            format!("nothing to draw: {empty_why}")
+        } else {
+            format!("nothing to draw: {}", list())
+        };
+        return Err(AssetError::Syntax {
+            file: file.to_owned(),
+            at: None,
+            message,
+        });
+    }
+    if !dropped.is_empty() {
+        warnings.push(format!(
+            "{}: dropped {} part(s) with nothing to draw: {}",
+            file.display(),
+            dropped.len(),
+            list()
+        ));
+    }
+    Ok(())
 }
 
 /// How far a recomposed TRS may differ from the matrix it came from,
@@ -167,7 +256,66 @@ impl FiniteTransform for Transform {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use glam::{Quat, Vec3};
+    use glam::Quat;
+
+    #[test]
+    fn area_is_decided_in_f64_and_repeated_or_missing_corners_have_none() {
+        let tiny = 1e-30_f32;
+        let positions = [
+            Vec3::ZERO,
+            Vec3::X,
+            Vec3::Y,
+            Vec3::new(2.0, 0.0, 0.0),
+            Vec3::new(tiny, 0.0, 0.0),
+            Vec3::new(0.0, tiny, 0.0),
+            Vec3::new(3e38, 0.0, 0.0),
+            Vec3::new(0.0, 3e38, 0.0),
+        ];
+        assert!(has_area(&positions, [0, 1, 2]));
+        // Collinear, repeated, out of range.
+        assert!(!has_area(&positions, [0, 1, 3]));
+        assert!(!has_area(&positions, [0, 1, 1]));
+        assert!(!has_area(&positions, [0, 1, 8]));
+        // In f32 these cross products underflow to 0 and overflow to ∞.
+        assert_eq!(
+            (positions[4] - positions[0]).cross(positions[5]),
+            Vec3::ZERO
+        );
+        assert!(has_area(&positions, [0, 4, 5]));
+        assert!(!(positions[6].cross(positions[7])).is_finite());
+        assert!(has_area(&positions, [0, 6, 7]));
+    }
+
+    #[test]
+    fn a_file_with_nothing_left_is_refused_with_the_reasons() {
+        let file = Path::new("m.obj");
+        let dropped: Vec<Dropped> = (0..5)
+            .map(|i| Dropped {
+                part: format!("object \"o{i}\""),
+                why: "every face has zero area".into(),
+            })
+            .collect();
+        let mut warnings = Vec::new();
+        let error = require_something_to_draw(file, 0, &dropped, "none", &mut warnings)
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            error,
+            "m.obj: nothing to draw: object \"o0\" (every face has zero area); object \"o1\" \
+             (every face has zero area); object \"o2\" (every face has zero area); and 2 more"
+        );
+        assert!(warnings.is_empty());
+        require_something_to_draw(file, 1, &dropped[..1], "none", &mut warnings).unwrap();
+        assert_eq!(
+            warnings,
+            [
+                "m.obj: dropped 1 part(s) with nothing to draw: object \"o0\" (every face has zero area)"
+            ]
+        );
+        let mut none = Vec::new();
+        require_something_to_draw(file, 1, &[], "none", &mut none).unwrap();
+        assert!(none.is_empty());
+    }
 
     fn part(local: Mat4) -> Part {
         Part {

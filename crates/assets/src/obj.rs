@@ -21,7 +21,7 @@ use glam::{Mat4, Vec2, Vec3};
 use umbra_scene::{Material, Mesh, MeshData};
 
 use crate::error::{AssetError, Location};
-use crate::model::{Model, Part};
+use crate::model::{self, Dropped, Model, Part};
 use crate::mtl;
 use crate::names::make_names_unique;
 use crate::options::LoadOptions;
@@ -389,6 +389,7 @@ pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetErr
     let mut parts = Vec::new();
     let mut face_cursor = 0;
     let mut degenerate: Vec<FaceRecord> = Vec::new();
+    let mut dropped: Vec<Dropped> = Vec::new();
     let mut repaired_normals = 0;
     for model in &models {
         let mesh = &model.mesh;
@@ -475,9 +476,6 @@ pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetErr
             Some(m) => format!("{base}/{m}"),
             None => base,
         };
-        if triangles.is_empty() {
-            continue;
-        }
         let data = MeshData::new(positions, normals, uvs, triangles).map_err(|error| {
             AssetError::Mesh {
                 file: file.to_owned(),
@@ -485,6 +483,19 @@ pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetErr
                 error,
             }
         })?;
+        // After MeshData's checks, as in every loader (SCENE_FORMAT.md,
+        // "Nothing to draw").
+        if !data
+            .triangles()
+            .iter()
+            .any(|&t| model::has_area(data.positions(), t))
+        {
+            dropped.push(Dropped {
+                part: format!("part \"{name}\""),
+                why: model::zero_area(arities.len(), "face"),
+            });
+            continue;
+        }
         repaired_normals += data.repaired_normals();
         parts.push(Part {
             name,
@@ -508,12 +519,13 @@ pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetErr
             file.display()
         ));
     }
-    if parts.is_empty() {
-        return Err(syntax(
-            None,
-            "no faces left: every face is degenerate (zero area)".into(),
-        ));
-    }
+    model::require_something_to_draw(
+        file,
+        parts.len(),
+        &dropped,
+        "the file holds no face",
+        &mut warnings,
+    )?;
     make_names_unique(&mut parts);
     Ok(Model {
         parts,
@@ -583,6 +595,27 @@ mod tests {
         assert_eq!((scan.faces[0].line, scan.faces[0].number), (6, 2));
         assert!(scan.text.contains("\ng grp\n"), "{}", scan.text);
         assert!(scan.text.contains("\n# l 1 2\n"));
+    }
+
+    #[test]
+    fn a_part_with_nothing_to_draw_is_dropped_by_name_beside_one_that_draws() {
+        let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\n\
+                    o good\nf 1 2 3\n\
+                    o flat\nf 1 2 4\nf 2 2 3\n";
+        let dir = crate::tests::scratch_dir("obj-dropped");
+        let file = dir.join("two.obj");
+        std::fs::write(&file, text).unwrap();
+        let model = load(&file, &LoadOptions::default()).unwrap();
+        let names: Vec<&str> = model.parts.iter().map(|p| p.name.as_str()).collect();
+        assert_eq!(names, ["good"]);
+        assert_eq!(
+            model.warnings,
+            [format!(
+                "{}: dropped 1 part(s) with nothing to draw: part \"flat\" (all 2 of its faces \
+                 have zero area)",
+                file.display()
+            )]
+        );
     }
 
     #[test]

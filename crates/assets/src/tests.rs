@@ -188,6 +188,32 @@ fn every_broken_file_fails_with_a_message_naming_it() {
         ),
         ("empty.obj", &["empty.obj: ", "empty file"]),
         (
+            "all_degenerate.obj",
+            &[
+                "all_degenerate.obj: nothing to draw: part \"mesh\" (all 3 of its faces have zero area)",
+            ],
+        ),
+        (
+            "two_index_strip.gltf",
+            &[
+                "two_index_strip.gltf: nothing to draw: mesh 0 primitive 0 (a triangle strip of 2 vertices makes no triangle)",
+            ],
+        ),
+        (
+            "nan_position.gltf",
+            &[
+                "nan_position.gltf: ",
+                "mesh \"mesh 0 primitive 0\": vertex 1 has a non-finite position",
+            ],
+        ),
+        (
+            "transform_overflow.gltf",
+            &[
+                "transform_overflow.gltf: ",
+                "node 1: its transform times its parents' overflows",
+            ],
+        ),
+        (
             "binary_garbage.obj",
             &["binary_garbage.obj:1:", "not a text file"],
         ),

@@ -27,7 +27,7 @@ use gltf::mesh::Mode;
 use umbra_scene::{Aabb, Material, Mesh, MeshData};
 
 use crate::error::{AssetError, Location, PathRefusal};
-use crate::model::{Model, ModelLight, Part};
+use crate::model::{self, Dropped, Model, ModelLight, Part};
 use crate::names::make_names_unique;
 use crate::options::LoadOptions;
 use crate::paths::{self, FileKind, Reference};
@@ -106,7 +106,7 @@ pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetErr
         materials: HashMap::new(),
         warnings: Vec::new(),
         textures: false,
-        skipped_primitives: 0,
+        dropped: Vec::new(),
     };
     loader.buffers = load_buffers(file, &document, bin, options)?;
     check_image_uris(file, &document, options)?;
@@ -316,7 +316,8 @@ struct Loader<'a> {
     materials: HashMap<Option<usize>, Material>,
     warnings: Vec<String>,
     textures: bool,
-    skipped_primitives: usize,
+    /// Primitives with nothing to draw, once each.
+    dropped: Vec<Dropped>,
 }
 
 impl<'a> Loader<'a> {
@@ -388,6 +389,12 @@ impl<'a> Loader<'a> {
                 );
             }
             let world = parent * local;
+            if !world.is_finite() {
+                return Err(self.entity_error(
+                    Self::node_label(&node),
+                    "its transform times its parents' overflows (is not finite)".into(),
+                ));
+            }
             let children: Vec<_> = node.children().collect();
             for child in children.into_iter().rev() {
                 stack.push((child, world));
@@ -442,7 +449,10 @@ impl<'a> Loader<'a> {
             mode,
             Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
         ) {
-            self.skipped_primitives += 1;
+            self.dropped.push(Dropped {
+                part: label.to_owned(),
+                why: format!("{}, which are not drawn", mode_name(mode)),
+            });
             return Ok(None);
         }
         let positions_accessor = primitive
@@ -479,6 +489,7 @@ impl<'a> Loader<'a> {
             None => (0..positions.len() as u32).collect(),
         };
         let triangles = triangles(mode, &indices).map_err(fail)?;
+        let indices_len = indices.len();
         let data = MeshData::new(positions, normals, uvs, triangles).map_err(|error| {
             AssetError::Mesh {
                 file: self.file.to_owned(),
@@ -486,6 +497,27 @@ impl<'a> Loader<'a> {
                 error,
             }
         })?;
+        // After MeshData's checks: a non-finite position is malformed
+        // data, an error, not a part with nothing to draw.
+        if !data
+            .triangles()
+            .iter()
+            .any(|&t| model::has_area(data.positions(), t))
+        {
+            let why = match data.triangles().len() {
+                0 => format!(
+                    "{} of {} vertices makes no triangle",
+                    mode_name(mode),
+                    indices_len
+                ),
+                n => model::zero_area(n, "triangle"),
+            };
+            self.dropped.push(Dropped {
+                part: label.to_owned(),
+                why,
+            });
+            return Ok(None);
+        }
         if data.repaired_normals() > 0 {
             self.warnings.push(format!(
                 "{}: {label}: {} normal(s) were zero or not finite and were recomputed",
@@ -606,20 +638,13 @@ impl<'a> Loader<'a> {
                 ));
             }
         }
-        if parts.is_empty() {
-            return Err(AssetError::Syntax {
-                file: file.to_owned(),
-                at: None,
-                message: "no triangles: the scene has no mesh with a triangle primitive".into(),
-            });
-        }
-        if self.skipped_primitives > 0 {
-            self.warnings.push(format!(
-                "{}: skipped {} primitive(s) of points or lines: only triangles are drawn",
-                file.display(),
-                self.skipped_primitives
-            ));
-        }
+        model::require_something_to_draw(
+            file,
+            parts.len(),
+            &self.dropped,
+            "no node of the scene has a mesh",
+            &mut self.warnings,
+        )?;
         if self.textures {
             self.warnings.push(format!(
                 "{}: textures are ignored (Umbra shades with material factors only)",
@@ -646,6 +671,19 @@ impl<'a> Loader<'a> {
 
 /// Triangles from an index list in the given mode (triangle lists, strips
 /// and fans), front faces counter-clockwise.
+/// What a primitive of `mode` is made of, for messages.
+fn mode_name(mode: Mode) -> &'static str {
+    match mode {
+        Mode::Points => "points",
+        Mode::Lines => "lines",
+        Mode::LineLoop => "a line loop",
+        Mode::LineStrip => "a line strip",
+        Mode::Triangles => "triangles",
+        Mode::TriangleStrip => "a triangle strip",
+        Mode::TriangleFan => "a triangle fan",
+    }
+}
+
 fn triangles(mode: Mode, indices: &[u32]) -> Result<Vec<[u32; 3]>, String> {
     match mode {
         Mode::Triangles => {
@@ -781,7 +819,10 @@ pub(crate) mod tests {
                 ),
                 "\"KHR_draco_mesh_compression\": required extension not supported",
             ),
-            (triangle_gltf("[{}]", one, ""), "no triangles"),
+            (
+                triangle_gltf("[{}]", one, ""),
+                "nothing to draw: no node of the scene has a mesh",
+            ),
             (
                 triangle_gltf("[{\"mesh\": 0}]", "[{\"nodes\": [4]}]", ""),
                 "index out of range",
@@ -829,7 +870,14 @@ pub(crate) mod tests {
         let model = load_text("case.gltf", text.as_bytes()).unwrap();
         assert_eq!(model.parts.len(), 1);
         assert_eq!(model.warnings.len(), 1, "{:?}", model.warnings);
-        assert!(model.warnings[0].contains("skipped 2 primitive(s) of points or lines"));
+        assert!(
+            model.warnings[0].ends_with(
+                "dropped 2 part(s) with nothing to draw: mesh 0 primitive 1 (lines, which are not \
+                 drawn); mesh 1 primitive 0 (points, which are not drawn)"
+            ),
+            "{}",
+            model.warnings[0]
+        );
         // No scene at all: the root nodes are shown, with a warning.
         let text = triangle_gltf("[{\"mesh\": 0}]", "[]", "");
         let model = load_text("case.gltf", text.as_bytes()).unwrap();
