@@ -13,7 +13,8 @@ use umbra::assets::{self, LoadOptions, LoadedScene};
 use umbra::raster::{Framebuffer, Interpolation};
 use umbra::runtime::{
     FrameOutcome, OrbitController, ShadowsArg, flag_error_line, frame_record, frame_stats_json,
-    one_line, option_values_as_given, parse_frames, parse_size, parse_turntable, view_encoding,
+    one_line, option_values_as_given, parse_frames, parse_memory_limit, parse_size,
+    parse_turntable, view_encoding,
 };
 use umbra::scene::{Encoding, RenderSettings, Shading};
 use umbra::shade::{DepthPrepass, Kernel, RenderOptions, Renderer, ShadowOverrides, View};
@@ -82,6 +83,10 @@ struct RenderFlags {
     /// same either way.
     #[arg(long, value_enum, default_value_t = PrepassArg::Auto)]
     prepass: PrepassArg,
+    /// Most memory the scene may use, e.g. `512M` or `8G` (default: half
+    /// of the machine's); a scene over it is refused.
+    #[arg(long, value_name = "SIZE", value_parser = parse_memory_limit)]
+    memory_limit: Option<u64>,
 }
 
 impl RenderFlags {
@@ -202,6 +207,10 @@ struct RenderArgs {
 struct InfoArgs {
     /// Scene (.toml) or model (.obj, .gltf, .glb).
     file: PathBuf,
+    /// Most memory the scene's meshes may use, e.g. `512M` or `8G`
+    /// (default: half of the machine's).
+    #[arg(long, value_name = "SIZE", value_parser = parse_memory_limit)]
+    memory_limit: Option<u64>,
     /// Allow paths in scene files that are absolute or leave the file's folder.
     #[arg(long)]
     allow_outside_paths: bool,
@@ -296,9 +305,19 @@ fn warn(warning: &impl std::fmt::Display) {
     eprintln!("umbra: warning: {}", one_line(&warning.to_string()));
 }
 
-fn load(scene: Option<&Path>, allow_outside_paths: bool) -> Result<LoadedScene, String> {
+/// The memory limit a flag gives, or the machine's default.
+fn memory_limit(flag: Option<u64>) -> u64 {
+    flag.unwrap_or_else(assets::default_memory_limit)
+}
+
+fn load(
+    scene: Option<&Path>,
+    allow_outside_paths: bool,
+    memory_limit: u64,
+) -> Result<LoadedScene, String> {
     let options = LoadOptions {
         allow_outside_paths,
+        memory_limit,
     };
     let loaded = match scene {
         Some(path) => assets::load(path, &options),
@@ -307,7 +326,36 @@ fn load(scene: Option<&Path>, allow_outside_paths: bool) -> Result<LoadedScene, 
             assets::load_scene_str(SHOWCASE, &base, "showcase.toml", &options)
         }
     };
-    loaded.map_err(|e| e.to_string())
+    loaded.map_err(|e| match e {
+        assets::AssetError::OverBudget { .. } => format!("{e}; raise --memory-limit"),
+        e => e.to_string(),
+    })
+}
+
+/// Refuses a frame over the memory limit before it allocates: what is
+/// too big, by how much, and what would help.
+fn check_memory(
+    scene: &LoadedScene,
+    (width, height): (u32, u32),
+    options: &RenderOptions,
+    limit: u64,
+) -> Result<(), String> {
+    umbra::shade::estimate_memory(&scene.world, width, height, options)
+        .check(limit)
+        .map_err(|e| {
+            format!("{e}; lower the cost (image size, --shadow-map-size, --shadows) or raise --memory-limit")
+        })
+}
+
+/// Warns when shadow maps could not get their memory: their lights were
+/// drawn without shadows, which the image alone would not say.
+fn warn_missing_maps(stats: &umbra::shade::FrameStats) {
+    let missing = stats.shadow_maps_out_of_memory();
+    if missing > 0 {
+        warn(&format!(
+            "{missing} shadow map(s) could not get their memory; their lights are drawn without shadows"
+        ));
+    }
 }
 
 fn render(args: &RenderArgs) -> Result<(), String> {
@@ -326,14 +374,13 @@ fn render(args: &RenderArgs) -> Result<(), String> {
         }
     }
     say("loading");
-    let scene = load(args.scene.as_deref(), args.allow_outside_paths)?;
+    let limit = memory_limit(args.render.memory_limit);
+    let scene = load(args.scene.as_deref(), args.allow_outside_paths, limit)?;
     for warning in &scene.warnings {
         warn(warning);
     }
     let width = args.width.unwrap_or(scene.settings.width);
     let height = args.height.unwrap_or(scene.settings.height);
-    let mut framebuffer =
-        Framebuffer::new(width, height).map_err(|e| format!("--width/--height: {e}"))?;
     let view = match args.view {
         ViewArg::Color => View::Color,
         ViewArg::Depth => View::Depth,
@@ -347,9 +394,13 @@ fn render(args: &RenderArgs) -> Result<(), String> {
         InterpolationArg::Affine => Interpolation::Affine,
     };
     let options = args.render.options(view, interpolation, &scene.settings);
+    check_memory(&scene, (width, height), &options, limit)?;
+    let mut framebuffer =
+        Framebuffer::new(width, height).map_err(|e| format!("--width/--height: {e}"))?;
     let mut renderer = Renderer::default();
     say(&format!("rendering {width}x{height}"));
     let stats = renderer.render(&scene.world, &scene.camera, &mut framebuffer, &options);
+    warn_missing_maps(&stats);
     let encoding = match args.encoding {
         Some(EncodingArg::Srgb) => Encoding::Srgb,
         Some(EncodingArg::Linear) => Encoding::Linear,
@@ -377,7 +428,8 @@ fn render(args: &RenderArgs) -> Result<(), String> {
 }
 
 fn view(args: ViewArgs) -> Result<(), String> {
-    let scene = load(args.scene.as_deref(), args.allow_outside_paths)?;
+    let limit = memory_limit(args.run.memory_limit);
+    let scene = load(args.scene.as_deref(), args.allow_outside_paths, limit)?;
     let title = match &args.scene {
         Some(path) => format!("umbra view {}", path.display()),
         None => "umbra view showcase".to_owned(),
@@ -398,15 +450,17 @@ const WARM_UP_FRAMES: u64 = 2;
 const BENCH_FRAME_SECONDS: f32 = 1.0 / 30.0;
 
 fn bench(args: &BenchArgs) -> Result<(), String> {
-    let scene = load(args.scene.as_deref(), args.allow_outside_paths)?;
+    let limit = memory_limit(args.render.memory_limit);
+    let scene = load(args.scene.as_deref(), args.allow_outside_paths, limit)?;
     for warning in &scene.warnings {
         warn(warning);
     }
     let (width, height) = args.size;
-    let mut framebuffer = Framebuffer::new(width, height).map_err(|e| format!("--size: {e}"))?;
     let options = args
         .render
         .options(View::Color, Interpolation::Perspective, &scene.settings);
+    check_memory(&scene, args.size, &options, limit)?;
+    let mut framebuffer = Framebuffer::new(width, height).map_err(|e| format!("--size: {e}"))?;
     // The same controller `view --turntable` turns, so both orbit alike.
     let mut orbit = OrbitController::from_camera(&scene.camera);
     let mut renderer = Renderer::default();
@@ -424,6 +478,9 @@ fn bench(args: &BenchArgs) -> Result<(), String> {
             renderer.forget_shadow_maps();
         }
         let stats = renderer.render(&scene.world, &camera, &mut framebuffer, &options);
+        if frame == 0 {
+            warn_missing_maps(&stats);
+        }
         threads = stats.threads;
         if frame >= WARM_UP_FRAMES {
             samples.push(bench::FrameSample::new(&stats));
@@ -451,7 +508,11 @@ fn bench(args: &BenchArgs) -> Result<(), String> {
 }
 
 fn info(args: &InfoArgs) -> Result<(), String> {
-    let scene = load(Some(&args.file), args.allow_outside_paths)?;
+    let scene = load(
+        Some(&args.file),
+        args.allow_outside_paths,
+        memory_limit(args.memory_limit),
+    )?;
     use umbra::scene::{AmbientLight, DirectionalLight, Material, Mesh, PointLight, SpotLight};
     let mut objects = 0;
     let mut triangles = 0;

@@ -303,3 +303,180 @@ fn control_characters_in_names_keys_and_values_are_echoed_escaped() {
         &["--shading", "flat\\nsmooth", "possible values"],
     );
 }
+
+/// A scene of `count` point lights with shadow maps of `map_size` over a
+/// floor and a sphere.
+fn shadowed_lights_scene(count: usize, map_size: u32) -> String {
+    let mut text = String::from(
+        "[[object]]\nmesh = { shape = \"plane\", size = 20 }\n\n\
+         [[object]]\nmesh = { shape = \"sphere\" }\ntranslation = [0, 1, 0]\n\n",
+    );
+    for i in 0..count {
+        text += &format!(
+            "[[light]]\nkind = \"point\"\nposition = [{}, 3, {}]\nintensity = [0.05, 0.05, 0.05]\n\
+             shadows = true\nshadow_map_size = {map_size}\n\n",
+            i % 8,
+            i / 8
+        );
+    }
+    text
+}
+
+#[test]
+fn a_scene_over_the_memory_limit_is_refused_before_it_allocates() {
+    let dir = out_dir("memory");
+    // 300 distinct tori at the documented detail limit: about 16 GiB of
+    // meshes, sized before any is built.
+    let mut tori = String::new();
+    for i in 0..300 {
+        tori += &format!(
+            "[[object]]\nmesh = {{ shape = \"torus\", major_radius = {:.2}, segments = 1024, sides = 1024 }}\n\n",
+            1.0 + f64::from(i) * 0.01
+        );
+    }
+    std::fs::write(dir.join("tori.toml"), &tori).unwrap();
+    for command in ["render", "info", "bench"] {
+        let start = Instant::now();
+        let output = umbra_in(&dir, &[command, "tori.toml", "--memory-limit", "4G"]);
+        assert_refused(
+            &output,
+            command,
+            &[
+                "tori.toml:2:8: the scene's meshes need 16.4 GiB, over the 4.0 GiB memory limit by 12.4 GiB",
+                "300 distinct built-in shape(s)",
+                "a torus of 1024 segments × 1024 sides, at 56.1 MiB",
+                "raise --memory-limit",
+            ],
+        );
+        // Refused from the parameters, not after building 16 GiB.
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "{command}: {:?}",
+            start.elapsed()
+        );
+    }
+    assert!(!dir.join("frame.png").exists());
+    // The same torus 300 times is one mesh, counted once: it loads.
+    let same =
+        "[[object]]\nmesh = { shape = \"torus\", segments = 1024, sides = 1024 }\n\n".repeat(300);
+    std::fs::write(dir.join("same.toml"), same).unwrap();
+    let info = umbra_in(&dir, &["info", "same.toml", "--memory-limit", "4G"]);
+    assert_eq!(
+        info.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&info.stderr)
+    );
+
+    // 64 point lights with 4096² cube maps: 26.5 GiB of shadow maps,
+    // refused before the first frame in render, bench and view alike.
+    std::fs::write(dir.join("lights.toml"), shadowed_lights_scene(64, 4096)).unwrap();
+    let needles = [
+        "rendering needs 26.6 GiB, over the 8.0 GiB memory limit by 18.6 GiB",
+        "shadow maps (64 point lights, 4096² × 6 faces) 26.5 GiB",
+        "raise --memory-limit",
+    ];
+    let runs: [&[&str]; 3] = [
+        &["render", "lights.toml", "--memory-limit", "8G"],
+        &[
+            "bench",
+            "lights.toml",
+            "--frames",
+            "1",
+            "--size",
+            "640x480",
+            "--memory-limit",
+            "8G",
+        ],
+        &[
+            "view",
+            "lights.toml",
+            "--headless",
+            "--frames",
+            "1",
+            "--size",
+            "640x480",
+            "--memory-limit",
+            "8G",
+        ],
+    ];
+    for args in runs {
+        assert_refused(&umbra_in(&dir, args), args[0], &needles);
+    }
+    // Smaller maps fit; and a limit can be raised past what a scene needs.
+    let fits = umbra_in(
+        &dir,
+        &[
+            "render",
+            "lights.toml",
+            "--shadow-map-size",
+            "64",
+            "--memory-limit",
+            "8G",
+            "-o",
+            "ok.png",
+        ],
+    );
+    assert_eq!(
+        fits.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&fits.stderr)
+    );
+    std::fs::write(dir.join("16.toml"), shadowed_lights_scene(16, 1024)).unwrap();
+    let small = [
+        "render", "16.toml", "--width", "64", "--height", "48", "-o", "ok.png",
+    ];
+    let over = umbra_in(&dir, &[&small[..], &["--memory-limit", "256M"]].concat());
+    assert_refused(
+        &over,
+        "256M",
+        &[
+            "over the 256.0 MiB memory limit",
+            "16 point lights, 1024² × 6 faces",
+        ],
+    );
+    let raised = umbra_in(&dir, &[&small[..], &["--memory-limit", "1G"]].concat());
+    assert_eq!(
+        raised.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&raised.stderr)
+    );
+    // A limit that is not a size names the flag.
+    assert_refused(
+        &umbra_in(&dir, &["render", "lights.toml", "--memory-limit", "1K"]),
+        "tiny limit",
+        &["--memory-limit", "at least 16M"],
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn a_shadow_map_that_cannot_get_its_memory_is_said_on_stderr() {
+    // The limit raised past the estimate, the address space capped at
+    // 1.5 GB: 64 point lights with 4096² cube maps want about 3.5 GB, so
+    // some maps cannot get theirs. The frame is still drawn (those lights
+    // unshadowed), and stderr says so.
+    let dir = out_dir("map-oom");
+    std::fs::write(dir.join("lights.toml"), shadowed_lights_scene(64, 4096)).unwrap();
+    let mut command = Command::new("sh");
+    command.current_dir(&dir).args([
+        "-c",
+        &format!(
+            "ulimit -v 1500000; exec '{}' render lights.toml --memory-limit 64G --width 64 --height 48 -o out.png",
+            env!("CARGO_BIN_EXE_umbra")
+        ),
+    ]);
+    let output = bounded(command, "render under ulimit -v");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(0), "{stderr}");
+    assert!(
+        stderr.contains(
+            "shadow map(s) could not get their memory; their lights are drawn without shadows"
+        ),
+        "{stderr}"
+    );
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(dir.join("out.png").exists());
+}

@@ -10,7 +10,7 @@
 use std::fmt;
 use std::path::PathBuf;
 
-use umbra_scene::{FieldError, MeshError};
+use umbra_scene::{Bytes, FieldError, MeshError};
 
 /// A place in a text file: a 1-based line and, where known, a 1-based
 /// column (counted in characters).
@@ -72,26 +72,6 @@ impl fmt::Display for At {
                 column: Some(column),
             }) => write!(f, ":{line}:{column}"),
         }
-    }
-}
-
-/// A byte count for messages: exact below a kibibyte, else in KiB, MiB or
-/// GiB with one decimal.
-pub(crate) struct Bytes(pub u64);
-
-impl fmt::Display for Bytes {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        const UNITS: [&str; 3] = ["KiB", "MiB", "GiB"];
-        if self.0 < 1024 {
-            return write!(f, "{} bytes", self.0);
-        }
-        let mut value = self.0 as f64 / 1024.0;
-        let mut unit = 0;
-        while value >= 1024.0 && unit + 1 < UNITS.len() {
-            value /= 1024.0;
-            unit += 1;
-        }
-        write!(f, "{value:.1} {}", UNITS[unit])
     }
 }
 
@@ -195,6 +175,21 @@ pub enum AssetError {
         limit: u64,
         /// The kind of file: "a scene file", "a glTF buffer".
         kind: &'static str,
+    },
+    /// A scene's meshes would need more memory than its limit
+    /// ([`LoadOptions::memory_limit`](crate::LoadOptions::memory_limit)).
+    #[error("{}{}: the scene's meshes need {}, over the {} memory limit by {}: {what}", file.display(), At(*at), Bytes(*needed), Bytes(*limit), Bytes(needed.saturating_sub(*limit)))]
+    OverBudget {
+        /// The scene (or model) file.
+        file: PathBuf,
+        /// Where in it the mesh that went over is named, if it is one.
+        at: Option<Location>,
+        /// The bytes its meshes need (at least: loading stopped here).
+        needed: u64,
+        /// The limit.
+        limit: u64,
+        /// What is too big: "300 distinct built-in shapes, the largest …".
+        what: String,
     },
     /// A path inside a file breaks the path rules.
     #[error("{}{}: refusing path \"{reference}\": {reason}", file.display(), At(*at))]
@@ -319,21 +314,6 @@ mod tests {
                 (line, Some(column)),
                 "offset {offset}"
             );
-        }
-    }
-
-    #[test]
-    fn byte_counts_print_in_binary_units() {
-        let cases = [
-            (0, "0 bytes"),
-            (1023, "1023 bytes"),
-            (1024, "1.0 KiB"),
-            (16 << 20, "16.0 MiB"),
-            ((1 << 30) + (1 << 29), "1.5 GiB"),
-            (5 << 40, "5120.0 GiB"),
-        ];
-        for (n, text) in cases {
-            assert_eq!(Bytes(n).to_string(), text);
         }
     }
 

@@ -28,6 +28,7 @@
 //! (a crate-root re-export counts as the module it comes from), so the
 //! imports run one way:
 //!
+//! - `memory`: [`default_memory_limit`], what this machine can give.
 //! - `options`: [`LoadOptions`], what a caller can ask of the loader.
 //! - `error`: [`AssetError`], [`Location`] and [`PathRefusal`].
 //! - `paths`: the path rules, and reading a file by its path.
@@ -56,6 +57,7 @@ pub mod framing;
 mod gltf_file;
 mod load;
 mod loaded_scene;
+mod memory;
 mod model;
 mod mtl;
 mod names;
@@ -68,6 +70,7 @@ mod scene_file;
 pub use error::{AssetError, Location, PathRefusal};
 pub use load::{load, load_scene_str};
 pub use loaded_scene::LoadedScene;
+pub use memory::{FALLBACK_MEMORY_LIMIT, default_memory_limit};
 pub use options::LoadOptions;
 pub use output::{Outputs, same_destination, write_png, write_text};
 

@@ -26,6 +26,16 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<LoadedScene, AssetErro
         Format::Scene => scene_file::load_file(path, options),
         Format::Obj | Format::Gltf => {
             let model = format::load_model(path, options)?;
+            let needed = model::unique_mesh_bytes(&model.parts);
+            if needed > options.memory_limit {
+                return Err(AssetError::OverBudget {
+                    file: path.to_owned(),
+                    at: None,
+                    needed,
+                    limit: options.memory_limit,
+                    what: format!("{} part(s) of mesh", model.parts.len()),
+                });
+            }
             bare_model(path, model)
         }
     }

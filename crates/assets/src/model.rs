@@ -104,6 +104,15 @@ pub(crate) fn zero_area(count: usize, what: &str) -> String {
     }
 }
 
+/// The heap bytes of `parts`' meshes, each shared mesh once.
+pub(crate) fn unique_mesh_bytes(parts: &[Part]) -> u64 {
+    let mut seen = std::collections::HashSet::new();
+    parts
+        .iter()
+        .filter(|p| seen.insert(std::sync::Arc::as_ptr(&p.mesh.0)))
+        .fold(0u64, |sum, p| sum.saturating_add(p.mesh.heap_bytes()))
+}
+
 /// Most dropped parts a message lists by name before it counts the rest.
 const LISTED_DROPS: usize = 3;
 

@@ -322,6 +322,7 @@ mod tests {
     fn resolve_in(folder: &Path, written: &str, allow: bool) -> Result<PathBuf, AssetError> {
         let options = LoadOptions {
             allow_outside_paths: allow,
+            ..LoadOptions::default()
         };
         Reference {
             file: &folder.join("scene.toml"),

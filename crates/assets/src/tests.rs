@@ -646,6 +646,7 @@ fn paths_may_not_leave_the_folder_of_the_file_that_names_them() {
 
     let allow = LoadOptions {
         allow_outside_paths: true,
+        ..LoadOptions::default()
     };
     for file in [&climbing, &absolute, &gltf] {
         let message = load_default(file).unwrap_err().to_string();

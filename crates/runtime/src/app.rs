@@ -184,6 +184,21 @@ impl App {
         if self.args.no_overlay {
             quality.overlay = false;
         }
+        // The memory budget, checked before the first frame allocates:
+        // the window may later grow, but never past the framebuffer's own
+        // limit, which is fallible.
+        let limit = self
+            .args
+            .memory_limit
+            .unwrap_or_else(umbra_assets::default_memory_limit);
+        let (width, height) = self.args.size;
+        umbra_shade::estimate_memory(
+            &world,
+            width,
+            height,
+            &quality.render_options(settings.background),
+        )
+        .check(limit)?;
         let mut session = Session::new(self.title, world, camera, settings, systems, quality);
         if self.args.stats.is_some() {
             session.keep_frame_log();

@@ -13,6 +13,10 @@ use crate::terminal::one_line;
 /// flatten it into a larger clap command (`umbra view`).
 #[derive(Debug, Clone, PartialEq, clap::Args)]
 pub struct RunArgs {
+    /// Most memory the scene may use, e.g. `512M` or `8G` (default: half
+    /// of the machine's); a scene over it is refused.
+    #[arg(long, value_name = "SIZE", value_parser = parse_memory_limit)]
+    pub memory_limit: Option<u64>,
     /// Quit after this many displayed frames (1 to 1000000).
     #[arg(long, value_name = "N", value_parser = parse_frames)]
     pub frames: Option<u64>,
@@ -65,6 +69,7 @@ impl Default for RunArgs {
     /// An interactive window of 1280×720 on the wall clock.
     fn default() -> Self {
         Self {
+            memory_limit: None,
             frames: None,
             screenshot: None,
             fixed_dt: None,
@@ -196,6 +201,43 @@ pub fn parse_frames(text: &str) -> Result<u64, String> {
     }
 }
 
+/// The smallest `--memory-limit`: below it not even an empty frame fits.
+pub const MIN_MEMORY_LIMIT: u64 = 16 << 20;
+
+/// A memory size: a number of bytes, or a number (decimals allowed)
+/// followed by `K`, `M`, `G` or `T`, each a power of 1024 (`KiB`, `MB`
+/// and the like are read the same way): `512M`, `1.5G`, `4GiB`. At least
+/// [`MIN_MEMORY_LIMIT`]. The `--memory-limit` parser, shared with `umbra
+/// render`, `bench` and `info`.
+pub fn parse_memory_limit(text: &str) -> Result<u64, String> {
+    let bad = || {
+        format!(
+            "{text:?} is not a memory size such as 512M, 1.5G or 4GiB (at least {}M)",
+            MIN_MEMORY_LIMIT >> 20
+        )
+    };
+    let trimmed = text.trim();
+    let digits_end = trimmed
+        .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .unwrap_or(trimmed.len());
+    let (number, unit) = trimmed.split_at(digits_end);
+    let number: f64 = number.parse().map_err(|_| bad())?;
+    let unit = unit.trim().to_ascii_lowercase();
+    let power = match unit.trim_end_matches("ib").trim_end_matches('b') {
+        "" if unit.is_empty() || unit == "b" => 0,
+        "k" => 1,
+        "m" => 2,
+        "g" => 3,
+        "t" => 4,
+        _ => return Err(bad()),
+    };
+    let bytes = number * 1024f64.powi(power);
+    if !(bytes.is_finite() && bytes >= MIN_MEMORY_LIMIT as f64 && bytes < u64::MAX as f64) {
+        return Err(bad());
+    }
+    Ok(bytes as u64)
+}
+
 /// A finite rate of at most 3600 degrees per second either way: the
 /// `--turntable` parser, shared with `umbra bench`.
 pub fn parse_turntable(text: &str) -> Result<f32, String> {
@@ -231,6 +273,32 @@ mod tests {
         let matches = option_values_as_given(RunOnly::command())
             .try_get_matches_from(std::iter::once("prog").chain(args.iter().copied()))?;
         RunOnly::from_arg_matches(&matches).map(|p| p.run)
+    }
+
+    #[test]
+    fn memory_sizes_read_in_powers_of_1024() {
+        let cases = [
+            ("16M", Some(16 << 20)),
+            ("512m", Some(512 << 20)),
+            ("1.5G", Some(3 << 29)),
+            ("4GiB", Some(4 << 30)),
+            ("4 GB", Some(4 << 30)),
+            ("2T", Some(2 << 40)),
+            ("16777216", Some(16 << 20)),
+            ("16777216b", Some(16 << 20)),
+            ("15M", None),
+            ("-1G", None),
+            ("G", None),
+            ("1.5.2G", None),
+            ("4X", None),
+            ("4ib", None),
+            ("1e400", None),
+            ("99999999999T", None),
+        ];
+        for (text, expected) in cases {
+            assert_eq!(parse_memory_limit(text).ok(), expected, "{text}");
+        }
+        assert!(parse_memory_limit("lots").unwrap_err().contains("512M"));
     }
 
     #[test]

@@ -38,6 +38,9 @@ pub enum RuntimeError {
         /// The file they name.
         path: PathBuf,
     },
+    /// The scene would need more memory than the limit allows.
+    #[error("{0}; lower the cost (--size, --shadows) or raise --memory-limit")]
+    OverBudget(#[from] umbra_shade::OverBudget),
     /// A screenshot was asked for before any frame was presented.
     #[error("{}: no frame was presented to save", .0.display())]
     NoFrame(PathBuf),

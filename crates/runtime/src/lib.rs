@@ -68,8 +68,8 @@ mod window;
 
 pub use app::App;
 pub use args::{
-    RunArgs, ShadowsArg, flag_error_line, option_values_as_given, parse_frames, parse_size,
-    parse_turntable,
+    MIN_MEMORY_LIMIT, RunArgs, ShadowsArg, flag_error_line, option_values_as_given, parse_frames,
+    parse_memory_limit, parse_size, parse_turntable,
 };
 pub use camera::{
     ActiveCamera, CameraControl, Turntable, active_camera, fly_camera, orbit_camera, turn_table,

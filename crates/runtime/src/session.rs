@@ -32,6 +32,7 @@ use crate::render_cache::{RenderCache, RenderKey};
 use crate::scene_image::SceneImage;
 use crate::simulation::Simulation;
 use crate::stats_json::frame_stats_json;
+use crate::terminal::one_line;
 
 /// A scene running: see the module documentation.
 pub struct Session {
@@ -61,6 +62,8 @@ pub struct Session {
     frame: u64,
     /// Per-frame records, when `--stats` asked for them.
     log: Option<FrameLog>,
+    /// Whether a shadow map that could not get its memory was reported.
+    warned_out_of_memory: bool,
 }
 
 impl std::fmt::Debug for Session {
@@ -104,6 +107,7 @@ impl Session {
             ui_scale: 1,
             frame: 0,
             log: None,
+            warned_out_of_memory: false,
         }
     }
 
@@ -187,6 +191,20 @@ impl Session {
             self.cache.mark_rendered();
             self.frame_rate.rendered(start, Instant::now());
             outcome = FrameOutcome::Rendered;
+            let missing = self.scene.stats().shadow_maps_out_of_memory();
+            if missing > 0 && !self.warned_out_of_memory {
+                // Once a run: the overlay and the statistics say it every
+                // frame.
+                self.warned_out_of_memory = true;
+                eprintln!(
+                    "{}",
+                    one_line(&format!(
+                        "{}: warning: {missing} shadow map(s) could not get their memory; \
+                         their lights are drawn without shadows",
+                        self.title
+                    ))
+                );
+            }
         }
         self.refresh_overlay_lines(next.key.size);
         if outcome == FrameOutcome::Rendered || !self.presented.shows(&self.lines) {

@@ -9,14 +9,16 @@
 //! at fault; wrap it with the entity's [`Name`] to report it.
 //!
 //! Modules, lowest layer first (each uses only those above it):
-//! - `error`, `name`, `transform`, `shading`, `mesh`: [`FieldError`],
-//!   names, placement, shading and shadow flags, mesh data and its box —
+//! - `bytes`, `error`, `name`, `transform`, `shading`, `mesh`: byte
+//!   counts for messages, [`FieldError`], names, placement, shading and
+//!   shadow flags, mesh data, its box and its size —
 //!   no dependency inside the crate;
 //! - `camera`, `light`, `material`, `settings`: validated components;
 //! - [`shapes`]: built-in meshes.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+mod bytes;
 mod camera;
 mod error;
 mod light;
@@ -28,6 +30,7 @@ mod shading;
 pub mod shapes;
 mod transform;
 
+pub use bytes::Bytes;
 pub use camera::{Camera, Projection, least_aligned_axis};
 pub use error::FieldError;
 pub use hecs;
@@ -35,7 +38,7 @@ pub use light::{
     AmbientLight, Attenuation, DirectionalLight, LightShadows, PointLight, SpotCone, SpotLight,
 };
 pub use material::{Material, MaterialParams};
-pub use mesh::{Aabb, Mesh, MeshData, MeshError};
+pub use mesh::{Aabb, Mesh, MeshData, MeshError, MeshSize};
 pub use name::Name;
 pub use settings::{Encoding, RenderSettings};
 pub use shading::{DoubleSided, Shading, ShadowFlags};

@@ -104,6 +104,29 @@ impl Aabb {
     }
 }
 
+/// How many vertices and triangles a mesh has, known before it is built:
+/// what a memory budget is checked against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct MeshSize {
+    /// Vertices.
+    pub vertices: u64,
+    /// Triangles.
+    pub triangles: u64,
+}
+
+impl MeshSize {
+    /// Heap bytes of a [`MeshData`] of this size with texture coordinates
+    /// (the larger case): a position, a normal and a uv per vertex, three
+    /// `u32` indices per triangle.
+    pub const fn mesh_bytes(self) -> u64 {
+        let per_vertex = (size_of::<Vec3>() * 2 + size_of::<Vec2>()) as u64;
+        let per_triangle = size_of::<[u32; 3]>() as u64;
+        self.vertices
+            .saturating_mul(per_vertex)
+            .saturating_add(self.triangles.saturating_mul(per_triangle))
+    }
+}
+
 /// Vertex and index data of a triangle mesh, validated: every index is in
 /// range, every position finite, and every normal unit length or zero.
 #[derive(Debug, Clone, PartialEq)]
@@ -204,6 +227,24 @@ impl MeshData {
     /// cube and plane are).
     pub fn convex(&self) -> bool {
         self.convex
+    }
+
+    /// Its vertex and triangle counts.
+    pub fn size(&self) -> MeshSize {
+        MeshSize {
+            vertices: self.positions.len() as u64,
+            triangles: self.triangles.len() as u64,
+        }
+    }
+
+    /// The heap bytes it holds (as [`MeshSize::mesh_bytes`] counts them:
+    /// capacities beyond the lengths are not counted).
+    pub fn heap_bytes(&self) -> u64 {
+        let mut bytes = self.size().mesh_bytes();
+        if self.uvs.is_none() {
+            bytes -= (self.positions.len() * size_of::<Vec2>()) as u64;
+        }
+        bytes
     }
 
     /// Vertex positions, in the mesh's local space.

@@ -8,7 +8,60 @@ use std::f32::consts::{PI, TAU};
 use glam::{Vec2, Vec3};
 
 use crate::error::FieldError;
-use crate::mesh::MeshData;
+use crate::mesh::{MeshData, MeshSize};
+
+/// The size of [`sphere`] with `segments`: `segments / 2` rings (at
+/// least 2) of `segments + 1` vertices each, plus one row, and two
+/// triangles a quad but one at each pole.
+pub fn sphere_size(segments: u32) -> MeshSize {
+    let (segments, rings) = (u64::from(segments), u64::from((segments / 2).max(2)));
+    MeshSize {
+        vertices: (rings + 1) * (segments + 1),
+        triangles: segments * (2 * rings - 2),
+    }
+}
+
+/// The size of [`plane`] with `subdivisions`: a grid of
+/// `(subdivisions + 1)²` vertices, two triangles a cell.
+pub fn plane_size(subdivisions: u32) -> MeshSize {
+    let n = u64::from(subdivisions);
+    MeshSize {
+        vertices: (n + 1) * (n + 1),
+        triangles: 2 * n * n,
+    }
+}
+
+/// The size of [`cube`]: four vertices and two triangles a face.
+pub fn cube_size() -> MeshSize {
+    MeshSize {
+        vertices: 24,
+        triangles: 12,
+    }
+}
+
+/// The size of [`torus`] with `segments` and `sides`: a grid of
+/// `(segments + 1) · (sides + 1)` vertices, two triangles a cell.
+pub fn torus_size(segments: u32, sides: u32) -> MeshSize {
+    let (segments, sides) = (u64::from(segments), u64::from(sides));
+    MeshSize {
+        vertices: (segments + 1) * (sides + 1),
+        triangles: 2 * segments * sides,
+    }
+}
+
+/// Three vectors with room for a mesh's vertices and one for its
+/// triangles, allocated once at their final size.
+#[allow(clippy::type_complexity)]
+fn buffers(size: MeshSize) -> (Vec<Vec3>, Vec<Vec3>, Vec<Vec2>, Vec<[u32; 3]>) {
+    // The sizes fit usize: the shapes' parameters are at most 4096.
+    let (v, t) = (size.vertices as usize, size.triangles as usize);
+    (
+        Vec::with_capacity(v),
+        Vec::with_capacity(v),
+        Vec::with_capacity(v),
+        Vec::with_capacity(t),
+    )
+}
 
 /// A UV sphere of `radius` with `segments` around the equator and
 /// `segments / 2` rings from pole to pole (`segments ≥ 3`).
@@ -16,9 +69,7 @@ pub fn sphere(radius: f32, segments: u32) -> Result<MeshData, FieldError> {
     positive("radius", radius)?;
     at_least("segments", segments, 3)?;
     let rings = (segments / 2).max(2);
-    let mut positions = Vec::new();
-    let mut normals = Vec::new();
-    let mut uvs = Vec::new();
+    let (mut positions, mut normals, mut uvs, mut triangles) = buffers(sphere_size(segments));
     for ring in 0..=rings {
         let v = ring as f32 / rings as f32;
         let theta = v * PI; // from the north pole
@@ -36,7 +87,6 @@ pub fn sphere(radius: f32, segments: u32) -> Result<MeshData, FieldError> {
         }
     }
     let row = segments + 1;
-    let mut triangles = Vec::new();
     for ring in 0..rings {
         for seg in 0..segments {
             let a = ring * row + seg;
@@ -61,8 +111,7 @@ pub fn plane(size: f32, subdivisions: u32) -> Result<MeshData, FieldError> {
     positive("size", size)?;
     at_least("subdivisions", subdivisions, 1)?;
     let n = subdivisions;
-    let mut positions = Vec::new();
-    let mut uvs = Vec::new();
+    let (mut positions, _, mut uvs, mut triangles) = buffers(plane_size(n));
     for j in 0..=n {
         for i in 0..=n {
             let (u, v) = (i as f32 / n as f32, j as f32 / n as f32);
@@ -71,7 +120,6 @@ pub fn plane(size: f32, subdivisions: u32) -> Result<MeshData, FieldError> {
         }
     }
     let normals = vec![Vec3::Y; positions.len()];
-    let mut triangles = Vec::new();
     for j in 0..n {
         for i in 0..n {
             let a = j * (n + 1) + i;
@@ -88,10 +136,7 @@ pub fn plane(size: f32, subdivisions: u32) -> Result<MeshData, FieldError> {
 pub fn cube(size: f32) -> Result<MeshData, FieldError> {
     positive("size", size)?;
     let h = 0.5 * size;
-    let mut positions = Vec::new();
-    let mut normals = Vec::new();
-    let mut uvs = Vec::new();
-    let mut triangles = Vec::new();
+    let (mut positions, mut normals, mut uvs, mut triangles) = buffers(cube_size());
     for normal in [
         Vec3::X,
         Vec3::NEG_X,
@@ -134,9 +179,7 @@ pub fn torus(major: f32, minor: f32, segments: u32, sides: u32) -> Result<MeshDa
     }
     at_least("segments", segments, 3)?;
     at_least("sides", sides, 3)?;
-    let mut positions = Vec::new();
-    let mut normals = Vec::new();
-    let mut uvs = Vec::new();
+    let (mut positions, mut normals, mut uvs, mut triangles) = buffers(torus_size(segments, sides));
     for seg in 0..=segments {
         let u = seg as f32 / segments as f32;
         let phi = u * TAU;
@@ -151,7 +194,6 @@ pub fn torus(major: f32, minor: f32, segments: u32, sides: u32) -> Result<MeshDa
         }
     }
     let row = sides + 1;
-    let mut triangles = Vec::new();
     for seg in 0..segments {
         for side in 0..sides {
             let a = seg * row + side;
@@ -210,6 +252,24 @@ mod tests {
 
     /// Every shape is closed or flat with outward normals: each face's
     /// winding agrees with its vertex normals, and areas are as expected.
+    #[test]
+    fn the_sizes_known_in_advance_are_the_sizes_built() {
+        for n in [3, 4, 5, 8, 33] {
+            let cases = [
+                (sphere(1.0, n).unwrap(), sphere_size(n)),
+                (plane(1.0, n).unwrap(), plane_size(n)),
+                (cube(1.0).unwrap(), cube_size()),
+                (torus(1.0, 0.25, n, n + 2).unwrap(), torus_size(n, n + 2)),
+            ];
+            for (mesh, size) in cases {
+                assert_eq!(mesh.size(), size, "{n}");
+                assert_eq!(mesh.heap_bytes(), size.mesh_bytes());
+                // Allocated once, at the final size.
+                assert_eq!(mesh.positions().len(), size.vertices as usize);
+            }
+        }
+    }
+
     #[test]
     fn shapes_wind_outward_and_have_the_right_area() {
         let area = |m: &MeshData| -> f32 {

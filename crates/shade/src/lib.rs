@@ -49,6 +49,7 @@
 //!   statistics, the sRGB table lookup on SIMD lanes — no dependency
 //!   inside the crate;
 //! - `encode`: the output encoding;
+//! - `memory`: what rendering a world will allocate, estimated first;
 //! - `reads`: what a frame reads of a world (the one definition);
 //! - `frame_inputs`: the capture of those reads, to detect a change;
 //! - `lights`: the light set, its kinds, light lists and tile lists;
@@ -66,6 +67,7 @@ mod encode_lanes;
 mod frame_inputs;
 mod lane_terms;
 mod lights;
+mod memory;
 mod options;
 mod planner;
 mod reads;
@@ -84,6 +86,7 @@ pub use lights::{
     LIGHT_TILE_SIZE, LightList, LightSet, MIN_LIGHT_DISTANCE, TileLights, point_intensity,
     spot_factor,
 };
+pub use memory::{MemoryEstimate, MemoryItem, OverBudget, estimate as estimate_memory};
 pub use options::{DepthPrepass, Kernel, RenderOptions, ShadowOverrides, ShadowQuality, View};
 pub use planner::{
     DrawTerms, FramePlan, PixelRect, PlanInput, PlannedDraw, SKIP_BUDGET, Sphere, WorldBounds,

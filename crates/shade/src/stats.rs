@@ -84,6 +84,15 @@ pub struct TermCounts {
 }
 
 impl FrameStats {
+    /// Shadow maps that could not get their memory this frame: their
+    /// lights are drawn unshadowed.
+    pub fn shadow_maps_out_of_memory(&self) -> usize {
+        self.passes
+            .iter()
+            .filter(|p| p.reason == PassReason::Map(PassOutcome::OutOfMemory))
+            .count()
+    }
+
     /// Fragments of the main pass that passed the depth test and were shaded.
     pub fn fragments_shaded(&self) -> u64 {
         self.raster.fragments_shaded

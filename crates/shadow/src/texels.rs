@@ -112,8 +112,10 @@ impl FaceTexels {
         let (width, height) = (x1.saturating_sub(x0), y1.saturating_sub(y0));
         let start = self.stored.len();
         let len = blocked_len(width, height);
+        // Exact: the memory budget counts a map at its texels, not at an
+        // amortized doubling of them.
         self.stored
-            .try_reserve(len)
+            .try_reserve_exact(len)
             .map_err(|_| FramebufferError::OutOfMemory { bytes: len * 4 })?;
         resize_in_parallel(&mut self.stored, start + len, f32::INFINITY);
         self.windows.push(Window {

@@ -6,6 +6,7 @@
 //! a light's kind, a missing model file — name the line and column of the
 //! key, the entity (`object[2]`, `light[0]`) and the field.
 
+mod budget;
 mod messages;
 mod schema;
 
@@ -17,7 +18,7 @@ use std::rc::Rc;
 use glam::Vec3;
 use hecs::World;
 use umbra_scene::{
-    AmbientLight, Attenuation, Camera, DirectionalLight, DoubleSided, Encoding, FieldError,
+    AmbientLight, Attenuation, Bytes, Camera, DirectionalLight, DoubleSided, Encoding, FieldError,
     LightShadows, Material, Mesh, Name, PointLight, Projection, RenderSettings, Shading,
     ShadowFlags, SpotCone, SpotLight, Transform, shapes,
 };
@@ -29,6 +30,7 @@ use crate::loaded_scene::LoadedScene;
 use crate::model::{self, Model, Part};
 use crate::options::LoadOptions;
 use crate::paths::{self, FileKind, Reference};
+use budget::{ShapeKey, ShapeParams};
 use schema::*;
 
 #[cfg(test)]
@@ -70,6 +72,8 @@ pub(crate) fn build(
         base_dir,
         options,
         models: HashMap::new(),
+        shapes: HashMap::new(),
+        mesh_bytes: 0,
         warnings: Vec::new(),
         world: World::new(),
     };
@@ -83,6 +87,8 @@ pub(crate) fn build(
                     .into(),
         });
     }
+    builder.mesh_bytes =
+        budget::shapes_fit(&doc, file, |span| builder.at(span), options.memory_limit)?;
     for (index, object) in doc.object.iter().enumerate() {
         builder.object(index, object)?;
     }
@@ -164,6 +170,11 @@ struct Builder<'a> {
     options: &'a LoadOptions,
     /// Model files by canonical path: each is loaded once.
     models: HashMap<PathBuf, Rc<Model>>,
+    /// Built-in shapes by their parameters: each is built once.
+    shapes: HashMap<ShapeKey, Rc<Model>>,
+    /// Bytes of the meshes counted against the memory limit so far: every
+    /// distinct shape (sized first), then each model file as it loads.
+    mesh_bytes: u64,
     warnings: Vec<String>,
     world: World,
 }
@@ -262,6 +273,17 @@ impl Builder<'_> {
                 entity: entity.clone(),
                 inner: Box::new(inner),
             })?;
+        let model_bytes = model::unique_mesh_bytes(&model.parts);
+        self.mesh_bytes = self.mesh_bytes.saturating_add(model_bytes);
+        if self.mesh_bytes > self.options.memory_limit {
+            return Err(AssetError::OverBudget {
+                file: self.file.to_owned(),
+                at: self.at(span),
+                needed: self.mesh_bytes,
+                limit: self.options.memory_limit,
+                what: format!("{entity}: \"{written}\" alone holds {}", Bytes(model_bytes)),
+            });
+        }
         self.warnings.extend(model.warnings.iter().cloned());
         if !model.lights.is_empty() || model.camera.is_some() {
             self.warnings.push(format!(
@@ -326,12 +348,10 @@ impl Builder<'_> {
                 }
             }
         }
+        let params = ShapeParams::of(def);
         if kind == ShapeKind::Torus {
             // The outer radius must stay finite, or the torus's vertices would not.
-            let (major, minor) = (
-                value(&def.major_radius).unwrap_or(1.0),
-                value(&def.minor_radius).unwrap_or(0.25),
-            );
+            let (major, minor) = (params.major_radius, params.minor_radius);
             if !(major + minor).is_finite() {
                 return Err(self.invalid(
                     def.major_radius.as_ref().map_or(span.clone(), S::span),
@@ -345,20 +365,14 @@ impl Builder<'_> {
             }
         }
         let data = match kind {
-            ShapeKind::Sphere => shapes::sphere(
-                value(&def.radius).unwrap_or(1.0),
-                value(&def.segments).unwrap_or(32),
-            ),
-            ShapeKind::Plane => shapes::plane(
-                value(&def.size).unwrap_or(1.0),
-                value(&def.subdivisions).unwrap_or(1),
-            ),
-            ShapeKind::Cube => shapes::cube(value(&def.size).unwrap_or(1.0)),
+            ShapeKind::Sphere => shapes::sphere(params.radius, params.segments),
+            ShapeKind::Plane => shapes::plane(params.size, params.subdivisions),
+            ShapeKind::Cube => shapes::cube(params.size),
             ShapeKind::Torus => shapes::torus(
-                value(&def.major_radius).unwrap_or(1.0),
-                value(&def.minor_radius).unwrap_or(0.25),
-                value(&def.segments).unwrap_or(48),
-                value(&def.sides).unwrap_or(24),
+                params.major_radius,
+                params.minor_radius,
+                params.segments,
+                params.sides,
             ),
         }
         .map_err(|e| {
@@ -475,7 +489,19 @@ impl Builder<'_> {
         let def = object.get_ref();
         let model = match def.mesh.get_ref() {
             MeshDef::Path(written) => self.model_file(index, written, def.mesh.span())?,
-            MeshDef::Shape(shape) => Rc::new(self.shape(index, shape, def.mesh.span())?),
+            MeshDef::Shape(shape) => {
+                // Identical shapes share one mesh (and were counted once
+                // against the memory limit).
+                let key = ShapeParams::of(shape).key();
+                match self.shapes.get(&key) {
+                    Some(model) => model.clone(),
+                    None => {
+                        let model = Rc::new(self.shape(index, shape, def.mesh.span())?);
+                        self.shapes.insert(key, model.clone());
+                        model
+                    }
+                }
+            }
         };
         let transform = self.transform(index, def)?;
         let shading = match value(&def.shading) {

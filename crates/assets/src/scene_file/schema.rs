@@ -185,7 +185,7 @@ pub(crate) struct ShapeDef {
 }
 
 /// `shape = "sphere" | "plane" | "cube" | "torus"`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub(crate) enum ShapeKind {
     Sphere,
