@@ -128,7 +128,11 @@ impl Outputs {
             use std::os::unix::fs::PermissionsExt;
             builder.permissions(std::fs::Permissions::from_mode(0o666));
         }
-        let file = builder.tempfile_in(folder).map_err(io("create"))?;
+        // tempfile's error names its temporary path, which the user never
+        // gave: report the operating system's own error for `path`.
+        let file = builder
+            .tempfile_in(folder)
+            .map_err(|e| io("create")(without_temporary_path(e, folder)))?;
         let (file, temporary) = file.into_parts();
         let mut writer = BufWriter::new(file);
         write(&mut writer).map_err(|e| match e {
@@ -141,6 +145,16 @@ impl Outputs {
         file.sync_all().map_err(io("write"))?;
         self.staged.push((temporary, path.to_owned()));
         Ok(())
+    }
+}
+
+/// `error` without the temporary file's path that tempfile's message
+/// names (and that the user never gave): the folder's own error when it
+/// cannot be reached (missing, not a folder), else the error's kind.
+fn without_temporary_path(error: std::io::Error, folder: &Path) -> std::io::Error {
+    match std::fs::metadata(folder) {
+        Err(folder_error) => folder_error,
+        Ok(_) => std::io::Error::from(error.kind()),
     }
 }
 
@@ -224,12 +238,20 @@ mod tests {
                 vec![0; 15],
                 "15 bytes given for 2×2",
             ),
-            (dir.join("missing/c.png"), 1, 1, vec![0; 4], "cannot create"),
+            (
+                dir.join("missing/c.png"),
+                1,
+                1,
+                vec![0; 4],
+                "cannot create: No such file or directory (os error 2)",
+            ),
         ];
         for (path, w, h, pixels, needle) in cases {
             let message = write_png(&path, w, h, &pixels).unwrap_err().to_string();
             assert!(message.contains(&path.display().to_string()), "{message}");
             assert!(message.contains(needle), "{message}");
+            // Only the path the caller gave, never the temporary one.
+            assert!(!message.contains(".tmp"), "{message}");
         }
     }
 
