@@ -98,6 +98,10 @@ fn degenerate_mesh() -> MeshData {
 fn hard_cases() -> Vec<(&'static str, World, Camera)> {
     let mut cases = Vec::new();
 
+    // The fuzzer's sliver (below), seen from near the origin: it runs past
+    // the eye, through the near plane and the guard band.
+    cases.push(("a vertex at 2.1e30", huge_vertex().world, default_camera()));
+
     // Lights exactly at mesh vertices: the sphere's north pole (0, 2, 0),
     // a floor corner-grid vertex (1, 0, 1), the sphere's equator (1, 1, 0).
     let mut world = base_world(32.0);
@@ -216,6 +220,37 @@ fn all_options() -> Vec<RenderOptions> {
         }
     }
     options
+}
+
+/// Found by umbra-fuzz: concave.obj with one vertex moved to z = 2.1e30,
+/// as a bare model (framed whole, the default rig).
+fn huge_vertex() -> umbra::assets::LoadedScene {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/models/huge_vertex.obj");
+    umbra::assets::load(&path, &umbra::assets::LoadOptions::default()).unwrap()
+}
+
+#[test]
+fn a_vertex_at_2e30_framed_whole_is_clipped_within_the_fixed_point_range() {
+    // Clipping against the guard band computed a vertex far outside it
+    // (the rounding of 1e30 beside 1), and setup's i64 edge arithmetic
+    // overflowed: a panic with overflow checks, garbage without. Framed
+    // whole, the sliver is far thinner than a pixel: nothing to draw, and
+    // nothing that is not finite.
+    let scene = huge_vertex();
+    let mut renderer = Renderer::default();
+    let mut framebuffer = Framebuffer::new(48, 32).unwrap();
+    for options in all_options() {
+        renderer.render(&scene.world, &scene.camera, &mut framebuffer, &options);
+        assert!(
+            framebuffer.color_rows().iter().all(|c| c.is_finite()),
+            "{options:?}"
+        );
+        assert!(
+            framebuffer.depth_rows().iter().all(|d| d.is_finite()),
+            "{options:?}"
+        );
+    }
 }
 
 #[test]

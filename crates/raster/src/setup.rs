@@ -11,7 +11,7 @@
 //! fixed-point coordinate has magnitude below 2^24, an edge coefficient below
 //! 2^25 and an edge-function value below 2^51: `i64` never overflows.
 
-use crate::clip::ClipPoint;
+use crate::clip::{ClipPoint, GUARD_BAND_PX};
 use crate::state::CullMode;
 
 /// Fractional bits of snapped screen coordinates.
@@ -64,6 +64,15 @@ impl Viewport {
         if !(x_px.is_finite() && y_px.is_finite() && depth.is_finite() && inv_w > 0.0) {
             return None;
         }
+        // Clipping puts every vertex inside the guard band, but a vertex
+        // it computes between coordinates of very different magnitudes
+        // (1e30 beside 1) carries their rounding error, which can be far
+        // larger than the band: it belongs on the band's edge, so it is
+        // put there, and the fixed-point range (module docs) holds for
+        // any input.
+        let (half_w, half_h) = (0.5 * f64::from(self.width), 0.5 * f64::from(self.height));
+        let x_px = x_px.clamp(half_w - GUARD_BAND_PX, half_w + GUARD_BAND_PX);
+        let y_px = y_px.clamp(half_h - GUARD_BAND_PX, half_h + GUARD_BAND_PX);
         let scale = SUBPIXEL_ONE as f64;
         Some(ScreenVertex {
             x: round_to_i64(x_px * scale),
