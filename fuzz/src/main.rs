@@ -78,6 +78,8 @@ fn main() -> ExitCode {
         let me = std::env::current_exe().unwrap_or_default();
         me.with_file_name("umbra")
     });
+    // Absolute: the command runs in the scratch folder, not here.
+    let umbra = std::path::absolute(&umbra).unwrap_or(umbra);
     let runner = match targets::Runner::new(&corpus, umbra) {
         Ok(runner) => runner,
         Err(error) => {
