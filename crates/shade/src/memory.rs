@@ -212,39 +212,37 @@ pub fn estimate(world: &World, width: u32, height: u32, options: &RenderOptions)
     );
 
     // Shadow maps, each whole; the pass's scratch at the largest.
-    let overrides = options.shadows;
-    let settings = |authored: LightShadows, directional: bool| {
-        let s = overrides.apply(authored, directional);
-        s.enabled.then(|| u64::from(s.map_size))
-    };
-    let mut maps: Vec<MapShape> = Vec::new();
-    for light in world.query::<&DirectionalLight>().iter() {
-        if let Some(size) = settings(light.shadows, true) {
-            maps.push(MapShape {
-                kind: "directional",
-                faces: 1,
-                size,
-            });
-        }
-    }
-    for light in world.query::<&PointLight>().iter() {
-        if let Some(size) = settings(light.shadows, false) {
-            maps.push(MapShape {
-                kind: "point",
-                faces: 6,
-                size,
-            });
-        }
-    }
-    for light in world.query::<&SpotLight>().iter() {
-        if let Some(size) = settings(light.shadows, false) {
-            maps.push(MapShape {
-                kind: "spot",
-                faces: 1,
-                size,
-            });
-        }
-    }
+    // Every non-ambient light: its kind, map faces and authored shadows.
+    let mut lights: Vec<(&'static str, u64, LightShadows)> = Vec::new();
+    lights.extend(
+        world
+            .query::<&DirectionalLight>()
+            .iter()
+            .map(|l| ("directional", 1, l.shadows)),
+    );
+    lights.extend(
+        world
+            .query::<&PointLight>()
+            .iter()
+            .map(|l| ("point", 6, l.shadows)),
+    );
+    lights.extend(
+        world
+            .query::<&SpotLight>()
+            .iter()
+            .map(|l| ("spot", 1, l.shadows)),
+    );
+    let maps: Vec<MapShape> = lights
+        .iter()
+        .filter_map(|&(kind, faces, authored)| {
+            let s = options.shadows.apply(authored, kind == "directional");
+            s.enabled.then(|| MapShape {
+                kind,
+                faces,
+                size: u64::from(s.map_size),
+            })
+        })
+        .collect();
     if !maps.is_empty() {
         let mut bytes = 0u64;
         let mut scratch = 0u64;
@@ -268,9 +266,7 @@ pub fn estimate(world: &World, width: u32, height: u32, options: &RenderOptions)
     }
 
     // The planner's per-tile light lists, at their bound.
-    let lights = (world.query::<&DirectionalLight>().iter().count()
-        + world.query::<&PointLight>().iter().count()
-        + world.query::<&SpotLight>().iter().count()) as u64;
+    let lights = lights.len() as u64;
     let light_tiles = w.div_ceil(LIGHT_TILE) * h.div_ceil(LIGHT_TILE);
     estimate.push(
         "light lists".into(),
