@@ -9,10 +9,11 @@
 //! at fault; wrap it with the entity's [`Name`] to report it.
 //!
 //! Modules, lowest layer first (each uses only those above it):
-//! - `bytes`, `error`, `name`, `transform`, `shading`, `mesh`: byte
+//! - `bytes`, `error`, `name`, `transform`, `shading`, `solid`: byte
 //!   counts for messages, [`FieldError`], names, placement, shading and
-//!   shadow flags, mesh data, its box and its size —
+//!   shadow flags, whether triangles bound solids —
 //!   no dependency inside the crate;
+//! - `mesh`: mesh data, its box and its size;
 //! - `camera`, `light`, `material`, `settings`: validated components;
 //! - [`shapes`]: built-in meshes.
 #![forbid(unsafe_code)]
@@ -28,6 +29,7 @@ mod name;
 mod settings;
 mod shading;
 pub mod shapes;
+mod solid;
 mod transform;
 
 pub use bytes::Bytes;

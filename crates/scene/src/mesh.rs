@@ -4,6 +4,8 @@ use std::sync::Arc;
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
+use crate::solid::is_solid;
+
 /// Why mesh data was refused.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum MeshError {
@@ -138,6 +140,7 @@ pub struct MeshData {
     bounds: Option<Aabb>,
     repaired_normals: usize,
     convex: bool,
+    solid: bool,
 }
 
 /// Most vertex–triangle pairs [`MeshData::new`] tests for convexity: a
@@ -198,6 +201,7 @@ impl MeshData {
         let bounds = Aabb::around(positions.iter().copied());
         let convex = triangles.len().saturating_mul(positions.len()) <= CONVEXITY_PAIRS
             && is_convex(&positions, &triangles, bounds);
+        let solid = is_solid(&positions, &triangles);
         Ok(Self {
             positions,
             normals,
@@ -206,6 +210,7 @@ impl MeshData {
             bounds,
             repaired_normals,
             convex,
+            solid,
         })
     }
 
@@ -227,6 +232,18 @@ impl MeshData {
     /// cube and plane are).
     pub fn convex(&self) -> bool {
         self.convex
+    }
+
+    /// Whether the mesh is the closed surface of solids with its front
+    /// faces outward (every edge, once equal positions are welded, used
+    /// as often in each direction, and every connected part enclosing a
+    /// positive volume). Seen from a point outside its box, the nearest
+    /// point of such a surface along any ray lies on a front face, so a
+    /// shadow map can leave its back faces out (docs/MODEL.md §8.2).
+    /// Tested for meshes of up to 2²² triangles; larger ones are not
+    /// solid.
+    pub fn solid(&self) -> bool {
+        self.solid
     }
 
     /// Its vertex and triangle counts.

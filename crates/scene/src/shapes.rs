@@ -72,15 +72,16 @@ pub fn sphere(radius: f32, segments: u32) -> Result<MeshData, FieldError> {
     let (mut positions, mut normals, mut uvs, mut triangles) = buffers(sphere_size(segments));
     for ring in 0..=rings {
         let v = ring as f32 / rings as f32;
-        let theta = v * PI; // from the north pole
+        // From the north pole; the poles exactly on the axis.
+        let (sin_theta, cos_theta) = match ring {
+            0 => (0.0, 1.0),
+            r if r == rings => (0.0, -1.0),
+            _ => (v * PI).sin_cos(),
+        };
         for seg in 0..=segments {
             let u = seg as f32 / segments as f32;
-            let phi = u * TAU;
-            let n = Vec3::new(
-                theta.sin() * phi.cos(),
-                theta.cos(),
-                -theta.sin() * phi.sin(),
-            );
+            let (sin_phi, cos_phi) = turn(seg, segments);
+            let n = Vec3::new(sin_theta * cos_phi, cos_theta, -sin_theta * sin_phi);
             positions.push(n * radius);
             normals.push(n);
             uvs.push(Vec2::new(u, v));
@@ -182,12 +183,12 @@ pub fn torus(major: f32, minor: f32, segments: u32, sides: u32) -> Result<MeshDa
     let (mut positions, mut normals, mut uvs, mut triangles) = buffers(torus_size(segments, sides));
     for seg in 0..=segments {
         let u = seg as f32 / segments as f32;
-        let phi = u * TAU;
-        let ring_dir = Vec3::new(phi.cos(), 0.0, -phi.sin());
+        let (sin_phi, cos_phi) = turn(seg, segments);
+        let ring_dir = Vec3::new(cos_phi, 0.0, -sin_phi);
         for side in 0..=sides {
             let v = side as f32 / sides as f32;
-            let theta = v * TAU;
-            let n = ring_dir * theta.cos() + Vec3::Y * theta.sin();
+            let (sin_theta, cos_theta) = turn(side, sides);
+            let n = ring_dir * cos_theta + Vec3::Y * sin_theta;
             positions.push(ring_dir * major + n * minor);
             normals.push(n);
             uvs.push(Vec2::new(u, v));
@@ -203,6 +204,15 @@ pub fn torus(major: f32, minor: f32, segments: u32, sides: u32) -> Result<MeshDa
         }
     }
     Ok(mesh(positions, normals, uvs, triangles))
+}
+
+/// `(sin, cos)` of the angle `step / steps` of a full turn, the last step
+/// exactly the first (`sin(2π)` is not 0 in `f32`): a seam's two copies
+/// of a vertex lie at one position, so the surface is closed
+/// ([`MeshData::solid`]).
+fn turn(step: u32, steps: u32) -> (f32, f32) {
+    let step = if step == steps { 0 } else { step };
+    (step as f32 / steps as f32 * TAU).sin_cos()
 }
 
 fn mesh(
@@ -308,6 +318,24 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The sphere (at every tessellation, its poles' triangles included),
+    /// the cube (its faces' split vertices welded) and the torus bound
+    /// solids; the plane, open, does not.
+    #[test]
+    fn the_closed_shapes_are_solid() {
+        for segments in [3, 4, 7, 14, 32, 48] {
+            assert!(
+                sphere(1.3, segments).unwrap().solid(),
+                "sphere of {segments}"
+            );
+        }
+        assert!(cube(2.0).unwrap().solid());
+        for (segments, sides) in [(3, 3), (16, 8), (64, 24)] {
+            assert!(torus(2.0, 0.5, segments, sides).unwrap().solid());
+        }
+        assert!(!plane(3.0, 5).unwrap().solid());
     }
 
     /// The shapes marked convex pass the exact test (at sizes it runs

@@ -41,6 +41,11 @@ pub struct SceneObject {
     /// cannot shadow itself where its front faces the light (either side,
     /// when flat).
     pub convex: bool,
+    /// Where its mesh is [solid](MeshData::solid): the sign that turns a
+    /// world triangle's counter-clockwise normal outward (−1 under a
+    /// mirroring transform). A map of a light outside it needs only the
+    /// triangles that face the light (docs/MODEL.md §8.2).
+    pub outward: Option<f32>,
     /// Its shadow flags.
     pub flags: ShadowFlags,
     /// Whether its bounds meet the camera's view volume.
@@ -321,6 +326,18 @@ impl MapProjection {
         }
     }
 
+    /// The distance of the near plane from the light (0 for a
+    /// directional light, whose map holds every caster): `k1 / (1 + k2)`,
+    /// the view depth where the reversed-Z depth is 1.
+    pub fn near(&self) -> f32 {
+        match *self {
+            MapProjection::Ortho { .. } => 0.0,
+            MapProjection::Perspective { radial, .. } | MapProjection::Cube { radial, .. } => {
+                radial.k1 / (1.0 + radial.k2)
+            }
+        }
+    }
+
     /// Number of faces (square images) the map has.
     pub fn faces(&self) -> usize {
         match self {
@@ -328,6 +345,13 @@ impl MapProjection {
             _ => 1,
         }
     }
+}
+
+/// [`SceneObject::outward`] of `mesh` placed by `model`: `None` unless the
+/// mesh is solid and the transform's linear part is invertible.
+fn outward_sign(mesh: &MeshData, model: &Mat4) -> Option<f32> {
+    let det = glam::Mat3::from_mat4(*model).determinant();
+    (mesh.solid() && det.is_finite() && det != 0.0).then_some(det.signum())
 }
 
 impl ShadowScene {
@@ -373,6 +397,7 @@ impl ShadowScene {
                 bounds,
                 flat,
                 convex: flat || mesh.convex(),
+                outward: outward_sign(&mesh.0, &model),
                 plane: FlatPlane::of(&local, &model),
                 flags: flags.copied().unwrap_or_default(),
                 visible: bounds.may_meet_clip_volume(view_projection),

@@ -275,6 +275,7 @@ impl ShadowMaps {
             size,
             projection.face_views(),
             projection.measure(),
+            projection.near(),
             &self.scene.objects,
             &self.casters,
             &mut map.texels,
@@ -441,11 +442,12 @@ mod tests {
         SpotLight, Transform, shapes,
     };
 
-    /// Storing each face as the window of tiles its casters reached gives
-    /// the very map of storing every face whole: every texel and the
-    /// pyramid's bounds bit for bit, for every light kind; and a cube map
-    /// stores under half its texels (a face that sees no caster,
-    /// nothing).
+    /// Storing each face as the window of tiles its casters reached, and
+    /// drawing only the front faces of solid casters, give the very map
+    /// of storing every face whole with every triangle drawn: every texel
+    /// and the pyramid's bounds bit for bit, for every light kind; a cube
+    /// map stores under half its texels (a face that sees no caster,
+    /// nothing), and the solids' back faces are left out.
     #[test]
     fn windows_store_the_whole_map_in_a_fraction_of_its_texels() {
         let mut world = World::new();
@@ -462,6 +464,12 @@ mod tests {
         world.spawn((
             Transform::from_translation(Vec3::new(0.9, 0.5, -0.4)),
             Mesh::new(shapes::cube(0.5).unwrap()),
+            Material::default(),
+        ));
+        // A torus: solid but not convex, so it shadows itself.
+        world.spawn((
+            Transform::from_translation(Vec3::new(0.4, 0.35, 1.2)),
+            Mesh::new(shapes::torus(0.5, 0.18, 32, 12).unwrap()),
             Material::default(),
         ));
         // A box under the floor keeps the floor a caster too.
@@ -514,9 +522,10 @@ mod tests {
                 },
             })
             .collect();
-        let render = |whole_faces: bool| {
+        let render = |reference: bool| {
             let mut maps = ShadowMaps::default();
-            maps.pass.whole_faces = whole_faces;
+            maps.pass.whole_faces = reference;
+            maps.pass.all_faces = reference;
             let reports = maps.update(world, camera, 1.5, &entries, &mut Rasterizer::default());
             assert!(
                 reports.iter().all(|r| r.outcome == PassOutcome::Rendered),
@@ -525,6 +534,12 @@ mod tests {
             maps
         };
         let (windowed, whole) = (render(false), render(true));
+        // The last map's solid casters (the sphere's 528 triangles, the
+        // torus's 768, two cubes' 12 each) were drawn by their front faces
+        // only: about half of them.
+        let facing = windowed.pass.facing_triangles();
+        assert!((500..800).contains(&facing), "{facing} front faces");
+        assert_eq!(whole.pass.facing_triangles(), 0);
         for slot in 0..entries.len() {
             let (a, b) = (windowed.map(slot).unwrap(), whole.map(slot).unwrap());
             let size = a.size();

@@ -37,17 +37,33 @@ pub(crate) struct DepthPass {
     texel_pos: Vec<Option<(f32, f32)>>,
     /// The caster's triangles that can reach the face.
     face_triangles: Vec<[u32; 3]>,
+    /// The triangles of solid casters that face the light, caster after
+    /// caster, found once per map.
+    facing: Vec<[u32; 3]>,
+    /// Per caster, its range in `facing`, or `None` to draw every
+    /// triangle.
+    facing_ranges: Vec<Option<(usize, usize)>>,
     /// `(x_ndc · sx)²` per column of a radial face.
     column_terms: Vec<f32>,
     /// The depth of one face, kept (and left cleared) between faces and
     /// maps.
     target: DepthTarget,
+    /// Draw the back faces of solid casters too: the reference that
+    /// leaving them out is tested against.
+    pub all_faces: bool,
     /// Store every face whole rather than its window of drawn tiles: the
     /// reference the windows are tested against.
     pub whole_faces: bool,
 }
 
 impl DepthPass {
+    /// How many front faces of solid casters the last map drew in place
+    /// of their whole meshes.
+    #[cfg(test)]
+    pub fn facing_triangles(&self) -> usize {
+        self.facing.len()
+    }
+
     /// Renders `casters` of `objects` into `out` (reset to `size`² texels
     /// per face), one face after another as `faces` project them, each
     /// stored as the window of tiles some caster reached; +∞ where nothing
@@ -56,6 +72,14 @@ impl DepthPass {
     /// face and triangle drawn, the texels it can have reached and whose
     /// they are (its caster's receiver id where the caster is convex), and
     /// a lower bound of its distances in the map's `measure`.
+    ///
+    /// Of a solid caster ([`SceneObject::outward`]) whose box lies farther
+    /// from the light than `100 × near` (the near plane's distance), only
+    /// the triangles that face the light are drawn: along every ray from a
+    /// light outside a solid, the nearest point of its surface lies on a
+    /// front face, so the back faces change no texel (docs/MODEL.md
+    /// §8.2), and they are half its triangles. The margin keeps the near
+    /// plane from cutting a front face away from a back face behind it.
     #[allow(clippy::too_many_arguments)] // one pass: its inputs and its two outputs
     pub fn render(
         &mut self,
@@ -63,6 +87,7 @@ impl DepthPass {
         size: u32,
         faces: impl Iterator<Item = (Mat4, DistanceFromDepth)>,
         measure: Measure,
+        near: f32,
         objects: &[SceneObject],
         casters: &[usize],
         out: &mut FaceTexels,
@@ -83,6 +108,28 @@ impl DepthPass {
             );
         }
         self.starts.push(self.pos_world.len());
+        self.facing.clear();
+        self.facing_ranges.clear();
+        for (k, &c) in casters.iter().enumerate() {
+            let object = &objects[c];
+            let range = match object.outward {
+                Some(outward)
+                    if !self.all_faces
+                        && measure.box_lower_bound(&object.bounds) > 100.0 * near =>
+                {
+                    let world = &self.pos_world[self.starts[k]..self.starts[k + 1]];
+                    let start = self.facing.len();
+                    self.facing.extend(
+                        object.mesh.triangles().iter().filter(|t| {
+                            !faces_away(measure, outward, t.map(|i| world[i as usize]))
+                        }),
+                    );
+                    Some((start, self.facing.len()))
+                }
+                _ => None,
+            };
+            self.facing_ranges.push(range);
+        }
 
         let state = DrawState {
             cull: CullMode::None,
@@ -114,11 +161,14 @@ impl DepthPass {
                 // its guard band lies far outside the map).
                 self.face_triangles.clear();
                 let codes = &self.outcodes;
-                self.face_triangles
-                    .extend(object.mesh.triangles().iter().filter(|t| {
-                        let [a, b, c] = t.map(|i| codes.get(i as usize).copied().unwrap_or(0));
-                        a & b & c == 0
-                    }));
+                let triangles = match self.facing_ranges[k] {
+                    Some((start, end)) => &self.facing[start..end],
+                    None => object.mesh.triangles(),
+                };
+                self.face_triangles.extend(triangles.iter().filter(|t| {
+                    let [a, b, c] = t.map(|i| codes.get(i as usize).copied().unwrap_or(0));
+                    a & b & c == 0
+                }));
                 let (texel_pos, triangles) = (&self.texel_pos, &self.face_triangles);
                 claim(
                     owners, face, size, measure, object, world, texel_pos, triangles,
@@ -200,6 +250,23 @@ fn claim(
     if whole_face < f32::INFINITY {
         owners.claim(face, whole, owner, whole_face);
     }
+}
+
+/// Whether the triangle `[a, b, c]` (world positions) of a solid caster
+/// whose outward normals are `outward ×` the counter-clockwise ones
+/// clearly faces away from the light: its outward normal points along the
+/// light's travel by more than 10⁻⁴ of the product of the lengths. A
+/// triangle seen edge-on, within rounding, is kept: drawing a back face
+/// changes nothing, leaving out a front face would.
+#[inline(always)]
+fn faces_away(measure: Measure, outward: f32, [a, b, c]: [Vec3; 3]) -> bool {
+    let normal = (b - a).cross(c - a) * outward;
+    let travel = match measure {
+        Measure::Along(direction) => direction,
+        Measure::From(position) => a - position,
+    };
+    let dot = normal.dot(travel);
+    dot > 1e-4 * normal.length() * travel.length()
 }
 
 /// Where a clip-space point falls in a face of `size`² texels (the raster
