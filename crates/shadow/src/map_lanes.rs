@@ -126,14 +126,13 @@ impl ShadowMap {
         let receivers = self.receiver_lanes(pos_world, normal_world, receiver, !hard);
         if hard {
             // One tap per lane: all on lanes, gathers aside.
-            let mut lit: [f32; LANES] = self.hard_lanes(&receivers).into();
-            let valid = flags(receivers.depth.simd, receivers.valid);
-            for ((lit, wanted), valid) in lit.iter_mut().zip(wanted).zip(valid) {
-                if !(wanted && valid) {
-                    *lit = 1.0;
-                }
-            }
-            return lit;
+            // Lanes not wanted or without a receiver are lit: a select on
+            // lanes rather than a loop over two arrays of flags.
+            let simd = receivers.depth.simd;
+            let wanted = load(simd, wanted.map(f32::from)).simd_gt(0.0);
+            let lit =
+                (wanted & receivers.valid).select(self.hard_lanes(&receivers), splat(simd, 1.0));
+            return lit.into();
         }
         self.filtered_lanes(&receivers, &receivers.lanes(), wanted)
     }
@@ -409,20 +408,21 @@ impl ShadowMap {
     #[inline(always)]
     fn sample_lanes<S: Simd>(&self, pos: &Vec3Lanes<S>) -> (Lanes<S>, Mask<S>) {
         let simd = pos.x.simd;
-        match self.projection {
+        // By reference: a cube map's six matrices are not copied per call.
+        match &self.projection {
             MapProjection::Ortho {
                 view_projection, ..
             }
             | MapProjection::Perspective {
                 view_projection, ..
             } => {
-                let clip = project(&view_projection, pos);
+                let clip = project(view_projection, pos);
                 self.sample_face_lanes(clip, i32x8::splat(simd, 0), false)
             }
             MapProjection::Cube {
                 faces, position, ..
             } => {
-                let face = cube_face_lanes(pos, position);
+                let face = cube_face_lanes(pos, *position);
                 // Each lane has one face; neighbouring points mostly share
                 // it, so only the faces some lane has are projected.
                 let mut clip = [splat(simd, 0.0); 3];
@@ -512,6 +512,17 @@ impl ShadowMap {
             ];
         }
         let face: [i32; LANES] = face.into();
+        // Neighbouring points mostly share a face: then one window for all.
+        if face.iter().all(|&f| f == face[0]) {
+            let [start, x0, y0, width, height] = self.texels.window(face[0] as usize).lane_fields();
+            return [
+                i32x8::splat(simd, start),
+                i32x8::splat(simd, x0),
+                i32x8::splat(simd, y0),
+                i32x8::splat(simd, width),
+                i32x8::splat(simd, height),
+            ];
+        }
         let mut lanes = [[0i32; LANES]; 5];
         for (l, &face) in face.iter().enumerate() {
             let w = self.texels.window(face as usize).lane_fields();
