@@ -443,8 +443,9 @@ mod tests {
     };
 
     /// Storing each face as the window of tiles its casters reached, and
-    /// drawing only the front faces of solid casters, give the very map
-    /// of storing every face whole with every triangle drawn: every texel
+    /// drawing only the front faces of solid casters, all casters of a
+    /// face in one draw, give the very map of storing every face whole
+    /// with every triangle drawn, caster by caster: every texel
     /// and the pyramid's bounds bit for bit, for every light kind; a cube
     /// map stores under half its texels (a face that sees no caster,
     /// nothing), and the solids' back faces are left out.
@@ -525,7 +526,7 @@ mod tests {
         let render = |reference: bool| {
             let mut maps = ShadowMaps::default();
             maps.pass.whole_faces = reference;
-            maps.pass.all_faces = reference;
+            maps.pass.reference_draws = reference;
             let reports = maps.update(world, camera, 1.5, &entries, &mut Rasterizer::default());
             assert!(
                 reports.iter().all(|r| r.outcome == PassOutcome::Rendered),

@@ -29,14 +29,16 @@ pub(crate) struct DepthPass {
     pos_world: Vec<Vec3>,
     /// Where each caster's positions start in `pos_world`.
     starts: Vec<usize>,
-    /// Clip-space positions of one caster for one face.
+    /// Clip-space positions of the casters drawn together into one face.
     vertices: Vec<ClipVertex<0>>,
-    /// Their [`side_outcode`]s.
+    /// The [`side_outcode`]s of one caster's vertices.
     outcodes: Vec<u8>,
     /// Their [`texel_pos`]itions.
     texel_pos: Vec<Option<(f32, f32)>>,
     /// The caster's triangles that can reach the face.
     face_triangles: Vec<[u32; 3]>,
+    /// The face's triangles of every caster so far, indexing `vertices`.
+    batch_triangles: Vec<[u32; 3]>,
     /// The triangles of solid casters that face the light, caster after
     /// caster, found once per map.
     facing: Vec<[u32; 3]>,
@@ -48,9 +50,10 @@ pub(crate) struct DepthPass {
     /// The depth of one face, kept (and left cleared) between faces and
     /// maps.
     target: DepthTarget,
-    /// Draw the back faces of solid casters too: the reference that
-    /// leaving them out is tested against.
-    pub all_faces: bool,
+    /// Draw each caster on its own, the back faces of solids included:
+    /// the reference that the one draw per face of front faces is tested
+    /// against.
+    pub reference_draws: bool,
     /// Store every face whole rather than its window of drawn tiles: the
     /// reference the windows are tested against.
     pub whole_faces: bool,
@@ -114,7 +117,7 @@ impl DepthPass {
             let object = &objects[c];
             let range = match object.outward {
                 Some(outward)
-                    if !self.all_faces
+                    if !self.reference_draws
                         && measure.box_lower_bound(&object.bounds) > 100.0 * near =>
                 {
                     let world = &self.pos_world[self.starts[k]..self.starts[k + 1]];
@@ -140,13 +143,33 @@ impl DepthPass {
         self.target.resize(size, size, 0.0)?;
         for (face, (view_projection, conversion)) in faces.enumerate() {
             let target = &mut self.target;
+            // All casters of the face in one draw (vertices after one
+            // another, triangles offset to them): the depth test keeps the
+            // largest depth per texel whatever the order, so this is the
+            // map of drawing them one by one, at one setup and one raster
+            // pass over the tiles instead of one per caster (twenty small
+            // draws kept a thread idle for much of the pass).
+            self.vertices.clear();
+            self.batch_triangles.clear();
             for (k, &c) in casters.iter().enumerate() {
                 let object = &objects[c];
                 if !object.bounds.may_meet_clip_volume(view_projection) {
                     continue;
                 }
                 let world = &self.pos_world[self.starts[k]..self.starts[k + 1]];
-                self.vertices.clear();
+                if u32::try_from(self.vertices.len() + world.len()).is_err() {
+                    // Indices past u32: draw what is gathered first.
+                    draw_batch(
+                        rasterizer,
+                        target,
+                        &self.vertices,
+                        &self.batch_triangles,
+                        &state,
+                    );
+                    self.vertices.clear();
+                    self.batch_triangles.clear();
+                }
+                let base = self.vertices.len() as u32;
                 self.outcodes.clear();
                 self.texel_pos.clear();
                 for &p in world {
@@ -173,10 +196,27 @@ impl DepthPass {
                 claim(
                     owners, face, size, measure, object, world, texel_pos, triangles,
                 );
-                // Indices come from validated mesh data: a draw error cannot
-                // happen, and would only leave this caster out.
-                let _ = rasterizer.draw_depth(target, &self.vertices, &self.face_triangles, &state);
+                self.batch_triangles
+                    .extend(self.face_triangles.iter().map(|t| t.map(|i| i + base)));
+                if self.reference_draws {
+                    draw_batch(
+                        rasterizer,
+                        target,
+                        &self.vertices,
+                        &self.batch_triangles,
+                        &state,
+                    );
+                    self.vertices.clear();
+                    self.batch_triangles.clear();
+                }
             }
+            draw_batch(
+                rasterizer,
+                target,
+                &self.vertices,
+                &self.batch_triangles,
+                &state,
+            );
             // Only the tiles the casters reached are stored.
             let rect = if self.whole_faces {
                 (0, 0, size, size)
@@ -197,6 +237,21 @@ impl DepthPass {
                 .install(|| depth_to_distance(size, conversion, target, rect, texels, columns))?;
         }
         Ok(())
+    }
+}
+
+/// Draws `triangles` of `vertices` depth only into `target`. Indices come
+/// from validated mesh data, offset within the u32 range: a draw error
+/// cannot happen, and would only leave these casters out.
+fn draw_batch(
+    rasterizer: &mut Rasterizer,
+    target: &mut DepthTarget,
+    vertices: &[ClipVertex<0>],
+    triangles: &[[u32; 3]],
+    state: &DrawState,
+) {
+    if !triangles.is_empty() {
+        let _ = rasterizer.draw_depth(target, vertices, triangles, state);
     }
 }
 
