@@ -161,6 +161,18 @@ impl MeshData {
         uvs: Option<Vec<Vec2>>,
         triangles: Vec<[u32; 3]>,
     ) -> Result<Self, MeshError> {
+        Self::made(positions, normals, uvs, triangles, None)
+    }
+
+    /// [`Self::new`], with [`Self::solid`] given by a maker that knows it
+    /// (the built-in shapes) instead of tested, where `solid` is `Some`.
+    pub(crate) fn made(
+        positions: Vec<Vec3>,
+        normals: Option<Vec<Vec3>>,
+        uvs: Option<Vec<Vec2>>,
+        triangles: Vec<[u32; 3]>,
+        solid: Option<bool>,
+    ) -> Result<Self, MeshError> {
         let vertex_count = positions.len();
         if u32::try_from(vertex_count).is_err() {
             return Err(MeshError::TooManyVertices { vertex_count });
@@ -201,7 +213,7 @@ impl MeshData {
         let bounds = Aabb::around(positions.iter().copied());
         let convex = triangles.len().saturating_mul(positions.len()) <= CONVEXITY_PAIRS
             && is_convex(&positions, &triangles, bounds);
-        let solid = is_solid(&positions, &triangles);
+        let solid = solid.unwrap_or_else(|| is_solid(&positions, &triangles));
         Ok(Self {
             positions,
             normals,
@@ -240,8 +252,9 @@ impl MeshData {
     /// positive volume). Seen from a point outside its box, the nearest
     /// point of such a surface along any ray lies on a front face, so a
     /// shadow map can leave its back faces out (docs/MODEL.md §8.2).
-    /// Tested for meshes of up to 2²² triangles; larger ones are not
-    /// solid.
+    /// Tested for meshes of up to 2²¹ triangles (larger ones are not
+    /// solid); the built-in sphere, cube and torus are solid by
+    /// construction.
     pub fn solid(&self) -> bool {
         self.solid
     }

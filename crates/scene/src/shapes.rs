@@ -103,7 +103,7 @@ pub fn sphere(radius: f32, segments: u32) -> Result<MeshData, FieldError> {
     }
     // Its quads are planar trapezoids between two rings: the convex hull
     // of its vertices (a test checks the small ones).
-    Ok(mesh(positions, normals, uvs, triangles).known_convex())
+    Ok(mesh(positions, normals, uvs, triangles, true).known_convex())
 }
 
 /// A square of side `size` in the XZ plane facing +Y, split into
@@ -130,7 +130,7 @@ pub fn plane(size: f32, subdivisions: u32) -> Result<MeshData, FieldError> {
             triangles.push([a, c, b]);
         }
     }
-    Ok(mesh(positions, normals, uvs, triangles).known_convex())
+    Ok(mesh(positions, normals, uvs, triangles, false).known_convex())
 }
 
 /// A cube of edge `size`, with flat faces (24 vertices).
@@ -162,7 +162,7 @@ pub fn cube(size: f32) -> Result<MeshData, FieldError> {
         triangles.push([base, base + 1, base + 2]);
         triangles.push([base, base + 2, base + 3]);
     }
-    Ok(mesh(positions, normals, uvs, triangles).known_convex())
+    Ok(mesh(positions, normals, uvs, triangles, true).known_convex())
 }
 
 /// A torus around the Y axis: ring radius `major`, tube radius `minor`
@@ -203,7 +203,7 @@ pub fn torus(major: f32, minor: f32, segments: u32, sides: u32) -> Result<MeshDa
             triangles.push([a, c, d]);
         }
     }
-    Ok(mesh(positions, normals, uvs, triangles))
+    Ok(mesh(positions, normals, uvs, triangles, true))
 }
 
 /// `(sin, cos)` of the angle `step / steps` of a full turn, the last step
@@ -215,13 +215,17 @@ fn turn(step: u32, steps: u32) -> (f32, f32) {
     (step as f32 / steps as f32 * TAU).sin_cos()
 }
 
+/// The shape's mesh, `solid` as its maker knows it (a test checks each
+/// shape against the solid test, which would take most of a large
+/// shape's build time).
 fn mesh(
     positions: Vec<Vec3>,
     normals: Vec<Vec3>,
     uvs: Vec<Vec2>,
     triangles: Vec<[u32; 3]>,
+    solid: bool,
 ) -> MeshData {
-    MeshData::new(positions, Some(normals), Some(uvs), triangles)
+    MeshData::made(positions, Some(normals), Some(uvs), triangles, Some(solid))
         .expect("generated shapes have valid indices, finite positions and one normal per vertex")
 }
 
@@ -320,22 +324,26 @@ mod tests {
         }
     }
 
-    /// The sphere (at every tessellation, its poles' triangles included),
-    /// the cube (its faces' split vertices welded) and the torus bound
-    /// solids; the plane, open, does not.
+    /// The shapes marked solid pass the solid test, and the plane marked
+    /// open fails it: the sphere at every tessellation (its poles'
+    /// triangles included), the cube (its faces' split vertices welded)
+    /// and the torus.
     #[test]
-    fn the_closed_shapes_are_solid() {
-        for segments in [3, 4, 7, 14, 32, 48] {
-            assert!(
-                sphere(1.3, segments).unwrap().solid(),
-                "sphere of {segments}"
-            );
+    fn the_shapes_marked_solid_are_solid() {
+        let tested = |m: &MeshData| crate::solid::is_solid(m.positions(), m.triangles());
+        let mut shapes: Vec<MeshData> = (3..=64)
+            .chain([97, 128])
+            .map(|segments| sphere(1.3, segments).unwrap())
+            .collect();
+        shapes.push(cube(2.0).unwrap());
+        for (segments, sides) in [(3, 3), (3, 17), (16, 8), (31, 4), (64, 24)] {
+            shapes.push(torus(2.0, 0.5, segments, sides).unwrap());
         }
-        assert!(cube(2.0).unwrap().solid());
-        for (segments, sides) in [(3, 3), (16, 8), (64, 24)] {
-            assert!(torus(2.0, 0.5, segments, sides).unwrap().solid());
+        for mesh in &shapes {
+            assert!(mesh.solid() && tested(mesh), "{:?}", mesh.size());
         }
-        assert!(!plane(3.0, 5).unwrap().solid());
+        let plane = plane(3.0, 5).unwrap();
+        assert!(!plane.solid() && !tested(&plane));
     }
 
     /// The shapes marked convex pass the exact test (at sizes it runs

@@ -4,9 +4,9 @@
 use glam::{DVec3, Vec3};
 
 /// Most triangles [`is_solid`] is asked about: the test sorts three edges
-/// per triangle, a few hundred milliseconds at this size. Larger meshes
-/// count as not solid.
-pub(crate) const SOLID_TRIANGLES: usize = 1 << 22;
+/// per triangle (24 bytes), about a quarter of a second at this size.
+/// Larger meshes count as not solid.
+pub(crate) const SOLID_TRIANGLES: usize = 1 << 21;
 
 /// Whether `triangles` over `positions` (indices in range) bound solids
 /// with their counter-clockwise fronts outward:
@@ -31,30 +31,31 @@ pub(crate) fn is_solid(positions: &[Vec3], triangles: &[[u32; 3]]) -> bool {
     }
     let welded = weld(positions);
     let corners = |tri: &[u32; 3]| tri.map(|i| welded[i as usize]);
-    // Each undirected edge once per use, with +1 for one direction and −1
-    // for the other: closed where every edge's uses sum to zero.
-    let mut edges: Vec<(u64, i8)> = Vec::with_capacity(triangles.len() * 3);
+    // Each use of an edge, as `(lo, hi)` in one word, in the list of the
+    // direction it runs: closed where the two lists hold the same edges
+    // as often, that is, are equal once sorted (8 bytes per use).
+    let (mut up, mut down) = (Vec::new(), Vec::new());
     for tri in triangles {
         let [a, b, c] = corners(tri);
         if a == b || b == c || c == a {
             continue;
         }
         for (from, to) in [(a, b), (b, c), (c, a)] {
-            let (lo, hi, sign) = if from < to {
-                (from, to, 1)
+            let (lo, hi) = (from.min(to), from.max(to));
+            let key = (u64::from(lo) << 32) | u64::from(hi);
+            if from < to {
+                up.push(key)
             } else {
-                (to, from, -1)
-            };
-            edges.push(((u64::from(lo) << 32) | u64::from(hi), sign));
+                down.push(key)
+            }
         }
     }
-    if edges.is_empty() {
+    if up.is_empty() || up.len() != down.len() {
         return false;
     }
-    edges.sort_unstable_by_key(|&(key, _)| key);
-    let balanced = edges
-        .chunk_by(|a, b| a.0 == b.0)
-        .all(|uses| uses.iter().map(|&(_, s)| i64::from(s)).sum::<i64>() == 0);
+    up.sort_unstable();
+    down.sort_unstable();
+    let balanced = up == down;
     balanced && parts_enclose_volume(positions, triangles, &welded)
 }
 
