@@ -5,6 +5,7 @@
 
 pub use umbra_assets as assets;
 pub use umbra_raster as raster;
+pub use umbra_reference as reference;
 pub use umbra_runtime as runtime;
 pub use umbra_scene as scene;
 pub use umbra_shade as shade;

@@ -3,6 +3,7 @@
 #![forbid(unsafe_code)]
 
 mod bench;
+mod reference;
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -47,6 +48,9 @@ enum Command {
     Bench(BenchArgs),
     /// Print what a scene or model file holds.
     Info(InfoArgs),
+    /// Ray trace the image the model defines for a scene (slow, exact),
+    /// and with `--compare` Umbra's error against it.
+    Reference(reference::ReferenceArgs),
 }
 
 /// The renderer's settings that `render` and `bench` both take.
@@ -278,6 +282,7 @@ fn main() -> ExitCode {
         Command::View(args) => view(args),
         Command::Bench(args) => bench(&args),
         Command::Info(args) => info(&args),
+        Command::Reference(args) => reference::reference(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

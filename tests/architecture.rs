@@ -283,7 +283,7 @@ fn inside_every_crate_modules_depend_one_way() {
     assert!(problems.is_empty(), "\n{}", problems.join("\n"));
     assert_eq!(
         checked.len(),
-        6,
+        7,
         "every library crate is checked: {checked:?}"
     );
 }

@@ -1,0 +1,276 @@
+//! Which triangles a ray meets: an R*-tree (the `rstar` crate) over the
+//! triangles' boxes, searched with the ray's slab test, nearest hit or
+//! any hit.
+
+use std::cell::Cell;
+
+use glam::DVec3;
+use rstar::{AABB, RTree, RTreeObject, SelectionFunction};
+
+use crate::geometry::{Hit, Triangle, ray_meets_box};
+
+/// One triangle's box in the tree.
+#[derive(Debug, Clone, Copy)]
+struct Leaf {
+    triangle: u32,
+    lo: [f64; 3],
+    hi: [f64; 3],
+}
+
+impl RTreeObject for Leaf {
+    type Envelope = AABB<[f64; 3]>;
+
+    fn envelope(&self) -> Self::Envelope {
+        AABB::from_corners(self.lo, self.hi)
+    }
+}
+
+/// The scene's triangles and the tree over them.
+#[derive(Debug)]
+pub(crate) struct TriangleIndex {
+    triangles: Vec<Triangle>,
+    tree: RTree<Leaf>,
+}
+
+/// A ray as the searches take it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Ray {
+    pub origin: DVec3,
+    pub dir: DVec3,
+    pub t_min: f64,
+    pub t_max: f64,
+}
+
+/// The search for the nearest hit: a node is opened only if the ray meets
+/// its box before the nearest hit so far, so the search narrows as it
+/// goes.
+struct Nearest<'a, F> {
+    ray: Ray,
+    inv_dir: DVec3,
+    triangles: &'a [Triangle],
+    accept: F,
+    best: Cell<Option<(Hit, u32)>>,
+}
+
+impl<F: Fn(&Triangle, &Hit) -> bool> SelectionFunction<Leaf> for &Nearest<'_, F> {
+    fn should_unpack_parent(&self, envelope: &AABB<[f64; 3]>) -> bool {
+        let t_max = self.best.get().map_or(self.ray.t_max, |(hit, _)| hit.t);
+        let (lo, hi) = (envelope.lower(), envelope.upper());
+        ray_meets_box(
+            self.ray.origin,
+            self.inv_dir,
+            self.ray.t_min,
+            t_max,
+            DVec3::from(lo),
+            DVec3::from(hi),
+        )
+    }
+
+    fn should_unpack_leaf(&self, leaf: &Leaf) -> bool {
+        let best = self.best.get();
+        let t_max = best.map_or(self.ray.t_max, |(hit, _)| hit.t);
+        let triangle = &self.triangles[leaf.triangle as usize];
+        let Some(hit) = triangle.intersect(self.ray.origin, self.ray.dir, self.ray.t_min, t_max)
+        else {
+            return false;
+        };
+        if !(self.accept)(triangle, &hit) {
+            return false;
+        }
+        // On a tie the triangle drawn first (the lower index: objects in
+        // query order, triangles in mesh order) stays, as the depth test
+        // keeps the first of two equal depths.
+        let better = match best {
+            None => true,
+            Some((b, index)) => hit.t < b.t || (hit.t == b.t && leaf.triangle < index),
+        };
+        if better {
+            self.best.set(Some((hit, leaf.triangle)));
+        }
+        false
+    }
+}
+
+/// The search for any hit: stops at the first triangle `accept` takes.
+struct Any<'a, F> {
+    ray: Ray,
+    inv_dir: DVec3,
+    triangles: &'a [Triangle],
+    accept: F,
+}
+
+impl<F: Fn(u32, &Triangle) -> bool> SelectionFunction<Leaf> for Any<'_, F> {
+    fn should_unpack_parent(&self, envelope: &AABB<[f64; 3]>) -> bool {
+        let (lo, hi) = (envelope.lower(), envelope.upper());
+        ray_meets_box(
+            self.ray.origin,
+            self.inv_dir,
+            self.ray.t_min,
+            self.ray.t_max,
+            DVec3::from(lo),
+            DVec3::from(hi),
+        )
+    }
+
+    fn should_unpack_leaf(&self, leaf: &Leaf) -> bool {
+        let triangle = &self.triangles[leaf.triangle as usize];
+        (self.accept)(leaf.triangle, triangle)
+            && triangle
+                .intersect(
+                    self.ray.origin,
+                    self.ray.dir,
+                    self.ray.t_min,
+                    self.ray.t_max,
+                )
+                .is_some()
+    }
+}
+
+/// The search for every triangle whose box meets a region, given as a
+/// test on boxes.
+struct Within<F> {
+    meets: F,
+}
+
+impl<F: Fn(DVec3, DVec3) -> bool> SelectionFunction<Leaf> for Within<F> {
+    fn should_unpack_parent(&self, envelope: &AABB<[f64; 3]>) -> bool {
+        (self.meets)(DVec3::from(envelope.lower()), DVec3::from(envelope.upper()))
+    }
+
+    fn should_unpack_leaf(&self, leaf: &Leaf) -> bool {
+        (self.meets)(DVec3::from(leaf.lo), DVec3::from(leaf.hi))
+    }
+}
+
+impl TriangleIndex {
+    /// The index of `triangles` (those with a non-finite corner are left
+    /// out: no ray meets them).
+    pub fn new(triangles: Vec<Triangle>) -> Self {
+        let leaves = triangles
+            .iter()
+            .enumerate()
+            .filter(|(_, t)| t.p.iter().all(|p| p.is_finite()))
+            .map(|(i, t)| {
+                let (lo, hi) = t.bounds();
+                Leaf {
+                    triangle: i as u32,
+                    lo: lo.to_array(),
+                    hi: hi.to_array(),
+                }
+            })
+            .collect();
+        Self {
+            triangles,
+            tree: RTree::bulk_load(leaves),
+        }
+    }
+
+    /// The triangles, by index.
+    pub fn triangles(&self) -> &[Triangle] {
+        &self.triangles
+    }
+
+    /// The nearest hit of `ray` that `accept` takes, and its triangle.
+    pub fn nearest(
+        &self,
+        ray: Ray,
+        accept: impl Fn(&Triangle, &Hit) -> bool,
+    ) -> Option<(Hit, u32)> {
+        let search = Nearest {
+            ray,
+            inv_dir: ray.dir.recip(),
+            triangles: &self.triangles,
+            accept,
+            best: Cell::new(None),
+        };
+        // The leaves do the work; none is returned.
+        self.tree
+            .locate_with_selection_function(&search)
+            .for_each(drop);
+        search.best.get()
+    }
+
+    /// Whether `ray` meets any triangle that `accept` takes (by index).
+    pub fn any(&self, ray: Ray, accept: impl Fn(u32, &Triangle) -> bool) -> bool {
+        let search = Any {
+            ray,
+            inv_dir: ray.dir.recip(),
+            triangles: &self.triangles,
+            accept,
+        };
+        self.tree
+            .locate_with_selection_function(search)
+            .next()
+            .is_some()
+    }
+
+    /// Appends to `out` the index of every triangle whose box passes
+    /// `meets` (a test that must hold for a box whenever it holds for a
+    /// box inside it).
+    pub fn gather(&self, meets: impl Fn(DVec3, DVec3) -> bool, out: &mut Vec<u32>) {
+        out.extend(
+            self.tree
+                .locate_with_selection_function(Within { meets })
+                .map(|leaf| leaf.triangle),
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A row of unit squares (two triangles each) along x at depth z = k.
+    fn wall(count: usize) -> Vec<Triangle> {
+        let mut out = Vec::new();
+        for k in 0..count {
+            let z = -(k as f64) - 1.0;
+            let p = |x: f64, y: f64| DVec3::new(x, y, z);
+            for corners in [
+                [p(-1.0, -1.0), p(1.0, -1.0), p(1.0, 1.0)],
+                [p(-1.0, -1.0), p(1.0, 1.0), p(-1.0, 1.0)],
+            ] {
+                out.push(Triangle {
+                    p: corners,
+                    n: [DVec3::Z; 3],
+                    face: DVec3::Z,
+                    object: k as u32,
+                });
+            }
+        }
+        out
+    }
+
+    /// The nearest hit is the nearest square, whatever the tree's order;
+    /// an acceptance test can pass it over; `any` and `gather` agree with
+    /// brute force.
+    #[test]
+    fn the_nearest_hit_is_the_nearest_triangle() {
+        let index = TriangleIndex::new(wall(50));
+        let ray = Ray {
+            origin: DVec3::new(0.1, 0.2, 0.0),
+            dir: -DVec3::Z,
+            t_min: 0.0,
+            t_max: f64::INFINITY,
+        };
+        let (hit, triangle) = index.nearest(ray, |_, _| true).unwrap();
+        assert!((hit.t - 1.0).abs() < 1e-15);
+        assert_eq!(index.triangles()[triangle as usize].object, 0);
+        let (hit, triangle) = index.nearest(ray, |t, _| t.object >= 7).unwrap();
+        assert!((hit.t - 8.0).abs() < 1e-15);
+        assert_eq!(index.triangles()[triangle as usize].object, 7);
+        assert!(index.any(ray, |_, _| true));
+        assert!(!index.any(Ray { t_max: 0.5, ..ray }, |_, _| true));
+        assert!(!index.any(
+            Ray {
+                dir: DVec3::Z,
+                ..ray
+            },
+            |_, _| true
+        ));
+        let mut found = Vec::new();
+        index.gather(|_, hi| hi.z > -10.5, &mut found);
+        found.sort_unstable();
+        assert_eq!(found, (0..20).collect::<Vec<u32>>());
+    }
+}

@@ -1,0 +1,132 @@
+//! Umbra's reference renderer: the image docs/MODEL.md defines, computed
+//! in `f64` at every pixel centre by ray tracing, with none of the
+//! approximations the rasterizer makes — so that an image's error can be
+//! measured, not guessed (docs/MODEL.md §12).
+//!
+//! - **Visibility**: the ray through each pixel centre meets the nearest
+//!   triangle within the camera's near and far planes, back faces culled
+//!   but for double-sided objects.
+//! - **Shading**: docs/MODEL.md §6.1 at the hit point with the mesh's
+//!   interpolated normal, renormalized (what Phong shading approximates
+//!   per pixel, and flat and Gouraud shading per vertex).
+//! - **Shadows**: a shadowed light of radius 0 is seen or not along one
+//!   shadow ray; one of radius R > 0 is a sphere (a directional light a
+//!   cone of directions of angular radius atan R), and its visibility is
+//!   the fraction of `n × n` stratified rays, uniform in solid angle,
+//!   that reach it. Where no caster's box meets the cone of those rays
+//!   the light is wholly seen, without sampling.
+//! - **Determinism**: each sample is jittered by a hash of the seed, the
+//!   pixel, the light and the stratum, so the image is the same bit for
+//!   bit for any thread count and any run.
+//!
+//! Modules, lowest layer first (each uses only those above it):
+//! - `random`, `geometry`, `light`, `image`, `error`: hashed jitter, rays
+//!   and triangles, the lights, the image and its error — no dependency
+//!   inside the crate;
+//! - `index`: the triangles and the tree that finds which a ray meets;
+//! - `scene`: the scene gathered from a hecs world;
+//! - `trace`: one pixel.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+mod error;
+mod geometry;
+mod image;
+mod index;
+mod light;
+mod random;
+mod scene;
+mod trace;
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use rayon::prelude::*;
+
+pub use error::ImageError;
+pub use image::{ReferenceImage, encode};
+pub use scene::ReferenceScene;
+
+/// Which shadows the reference casts.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub enum ShadowMode {
+    /// None: every light reaches every point it faces.
+    Off,
+    /// The scene's shadowed lights, each as a point (radius 0).
+    Hard,
+    /// The scene's shadowed lights with their own radius.
+    #[default]
+    Scene,
+    /// The scene's shadowed lights with their own radius where it is
+    /// above 0, else `radius` (a directional light `directional_radius`).
+    Soft {
+        /// For a point or spot light, in world units.
+        radius: f32,
+        /// For a directional light, at unit distance.
+        directional_radius: f32,
+    },
+}
+
+/// How the reference is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ReferenceOptions {
+    /// Strata per side for a light of radius > 0: `n²` shadow rays per
+    /// point where a caster may block part of the light.
+    pub samples_per_side: u32,
+    /// The jitter's seed.
+    pub seed: u64,
+}
+
+impl ReferenceOptions {
+    /// The default strata per side: 32, 1 024 rays. Where an edge cuts the
+    /// light, the visibility's standard deviation over seeds is about
+    /// `√(2n) / (2n²)` (the strata the edge crosses, each off by at most
+    /// one sample's weight): 0.39 % for n = 32, and 0.31 % measured in a
+    /// penumbra (crate tests). On the showcase (320 × 180) two seeds give
+    /// images at most one 8-bit level apart, on 0.29 % of the pixels; at
+    /// 16² 2 levels, at 64² 0.10 % of the pixels one level.
+    pub const DEFAULT_SAMPLES_PER_SIDE: u32 = 32;
+
+    /// The most strata per side.
+    pub const MAX_SAMPLES_PER_SIDE: u32 = 256;
+}
+
+impl Default for ReferenceOptions {
+    fn default() -> Self {
+        Self {
+            samples_per_side: Self::DEFAULT_SAMPLES_PER_SIDE,
+            seed: 0,
+        }
+    }
+}
+
+/// Renders `scene`, its rows in parallel on the current rayon pool,
+/// adding one to `rows_done` as each row is finished (for a progress
+/// display; its final value is the image's height more than before).
+pub fn render(
+    scene: &ReferenceScene,
+    options: &ReferenceOptions,
+    rows_done: &AtomicUsize,
+) -> ReferenceImage {
+    let options = ReferenceOptions {
+        samples_per_side: options
+            .samples_per_side
+            .clamp(1, ReferenceOptions::MAX_SAMPLES_PER_SIDE),
+        ..*options
+    };
+    let (width, height) = (scene.width(), scene.height());
+    let rows: Vec<Vec<[f64; 3]>> = (0..height)
+        .into_par_iter()
+        .map_init(Vec::new, |candidates, j| {
+            let row = (0..width)
+                .map(|i| trace::pixel(scene, &options, i, j, candidates).to_array())
+                .collect();
+            rows_done.fetch_add(1, Ordering::Relaxed);
+            row
+        })
+        .collect();
+    ReferenceImage {
+        width,
+        height,
+        linear: rows.into_iter().flatten().collect(),
+    }
+}
