@@ -2,6 +2,7 @@
 //! in a window, time its frames, or report what a file holds.
 #![forbid(unsafe_code)]
 
+mod accuracy;
 mod bench;
 mod reference;
 
@@ -51,6 +52,10 @@ enum Command {
     /// Ray trace the image the model defines for a scene (slow, exact),
     /// and with `--compare` Umbra's error against it.
     Reference(reference::ReferenceArgs),
+    /// Sweep every accuracy knob: each setting's frame time beside its
+    /// error against the reference, as a report, a CSV, a Pareto plot and
+    /// error images.
+    Accuracy(accuracy::AccuracyArgs),
 }
 
 /// The renderer's settings that `render` and `bench` both take.
@@ -68,11 +73,21 @@ struct RenderFlags {
     /// Texels per side of every shadow map (overrides the scene's; 16 to 4096).
     #[arg(long, value_parser = clap::value_parser!(u32).range(16..=4096))]
     shadow_map_size: Option<u32>,
+    /// Side of every PCF kernel under `--shadows pcf` (odd, 3 to 15;
+    /// overrides each light's `pcf_kernel`).
+    #[arg(long, value_parser = parse_pcf_kernel)]
+    pcf_kernel: Option<u32>,
     /// The soft-shadow budget: most taps per side of every PCSS filter
     /// (overrides each light's `pcss_taps`; 2 to 48, where 48 takes one
     /// tap per texel of the widest penumbra).
     #[arg(long, value_parser = clap::value_parser!(u32).range(2..=48))]
     pcss_taps: Option<u32>,
+    /// The planner's error budget: the most 8-bit levels (before
+    /// rounding) the lights it skips may move a pixel (0 to 64; the
+    /// default 0.5 moves the rounded output by at most one level).
+    #[arg(long, value_name = "LEVELS", default_value_t = RenderOptions::DEFAULT_SKIP_LEVELS,
+          value_parser = parse_skip_levels)]
+    skip_levels: f32,
     /// Skip nothing: no culling, no light or term skipping (to check or time
     /// the planner).
     #[arg(long)]
@@ -120,6 +135,7 @@ impl RenderFlags {
             shadows: ShadowOverrides {
                 quality: self.shadows.quality(),
                 map_size: self.shadow_map_size,
+                pcf_kernel: self.pcf_kernel,
                 pcss_taps: self.pcss_taps,
             },
             exhaustive: self.exhaustive,
@@ -128,6 +144,7 @@ impl RenderFlags {
                 PrepassArg::On => DepthPrepass::On,
                 PrepassArg::Off => DepthPrepass::Off,
             },
+            skip_levels: self.skip_levels,
         }
     }
 }
@@ -283,6 +300,7 @@ fn main() -> ExitCode {
         Command::Bench(args) => bench(&args),
         Command::Info(args) => info(&args),
         Command::Reference(args) => reference::reference(&args),
+        Command::Accuracy(args) => accuracy::accuracy(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -564,6 +582,23 @@ fn info(args: &InfoArgs) -> Result<(), String> {
     Ok(())
 }
 
+/// `--pcf-kernel`: an odd side from 3 to the largest kernel.
+fn parse_pcf_kernel(text: &str) -> Result<u32, String> {
+    let max = umbra::scene::LightShadows::MAX_PCF_KERNEL;
+    match text.trim().parse::<u32>() {
+        Ok(k) if k % 2 == 1 && (3..=max).contains(&k) => Ok(k),
+        _ => Err(format!("{text:?} is not an odd side from 3 to {max}")),
+    }
+}
+
+/// `--skip-levels`: a budget from 0 to 64 levels.
+fn parse_skip_levels(text: &str) -> Result<f32, String> {
+    match text.trim().parse::<f32>() {
+        Ok(v) if (0.0..=64.0).contains(&v) => Ok(v),
+        _ => Err(format!("{text:?} is not a number of levels from 0 to 64")),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -628,6 +663,19 @@ mod tests {
                 let line = flag_error_line(&error);
                 assert!(line.contains("1..=256"), "{line}");
             }
+        }
+    }
+
+    #[test]
+    fn kernel_sides_and_budgets_are_checked() {
+        assert_eq!(parse_pcf_kernel("5"), Ok(5));
+        for bad in ["1", "4", "17", "x", "-3"] {
+            assert!(parse_pcf_kernel(bad).is_err(), "{bad}");
+        }
+        assert_eq!(parse_skip_levels("0"), Ok(0.0));
+        assert_eq!(parse_skip_levels("8"), Ok(8.0));
+        for bad in ["-1", "65", "NaN", "inf", ""] {
+            assert!(parse_skip_levels(bad).is_err(), "{bad}");
         }
     }
 }

@@ -9,7 +9,9 @@ use std::time::{Duration, Instant};
 
 use umbra::assets;
 use umbra::raster::{Framebuffer, Interpolation};
-use umbra::reference::{ImageError, ReferenceOptions, ReferenceScene, ShadowMode};
+use umbra::reference::{
+    Geometry, ImageError, ReferenceImage, ReferenceOptions, ReferenceScene, ShadowMode,
+};
 use umbra::runtime::ShadowsArg;
 use umbra::shade::{Renderer, ShadowOverrides, View};
 
@@ -34,6 +36,11 @@ pub(crate) struct ReferenceArgs {
     #[arg(long, default_value_t = ReferenceOptions::DEFAULT_SAMPLES_PER_SIDE,
           value_parser = clap::value_parser!(u32).range(1..=256))]
     samples: u32,
+    /// What built-in shapes are traced as: their exact surfaces
+    /// (`analytic`, the geometry itself) or their triangles (`mesh`, what
+    /// the rasterizer draws).
+    #[arg(long, value_enum, default_value_t = GeometryArg::Analytic)]
+    geometry: GeometryArg,
     /// Seed of the samples' jitter.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -46,6 +53,12 @@ pub(crate) struct ReferenceArgs {
     /// Allow paths in scene files that are absolute or leave the file's folder.
     #[arg(long)]
     allow_outside_paths: bool,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum GeometryArg {
+    Analytic,
+    Mesh,
 }
 
 /// The reference's shadows for the renderer's `--shadows`: the light as
@@ -84,26 +97,23 @@ pub(crate) fn reference(args: &ReferenceArgs) -> Result<(), String> {
         (width, height),
         scene.settings.background,
         shadow_mode(args.render.shadows),
+        match args.geometry {
+            GeometryArg::Analytic => Geometry::Analytic,
+            GeometryArg::Mesh => Geometry::Mesh,
+        },
     );
     let options = ReferenceOptions {
         samples_per_side: args.samples,
         seed: args.seed,
     };
-    let rows_done = AtomicUsize::new(0);
     let started = Instant::now();
-    let image = std::thread::scope(|s| {
-        let worker = s.spawn(|| {
-            pool.install(|| umbra::reference::render(&reference_scene, &options, &rows_done))
-        });
-        show_progress(&rows_done, height, || worker.is_finished());
-        worker.join()
-    })
-    .map_err(|_| "the reference renderer stopped unexpectedly".to_string())?;
+    let image = trace(&reference_scene, &options, Some(&pool))?;
     let seconds = started.elapsed().as_secs_f64();
     let reference_rgba = image.encode_rgba8(scene.settings.encoding);
     println!(
-        "reference: {width}x{height}, {} triangles, {}² samples per soft light, {seconds:.1} s",
+        "reference: {width}x{height}, {} triangles and {} exact shapes, {}² samples per soft light, {seconds:.1} s",
         reference_scene.triangle_count(),
+        reference_scene.analytic_shape_count(),
         args.samples
     );
     let mut outputs = assets::Outputs::default();
@@ -134,6 +144,29 @@ pub(crate) fn reference(args: &ReferenceArgs) -> Result<(), String> {
         );
     }
     Ok(())
+}
+
+/// The reference image of `scene` on `pool` (rayon's global pool when
+/// `None`), with a progress bar on a terminal.
+pub(crate) fn trace(
+    scene: &ReferenceScene,
+    options: &ReferenceOptions,
+    pool: Option<&rayon::ThreadPool>,
+) -> Result<ReferenceImage, String> {
+    let rows_done = AtomicUsize::new(0);
+    let height = scene.height();
+    std::thread::scope(|s| {
+        let worker = s.spawn(|| {
+            let render = || umbra::reference::render(scene, options, &rows_done);
+            match pool {
+                Some(pool) => pool.install(render),
+                None => render(),
+            }
+        });
+        show_progress(&rows_done, height, || worker.is_finished());
+        worker.join()
+    })
+    .map_err(|_| "the reference renderer stopped unexpectedly".to_string())
 }
 
 /// A progress bar of the rows done on a terminal (nothing elsewhere),

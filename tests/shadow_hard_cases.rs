@@ -445,9 +445,9 @@ fn edge_width(renderer: &Renderer) -> f32 {
 /// A point light of radius R at height H right above the straight edge of
 /// an occluder at height h (covering x < 0): the penumbra on the floor is
 /// `w = 2R · (d_receiver − d_blocker) / d_blocker = 2R · h / (H − h)` wide,
-/// so its 10–90 % width is 0.8 w for a box filter. Measured against that
-/// for growing gaps and radii: −10 % to +8 % (the widest is held by the
-/// 24-texel cap of the filter), so 15 % is allowed.
+/// and a sphere light's 10–90 % width is 0.687 w, which the PCSS box of
+/// `PCSS_BOX_FRACTION · w` is made to have. Measured against that for
+/// growing gaps and radii: see the figures printed; 15 % is allowed.
 #[test]
 fn penumbra_width_follows_similar_triangles() {
     let height = 4.0;
@@ -466,7 +466,7 @@ fn penumbra_width_follows_similar_triangles() {
         world.spawn((point(Vec3::new(0.0, height, 0.0), shadows(radius, true, 3)),));
         let (renderer, _, _) = render(&world, &overview(), View::Color);
         let measured = edge_width(&renderer);
-        let expected = 0.8 * 2.0 * radius * gap / (height - gap);
+        let expected = 0.687 * 2.0 * radius * gap / (height - gap);
         (measured, expected)
     };
     let mut report = Vec::new();

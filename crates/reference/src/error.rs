@@ -54,9 +54,87 @@ impl ImageError {
     }
 }
 
+/// The colour stops of [`false_colour`]: a difference in levels and its
+/// colour, interpolated on a log₂ scale between stops and saturating at
+/// the last.
+pub const FALSE_COLOUR_STOPS: [(u8, [u8; 3]); 6] = [
+    (1, [40, 40, 150]),
+    (2, [30, 110, 230]),
+    (4, [40, 200, 200]),
+    (8, [230, 220, 40]),
+    (16, [250, 120, 20]),
+    (32, [255, 20, 20]),
+];
+
+/// The colour of a difference of `levels` (above 0) on the
+/// [`FALSE_COLOUR_STOPS`] scale.
+pub fn false_colour_of(levels: u8) -> [u8; 3] {
+    let x = f64::from(levels.max(1)).log2();
+    for pair in FALSE_COLOUR_STOPS.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        let (xa, xb) = (f64::from(a.0).log2(), f64::from(b.0).log2());
+        if x <= xb {
+            let f = ((x - xa) / (xb - xa)).clamp(0.0, 1.0);
+            return std::array::from_fn(|c| {
+                let (ca, cb) = (f64::from(a.1[c]), f64::from(b.1[c]));
+                (ca + (cb - ca) * f).round() as u8
+            });
+        }
+    }
+    FALSE_COLOUR_STOPS[FALSE_COLOUR_STOPS.len() - 1].1
+}
+
+/// The error of `image` against `reference` (RGBA8 of one size, as
+/// [`ImageError::between`] takes them) as an RGBA8 image: a pixel within
+/// one level of the reference shows the reference's grey, dimmed to a
+/// third so that the errors stand out; one further off shows its largest
+/// channel difference by [`false_colour_of`]. `None` when the sizes
+/// differ.
+pub fn false_colour(image: &[u8], reference: &[u8]) -> Option<Vec<u8>> {
+    if image.len() != reference.len() || image.len() % 4 != 0 {
+        return None;
+    }
+    let mut out = Vec::with_capacity(image.len());
+    for (a, b) in image.chunks_exact(4).zip(reference.chunks_exact(4)) {
+        let d = (0..3).map(|c| a[c].abs_diff(b[c])).max().unwrap_or(0);
+        if d <= 1 {
+            // Rec. 709 luma of the reference, a third as bright.
+            let luma =
+                (0.2126 * f64::from(b[0]) + 0.7152 * f64::from(b[1]) + 0.0722 * f64::from(b[2]))
+                    / 3.0;
+            let grey = luma.round() as u8;
+            out.extend_from_slice(&[grey, grey, grey, 255]);
+        } else {
+            let [r, g, bl] = false_colour_of(d);
+            out.extend_from_slice(&[r, g, bl, 255]);
+        }
+    }
+    Some(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The scale hits its stops, rises between them and saturates; a
+    /// pixel within a level shows the dimmed reference.
+    #[test]
+    fn false_colours_follow_the_scale() {
+        for (levels, colour) in FALSE_COLOUR_STOPS {
+            assert_eq!(false_colour_of(levels), colour);
+        }
+        assert_eq!(false_colour_of(255), FALSE_COLOUR_STOPS[5].1);
+        // Halfway (on log₂) from 2 to 4: blue to cyan.
+        let mid = false_colour_of(3);
+        assert!(mid[1] > 110 && mid[1] < 200, "{mid:?}");
+        let reference = [90, 90, 90, 255, 0, 0, 0, 255];
+        let image = [91, 90, 89, 255, 0, 40, 0, 255];
+        let out = false_colour(&image, &reference).unwrap();
+        assert_eq!(&out[..4], &[30, 30, 30, 255]);
+        // 40 levels off in green: past the last stop.
+        assert_eq!(&out[4..], &[255, 20, 20, 255]);
+        assert!(false_colour(&image, &reference[4..]).is_none());
+    }
 
     /// Of 100 pixels, one 10 levels off in green and two 2 levels off in
     /// red; alpha is not compared.

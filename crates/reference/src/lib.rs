@@ -4,11 +4,14 @@
 //! measured, not guessed (docs/MODEL.md §12).
 //!
 //! - **Visibility**: the ray through each pixel centre meets the nearest
-//!   triangle within the camera's near and far planes, back faces culled
-//!   but for double-sided objects.
+//!   surface within the camera's near and far planes, back faces culled
+//!   but for double-sided objects. A surface is a mesh's triangles, or
+//!   with [`Geometry::Analytic`] a built-in shape's exact surface (the
+//!   sphere, plane, cube or torus its triangles approximate).
 //! - **Shading**: docs/MODEL.md §6.1 at the hit point with the mesh's
 //!   interpolated normal, renormalized (what Phong shading approximates
-//!   per pixel, and flat and Gouraud shading per vertex).
+//!   per pixel, and flat and Gouraud shading per vertex), or the exact
+//!   shape's own normal.
 //! - **Shadows**: a shadowed light of radius 0 is seen or not along one
 //!   shadow ray; one of radius R > 0 is a sphere (a directional light a
 //!   cone of directions of angular radius atan R), and its visibility is
@@ -23,12 +26,14 @@
 //! - `random`, `geometry`, `light`, `image`, `error`: hashed jitter, rays
 //!   and triangles, the lights, the image and its error — no dependency
 //!   inside the crate;
-//! - `index`: the triangles and the tree that finds which a ray meets;
+//! - `analytic`: the built-in shapes' exact surfaces;
+//! - `index`: the primitives and the tree that finds which a ray meets;
 //! - `scene`: the scene gathered from a hecs world;
 //! - `trace`: one pixel.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+mod analytic;
 mod error;
 mod geometry;
 mod image;
@@ -42,7 +47,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
-pub use error::ImageError;
+pub use error::{FALSE_COLOUR_STOPS, ImageError, false_colour, false_colour_of};
 pub use image::{ReferenceImage, encode};
 pub use scene::ReferenceScene;
 
@@ -64,6 +69,20 @@ pub enum ShadowMode {
         /// For a directional light, at unit distance.
         directional_radius: f32,
     },
+}
+
+/// What the reference traces for an object built from a built-in shape
+/// (one with a [`Shape`](umbra_scene::Shape) component); every other
+/// object is its mesh either way.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Geometry {
+    /// The mesh's triangles with their interpolated normals: the image
+    /// Umbra's rasterizer approximates at the scene's tessellation.
+    #[default]
+    Mesh,
+    /// The exact surface the shape's triangles approximate: the image of
+    /// the geometry itself, against which tessellation has an error.
+    Analytic,
 }
 
 /// How the reference is computed.

@@ -7,13 +7,14 @@ use glam::{DMat3, DMat4, DVec3};
 use umbra_scene::hecs::World;
 use umbra_scene::{
     AmbientLight, Camera, DirectionalLight, DoubleSided, Material, Mesh, PointLight, Projection,
-    ShadowFlags, SpotLight, Transform,
+    ShadowFlags, Shape, SpotLight, Transform,
 };
 
-use crate::ShadowMode;
+use crate::analytic::AnalyticShape;
 use crate::geometry::Triangle;
-use crate::index::TriangleIndex;
+use crate::index::{Primitive, SceneIndex};
 use crate::light::{Light, LightKind};
+use crate::{Geometry, ShadowMode};
 
 /// An object's material and flags, multiplied out as the model uses them
 /// (docs/MODEL.md §5.2): `k_a · O_d`, `k_d · O_d`, `k_s · O_s`, `O_e`.
@@ -105,7 +106,7 @@ impl View {
 /// Everything one reference image needs.
 #[derive(Debug)]
 pub struct ReferenceScene {
-    pub(crate) index: TriangleIndex,
+    pub(crate) index: SceneIndex,
     pub(crate) surfaces: Vec<Surface>,
     pub(crate) lights: Vec<Light>,
     pub(crate) ambient: DVec3,
@@ -118,24 +119,26 @@ pub struct ReferenceScene {
 impl ReferenceScene {
     /// The scene of `world` seen by `camera` in an image of `width ×
     /// height` pixels (each at least 1) over `background` (linear RGB),
-    /// with shadows as `shadows` says.
+    /// with shadows as `shadows` says and objects as `geometry` says.
     pub fn new(
         world: &World,
         camera: &Camera,
         (width, height): (u32, u32),
         background: glam::Vec3,
         shadows: ShadowMode,
+        geometry: Geometry,
     ) -> Self {
         let (width, height) = (width.max(1), height.max(1));
-        let mut triangles = Vec::new();
+        let mut primitives = Vec::new();
         let mut surfaces = Vec::new();
-        for (transform, mesh, material, flags, double_sided) in world
+        for (transform, mesh, material, flags, double_sided, shape) in world
             .query::<(
                 &Transform,
                 &Mesh,
                 &Material,
                 Option<&ShadowFlags>,
                 Option<&DoubleSided>,
+                Option<&Shape>,
             )>()
             .iter()
         {
@@ -150,11 +153,19 @@ impl ReferenceScene {
                 casts: flags.casts,
                 receives: flags.receives,
             });
-            world_triangles(transform, mesh, object, &mut triangles);
+            let model = transform.matrix().as_dmat4();
+            let analytic = match (geometry, shape) {
+                (Geometry::Analytic, Some(shape)) => AnalyticShape::new(shape, model, object),
+                _ => None,
+            };
+            match analytic {
+                Some(shape) => primitives.push(Primitive::Shape(shape)),
+                None => world_triangles(model, mesh, object, &mut primitives),
+            }
         }
         let (lights, ambient) = gather_lights(world, shadows);
         Self {
-            index: TriangleIndex::new(triangles),
+            index: SceneIndex::new(primitives),
             surfaces,
             lights,
             ambient,
@@ -175,19 +186,27 @@ impl ReferenceScene {
         self.height
     }
 
-    /// Triangles in the scene.
+    /// Triangles in the scene (the meshes left as meshes).
     pub fn triangle_count(&self) -> usize {
-        self.index.triangles().len()
+        self.index
+            .primitives()
+            .iter()
+            .filter(|p| p.is_flat())
+            .count()
+    }
+
+    /// Built-in shapes traced as their exact surfaces.
+    pub fn analytic_shape_count(&self) -> usize {
+        self.index.primitives().len() - self.triangle_count()
     }
 }
 
-/// Appends `mesh` placed by `transform` to `out` as world triangles
+/// Appends `mesh` placed by the model matrix `model` to `out` as world triangles
 /// (docs/MODEL.md §1.1): positions by the model matrix, normals by the
 /// inverse transpose, renormalized; a mirroring transform re-winds the
 /// triangles; a flattening one (no inverse) gives every corner the
 /// triangle's world face normal.
-fn world_triangles(transform: &Transform, mesh: &Mesh, object: u32, out: &mut Vec<Triangle>) {
-    let model: DMat4 = transform.matrix().as_dmat4();
+fn world_triangles(model: DMat4, mesh: &Mesh, object: u32, out: &mut Vec<Primitive>) {
     let linear = DMat3::from_mat4(model);
     let det = linear.determinant();
     let normal_matrix =
@@ -215,7 +234,7 @@ fn world_triangles(transform: &Transform, mesh: &Mesh, object: u32, out: &mut Ve
         } else {
             [normals[a], normals[b], normals[c]]
         };
-        out.push(Triangle { p, n, face, object });
+        out.push(Primitive::Triangle(Triangle { p, n, face, object }));
     }
 }
 

@@ -7,8 +7,8 @@ use std::f64::consts::TAU;
 use glam::DVec3;
 
 use crate::ReferenceOptions;
-use crate::geometry::{Triangle, frame};
-use crate::index::Ray;
+use crate::geometry::frame;
+use crate::index::{Primitive, Ray};
 use crate::light::{Arriving, Light, LightKind, clamp_cos};
 use crate::random::unit_pair;
 use crate::scene::ReferenceScene;
@@ -36,24 +36,15 @@ pub(crate) fn pixel(
     let surfaces = &scene.surfaces;
     // A surface is seen from its front, or from either side when
     // double-sided (docs/MODEL.md §7.4): back faces are culled.
-    let seen = |t: &Triangle, hit: &crate::geometry::Hit| {
-        hit.front || surfaces[t.object as usize].double_sided
+    let seen = |p: &Primitive, hit: &crate::geometry::Hit| {
+        hit.front || surfaces[p.object() as usize].double_sided
     };
     let Some((hit, index)) = scene.index.nearest(ray, seen) else {
         return scene.background;
     };
-    let triangle = &scene.index.triangles()[index as usize];
-    let surface = &surfaces[triangle.object as usize];
-    let x = triangle.point(hit.b1, hit.b2);
-    // docs/MODEL.md §7.3: the interpolated normal renormalized, else the
-    // face normal.
-    let n = triangle.normal(hit.b1, hit.b2);
-    let length2 = n.length_squared();
-    let mut n = if length2 > 1e-12 && length2.is_finite() {
-        n / length2.sqrt()
-    } else {
-        triangle.face
-    };
+    let primitive = &scene.index.primitives()[index as usize];
+    let surface = &surfaces[primitive.object() as usize];
+    let (x, mut n) = primitive.surface_at(origin, dir, &hit);
     if !hit.front {
         // A double-sided surface seen from behind is lit on that side.
         n = -n;
@@ -107,7 +98,7 @@ struct Key {
     seed: u64,
 }
 
-/// The fraction of `light` that `x` (on triangle `own`) sees past the
+/// The fraction of `light` that `x` (on primitive `own`) sees past the
 /// casters: one shadow ray to a light of radius 0, else the fraction of
 /// stratified rays to the light's sphere (its cone of directions for a
 /// directional light) that reach it.
@@ -123,7 +114,12 @@ fn visibility(
     candidates: &mut Vec<u32>,
 ) -> f64 {
     let surfaces = &scene.surfaces;
-    let casts = |index: u32, t: &Triangle| index != own && surfaces[t.object as usize].casts;
+    // A flat primitive cannot shadow the point on it; a curved one can
+    // (the torus its own far side), and `t_min` keeps its ray off the
+    // point itself.
+    let casts = |index: u32, p: &Primitive| {
+        (index != own || !p.is_flat()) && surfaces[p.object() as usize].casts
+    };
     // Far enough along to leave the receiver's own plane behind in f64,
     // near enough to miss no caster that matters.
     let t_min = 1e-9 * (1.0 + x.abs().max_element());
@@ -168,8 +164,8 @@ fn visibility(
         |lo, hi| box_meets_cone(lo, hi, x, w, sin_max, cos_max, length),
         candidates,
     );
-    let triangles = scene.index.triangles();
-    candidates.retain(|&c| casts(c, &triangles[c as usize]));
+    let primitives = scene.index.primitives();
+    candidates.retain(|&c| casts(c, &primitives[c as usize]));
     if candidates.is_empty() {
         return 1.0;
     }
@@ -205,7 +201,7 @@ fn visibility(
             };
             let blocked = if candidates.len() <= FEW_CANDIDATES {
                 candidates.iter().any(|&c| {
-                    triangles[c as usize]
+                    primitives[c as usize]
                         .intersect(x, dir, t_min, t_max)
                         .is_some()
                 })
@@ -296,6 +292,7 @@ mod tests {
             (1, 1),
             glam::Vec3::ZERO,
             crate::ShadowMode::Scene,
+            crate::Geometry::Mesh,
         )
     }
 

@@ -6,11 +6,13 @@
 use std::sync::atomic::AtomicUsize;
 
 use glam::{DMat4, DVec3, DVec4, Vec3};
-use umbra_reference::{ReferenceImage, ReferenceOptions, ReferenceScene, ShadowMode, render};
+use umbra_reference::{
+    Geometry, ReferenceImage, ReferenceOptions, ReferenceScene, ShadowMode, render,
+};
 use umbra_scene::hecs::World;
 use umbra_scene::{
     AmbientLight, Attenuation, Camera, DirectionalLight, LightShadows, Material, MaterialParams,
-    Mesh, PointLight, ShadowFlags, SpotCone, SpotLight, Transform, shapes,
+    Mesh, PointLight, ShadowFlags, Shape, SpotCone, SpotLight, Transform, shapes,
 };
 
 const AMBIENT: f64 = 0.1;
@@ -128,7 +130,17 @@ fn reference(
     size: (u32, u32),
     shadows: ShadowMode,
 ) -> ReferenceImage {
-    let scene = ReferenceScene::new(world, camera, size, Vec3::ZERO, shadows);
+    traced(world, camera, size, shadows, Geometry::Mesh)
+}
+
+fn traced(
+    world: &World,
+    camera: &Camera,
+    size: (u32, u32),
+    shadows: ShadowMode,
+    geometry: Geometry,
+) -> ReferenceImage {
+    let scene = ReferenceScene::new(world, camera, size, Vec3::ZERO, shadows, geometry);
     render(&scene, &ReferenceOptions::default(), &AtomicUsize::new(0))
 }
 
@@ -224,6 +236,109 @@ fn a_sphere_under_each_light_kind_is_lit_as_the_formula_says() {
     }
 }
 
+/// In analytic mode a coarse sphere (6 segments) and a placed torus are
+/// their exact surfaces: every pixel whose ray meets the surface — found
+/// here independently, by marching the implicit function and bisecting
+/// its sign change — is lit as the formula says at that point with the
+/// surface's own normal, silhouettes and terminators included, and every
+/// other pixel is background.
+#[test]
+fn exact_shapes_are_lit_as_the_formula_says_at_every_pixel() {
+    let size = (48, 48);
+    let camera =
+        Camera::perspective(Vec3::new(0.0, 1.5, 4.0), Vec3::ZERO, 40.0, 0.1, 100.0).unwrap();
+    let sphere = Shape::Sphere {
+        radius: 1.0,
+        segments: 6,
+    };
+    let torus = Shape::Torus {
+        major_radius: 1.0,
+        minor_radius: 0.35,
+        segments: 6,
+        sides: 3,
+    };
+    let placement = Transform::from_translation(Vec3::new(0.2, -0.1, 0.0))
+        .with_rotation_deg(Vec3::new(34.0, 0.0, 0.0))
+        .with_scale(Vec3::new(1.2, 0.8, 1.0));
+    for (shape, transform) in [(sphere, Transform::default()), (torus, placement)] {
+        let model = transform.matrix().as_dmat4();
+        let to_local = model.inverse();
+        // The implicit function in world space: negative inside.
+        let implicit = |x: DVec3| {
+            let p = to_local.transform_point3(x);
+            match shape {
+                Shape::Sphere { radius, .. } => p.length() - f64::from(radius),
+                Shape::Torus {
+                    major_radius,
+                    minor_radius,
+                    ..
+                } => {
+                    let rho = (p.x * p.x + p.z * p.z).sqrt() - f64::from(major_radius);
+                    (rho * rho + p.y * p.y).sqrt() - f64::from(minor_radius)
+                }
+                _ => unreachable!(),
+            }
+        };
+        let gradient = |x: DVec3| {
+            let h = 1e-7;
+            DVec3::new(
+                implicit(x + DVec3::X * h) - implicit(x - DVec3::X * h),
+                implicit(x + DVec3::Y * h) - implicit(x - DVec3::Y * h),
+                implicit(x + DVec3::Z * h) - implicit(x - DVec3::Z * h),
+            )
+            .normalize()
+        };
+        for lamp in lamps() {
+            let mut world = World::new();
+            world.spawn((AmbientLight::new(Vec3::splat(AMBIENT as f32)).unwrap(),));
+            lamp.spawn(&mut world, LightShadows::default());
+            world.spawn((
+                transform,
+                Mesh::new(shape.mesh().unwrap()),
+                material(),
+                shape,
+            ));
+            let image = traced(&world, &camera, size, ShadowMode::Scene, Geometry::Analytic);
+            let (mut worst, mut hits) = (0.0f64, 0);
+            for j in 0..size.1 {
+                for i in 0..size.0 {
+                    let (o, d) = pixel_ray(&camera, size, i, j);
+                    let got = DVec3::from(image.linear(i, j).unwrap());
+                    // March in steps far below the surface's features over
+                    // the depths the shapes span (2 to 7 from the near
+                    // plane), then bisect the first sign change.
+                    let step = 1e-3;
+                    let hit = (2_000..7_000).find_map(|k| {
+                        let (a, b) = (k as f64 * step, (k + 1) as f64 * step);
+                        (implicit(o + d * a) > 0.0 && implicit(o + d * b) <= 0.0).then_some((a, b))
+                    });
+                    let expected = match hit {
+                        None => DVec3::ZERO,
+                        Some((mut a, mut b)) => {
+                            for _ in 0..60 {
+                                let m = 0.5 * (a + b);
+                                if implicit(o + d * m) > 0.0 {
+                                    a = m
+                                } else {
+                                    b = m
+                                }
+                            }
+                            hits += 1;
+                            let x = o + d * a;
+                            formula(lamp, x, gradient(x), camera.eye().as_dvec3())
+                        }
+                    };
+                    worst = worst.max((got - expected).abs().max_element());
+                }
+            }
+            assert!(hits > 300, "{shape:?}: {hits} pixels on the surface");
+            // The gradient by differences carries about 1e-7; the rest is
+            // f32 input rounding.
+            assert!(worst < 1e-5, "{shape:?}: worst difference {worst}");
+        }
+    }
+}
+
 /// A square of side 1 at height 2 under a point light at height 4 casts,
 /// by similar triangles, a square shadow of side 2 on the floor: every
 /// floor pixel more than a pixel inside its edge keeps the ambient term
@@ -314,7 +429,14 @@ fn the_image_is_the_same_for_any_thread_count() {
     ));
     let camera =
         Camera::perspective(Vec3::new(0.0, 3.0, 4.0), Vec3::ZERO, 45.0, 0.1, 100.0).unwrap();
-    let scene = ReferenceScene::new(&world, &camera, (64, 48), Vec3::ZERO, ShadowMode::Scene);
+    let scene = ReferenceScene::new(
+        &world,
+        &camera,
+        (64, 48),
+        Vec3::ZERO,
+        ShadowMode::Scene,
+        Geometry::Mesh,
+    );
     let options = ReferenceOptions {
         samples_per_side: 8,
         seed: 3,

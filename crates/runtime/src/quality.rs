@@ -171,6 +171,7 @@ impl Quality {
             exhaustive: self.exhaustive,
             // The window decides from the frames it draws.
             depth_prepass: DepthPrepass::Auto,
+            skip_levels: RenderOptions::DEFAULT_SKIP_LEVELS,
         }
     }
 

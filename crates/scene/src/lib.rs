@@ -15,7 +15,9 @@
 //!   no dependency inside the crate;
 //! - `mesh`: mesh data, its box and its size;
 //! - `camera`, `light`, `material`, `settings`: validated components;
-//! - [`shapes`]: built-in meshes.
+//! - [`shapes`]: built-in meshes;
+//! - `shape`: the [`Shape`] component, the built-in shape a mesh was
+//!   built from.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
@@ -28,6 +30,7 @@ mod mesh;
 mod name;
 mod settings;
 mod shading;
+mod shape;
 pub mod shapes;
 mod solid;
 mod transform;
@@ -44,4 +47,5 @@ pub use mesh::{Aabb, Mesh, MeshData, MeshError, MeshSize};
 pub use name::Name;
 pub use settings::{Encoding, RenderSettings};
 pub use shading::{DoubleSided, Shading, ShadowFlags};
+pub use shape::Shape;
 pub use transform::Transform;

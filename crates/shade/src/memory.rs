@@ -261,6 +261,8 @@ pub fn estimate(world: &World, width: u32, height: u32, options: &RenderOptions)
             );
         }
         scratch = scratch.saturating_add(all_vertices.saturating_mul(CASTER_BYTES_PER_VERTEX));
+        // Each face checks for a moment that it leaves this much free.
+        scratch = scratch.saturating_add(umbra_shadow::MAP_HEADROOM_BYTES as u64);
         estimate.push(shadow_maps_name(&maps), bytes);
         estimate.push("shadow pass scratch".into(), scratch);
     }

@@ -150,6 +150,13 @@ pub struct RenderOptions {
     pub exhaustive: bool,
     /// Whether the frame draws a depth pre-pass first.
     pub depth_prepass: DepthPrepass,
+    /// The planner's error budget: the most 8-bit levels (before
+    /// rounding) the light it leaves out of a pixel may move its output;
+    /// [`RenderOptions::DEFAULT_SKIP_LEVELS`] by default, so that the
+    /// rounded output moves by at most one level. 0 skips no light (but
+    /// still culls, unlike [`RenderOptions::exhaustive`]); NaN or a
+    /// negative budget counts as 0.
+    pub skip_levels: f32,
 }
 
 impl Default for RenderOptions {
@@ -167,8 +174,15 @@ impl Default for RenderOptions {
             shadows: ShadowOverrides::default(),
             exhaustive: false,
             depth_prepass: DepthPrepass::Auto,
+            skip_levels: Self::DEFAULT_SKIP_LEVELS,
         }
     }
+}
+
+impl RenderOptions {
+    /// The planner's default error budget: half a level before rounding,
+    /// at most one level after (`SKIP_BUDGET`'s derivation).
+    pub const DEFAULT_SKIP_LEVELS: f32 = 0.5;
 }
 
 /// Which shadows a frame draws, whatever the scene asks for: the live
@@ -230,6 +244,10 @@ pub struct ShadowOverrides {
     /// [`LightShadows::MIN_MAP_SIZE`, `LightShadows::MAX_MAP_SIZE`];
     /// `None` keeps each light's `map_size`.
     pub map_size: Option<u32>,
+    /// Side of every PCF kernel under [`ShadowQuality::Pcf`] (odd, in
+    /// [3, `LightShadows::MAX_PCF_KERNEL`]; an even side takes the next
+    /// odd one); `None` keeps each light's own, 3 where it is 1.
+    pub pcf_kernel: Option<u32>,
     /// Most taps per side of every PCSS filter (the soft-shadow budget,
     /// `LightShadows::pcss_taps`), clamped into
     /// [`LightShadows::MIN_PCSS_TAPS`, `LightShadows::MAX_PCSS_TAPS`];
@@ -271,7 +289,9 @@ impl ShadowOverrides {
             }
             ShadowQuality::Pcf => {
                 settings.soft = false;
-                if settings.pcf_kernel <= 1 {
+                if let Some(kernel) = self.pcf_kernel {
+                    settings.pcf_kernel = (kernel | 1).clamp(3, LightShadows::MAX_PCF_KERNEL);
+                } else if settings.pcf_kernel <= 1 {
                     settings.pcf_kernel = 3;
                 }
             }
@@ -309,6 +329,7 @@ mod tests {
         let with = |quality, map_size| ShadowOverrides {
             quality,
             map_size,
+            pcf_kernel: None,
             pcss_taps: None,
         };
         // (overrides, authored, directional, expected (enabled, soft, kernel, radius, size))

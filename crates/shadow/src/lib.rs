@@ -75,5 +75,6 @@ pub use bias::ShadowBias;
 pub use filter::ShadowFilter;
 pub use fitting::{FlatPlane, SceneObject, ShadowScene};
 pub use light::{LightShape, ShadowLight};
-pub use map::{ConvexReceiver, MAX_PCSS_TEXELS, ShadowMap};
+pub use map::{ConvexReceiver, MAX_PCSS_TEXELS, PCSS_BOX_FRACTION, ShadowMap};
 pub use maps::{PassOutcome, ShadowLightEntry, ShadowMaps, ShadowPassReport, ShadowsOn};
+pub use texels::MAP_HEADROOM_BYTES;

@@ -13,6 +13,14 @@ use crate::texels::FaceTexels;
 /// Widest PCSS filter, in texels either side of the receiver.
 pub const MAX_PCSS_TEXELS: f32 = 24.0;
 
+/// The PCSS filter's width as a fraction of the penumbra's (docs/MODEL.md
+/// §8.6): a box filter of width `b` ramps linearly, from 10 % to 90 % over
+/// `0.8 b`, where a sphere light cut off by a straight edge goes from 10 %
+/// to 90 % of its disk over `0.687 w` of the penumbra's width `w` (the
+/// disk's chord at which a tenth of its area lies beyond); a box of
+/// `0.687 / 0.8 · w` has the sphere light's 10–90 % width.
+pub const PCSS_BOX_FRACTION: f32 = 0.687 / 0.8;
+
 /// Widest PCSS blocker search, in texels either side of the receiver.
 const MAX_SEARCH_TEXELS: f32 = 16.0;
 
@@ -595,7 +603,7 @@ impl ShadowMap {
         } else {
             2.0 * radius * gap / blocker.max(1e-6)
         };
-        let half = (0.5 * penumbra_world / texel).min(MAX_PCSS_TEXELS);
+        let half = (0.5 * PCSS_BOX_FRACTION * penumbra_world / texel).min(MAX_PCSS_TEXELS);
         // A wide penumbra is sampled more sparsely within the budget.
         let taps = ((2.0 * half).ceil() as u32).clamp(1, budget.max(1));
         Some(if half < 0.5 {

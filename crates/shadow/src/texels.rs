@@ -117,6 +117,14 @@ impl FaceTexels {
         self.stored
             .try_reserve_exact(len)
             .map_err(|_| FramebufferError::OutOfMemory { bytes: len * 4 })?;
+        if !headroom_left() {
+            // The map got its memory but left too little for the rest of
+            // the frame: give it back, and the light goes unshadowed
+            // rather than the process aborting on a later allocation.
+            self.stored.truncate(start);
+            self.stored.shrink_to(start);
+            return Err(FramebufferError::OutOfMemory { bytes: len * 4 });
+        }
         resize_in_parallel(&mut self.stored, start + len, f32::INFINITY);
         self.windows.push(Window {
             start,
@@ -179,6 +187,19 @@ impl FaceTexels {
     pub fn at(&self, index: usize) -> f32 {
         self.stored.get(index).copied().unwrap_or(f32::INFINITY)
     }
+}
+
+/// Bytes a shadow map must leave free for the rest of the frame (its
+/// pyramid, the raster's scratch, the output of a frame up to about
+/// 1920 × 1080): a map whose memory leaves less is not kept. Each face's
+/// check allocates it for a moment, so the memory estimate counts it.
+pub const MAP_HEADROOM_BYTES: usize = 16 << 20;
+
+/// Whether [`MAP_HEADROOM_BYTES`] could still be allocated (tried, then given
+/// back at once).
+fn headroom_left() -> bool {
+    let mut probe: Vec<u8> = Vec::new();
+    probe.try_reserve_exact(MAP_HEADROOM_BYTES).is_ok()
 }
 
 #[cfg(test)]

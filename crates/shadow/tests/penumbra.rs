@@ -125,12 +125,11 @@ fn pcss_penumbra_width_matches_a_ray_cast_sphere_light() {
     eprintln!(
         "penumbra 10–90 %: ray cast {reference_width:.4}, PCSS {pcss_width:.4} (ratio {ratio:.3}); full width 2R·h/(H − h) = {expected:.4}"
     );
-    // A box filter over the full width w ramps linearly (0.8 w between 10
-    // and 90 %) where the sphere light's profile is an S (0.69 w): 1.16
-    // by theory; measured 1.25 (the blocker estimate adds a little). With
-    // R taken as the diameter, as before Step 7, it is 0.62.
+    // The box filter is PCSS_BOX_FRACTION of the full width, so that its
+    // linear ramp has the sphere light's 10–90 % width: 1.0 by theory
+    // (the blocker estimate adds a little).
     assert!(
-        (1.1..=1.35).contains(&ratio),
+        (0.9..=1.15).contains(&ratio),
         "PCSS penumbra {pcss_width} against the ray cast's {reference_width} (ratio {ratio})"
     );
 }

@@ -10,7 +10,7 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use umbra_scene::{Bytes, MeshSize, shapes};
+use umbra_scene::{Bytes, MeshSize, Shape, shapes};
 
 use super::MAX_SHAPE_DETAIL;
 use super::schema::{MeshDef, S, SceneDoc, ShapeDef, ShapeKind};
@@ -82,6 +82,27 @@ impl ShapeParams {
             ShapeKind::Torus => {
                 shapes::torus_size(detail(self.segments).max(3), detail(self.sides).max(3))
             }
+        }
+    }
+
+    /// The shape component of an object built from it.
+    pub fn shape(&self) -> Shape {
+        match self.kind {
+            ShapeKind::Sphere => Shape::Sphere {
+                radius: self.radius,
+                segments: self.segments,
+            },
+            ShapeKind::Plane => Shape::Plane {
+                size: self.size,
+                subdivisions: self.subdivisions,
+            },
+            ShapeKind::Cube => Shape::Cube { size: self.size },
+            ShapeKind::Torus => Shape::Torus {
+                major_radius: self.major_radius,
+                minor_radius: self.minor_radius,
+                segments: self.segments,
+                sides: self.sides,
+            },
         }
     }
 

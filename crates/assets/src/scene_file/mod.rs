@@ -20,7 +20,7 @@ use hecs::World;
 use umbra_scene::{
     AmbientLight, Attenuation, Bytes, Camera, DirectionalLight, DoubleSided, Encoding, FieldError,
     LightShadows, Material, Mesh, Name, PointLight, Projection, RenderSettings, Shading,
-    ShadowFlags, SpotCone, SpotLight, Transform, shapes,
+    ShadowFlags, SpotCone, SpotLight, Transform,
 };
 
 use crate::error::{AssetError, Location};
@@ -364,18 +364,7 @@ impl Builder<'_> {
                 ));
             }
         }
-        let data = match kind {
-            ShapeKind::Sphere => shapes::sphere(params.radius, params.segments),
-            ShapeKind::Plane => shapes::plane(params.size, params.subdivisions),
-            ShapeKind::Cube => shapes::cube(params.size),
-            ShapeKind::Torus => shapes::torus(
-                params.major_radius,
-                params.minor_radius,
-                params.segments,
-                params.sides,
-            ),
-        }
-        .map_err(|e| {
+        let data = params.shape().mesh().map_err(|e| {
             let key_span = written_span(&given, e.field);
             self.invalid(key_span.unwrap_or(span.clone()), entity.clone(), e)
         })?;
@@ -487,6 +476,10 @@ impl Builder<'_> {
 
     fn object(&mut self, index: usize, object: &S<ObjectDef>) -> Result<(), AssetError> {
         let def = object.get_ref();
+        let shape = match def.mesh.get_ref() {
+            MeshDef::Path(_) => None,
+            MeshDef::Shape(shape) => Some(ShapeParams::of(shape).shape()),
+        };
         let model = match def.mesh.get_ref() {
             MeshDef::Path(written) => self.model_file(index, written, def.mesh.span())?,
             MeshDef::Shape(shape) => {
@@ -547,6 +540,12 @@ impl Builder<'_> {
             if double_sided {
                 self.world
                     .insert_one(entity, DoubleSided)
+                    .expect("the entity was spawned just above");
+            }
+            if let Some(shape) = shape {
+                // A shape's model is its one part, in the object's space.
+                self.world
+                    .insert_one(entity, shape)
                     .expect("the entity was spawned just above");
             }
         }

@@ -210,7 +210,11 @@ impl FramePlan {
         let budget = if exhaustive {
             0.0
         } else {
+            // `skip_budget` moves the output by half a level; the budget
+            // scales with the levels the options allow.
+            let levels = input.options.skip_levels.max(0.0);
             skip_budget(if floor >= 0.0 { floor } else { 0.0 })
+                * (levels / RenderOptions::DEFAULT_SKIP_LEVELS)
         };
         self.stats.light_budget = self.stats.light_budget.max(budget);
         // Nothing is skipped for an object of unknown extent.
