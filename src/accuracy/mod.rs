@@ -41,7 +41,7 @@ pub(crate) struct AccuracyArgs {
     /// with --quick).
     #[arg(long, value_name = "WxH", value_parser = umbra::runtime::parse_size)]
     size: Option<(u32, u32)>,
-    /// Timed frames per point, each rendering its shadow maps (default 9;
+    /// Timed frames per point, each rendering its shadow maps (default 15;
     /// 3 with --quick).
     #[arg(long, value_parser = umbra::runtime::parse_frames)]
     frames: Option<u64>,
@@ -172,7 +172,7 @@ pub(crate) fn accuracy(args: &AccuracyArgs) -> Result<(), String> {
     } else {
         (scene.settings.width, scene.settings.height)
     });
-    let frames = args.frames.unwrap_or(if quick { 3 } else { 9 });
+    let frames = args.frames.unwrap_or(if quick { 3 } else { 15 });
     let samples = args.samples.unwrap_or(if quick { 16 } else { 32 });
     let encoding = scene.settings.encoding;
     let base = RenderOptions {
@@ -212,40 +212,62 @@ pub(crate) fn accuracy(args: &AccuracyArgs) -> Result<(), String> {
     let reference_rgba = reference.encode_rgba8(encoding);
 
     let shapes = Shapes::of(&scene.world);
-    let mut points = sweep::points(quick);
+    let rounds = if quick { 1 } else { ROUNDS };
+    let context = Context {
+        shapes: &shapes,
+        camera: &scene.camera,
+        size: (width, height),
+        base: &base,
+        frames_per_round: frames.div_ceil(rounds),
+        rounds,
+        encoding,
+        limit,
+    };
+    let one_knob = sweep::points(quick);
+    let mut measured = measure_all(&one_knob, &mut scene.world, &context);
+    let own_rounds_ms = measured
+        .iter()
+        .find(|(p, _)| p.knob == Knob::Own)
+        .map(|(_, m)| m.round_medians.clone())
+        .unwrap_or_default();
+    // The machine's noise: per point, how far apart its rounds' medians
+    // lie, relative to their middle one; the median of that over points.
+    let noise = crate::bench::Spread::of(measured.iter().filter_map(|(_, m)| {
+        let rounds = crate::bench::Spread::of(m.round_medians.iter().copied())?;
+        (m.round_medians.len() > 1 && rounds.median > 0.0)
+            .then(|| (rounds.max - rounds.min) / rounds.median)
+    }))
+    .map_or(0.0, |s| s.median);
+    // Every knob measured: now the combinations of their values.
+    let errors: Vec<(Point, f64, f64)> = measured
+        .iter()
+        .map(|(p, m)| {
+            let error = ImageError::between(&m.rgba, &reference_rgba).map_or(f64::NAN, |e| e.mean);
+            (p.clone(), m.ms.median, error)
+        })
+        .collect();
+    let summary: Vec<Measured<'_>> = errors
+        .iter()
+        .map(|(point, ms, mean)| Measured {
+            point,
+            ms: *ms,
+            mean: *mean,
+        })
+        .collect();
+    let combinations = sweep::combinations(&summary);
+    measured.extend(measure_all(&combinations, &mut scene.world, &context));
+    shapes.tessellate(&mut scene.world, 1.0, limit)?;
+
+    let own_rgba = measured
+        .iter()
+        .find(|(p, _)| p.knob == Knob::Own)
+        .map(|(_, m)| m.rgba.clone());
     let mut rows: Vec<Row> = Vec::new();
-    let mut own_rgba: Option<Vec<u8>> = None;
     let mut error_images: Vec<(String, Vec<u8>)> = Vec::new();
-    let mut index = 0;
-    while index < points.len() {
-        let point = points[index].clone();
-        index += 1;
-        let measured = measure_point(
-            &point,
-            &mut scene.world,
-            &shapes,
-            &scene.camera,
-            (width, height),
-            &base,
-            frames,
-            encoding,
-            limit,
-        );
-        let frames_of_point = match measured {
-            Ok(f) => f,
-            Err(message) => {
-                warn(&format!("{}: left out: {message}", point.name));
-                continue;
-            }
-        };
-        let error = ImageError::between(&frames_of_point.rgba, &reference_rgba)
+    for (point, m) in measured {
+        let error = ImageError::between(&m.rgba, &reference_rgba)
             .ok_or("the frame and the reference differ in size")?;
-        let spread = crate::bench::Spread::of(frames_of_point.ms.iter().copied())
-            .ok_or("a frame's time was not a number")?;
-        if point.knob == Knob::Own {
-            own_rgba = Some(frames_of_point.rgba.clone());
-        }
-        let same_as_own = own_rgba.as_ref() == Some(&frames_of_point.rgba);
+        let same_as_own = own_rgba.as_ref() == Some(&m.rgba);
         if point.knob == Knob::Threads && !same_as_own {
             warn(&format!(
                 "{}: the image differs from the one on every core (a bug: please report it)",
@@ -254,46 +276,20 @@ pub(crate) fn accuracy(args: &AccuracyArgs) -> Result<(), String> {
         }
         eprintln!(
             "umbra: accuracy: {:<22} {:>8.1} ms  mean {:.3}  p99 {:>3}  max {:>3}  {:.2} % > 1 level",
-            point.name, spread.median, error.mean, error.p99, error.max, error.over_one_percent
+            point.name, m.ms.median, error.mean, error.p99, error.max, error.over_one_percent
         );
-        let image = false_colour(&frames_of_point.rgba, &reference_rgba)
+        let image = false_colour(&m.rgba, &reference_rgba)
             .ok_or("the frame and the reference differ in size")?;
         error_images.push((point.name.clone(), image));
         rows.push(Row {
             point,
-            ms_median: spread.median,
-            ms_min: spread.min,
-            ms_max: spread.max,
+            ms_median: m.ms.median,
+            ms_min: m.ms.min,
+            ms_max: m.ms.max,
             error,
             same_as_own,
         });
-        if index == points.len() && !points.iter().any(|p| p.knob == Knob::Cheapest) {
-            // Every knob measured: now the combinations of their values.
-            let measured: Vec<Measured<'_>> = rows
-                .iter()
-                .map(|r| Measured {
-                    point: &r.point,
-                    ms: r.ms_median,
-                    mean: r.error.mean,
-                })
-                .collect();
-            let combinations = sweep::combinations(&measured);
-            points.extend(combinations);
-        }
     }
-    // The scene's own settings once more: how far the machine's noise
-    // moves a median.
-    shapes.tessellate(&mut scene.world, 1.0, limit)?;
-    let own_again_ms = time_frames(
-        &scene.world,
-        &scene.camera,
-        (width, height),
-        &Settings::OWN.options(&base),
-        frames,
-        encoding,
-    )
-    .ok()
-    .and_then(|f| crate::bench::Spread::of(f.ms).map(|s| s.median));
 
     let heading = Heading {
         scene: scene_name.clone(),
@@ -303,7 +299,9 @@ pub(crate) fn accuracy(args: &AccuracyArgs) -> Result<(), String> {
         samples,
         reference_seconds,
         threads: rayon::current_num_threads(),
-        own_again_ms,
+        rounds,
+        own_rounds_ms,
+        noise,
     };
     let dir = &args.output;
     let mut outputs = assets::Outputs::default();
@@ -360,22 +358,101 @@ pub(crate) fn accuracy(args: &AccuracyArgs) -> Result<(), String> {
     Ok(())
 }
 
-/// One point's frames, its tessellation applied to the world (and left
-/// there for the next point, which sets its own).
-#[allow(clippy::too_many_arguments)] // the scene's parts and the sweep's settings
+/// Rounds of timing: every point is timed for a share of its frames in
+/// each, so that a slow spell of a shared machine falls on all points
+/// alike rather than on the few timed during it.
+const ROUNDS: u64 = 3;
+
+/// What every point is measured in.
+struct Context<'a> {
+    shapes: &'a Shapes,
+    camera: &'a Camera,
+    size: (u32, u32),
+    base: &'a RenderOptions,
+    frames_per_round: u64,
+    rounds: u64,
+    encoding: Encoding,
+    limit: u64,
+}
+
+/// One point's figures over every round.
+struct PointFrames {
+    /// The spread of every timed frame.
+    ms: crate::bench::Spread,
+    /// The median of each round.
+    round_medians: Vec<f64>,
+    /// The last frame, encoded.
+    rgba: Vec<u8>,
+}
+
+/// Measures `points` in interleaved rounds; a point that cannot be
+/// rendered (its tessellation over the memory limit) is left out with a
+/// warning.
+fn measure_all(
+    points: &[Point],
+    world: &mut World,
+    context: &Context<'_>,
+) -> Vec<(Point, PointFrames)> {
+    // Per point: every frame's ms, each round's median, the last frame.
+    type Samples = (Vec<f64>, Vec<f64>, Vec<u8>);
+    let mut samples: Vec<Option<Samples>> =
+        vec![Some((Vec::new(), Vec::new(), Vec::new())); points.len()];
+    for _ in 0..context.rounds {
+        for (point, slot) in points.iter().zip(samples.iter_mut()) {
+            let Some((ms, medians, rgba)) = slot else {
+                continue;
+            };
+            match measure_point(point, world, context) {
+                Ok(frames) => {
+                    if let Some(spread) = crate::bench::Spread::of(frames.ms.iter().copied()) {
+                        medians.push(spread.median);
+                    }
+                    ms.extend(frames.ms);
+                    *rgba = frames.rgba;
+                }
+                Err(message) => {
+                    warn(&format!("{}: left out: {message}", point.name));
+                    *slot = None;
+                }
+            }
+        }
+    }
+    points
+        .iter()
+        .zip(samples)
+        .filter_map(|(point, slot)| {
+            let (ms, round_medians, rgba) = slot?;
+            let ms = crate::bench::Spread::of(ms)?;
+            Some((
+                point.clone(),
+                PointFrames {
+                    ms,
+                    round_medians,
+                    rgba,
+                },
+            ))
+        })
+        .collect()
+}
+
+/// One round of a point's frames, its tessellation applied to the world
+/// (and left there for the next point, which sets its own).
 fn measure_point(
     point: &Point,
     world: &mut World,
-    shapes: &Shapes,
-    camera: &Camera,
-    size: (u32, u32),
-    base: &RenderOptions,
-    frames: u64,
-    encoding: Encoding,
-    limit: u64,
+    context: &Context<'_>,
 ) -> Result<Frames, String> {
     let settings: Settings = point.settings;
-    shapes.tessellate(world, settings.tessellation, limit)?;
-    let options = settings.options(base);
-    time_frames(world, camera, size, &options, frames, encoding)
+    context
+        .shapes
+        .tessellate(world, settings.tessellation, context.limit)?;
+    let options = settings.options(context.base);
+    time_frames(
+        world,
+        context.camera,
+        context.size,
+        &options,
+        context.frames_per_round,
+        context.encoding,
+    )
 }

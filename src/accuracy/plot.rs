@@ -85,6 +85,10 @@ fn draw_pareto(
         .configure_mesh()
         .x_desc("milliseconds per frame (median, shadow maps rendered)")
         .y_desc("mean error against the reference (8-bit levels)")
+        .x_labels(8)
+        .y_labels(8)
+        .x_label_formatter(&|ms| format!("{ms:.0}"))
+        .y_label_formatter(&|levels| format!("{levels}"))
         .label_style((FONT, 14))
         .axis_desc_style((FONT, 15))
         .draw()?;

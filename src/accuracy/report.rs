@@ -65,23 +65,14 @@ pub struct Heading {
     pub reference_seconds: f64,
     /// Threads the machine offers.
     pub threads: usize,
-    /// The scene's own settings timed again after every other point: the
-    /// median ms, the measure of the machine's noise.
-    pub own_again_ms: Option<f64>,
-}
-
-impl Heading {
-    /// The relative difference of the scene's own settings timed first
-    /// and last (0 if timed once).
-    fn noise(&self, rows: &[Row]) -> f64 {
-        let own = rows.iter().find(|r| r.point.knob == Knob::Own);
-        match (own, self.own_again_ms) {
-            (Some(own), Some(again)) if own.ms_median > 0.0 => {
-                (again - own.ms_median).abs() / own.ms_median
-            }
-            _ => 0.0,
-        }
-    }
+    /// Rounds the points were timed in, interleaved.
+    pub rounds: u64,
+    /// The median ms of the scene's own settings in each round.
+    pub own_rounds_ms: Vec<f64>,
+    /// The machine's noise: over the points, the median of how far apart
+    /// each point's round medians lie, relative to their middle one (0 if
+    /// timed in one round).
+    pub noise: f64,
 }
 
 /// The report: heading, the table (best figure per column in bold, the
@@ -119,15 +110,21 @@ pub fn markdown(heading: &Heading, rows: &[Row]) -> String {
          `error-scale.png`), `pareto.png` the plot, `points.csv` the figures.\n\n",
         h.scene, h.width, h.height, h.frames, h.threads, h.samples, h.reference_seconds
     );
-    if let (Some(own), Some(again)) = (
-        rows.iter().find(|r| r.point.knob == Knob::Own),
-        h.own_again_ms,
-    ) {
+    if h.own_rounds_ms.len() > 1 {
+        let rounds: Vec<String> = h
+            .own_rounds_ms
+            .iter()
+            .map(|ms| format!("{ms:.1}"))
+            .collect();
         out += &format!(
-            "Timing noise: the scene's own settings took {:.1} ms a frame when timed first and              {again:.1} ms when timed again last ({:.0} %); differences of time below {:.0} %              are read as noise below.\n\n",
-            own.ms_median,
-            100.0 * h.noise(rows),
-            100.0 * threshold(h.noise(rows))
+            "Timing: every point is timed in {} interleaved rounds, so that a slow spell of the \
+             machine falls on all alike. Noise: the scene's own settings took {} ms a frame in \
+             the rounds; a point's rounds lie {:.0} % apart (the median over the points), so \
+             differences of time below {:.0} % are read as noise below.\n\n",
+            h.rounds,
+            rounds.join(", "),
+            100.0 * h.noise,
+            100.0 * threshold(h.noise)
         );
     }
     out += "| point | knob | ms / frame | mean | p99 | max | > 1 level | |\n";
@@ -158,7 +155,7 @@ pub fn markdown(heading: &Heading, rows: &[Row]) -> String {
             ),
         );
     }
-    out += &reading(rows, threshold(heading.noise(rows)));
+    out += &reading(rows, threshold(heading.noise));
     out
 }
 
@@ -177,17 +174,19 @@ fn reading(rows: &[Row], threshold: f64) -> String {
     };
     let one_knob = |r: &&Row| !matches!(r.point.knob, Knob::Own | Knob::Cheapest | Knob::Best);
     let mut out = String::from("\n## Reading\n\n");
-    // The largest fall of the mean error per millisecond added (or any
-    // fall at no cost).
+    // The largest fall of the mean error per millisecond added, a cost
+    // within the noise counted as the noise (a fall at no measurable
+    // cost is not infinitely cheap), among falls of a hundredth of a
+    // level or more.
+    let floor_ms = (threshold * own.ms_median).max(0.01);
     let gain = |r: &Row| {
         let fall = own.error.mean - r.error.mean;
-        let cost = (r.ms_median - own.ms_median).max(0.01);
-        fall / cost
+        fall / (r.ms_median - own.ms_median).max(floor_ms)
     };
     let better: Vec<&Row> = rows
         .iter()
         .filter(one_knob)
-        .filter(|r| r.error.mean < own.error.mean)
+        .filter(|r| own.error.mean - r.error.mean >= 0.01)
         .collect();
     match better.iter().max_by(|a, b| gain(a).total_cmp(&gain(b))) {
         Some(r) => {
@@ -335,7 +334,9 @@ mod tests {
                 samples: 8,
                 reference_seconds: 1.0,
                 threads: 2,
-                own_again_ms: Some(11.0),
+                rounds: 3,
+                own_rounds_ms: vec![10.0, 11.0, 10.5],
+                noise: 0.1,
             },
             &rows,
         );
@@ -346,9 +347,11 @@ mod tests {
         );
         assert!(md.contains("| **8.0** |"), "{md}");
         assert!(md.contains("Most accuracy per millisecond"), "{md}");
-        // 10 and 11 ms: 10 % noise, read at 20 %.
+        // 10 % noise, read at 20 %.
         assert!(
-            md.contains("(10 %); differences of time below 20 %"),
+            md.contains(
+                "10 % apart (the median over the points), so differences of time below 20 %"
+            ),
             "{md}"
         );
         let csv = csv(&rows);
