@@ -24,6 +24,10 @@ fn out_dir(test: &str) -> PathBuf {
     dir
 }
 
+/// The largest mean shadow edge distance any point of the quick sweep
+/// may have at 96 × 54 (measured 0.47 to 0.74 px).
+const EDGE_PX_LIMIT: f64 = 1.5;
+
 fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
@@ -76,6 +80,18 @@ fn a_quick_sweep_writes_the_report_the_plot_and_the_error_images() {
         assert_eq!(mean(name), mean("own"), "{name}");
     }
     assert!(mean("best") <= mean("own"), "{csv}");
+    // The showcase has shadows: every point's shadow edges are measured,
+    // and they lie near the reference's.
+    for r in &rows {
+        let px: f64 = r["shadow_edge_px"]
+            .parse()
+            .unwrap_or_else(|_| panic!("{}: no shadow edge figure in {csv}", r["point"]));
+        assert!(
+            px.is_finite() && px < EDGE_PX_LIMIT,
+            "{}: {px} px",
+            r["point"]
+        );
+    }
     assert!(mean("cheapest") >= mean("best"), "{csv}");
     // Some point is on the Pareto front, and every point has its image.
     assert!(rows.iter().any(|r| r["pareto"] == "true"), "{csv}");

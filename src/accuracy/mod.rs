@@ -14,6 +14,7 @@ use umbra::assets;
 use umbra::raster::Framebuffer;
 use umbra::reference::{
     Geometry, ImageError, ReferenceOptions, ReferenceScene, ShadowMode, false_colour,
+    shadow_edge_error,
 };
 use umbra::scene::hecs::{Entity, World};
 use umbra::scene::{Camera, Encoding, Mesh, Shape};
@@ -127,6 +128,9 @@ impl Shapes {
 struct Frames {
     ms: Vec<f64>,
     rgba: Vec<u8>,
+    /// The shadow-mask view of the same frame: per pixel the visibility
+    /// of the shadowed lights.
+    shadow_mask: Vec<f64>,
 }
 
 /// Renders `frames` timed frames (after one untimed) of `world`, each
@@ -151,9 +155,21 @@ fn time_frames(
             ms.push(Stage::ALL.iter().map(|&s| stats.timings_ms.ms(s)).sum());
         }
     }
+    let rgba = umbra::shade::encode_rgba8(&framebuffer, encoding);
+    // The same frame's shadow mask, untimed, for the shadow edges.
+    let mask_options = RenderOptions {
+        view: View::ShadowMask,
+        ..*options
+    };
+    renderer.render(world, camera, &mut framebuffer, &mask_options);
+    let shadow_mask = (0..height)
+        .flat_map(|y| (0..width).map(move |x| (x, y)))
+        .map(|(x, y)| framebuffer.color(x, y).map_or(0.0, |c| f64::from(c.x)))
+        .collect();
     Ok(Frames {
         ms,
-        rgba: umbra::shade::encode_rgba8(&framebuffer, encoding),
+        rgba,
+        shadow_mask,
     })
 }
 
@@ -274,8 +290,10 @@ pub(crate) fn accuracy(args: &AccuracyArgs) -> Result<(), String> {
                 point.name
             ));
         }
+        let edge_px = shadow_edge_error(&m.shadow_mask, reference.shadow_mask(), width, height);
+        let edge_text = edge_px.map_or("—".to_owned(), |px| format!("{px:.2} px"));
         eprintln!(
-            "umbra: accuracy: {:<22} {:>8.1} ms  mean {:.3}  p99 {:>3}  max {:>3}  {:.2} % > 1 level",
+            "umbra: accuracy: {:<22} {:>8.1} ms  mean {:.3}  p99 {:>3}  max {:>3}  {:.2} % > 1 level  shadow edges {edge_text}",
             point.name, m.ms.median, error.mean, error.p99, error.max, error.over_one_percent
         );
         let image = false_colour(&m.rgba, &reference_rgba)
@@ -287,6 +305,7 @@ pub(crate) fn accuracy(args: &AccuracyArgs) -> Result<(), String> {
             ms_min: m.ms.min,
             ms_max: m.ms.max,
             error,
+            edge_px,
             same_as_own,
         });
     }
@@ -341,6 +360,21 @@ pub(crate) fn accuracy(args: &AccuracyArgs) -> Result<(), String> {
         (width, height),
         &reference_rgba,
     )?;
+    // The reference's shadow mask, as `--view shadow-mask` shows Umbra's.
+    let mask_rgba: Vec<u8> = reference
+        .shadow_mask()
+        .iter()
+        .flat_map(|v| {
+            let grey = umbra::reference::encode(v.unwrap_or(0.0), Encoding::Linear);
+            [grey, grey, grey, 255]
+        })
+        .collect();
+    png(
+        &mut outputs,
+        "reference-shadow-mask.png",
+        (width, height),
+        &mask_rgba,
+    )?;
     for (name, image) in &error_images {
         png(
             &mut outputs,
@@ -383,6 +417,8 @@ struct PointFrames {
     round_medians: Vec<f64>,
     /// The last frame, encoded.
     rgba: Vec<u8>,
+    /// Its shadow mask.
+    shadow_mask: Vec<f64>,
 }
 
 /// Measures `points` in interleaved rounds; a point that cannot be
@@ -393,13 +429,14 @@ fn measure_all(
     world: &mut World,
     context: &Context<'_>,
 ) -> Vec<(Point, PointFrames)> {
-    // Per point: every frame's ms, each round's median, the last frame.
-    type Samples = (Vec<f64>, Vec<f64>, Vec<u8>);
+    // Per point: every frame's ms, each round's median, the last frame
+    // and its shadow mask.
+    type Samples = (Vec<f64>, Vec<f64>, Vec<u8>, Vec<f64>);
     let mut samples: Vec<Option<Samples>> =
-        vec![Some((Vec::new(), Vec::new(), Vec::new())); points.len()];
+        vec![Some((Vec::new(), Vec::new(), Vec::new(), Vec::new())); points.len()];
     for _ in 0..context.rounds {
         for (point, slot) in points.iter().zip(samples.iter_mut()) {
-            let Some((ms, medians, rgba)) = slot else {
+            let Some((ms, medians, rgba, shadow_mask)) = slot else {
                 continue;
             };
             match measure_point(point, world, context) {
@@ -409,6 +446,7 @@ fn measure_all(
                     }
                     ms.extend(frames.ms);
                     *rgba = frames.rgba;
+                    *shadow_mask = frames.shadow_mask;
                 }
                 Err(message) => {
                     warn(&format!("{}: left out: {message}", point.name));
@@ -421,7 +459,7 @@ fn measure_all(
         .iter()
         .zip(samples)
         .filter_map(|(point, slot)| {
-            let (ms, round_medians, rgba) = slot?;
+            let (ms, round_medians, rgba, shadow_mask) = slot?;
             let ms = crate::bench::Spread::of(ms)?;
             Some((
                 point.clone(),
@@ -429,6 +467,7 @@ fn measure_all(
                     ms,
                     round_medians,
                     rgba,
+                    shadow_mask,
                 },
             ))
         })

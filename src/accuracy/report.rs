@@ -19,6 +19,9 @@ pub struct Row {
     pub ms_max: f64,
     /// Its error against the reference.
     pub error: ImageError,
+    /// The mean distance in pixels between its shadow edges and the
+    /// reference's (`None` where neither has one).
+    pub edge_px: Option<f64>,
     /// Whether its image is bit for bit that of the scene's own settings
     /// (for the threads points, which must not change the image).
     pub same_as_own: bool,
@@ -89,6 +92,7 @@ pub fn markdown(heading: &Heading, rows: &[Row]) -> String {
     let best_p99 = best(&|r| f64::from(r.error.p99));
     let best_max = best(&|r| f64::from(r.error.max));
     let best_over = best(&|r| r.error.over_one_percent);
+    let best_edge = best(&|r| r.edge_px.unwrap_or(f64::INFINITY));
     let mark = |text: String, value: f64, best: f64| {
         if value == best {
             format!("**{text}**")
@@ -107,7 +111,9 @@ pub fn markdown(heading: &Heading, rows: &[Row]) -> String {
          take every knob's fastest and most accurate value together. ★ marks the Pareto \
          front (no point is both faster and more accurate); the best figure of each column \
          is in bold. `error-<point>.png` shows each point's error (scale: \
-         `error-scale.png`), `pareto.png` the plot, `points.csv` the figures.\n\n",
+         `error-scale.png`), `pareto.png` the plot, `points.csv` the figures. Shadow edges: \
+         the mean distance between where Umbra's shadow mask and the reference's cross one \
+         half (— where neither has a shadow edge).\n\n",
         h.scene, h.width, h.height, h.frames, h.threads, h.samples, h.reference_seconds
     );
     if h.own_rounds_ms.len() > 1 {
@@ -127,8 +133,8 @@ pub fn markdown(heading: &Heading, rows: &[Row]) -> String {
             100.0 * threshold(h.noise)
         );
     }
-    out += "| point | knob | ms / frame | mean | p99 | max | > 1 level | |\n";
-    out += "|---|---|---|---|---|---|---|---|\n";
+    out += "| point | knob | ms / frame | mean | p99 | max | > 1 level | shadow edges | |\n";
+    out += "|---|---|---|---|---|---|---|---|---|\n";
     for (i, r) in rows.iter().enumerate() {
         let star = if front.contains(&i) { "★" } else { "" };
         let note = if r.point.knob == Knob::Threads {
@@ -140,8 +146,12 @@ pub fn markdown(heading: &Heading, rows: &[Row]) -> String {
         } else {
             ""
         };
+        let edge = match r.edge_px {
+            Some(px) => mark(format!("{px:.2} px"), px, best_edge),
+            None => "—".to_owned(),
+        };
         out += &format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {star}{note} |\n",
+            "| {} | {} | {} | {} | {} | {} | {} | {edge} | {star}{note} |\n",
             r.point.name,
             r.point.knob.name(),
             mark(format!("{:.1}", r.ms_median), r.ms_median, best_ms),
@@ -269,11 +279,11 @@ pub fn csv(rows: &[Row]) -> String {
     let front = pareto_front(rows);
     let mut out = String::from(
         "point,knob,value,ms_median,ms_min,ms_max,mean_levels,p99_levels,max_levels,\
-         over_one_level_percent,pareto,same_image_as_own\n",
+         over_one_level_percent,shadow_edge_px,pareto,same_image_as_own\n",
     );
     for (i, r) in rows.iter().enumerate() {
         out += &format!(
-            "{},{},{},{:.3},{:.3},{:.3},{:.4},{},{},{:.4},{},{}\n",
+            "{},{},{},{:.3},{:.3},{:.3},{:.4},{},{},{:.4},{},{},{}\n",
             r.point.name,
             r.point.knob.name(),
             r.point.value,
@@ -284,6 +294,7 @@ pub fn csv(rows: &[Row]) -> String {
             r.error.p99,
             r.error.max,
             r.error.over_one_percent,
+            r.edge_px.map_or(String::new(), |px| format!("{px:.3}")),
             front.contains(&i),
             r.same_as_own
         );
@@ -309,6 +320,7 @@ mod tests {
                 max: 50,
                 over_one_percent: mean,
             },
+            edge_px: Some(mean),
             same_as_own: true,
         }
     }

@@ -9,6 +9,7 @@ pub struct ReferenceImage {
     pub(crate) width: u32,
     pub(crate) height: u32,
     pub(crate) linear: Vec<[f64; 3]>,
+    pub(crate) shadow_mask: Vec<Option<f64>>,
 }
 
 impl ReferenceImage {
@@ -25,6 +26,16 @@ impl ReferenceImage {
     /// The linear colour of pixel (`x`, `y`), `None` outside the image.
     pub fn linear(&self, x: u32, y: u32) -> Option<[f64; 3]> {
         (x < self.width && y < self.height).then(|| self.linear[(y * self.width + x) as usize])
+    }
+
+    /// Per pixel, row after row, the visibility of the scene's shadowed
+    /// lights as Umbra's shadow-mask view defines it: their mean, a light
+    /// counting 0 where the surface's own (geometric) normal faces away
+    /// from it and else 1 outside a spot's cone; 1 without shadowed lights or
+    /// on a surface that receives no shadows; `None` where the pixel sees
+    /// no surface.
+    pub fn shadow_mask(&self) -> &[Option<f64>] {
+        &self.shadow_mask
     }
 
     /// The image as 8-bit RGBA (alpha 255), each channel by `encoding`.

@@ -52,6 +52,15 @@ impl Primitive {
         }
     }
 
+    /// The unit normal of the surface itself at its point `x` (the face
+    /// normal of a triangle, a shape's own), on its front side.
+    pub fn geometric_normal(&self, x: DVec3) -> DVec3 {
+        match self {
+            Primitive::Triangle(t) => t.face,
+            Primitive::Shape(s) => s.normal(x),
+        }
+    }
+
     /// The point `hit` of the ray `origin + t · dir` found on it, and the
     /// unit normal there on its front side (docs/MODEL.md §7.3: a
     /// triangle's interpolated normal renormalized, else its face normal;

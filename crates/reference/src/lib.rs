@@ -23,9 +23,9 @@
 //!   bit for any thread count and any run.
 //!
 //! Modules, lowest layer first (each uses only those above it):
-//! - `random`, `geometry`, `light`, `image`, `error`: hashed jitter, rays
-//!   and triangles, the lights, the image and its error — no dependency
-//!   inside the crate;
+//! - `random`, `geometry`, `light`, `image`, `error`, `edges`: hashed
+//!   jitter, rays and triangles, the lights, the image, its error and its
+//!   shadow edges' error — no dependency inside the crate;
 //! - `analytic`: the built-in shapes' exact surfaces;
 //! - `index`: the primitives and the tree that finds which a ray meets;
 //! - `scene`: the scene gathered from a hecs world;
@@ -34,6 +34,7 @@
 #![warn(missing_docs)]
 
 mod analytic;
+mod edges;
 mod error;
 mod geometry;
 mod image;
@@ -47,6 +48,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
+pub use edges::shadow_edge_error;
 pub use error::{FALSE_COLOUR_STOPS, ImageError, false_colour, false_colour_of};
 pub use image::{ReferenceImage, encode};
 pub use scene::ReferenceScene;
@@ -133,19 +135,24 @@ pub fn render(
         ..*options
     };
     let (width, height) = (scene.width(), scene.height());
-    let rows: Vec<Vec<[f64; 3]>> = (0..height)
+    let rows: Vec<Vec<([f64; 3], Option<f64>)>> = (0..height)
         .into_par_iter()
         .map_init(Vec::new, |candidates, j| {
-            let row = (0..width)
-                .map(|i| trace::pixel(scene, &options, i, j, candidates).to_array())
+            let row: Vec<([f64; 3], Option<f64>)> = (0..width)
+                .map(|i| {
+                    let value = trace::pixel(scene, &options, i, j, candidates);
+                    (value.color.to_array(), value.shadow_mask)
+                })
                 .collect();
             rows_done.fetch_add(1, Ordering::Relaxed);
             row
         })
         .collect();
+    let (linear, shadow_mask) = rows.into_iter().flatten().unzip();
     ReferenceImage {
         width,
         height,
-        linear: rows.into_iter().flatten().collect(),
+        linear,
+        shadow_mask,
     }
 }

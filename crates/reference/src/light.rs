@@ -56,6 +56,17 @@ pub(crate) fn clamp_cos(c: f64) -> f64 {
 }
 
 impl Light {
+    /// The unit direction from `x` towards the light, whether or not any
+    /// of it arrives there; `None` at the light itself.
+    pub fn direction_from(&self, x: DVec3) -> Option<DVec3> {
+        match self.kind {
+            LightKind::Directional { to_light } => Some(to_light),
+            LightKind::Point { position } | LightKind::Spot { position, .. } => {
+                toward(position, x).map(|(to_light, _)| to_light)
+            }
+        }
+    }
+
     /// What arrives at `x` (docs/MODEL.md §4.1–4.3), `None` where nothing
     /// does (at the light itself, outside a spot's cone).
     pub fn arriving(&self, x: DVec3) -> Option<Arriving> {

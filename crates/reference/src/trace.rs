@@ -17,14 +17,24 @@ use crate::scene::ReferenceScene;
 /// above, it searches the tree.
 const FEW_CANDIDATES: usize = 48;
 
-/// The linear colour of pixel (`i`, `j`).
+/// What the reference finds at one pixel.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PixelValue {
+    /// The linear colour.
+    pub color: DVec3,
+    /// The visibility of the shadowed lights as Umbra's shadow-mask view
+    /// defines it (docs/MODEL.md §12), `None` where no surface is seen.
+    pub shadow_mask: Option<f64>,
+}
+
+/// The linear colour and shadow mask of pixel (`i`, `j`).
 pub(crate) fn pixel(
     scene: &ReferenceScene,
     options: &ReferenceOptions,
     i: u32,
     j: u32,
     candidates: &mut Vec<u32>,
-) -> DVec3 {
+) -> PixelValue {
     let view = &scene.view;
     let (origin, dir) = view.ray(i, j);
     let ray = Ray {
@@ -40,22 +50,63 @@ pub(crate) fn pixel(
         hit.front || surfaces[p.object() as usize].double_sided
     };
     let Some((hit, index)) = scene.index.nearest(ray, seen) else {
-        return scene.background;
+        return PixelValue {
+            color: scene.background,
+            shadow_mask: None,
+        };
     };
     let primitive = &scene.index.primitives()[index as usize];
     let surface = &surfaces[primitive.object() as usize];
     let (x, mut n) = primitive.surface_at(origin, dir, &hit);
+    let mut geometric = primitive.geometric_normal(x);
     if !hit.front {
         // A double-sided surface seen from behind is lit on that side.
         n = -n;
+        geometric = -geometric;
     }
     let to_eye = view.eye_direction(x);
     let mut color = surface.ambient * scene.ambient;
     let pixel_key = u64::from(j) * u64::from(scene.width) + u64::from(i);
+    let (mut mask_sum, mut shadowed) = (0.0, 0u32);
     for (k, light) in scene.lights.iter().enumerate() {
+        shadowed += u32::from(light.shadowed);
+        // The mask's own shadow, as Umbra's view has it: the geometric
+        // normal facing away from the light, wherever the light is.
+        let facing = light
+            .direction_from(x)
+            .is_some_and(|l| geometric.dot(l) > 0.0);
         let Some(arriving) = light.arriving(x) else {
+            // Outside a spot's cone its map sees nothing to shadow.
+            if light.shadowed {
+                mask_sum += if facing || !surface.receives {
+                    1.0
+                } else {
+                    0.0
+                };
+            }
             continue;
         };
+        let key = Key {
+            pixel: pixel_key,
+            light: k as u64,
+            seed: options.seed,
+        };
+        // Found at most once per light, for the colour and the mask.
+        let mut seen = None;
+        let mut visible = |candidates: &mut Vec<u32>| {
+            *seen.get_or_insert_with(|| {
+                visibility(scene, options, x, index, light, &arriving, key, candidates)
+            })
+        };
+        if light.shadowed {
+            mask_sum += if !surface.receives {
+                1.0
+            } else if facing {
+                visible(candidates)
+            } else {
+                0.0
+            };
+        }
         let l = arriving.to_light;
         let d = n.dot(l);
         // Also skips a NaN cosine.
@@ -69,16 +120,18 @@ pub(crate) fn pixel(
             * clamp_cos(r.dot(to_eye)).powf(surface.shininess);
         let mut added = diffuse + specular;
         if light.shadowed && surface.receives && added != DVec3::ZERO {
-            let key = Key {
-                pixel: pixel_key,
-                light: k as u64,
-                seed: options.seed,
-            };
-            added *= visibility(scene, options, x, index, light, &arriving, key, candidates);
+            added *= visible(candidates);
         }
         color += added;
     }
-    color.to_array().map(finite).into()
+    PixelValue {
+        color: color.to_array().map(finite).into(),
+        shadow_mask: Some(if shadowed == 0 || !surface.receives {
+            1.0
+        } else {
+            (mask_sum / f64::from(shadowed)).clamp(0.0, 1.0)
+        }),
+    }
 }
 
 /// docs/MODEL.md §6.3: NaN and negative → 0, +∞ → the largest `f32`.

@@ -376,15 +376,22 @@ fn a_square_casts_the_shadow_similar_triangles_give() {
             let (o, _) = pixel_ray(&camera, size, i, j);
             let reach = o.x.abs().max(o.z.abs());
             let got = DVec3::from(image.linear(i, j).unwrap());
+            // The shadow mask says the same: 0 in the shadow, 1 in the
+            // light (the square, lit from above, included).
+            let mask = image.shadow_mask()[(j * size.0 + i) as usize];
             if reach > 0.5 + 1.5 * pixel && reach < 1.0 - 1.5 * pixel {
                 assert!(
                     (got - ambient).abs().max_element() < 1e-6,
                     "({i}, {j}) {got}"
                 );
+                assert_eq!(mask, Some(0.0), "({i}, {j})");
                 shadowed += 1;
-            } else if reach > 1.0 + 1.5 * pixel {
-                assert!(got.x > ambient.x + 0.01, "({i}, {j}) {got}");
-                lit += 1;
+            } else if reach > 1.0 + 1.5 * pixel || reach < 0.5 - 1.5 * pixel {
+                assert_eq!(mask, Some(1.0), "({i}, {j})");
+                if reach > 1.0 {
+                    assert!(got.x > ambient.x + 0.01, "({i}, {j}) {got}");
+                    lit += 1;
+                }
             }
         }
     }
