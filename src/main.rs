@@ -271,6 +271,8 @@ enum ViewArg {
     Overdraw,
     ShadowMask,
     LightCount,
+    /// The lit frame's error against the reference, in false colour.
+    Error,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -411,6 +413,8 @@ fn render(args: &RenderArgs) -> Result<(), String> {
         ViewArg::Overdraw => View::Overdraw,
         ViewArg::ShadowMask => View::ShadowMask,
         ViewArg::LightCount => View::LightCount,
+        // The lit frame, compared with the reference below.
+        ViewArg::Error => View::Color,
     };
     let interpolation = match args.interpolation {
         InterpolationArg::Perspective => Interpolation::Perspective,
@@ -429,7 +433,17 @@ fn render(args: &RenderArgs) -> Result<(), String> {
         Some(EncodingArg::Linear) => Encoding::Linear,
         None => view_encoding(view, scene.settings.encoding),
     };
-    let rgba = umbra::shade::encode_rgba8(&framebuffer, encoding);
+    let mut rgba = umbra::shade::encode_rgba8(&framebuffer, encoding);
+    if matches!(args.view, ViewArg::Error) {
+        say("tracing the reference");
+        rgba = reference::error_image(
+            &scene,
+            (width, height),
+            args.render.shadows,
+            encoding,
+            &rgba,
+        )?;
+    }
     // The image and the statistics appear together or not at all.
     let mut outputs = assets::Outputs::default();
     outputs

@@ -146,6 +146,38 @@ pub(crate) fn reference(args: &ReferenceArgs) -> Result<(), String> {
     Ok(())
 }
 
+/// The false-colour error (`umbra render --view error`) of `frame`
+/// (RGBA8 in `encoding`, `width × height`) against the
+/// reference of `scene`, traced with the built-in shapes' exact surfaces
+/// and the shadows `--shadows` asks for, with the default samples; the
+/// error's summary goes to stderr.
+pub(crate) fn error_image(
+    scene: &assets::LoadedScene,
+    (width, height): (u32, u32),
+    shadows: ShadowsArg,
+    encoding: umbra::scene::Encoding,
+    frame: &[u8],
+) -> Result<Vec<u8>, String> {
+    let reference_scene = ReferenceScene::new(
+        &scene.world,
+        &scene.camera,
+        (width, height),
+        scene.settings.background,
+        shadow_mode(shadows),
+        Geometry::Analytic,
+    );
+    let image = trace(&reference_scene, &ReferenceOptions::default(), None)?;
+    let reference_rgba = image.encode_rgba8(encoding);
+    let error = ImageError::between(frame, &reference_rgba)
+        .ok_or("the frame and the reference differ in size")?;
+    eprintln!(
+        "umbra: error against the reference: mean {:.3} levels, p99 {}, max {}, {:.3} % of pixels more than 1 level off",
+        error.mean, error.p99, error.max, error.over_one_percent
+    );
+    umbra::reference::false_colour(frame, &reference_rgba)
+        .ok_or_else(|| "the frame and the reference differ in size".to_owned())
+}
+
 /// The reference image of `scene` on `pool` (rayon's global pool when
 /// `None`), with a progress bar on a terminal.
 pub(crate) fn trace(

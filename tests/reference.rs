@@ -79,3 +79,37 @@ fn a_bad_sample_count_is_refused_by_name() {
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
     assert!(stderr.contains("--samples"), "{stderr}");
 }
+
+/// `umbra render --view error`: the frame's error against the reference
+/// in false colour, its summary on stderr. Where the two agree within a
+/// level a pixel is the reference's grey; the showcase's flat sphere and
+/// Gouraud torus are coloured.
+#[test]
+fn render_view_error_writes_the_false_colour_error() {
+    let dir = out_dir("view-error");
+    let path = dir.join("error.png");
+    let output = umbra(&[
+        "render",
+        "--view",
+        "error",
+        "--width",
+        "96",
+        "--height",
+        "54",
+        "-o",
+        path.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "stderr: {}", text(&output.stderr));
+    let stderr = text(&output.stderr);
+    assert!(
+        stderr.contains("error against the reference: mean "),
+        "{stderr}"
+    );
+    let image = rgb(&path);
+    let grey = image
+        .pixels()
+        .filter(|p| p[0] == p[1] && p[1] == p[2])
+        .count();
+    let total = (image.width() * image.height()) as usize;
+    assert!(grey > total / 2 && grey < total, "{grey} grey of {total}");
+}
