@@ -14,9 +14,9 @@ use clap::{Parser, Subcommand, ValueEnum};
 use umbra::assets::{self, LoadOptions, LoadedScene};
 use umbra::raster::{Framebuffer, Interpolation};
 use umbra::runtime::{
-    FrameOutcome, OrbitController, ShadowsArg, flag_error_line, frame_record, frame_stats_json,
-    one_line, option_values_as_given, parse_frames, parse_memory_limit, parse_size,
-    parse_turntable, view_encoding,
+    FrameOutcome, OrbitController, ShadowsArg, ViewArg, flag_error_line, frame_record,
+    frame_stats_json, one_line, option_values_as_given, parse_frames, parse_memory_limit,
+    parse_size, parse_turntable, view_encoding,
 };
 use umbra::scene::{Encoding, RenderSettings, Shading};
 use umbra::shade::{DepthPrepass, Kernel, RenderOptions, Renderer, ShadowOverrides, View};
@@ -264,18 +264,6 @@ enum InterpolationArg {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
-enum ViewArg {
-    Color,
-    Depth,
-    Normals,
-    Overdraw,
-    ShadowMask,
-    LightCount,
-    /// The lit frame's error against the reference, in false colour.
-    Error,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
 enum EncodingArg {
     Srgb,
     Linear,
@@ -406,16 +394,8 @@ fn render(args: &RenderArgs) -> Result<(), String> {
     }
     let width = args.width.unwrap_or(scene.settings.width);
     let height = args.height.unwrap_or(scene.settings.height);
-    let view = match args.view {
-        ViewArg::Color => View::Color,
-        ViewArg::Depth => View::Depth,
-        ViewArg::Normals => View::Normals,
-        ViewArg::Overdraw => View::Overdraw,
-        ViewArg::ShadowMask => View::ShadowMask,
-        ViewArg::LightCount => View::LightCount,
-        // The lit frame, compared with the reference below.
-        ViewArg::Error => View::Color,
-    };
+    // The error view renders the lit frame and compares it below.
+    let view = args.view.view();
     let interpolation = match args.interpolation {
         InterpolationArg::Perspective => Interpolation::Perspective,
         InterpolationArg::Affine => Interpolation::Affine,

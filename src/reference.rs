@@ -12,8 +12,8 @@ use umbra::raster::{Framebuffer, Interpolation};
 use umbra::reference::{
     Geometry, ImageError, ReferenceImage, ReferenceOptions, ReferenceScene, ShadowMode,
 };
-use umbra::runtime::ShadowsArg;
-use umbra::shade::{Renderer, ShadowOverrides, View};
+use umbra::runtime::{ShadowsArg, reference_shadow_mode};
+use umbra::shade::{Renderer, View};
 
 use crate::{MAX_SIDE, RenderFlags, check_memory, load, memory_limit, warn, warn_missing_maps};
 
@@ -64,15 +64,7 @@ enum GeometryArg {
 /// The reference's shadows for the renderer's `--shadows`: the light as
 /// the scene (or the override) makes it, whatever filter approximates it.
 fn shadow_mode(shadows: ShadowsArg) -> ShadowMode {
-    match shadows {
-        ShadowsArg::Off => ShadowMode::Off,
-        ShadowsArg::Hard => ShadowMode::Hard,
-        ShadowsArg::Scene | ShadowsArg::Pcf => ShadowMode::Scene,
-        ShadowsArg::Soft => ShadowMode::Soft {
-            radius: ShadowOverrides::DEFAULT_RADIUS,
-            directional_radius: ShadowOverrides::DEFAULT_DIRECTIONAL_RADIUS,
-        },
-    }
+    reference_shadow_mode(shadows.quality())
 }
 
 pub(crate) fn reference(args: &ReferenceArgs) -> Result<(), String> {

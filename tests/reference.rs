@@ -113,3 +113,73 @@ fn render_view_error_writes_the_false_colour_error() {
     let total = (image.width() * image.height()) as usize;
     assert!(grey > total / 2 && grey < total, "{grey} grey of {total}");
 }
+
+/// The error view and the accuracy panel of `umbra view`, headless: the
+/// last frame waits for the whole reference, so the error view is the
+/// image `umbra render --view error` writes, pixel for pixel, and the
+/// panel's figures (in `--stats`) are the ones `render` prints.
+#[test]
+fn the_windows_error_view_and_panel_agree_with_render() {
+    let dir = out_dir("view-panel");
+    let rendered = dir.join("render.png");
+    let output = umbra(&[
+        "render",
+        "--view",
+        "error",
+        "--width",
+        "96",
+        "--height",
+        "54",
+        "-o",
+        rendered.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "stderr: {}", text(&output.stderr));
+    let summary = text(&output.stderr);
+
+    let view = |extra: &[&str], name: &str| {
+        let shown = dir.join(format!("{name}.png"));
+        let stats = dir.join(format!("{name}.json"));
+        let mut args = vec![
+            "view",
+            "--headless",
+            "--frames",
+            "1",
+            "--size",
+            "96x54",
+            "--no-overlay",
+            "--screenshot",
+            shown.to_str().unwrap(),
+            "--stats",
+            stats.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let output = umbra(&args);
+        assert!(output.status.success(), "stderr: {}", text(&output.stderr));
+        let log: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+        (rgb(&shown), log["frames"][0].clone())
+    };
+    let (error_view, _) = view(&["--view", "error"], "error-view");
+    assert!(error_view == rgb(&rendered), "the error view is render's");
+
+    let (panel, record) = view(&["--accuracy"], "panel");
+    let lit = view(&[], "lit").0;
+    let text_rows = (0..panel.height())
+        .filter(|&y| (0..panel.width()).any(|x| panel.get_pixel(x, y) != lit.get_pixel(x, y)))
+        .count();
+    assert!(
+        text_rows > 8,
+        "the panel is drawn ({text_rows} rows differ)"
+    );
+    let accuracy = &record["accuracy"];
+    assert_eq!(accuracy["reference_complete"], true, "{record}");
+    assert_eq!(accuracy["pixels"], 96 * 54, "{record}");
+    let line = format!(
+        "error against the reference: mean {:.3} levels, p99 {}, max {}, {:.3} % of pixels more than 1 level off",
+        accuracy["mean"].as_f64().unwrap(),
+        accuracy["p99"],
+        accuracy["max"],
+        accuracy["over_one_percent"].as_f64().unwrap()
+    );
+    assert!(summary.contains(&line), "{summary}\nvs\n{line}");
+}

@@ -439,3 +439,134 @@ fn the_shading_example_runs_in_a_window() {
     require_tools();
     window_matches_headless(&example("shading"), &[], "shading");
 }
+
+/// `--view error` in a window: a scripted run's last frame waits for the
+/// whole reference, so the window shows exactly the image `umbra render
+/// --view error` writes.
+#[test]
+fn the_window_shows_the_error_view_as_render_writes_it() {
+    require_tools();
+    let dir = out_dir("view-error");
+    let windowed = dir.join("window.png");
+    let mut args = vec!["view".to_owned(), "--view".into(), "error".into()];
+    args.extend(frame_args(30, &windowed));
+    let args_ref: Vec<&str> = args.iter().map(String::as_str).collect();
+    run_under_x(
+        || under_xvfb(umbra(), &args_ref, "view-error"),
+        "the error view in a window",
+    );
+    let rendered = dir.join("render.png");
+    let size = (SIZE.0.to_string(), SIZE.1.to_string());
+    let mut command = Command::new(umbra());
+    command.args(["render", "--view", "error", "--width", &size.0]);
+    command.args(["--height", &size.1, "-o"]).arg(&rendered);
+    run_bounded(command, "umbra render --view error");
+    let (worst, off) = difference(&rgb(&windowed), &rgb(&rendered));
+    assert_eq!((worst, off), (0, 0.0), "window vs render");
+}
+
+/// F10 opens the accuracy panel over the image, and F9 past the shadow
+/// mask shows the error view, live in a window.
+#[test]
+fn the_window_opens_the_accuracy_panel_and_the_error_view_on_keys() {
+    require_tools();
+    let dir = out_dir("accuracy-keys");
+    let script = r#"
+        grab_until_changed() {
+            for i in $(seq 1 150); do
+                xwd -id "$wid" -silent | convert xwd:- png:"$2" 2>/dev/null
+                changed=$(compare -metric AE "$1" "$2" null: 2>&1 >/dev/null || true)
+                [ -n "$changed" ] && [ "$changed" != 0 ] && return 0
+                kill -0 "$pid" 2>/dev/null || { echo "umbra exited early"; exit 3; }
+                sleep 0.2
+            done
+            echo "the window did not change after $3"; exit 5
+        }
+        "$UMBRA" view --fixed-dt 0.015625 --size 320x240 --no-overlay &
+        pid=$!
+        for i in $(seq 1 600); do
+            wid=$(xdotool search --name 'umbra view showcase' 2>/dev/null | head -n 1)
+            [ -n "$wid" ] && break
+            kill -0 "$pid" 2>/dev/null || { echo "umbra exited early"; exit 3; }
+            sleep 0.2
+        done
+        [ -n "$wid" ] || { kill "$pid"; echo "no window"; exit 4; }
+        convert -size 320x240 xc:black "$OUT/black.png"
+        grab_until_changed "$OUT/black.png" "$OUT/start.png" "the first frame"
+        sleep 1
+        xwd -id "$wid" -silent | convert xwd:- png:"$OUT/start.png"
+        xdotool windowfocus --sync "$wid"
+        xdotool key F10
+        grab_until_changed "$OUT/start.png" "$OUT/panel.png" "F10"
+        xdotool key F10
+        sleep 1
+        xwd -id "$wid" -silent | convert xwd:- png:"$OUT/closed.png"
+        xdotool key F9 F9 F9 F9 F9 F9
+        grab_until_changed "$OUT/closed.png" "$OUT/error.png" "F9 to the error view"
+        sleep 2
+        xwd -id "$wid" -silent | convert xwd:- png:"$OUT/error.png"
+        xdotool key Escape
+        wait "$pid"
+    "#;
+    let command = || {
+        let mut command = xvfb_run("accuracy-keys");
+        command
+            .args(["sh", "-c", script])
+            .env("UMBRA", umbra())
+            .env("OUT", &dir);
+        command
+    };
+    run_under_x(command, "view answering F10 and F9");
+    let start = rgb(&dir.join("start.png"));
+    let panel = rgb(&dir.join("panel.png"));
+    let closed = rgb(&dir.join("closed.png"));
+    let error = rgb(&dir.join("error.png"));
+    // The panel is text over the same image: some pixels change, most
+    // do not; closing it gives the image back.
+    let (_, off) = difference(&start, &panel);
+    assert!(off > 0.005 && off < 0.3, "F10 changed {:.1} %", off * 100.0);
+    assert_eq!(difference(&start, &closed), (0, 0.0), "F10 again");
+    // The error view: dim grey where Umbra is within a level of the
+    // reference (or the reference is not yet traced), false colour
+    // elsewhere — far darker than the lit image.
+    let mean = |image: &image::RgbImage| {
+        image.pixels().map(|p| u64::from(p[1])).sum::<u64>() as f64 / image.pixels().len() as f64
+    };
+    assert!(
+        mean(&error) < 0.6 * mean(&start),
+        "error view mean {} vs lit {}",
+        mean(&error),
+        mean(&start)
+    );
+}
+
+/// `--target-fps` in a window: the same calibration as headless, and a
+/// budget every rung fits holds the top of the ladder.
+#[test]
+fn the_window_holds_a_frame_budget() {
+    require_tools();
+    let dir = out_dir("target-fps");
+    let stats = dir.join("stats.json");
+    let screenshot = dir.join("window.png");
+    let mut args = vec!["view".to_owned(), "--target-fps".into(), "1".into()];
+    args.extend(frame_args(24, &screenshot));
+    args.extend(["--stats".to_owned(), stats.display().to_string()]);
+    let args_ref: Vec<&str> = args.iter().map(String::as_str).collect();
+    run_under_x(
+        || under_xvfb(umbra(), &args_ref, "target-fps"),
+        "a frame budget in a window",
+    );
+    let log: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+    let last = log["frames"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|f| f.get("budget"))
+        .next_back()
+        .expect("budget records")
+        .clone();
+    assert_eq!(last["reason"], "highest_that_fits", "{last}");
+    assert_eq!(last["rung"], "phong, soft 2048", "{last}");
+    assert_is_a_scene(&rgb(&screenshot), "under the budget");
+}

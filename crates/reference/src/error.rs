@@ -23,15 +23,28 @@ impl ImageError {
     /// length (a whole number of pixels); `None` when they differ in
     /// length or hold no pixel.
     pub fn between(image: &[u8], reference: &[u8]) -> Option<Self> {
-        if image.len() != reference.len() || image.is_empty() || image.len() % 4 != 0 {
+        if image.len() != reference.len() || image.len() % 4 != 0 {
             return None;
         }
+        Self::from_differences(
+            image
+                .chunks_exact(4)
+                .zip(reference.chunks_exact(4))
+                .map(|(a, b)| pixel_difference([a[0], a[1], a[2]], [b[0], b[1], b[2]])),
+        )
+    }
+
+    /// The summary of per-pixel differences (each a
+    /// [`pixel_difference`]); `None` when there are none.
+    pub fn from_differences(differences: impl IntoIterator<Item = u8>) -> Option<Self> {
         let mut counts = [0usize; 256];
-        for (a, b) in image.chunks_exact(4).zip(reference.chunks_exact(4)) {
-            let d = (0..3).map(|c| a[c].abs_diff(b[c])).max().unwrap_or(0);
+        for d in differences {
             counts[d as usize] += 1;
         }
-        let pixels = image.len() / 4;
+        let pixels: usize = counts.iter().sum();
+        if pixels == 0 {
+            return None;
+        }
         let sum: usize = counts.iter().enumerate().map(|(d, n)| d * n).sum();
         let over_one: usize = counts[2..].iter().sum();
         let max = counts.iter().rposition(|&n| n > 0).unwrap_or(0) as u8;
@@ -52,6 +65,15 @@ impl ImageError {
             over_one_percent: 100.0 * over_one as f64 / pixels as f64,
         })
     }
+}
+
+/// One pixel's error: the largest difference of its three channels, in
+/// 8-bit levels.
+pub fn pixel_difference(image: [u8; 3], reference: [u8; 3]) -> u8 {
+    (0..3)
+        .map(|c| image[c].abs_diff(reference[c]))
+        .max()
+        .unwrap_or(0)
 }
 
 /// The colour stops of [`false_colour`]: a difference in levels and its
@@ -96,20 +118,26 @@ pub fn false_colour(image: &[u8], reference: &[u8]) -> Option<Vec<u8>> {
     }
     let mut out = Vec::with_capacity(image.len());
     for (a, b) in image.chunks_exact(4).zip(reference.chunks_exact(4)) {
-        let d = (0..3).map(|c| a[c].abs_diff(b[c])).max().unwrap_or(0);
-        if d <= 1 {
-            // Rec. 709 luma of the reference, a third as bright.
-            let luma =
-                (0.2126 * f64::from(b[0]) + 0.7152 * f64::from(b[1]) + 0.0722 * f64::from(b[2]))
-                    / 3.0;
-            let grey = luma.round() as u8;
-            out.extend_from_slice(&[grey, grey, grey, 255]);
-        } else {
-            let [r, g, bl] = false_colour_of(d);
-            out.extend_from_slice(&[r, g, bl, 255]);
-        }
+        let [r, g, bl] = false_colour_pixel([a[0], a[1], a[2]], [b[0], b[1], b[2]]);
+        out.extend_from_slice(&[r, g, bl, 255]);
     }
     Some(out)
+}
+
+/// One pixel of [`false_colour`]: `image`'s error against `reference`.
+pub fn false_colour_pixel(image: [u8; 3], reference: [u8; 3]) -> [u8; 3] {
+    let d = pixel_difference(image, reference);
+    if d <= 1 {
+        // Rec. 709 luma of the reference, a third as bright.
+        let luma = (0.2126 * f64::from(reference[0])
+            + 0.7152 * f64::from(reference[1])
+            + 0.0722 * f64::from(reference[2]))
+            / 3.0;
+        let grey = luma.round() as u8;
+        [grey, grey, grey]
+    } else {
+        false_colour_of(d)
+    }
 }
 
 #[cfg(test)]
@@ -152,5 +180,10 @@ mod tests {
         assert_eq!((e.p99, e.max), (2, 10));
         assert!((e.over_one_percent - 3.0).abs() < 1e-12);
         assert!(ImageError::between(&image, &reference[4..]).is_none());
+        assert!(ImageError::between(&[], &[]).is_none());
+        assert_eq!(
+            ImageError::from_differences([0, 3, 3, 255]).unwrap().max,
+            255
+        );
     }
 }

@@ -44,12 +44,15 @@ mod random;
 mod scene;
 mod trace;
 
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
 pub use edges::shadow_edge_error;
-pub use error::{FALSE_COLOUR_STOPS, ImageError, false_colour, false_colour_of};
+pub use error::{
+    FALSE_COLOUR_STOPS, ImageError, false_colour, false_colour_of, false_colour_pixel,
+    pixel_difference,
+};
 pub use image::{ReferenceImage, encode};
 pub use scene::ReferenceScene;
 
@@ -128,22 +131,12 @@ pub fn render(
     options: &ReferenceOptions,
     rows_done: &AtomicUsize,
 ) -> ReferenceImage {
-    let options = ReferenceOptions {
-        samples_per_side: options
-            .samples_per_side
-            .clamp(1, ReferenceOptions::MAX_SAMPLES_PER_SIDE),
-        ..*options
-    };
+    let options = clamped(options);
     let (width, height) = (scene.width(), scene.height());
     let rows: Vec<Vec<([f64; 3], Option<f64>)>> = (0..height)
         .into_par_iter()
         .map_init(Vec::new, |candidates, j| {
-            let row: Vec<([f64; 3], Option<f64>)> = (0..width)
-                .map(|i| {
-                    let value = trace::pixel(scene, &options, i, j, candidates);
-                    (value.color.to_array(), value.shadow_mask)
-                })
-                .collect();
+            let row = trace_row(scene, &options, j, candidates);
             rows_done.fetch_add(1, Ordering::Relaxed);
             row
         })
@@ -154,5 +147,89 @@ pub fn render(
         height,
         linear,
         shadow_mask,
+    }
+}
+
+/// The linear colours of rows `rows` of `scene`'s image, in that order,
+/// traced in parallel on the current rayon pool — each the same as
+/// [`render`] gives it — or `None` once `cancel` is set (rows already
+/// started finish first; no new one starts). A row outside the image is
+/// empty. For a reference computed a few rows at a time, as the window's
+/// accuracy panel does, in the order of [`progressive_rows`].
+pub fn render_rows(
+    scene: &ReferenceScene,
+    options: &ReferenceOptions,
+    rows: &[u32],
+    cancel: &AtomicBool,
+) -> Option<Vec<Vec<[f64; 3]>>> {
+    let options = clamped(options);
+    rows.par_iter()
+        .map_init(Vec::new, |candidates, &j| {
+            if cancel.load(Ordering::Relaxed) {
+                return None;
+            }
+            if j >= scene.height() {
+                return Some(Vec::new());
+            }
+            let row = trace_row(scene, &options, j, candidates);
+            Some(row.into_iter().map(|(color, _)| color).collect())
+        })
+        .collect()
+}
+
+/// Every row of an image `height` rows high, once each, in an order that
+/// spreads the first rows over the whole image: every 8th row from row
+/// 0, then every 8th from row 4, every 4th from row 2, then the odd
+/// rows. The error over any prefix of it is then an estimate of the
+/// whole image's (a coarse one at first), not of its top.
+pub fn progressive_rows(height: u32) -> Vec<u32> {
+    let passes = [(0, 8), (4, 8), (2, 4), (1, 2)];
+    passes
+        .into_iter()
+        .flat_map(|(first, step)| (first..height).step_by(step))
+        .collect()
+}
+
+/// `options` with the strata per side within their range.
+fn clamped(options: &ReferenceOptions) -> ReferenceOptions {
+    ReferenceOptions {
+        samples_per_side: options
+            .samples_per_side
+            .clamp(1, ReferenceOptions::MAX_SAMPLES_PER_SIDE),
+        ..*options
+    }
+}
+
+/// Row `j` of the image: each pixel's linear colour and shadow mask.
+fn trace_row(
+    scene: &ReferenceScene,
+    options: &ReferenceOptions,
+    j: u32,
+    candidates: &mut Vec<u32>,
+) -> Vec<([f64; 3], Option<f64>)> {
+    (0..scene.width())
+        .map(|i| {
+            let value = trace::pixel(scene, options, i, j, candidates);
+            (value.color.to_array(), value.shadow_mask)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every row once, whatever the height.
+    #[test]
+    fn progressive_rows_visit_every_row_once() {
+        for height in [0, 1, 2, 7, 8, 9, 54, 720] {
+            let mut rows = progressive_rows(height);
+            assert_eq!(rows.len(), height as usize);
+            if height >= 9 {
+                assert_eq!(&rows[..2], &[0, 8]);
+            }
+            rows.sort_unstable();
+            assert!(rows.iter().copied().eq(0..height), "{height}");
+        }
     }
 }

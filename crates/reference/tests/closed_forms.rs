@@ -1,13 +1,15 @@
 //! The reference against closed forms: a plane and a sphere under each
 //! light kind (docs/MODEL.md §4, §6.1 evaluated here on the exact surface
 //! from the camera's own matrices), the hard shadow of a square by
-//! similar triangles, and the same image for any thread count.
+//! similar triangles, and the same image for any thread count, whole or
+//! row by row.
 
-use std::sync::atomic::AtomicUsize;
+use std::sync::atomic::{AtomicBool, AtomicUsize};
 
 use glam::{DMat4, DVec3, DVec4, Vec3};
 use umbra_reference::{
-    Geometry, ReferenceImage, ReferenceOptions, ReferenceScene, ShadowMode, render,
+    Geometry, ReferenceImage, ReferenceOptions, ReferenceScene, ShadowMode, progressive_rows,
+    render, render_rows,
 };
 use umbra_scene::hecs::World;
 use umbra_scene::{
@@ -455,5 +457,25 @@ fn the_image_is_the_same_for_any_thread_count() {
             .unwrap();
         pool.install(|| render(&scene, &options, &AtomicUsize::new(0)))
     };
-    assert_eq!(with(1), with(4));
+    let image = with(1);
+    assert_eq!(image, with(4));
+    // Row by row in the progressive order, on two threads: the same
+    // pixels as the whole image; a cancelled run stops with nothing.
+    let order = progressive_rows(48);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let rows = pool
+        .install(|| render_rows(&scene, &options, &order, &AtomicBool::new(false)))
+        .unwrap();
+    assert_eq!(rows.len(), 48);
+    for (&y, row) in order.iter().zip(&rows) {
+        assert_eq!(row.len(), 64);
+        for (x, &rgb) in row.iter().enumerate() {
+            assert_eq!(Some(rgb), image.linear(x as u32, y), "pixel ({x}, {y})");
+        }
+    }
+    let cancelled = AtomicBool::new(true);
+    assert_eq!(render_rows(&scene, &options, &order, &cancelled), None);
 }

@@ -184,6 +184,11 @@ impl App {
         if self.args.no_overlay {
             quality.overlay = false;
         }
+        if let Some(view) = self.args.view {
+            quality.view = view.view();
+            quality.error_view = view == crate::args::ViewArg::Error;
+        }
+        quality.accuracy_panel |= self.args.accuracy;
         // The memory budget, checked before the first frame allocates:
         // the window may later grow, but never past the framebuffer's own
         // limit, which is fallible.
@@ -200,6 +205,9 @@ impl App {
         )
         .check(limit)?;
         let mut session = Session::new(self.title, world, camera, settings, systems, quality);
+        if let Some(fps) = self.args.target_fps {
+            session.set_target_fps(fps);
+        }
         if self.args.stats.is_some() {
             session.keep_frame_log();
         }

@@ -59,6 +59,21 @@ pub struct RunArgs {
     /// Start with the overlay hidden (F1 toggles it).
     #[arg(long)]
     pub no_overlay: bool,
+    /// Start with this view (F9 cycles them live); `error` is the lit
+    /// frame's error against the exact reference, in false colour.
+    #[arg(long, value_enum, value_name = "VIEW")]
+    pub view: Option<ViewArg>,
+    /// Hold this many frames per second (1 to 1000): the window measures
+    /// a ladder of settings on this scene and uses the most accurate that
+    /// fits, stepping down or up as it runs (Tab toggles it; without this
+    /// flag Tab holds 30).
+    #[arg(long, value_name = "FPS", value_parser = parse_target_fps)]
+    pub target_fps: Option<f64>,
+    /// Start with the accuracy panel open (F10 toggles it): the frame's
+    /// error against the exact reference, traced in the background once
+    /// the scene holds still.
+    #[arg(long)]
+    pub accuracy: bool,
     /// Run without a window: same systems, clock and renderer, nothing
     /// presented. Needs `--frames`.
     #[arg(long, requires = "frames")]
@@ -81,6 +96,9 @@ impl Default for RunArgs {
             stats: None,
             exhaustive: false,
             no_overlay: false,
+            view: None,
+            target_fps: None,
+            accuracy: false,
             headless: false,
         }
     }
@@ -111,6 +129,41 @@ impl ShadowsArg {
             ShadowsArg::Hard => ShadowQuality::Hard,
             ShadowsArg::Pcf => ShadowQuality::Pcf,
             ShadowsArg::Soft => ShadowQuality::Soft,
+        }
+    }
+}
+
+/// The `--view` choices (of `umbra render` too): the renderer's views and
+/// the error view.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ViewArg {
+    /// The lit image.
+    Color,
+    /// Depth.
+    Depth,
+    /// Normals.
+    Normals,
+    /// Fragments per pixel.
+    Overdraw,
+    /// The shadowed lights' mean visibility.
+    ShadowMask,
+    /// Lights that reach each pixel.
+    LightCount,
+    /// The lit frame's error against the reference, in false colour.
+    Error,
+}
+
+impl ViewArg {
+    /// What the renderer draws for it (the error view: the lit frame).
+    pub fn view(self) -> umbra_shade::View {
+        use umbra_shade::View;
+        match self {
+            ViewArg::Color | ViewArg::Error => View::Color,
+            ViewArg::Depth => View::Depth,
+            ViewArg::Normals => View::Normals,
+            ViewArg::Overdraw => View::Overdraw,
+            ViewArg::ShadowMask => View::ShadowMask,
+            ViewArg::LightCount => View::LightCount,
         }
     }
 }
@@ -173,6 +226,17 @@ pub fn flag_error_line(error: &clap::Error) -> String {
     let paragraph = rendered.split("\n\n").next().unwrap_or_default();
     let joined = paragraph.trim_end().replace("\n  ", " ");
     one_line(&joined).into_owned()
+}
+
+/// `--target-fps`: frames per second from 1 to 1000.
+fn parse_target_fps(text: &str) -> Result<f64, String> {
+    let fps: f64 = text
+        .parse()
+        .map_err(|_| format!("{text:?} is not a number of frames per second"))?;
+    if !(1.0..=1000.0).contains(&fps) {
+        return Err(format!("{text} must be from 1 to 1000 frames per second"));
+    }
+    Ok(fps)
 }
 
 /// A positive, finite number of seconds.
@@ -325,6 +389,11 @@ mod tests {
             "-20",
             "--shadows",
             "pcf",
+            "--view",
+            "error",
+            "--accuracy",
+            "--target-fps",
+            "24",
         ])
         .unwrap();
         assert_eq!(args.frames, Some(30));
@@ -335,6 +404,9 @@ mod tests {
         assert!(args.no_overlay && args.headless);
         assert_eq!(args.turntable, Some(-20.0));
         assert_eq!(args.shadows, Some(ShadowsArg::Pcf));
+        assert_eq!(args.view, Some(ViewArg::Error));
+        assert!(args.accuracy);
+        assert_eq!(args.target_fps, Some(24.0));
     }
 
     #[test]
@@ -351,6 +423,9 @@ mod tests {
             &["--headless"],
             &["--turntable", "inf"],
             &["--turntable", "5000"],
+            &["--view", "errors"],
+            &["--target-fps", "0"],
+            &["--target-fps", "nan"],
         ] {
             assert!(parse(bad).is_err(), "{bad:?} was accepted");
         }

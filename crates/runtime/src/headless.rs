@@ -9,7 +9,9 @@ use crate::session::Session;
 
 /// Renders `args.frames` frames at `args.size`, advancing the clock by
 /// `args.fixed_dt` per frame (or the measured frame time), then writes
-/// the screenshot if asked.
+/// the screenshot if asked. With the accuracy panel or the error view, the
+/// last frame waits for the whole reference, so its figures and image are
+/// the same on every run.
 pub fn run(mut session: Session, args: &RunArgs) -> Result<(), RuntimeError> {
     let (width, height) = args.size;
     let frames = args.frames.unwrap_or(1);
@@ -24,6 +26,10 @@ pub fn run(mut session: Session, args: &RunArgs) -> Result<(), RuntimeError> {
         };
         last = now;
         session.update(dt);
+        if frame + 1 == frames {
+            // The last frame's accuracy figures are the whole reference's.
+            session.complete_reference(width, height);
+        }
         session.render(width, height)?;
     }
     if let Some(summary) = session.summary() {

@@ -21,6 +21,9 @@
 //! - `camera` — the [`ActiveCamera`] and the systems that move it.
 //! - `args` — the shared flags, [`RunArgs`].
 //! - `quality` — the live [`Quality`] settings and their keys.
+//! - `accuracy` — the frame's error against the exact reference, traced
+//!   in the background, for the accuracy panel and the error view.
+//! - `budget` — quality for a frame budget (`--target-fps`).
 //! - `outcome` — how a frame was made, [`FrameOutcome`].
 //! - `stats_json` — the JSON schema of frame statistics, for
 //!   `umbra render --stats` and `--stats` alike.
@@ -39,8 +42,10 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+mod accuracy;
 mod app;
 mod args;
+mod budget;
 mod camera;
 mod context;
 mod error;
@@ -66,10 +71,11 @@ mod terminal;
 mod test_camera;
 mod window;
 
+pub use accuracy::reference_shadow_mode;
 pub use app::App;
 pub use args::{
-    MIN_MEMORY_LIMIT, RunArgs, ShadowsArg, flag_error_line, option_values_as_given, parse_frames,
-    parse_memory_limit, parse_size, parse_turntable,
+    MIN_MEMORY_LIMIT, RunArgs, ShadowsArg, ViewArg, flag_error_line, option_values_as_given,
+    parse_frames, parse_memory_limit, parse_size, parse_turntable,
 };
 pub use camera::{
     ActiveCamera, CameraControl, Turntable, active_camera, fly_camera, orbit_camera, turn_table,

@@ -4,8 +4,11 @@
 //! only when the text changed.
 
 use hecs::World;
+use umbra_reference::ImageError;
 use umbra_shade::{FrameStats, Pass};
 
+use crate::accuracy::ReferenceProgress;
+use crate::budget::Budget;
 use crate::overlay::{GLYPH, OverlayText, WrappedLines};
 use crate::quality::Quality;
 
@@ -31,6 +34,25 @@ pub(crate) struct OverlayFigures<'a> {
     pub present_ms: f64,
     /// The live settings, listed with their keys.
     pub quality: &'a Quality,
+    /// The accuracy panel's figures, when it is open.
+    pub accuracy: Option<AccuracyFigures>,
+    /// The frame budget, once one is asked for.
+    pub budget: Option<&'a Budget>,
+}
+
+/// What the accuracy panel (F10) shows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct AccuracyFigures {
+    /// The last lit frame's error over the reference's rows done.
+    pub error: Option<ImageError>,
+    /// Where the reference stands.
+    pub progress: ReferenceProgress,
+    /// Whether the frame shown is lit (a debug view has no error).
+    pub lit: bool,
+    /// Milliseconds the last rendered frame took, encoding included.
+    pub frame_ms: f64,
+    /// Threads the reference is traced on.
+    pub threads: usize,
 }
 
 /// The text drawn over a frame, built in place from frame to frame (no
@@ -54,6 +76,13 @@ impl OverlayLines {
         self.stats.clear(max_chars);
         if figures.quality.overlay {
             stats_lines(figures, &mut self.stats);
+        }
+        if let Some(accuracy) = &figures.accuracy {
+            accuracy_lines(accuracy, &mut self.stats);
+        }
+        if let Some(budget) = figures.budget {
+            self.stats.group();
+            budget.describe_with(|item| self.stats.item(item));
         }
         self.hud_len = 0;
         let mut query = world.query::<&OverlayText>();
@@ -97,6 +126,41 @@ fn max_chars(figures: &OverlayFigures<'_>) -> usize {
     let max_chars =
         (figures.size.0.saturating_sub(2 * margin) / (GLYPH * figures.ui_scale)) as usize;
     max_chars.saturating_sub(1).max(1)
+}
+
+/// The accuracy panel's lines: the frame's error against the reference
+/// (over the rows traced so far), the reference's progress and the frame
+/// time.
+fn accuracy_lines(figures: &AccuracyFigures, lines: &mut WrappedLines) {
+    lines.group();
+    lines.item(format_args!("accuracy (F10):"));
+    match (figures.lit, figures.error) {
+        (false, _) => lines.item(format_args!("error of the lit view only (F9)")),
+        (true, None) => lines.item(format_args!("error: no reference yet")),
+        (true, Some(e)) => {
+            lines.item(format_args!(
+                "error mean {:.3} p99 {} max {} levels,",
+                e.mean, e.p99, e.max
+            ));
+            lines.item(format_args!(
+                "{:.2} % of pixels > 1 level",
+                e.over_one_percent
+            ));
+        }
+    }
+    match figures.progress {
+        ReferenceProgress::Waiting => lines.item(format_args!(
+            "reference: waiting for the scene to hold still"
+        )),
+        ReferenceProgress::Tracing { done, seconds } => lines.item(format_args!(
+            "reference {:.0} % ({seconds:.0} s, {} threads)",
+            100.0 * done,
+            figures.threads
+        )),
+        ReferenceProgress::Complete => lines.item(format_args!("reference complete")),
+        ReferenceProgress::Failed => lines.item(format_args!("reference failed")),
+    }
+    lines.item(format_args!("frame {:.1} ms", figures.frame_ms));
 }
 
 /// The statistics lines: title, rate and size; the time of each stage;

@@ -9,10 +9,12 @@
 //! | F4 | shadows: scene's own → off → hard → PCF → soft (PCSS) |
 //! | F5 / F6 | shadow map size: halve / double (from the scene's, 1024 if unknown) |
 //! | F7 / F8 | render threads − / + |
-//! | F9 | view: color → depth → normals → overdraw → light count → shadow mask |
-//! | F10 | Phong kernel: SIMD ↔ scalar reference |
+//! | F9 | view: color → depth → normals → overdraw → light count → shadow mask → error |
+//! | F10 | accuracy panel: the error against the exact reference, and the frame time |
+//! | \` (backquote) | Phong kernel: SIMD ↔ scalar reference |
 //! | F11 | soft-shadow budget (PCSS taps per side): scene's own → 3 → 5 → 9 → 48 |
 //! | F12 | screenshot |
+//! | Tab | hold a frame rate (`--target-fps`, else 30): the session's budget picks the settings |
 //! | Esc | quit |
 
 use glam::Vec3;
@@ -47,8 +49,13 @@ pub struct Quality {
     pub shading: Option<Shading>,
     /// Attribute interpolation.
     pub interpolation: Interpolation,
-    /// What is shown.
+    /// What the renderer draws.
     pub view: View,
+    /// Whether the lit frame's error against the reference is shown in
+    /// its place (the error view; `view` is then [`View::Color`]).
+    pub error_view: bool,
+    /// Whether the accuracy panel is open.
+    pub accuracy_panel: bool,
     /// Shadow overrides: which shadows, and the map size.
     pub shadows: ShadowOverrides,
     /// Render threads, at least 1.
@@ -82,6 +89,8 @@ impl Quality {
             shading: None,
             interpolation: Interpolation::Perspective,
             view: View::Color,
+            error_view: false,
+            accuracy_panel: false,
             shadows: ShadowOverrides::default(),
             threads: max_threads.max(1),
             kernel: Kernel::Simd,
@@ -128,10 +137,20 @@ impl Quality {
             KeyCode::F7 => self.threads = self.threads.saturating_sub(1).max(1),
             KeyCode::F8 => self.threads = (self.threads + 1).min(max_threads.max(1)),
             KeyCode::F9 => {
+                // The renderer's views in order, then the error view.
                 let at = View::ALL.iter().position(|&v| v == self.view).unwrap_or(0);
-                self.view = View::ALL[(at + 1) % View::ALL.len()];
+                if self.error_view {
+                    self.error_view = false;
+                    self.view = View::Color;
+                } else if at + 1 == View::ALL.len() {
+                    self.error_view = true;
+                    self.view = View::Color;
+                } else {
+                    self.view = View::ALL[at + 1];
+                }
             }
-            KeyCode::F10 => {
+            KeyCode::F10 => self.accuracy_panel = !self.accuracy_panel,
+            KeyCode::Backquote => {
                 self.kernel = match self.kernel {
                     Kernel::Simd => Kernel::Scalar,
                     Kernel::Scalar => Kernel::Simd,
@@ -175,6 +194,21 @@ impl Quality {
         }
     }
 
+    /// The name of what is shown: the renderer's view, or `error`.
+    pub fn view_name(&self) -> &'static str {
+        if self.error_view {
+            "error"
+        } else {
+            self.view.name()
+        }
+    }
+
+    /// Whether anything shown needs the error against the reference: the
+    /// accuracy panel or the error view.
+    pub fn wants_accuracy(&self) -> bool {
+        self.accuracy_panel || self.error_view
+    }
+
     /// The encoding to present with: [`view_encoding`] of the view.
     pub fn encoding(&self, scene: Encoding) -> Encoding {
         view_encoding(self.view, scene)
@@ -214,13 +248,15 @@ impl Quality {
             Some(size) => item(format_args!("F5/F6 map {size}")),
             None => item(format_args!("F5/F6 map scene")),
         }
-        item(format_args!("F9 view {}", self.view.name()));
+        item(format_args!("F9 view {}", self.view_name()));
         item(format_args!("F7/F8 threads {}", self.threads));
-        item(format_args!("F10 kernel {}", kernel_name(self.kernel)));
+        item(format_args!("` kernel {}", kernel_name(self.kernel)));
         match self.shadows.pcss_taps {
             Some(taps) => item(format_args!("F11 soft taps {taps}")),
             None => item(format_args!("F11 soft taps scene")),
         }
+        item(format_args!("F10 accuracy"));
+        item(format_args!("Tab fps budget"));
         item(format_args!("F1 overlay"));
         item(format_args!("F12 screenshot"));
         item(format_args!("Esc quit"));
@@ -265,11 +301,21 @@ mod tests {
     fn the_kernel_toggles_and_reaches_the_options() {
         let mut q = Quality::new(2);
         assert_eq!(q.render_options(Vec3::ZERO).kernel, Kernel::Simd);
-        q.press(KeyCode::F10, 2);
+        q.press(KeyCode::Backquote, 2);
         assert_eq!(q.render_options(Vec3::ZERO).kernel, Kernel::Scalar);
-        assert!(q.describe().contains(&"F10 kernel scalar".to_owned()));
-        q.press(KeyCode::F10, 2);
+        assert!(q.describe().contains(&"` kernel scalar".to_owned()));
+        q.press(KeyCode::Backquote, 2);
         assert_eq!(q.kernel, Kernel::Simd);
+    }
+
+    #[test]
+    fn the_accuracy_panel_toggles() {
+        let mut q = Quality::new(2);
+        assert!(!q.wants_accuracy());
+        q.press(KeyCode::F10, 2);
+        assert!(q.accuracy_panel && q.wants_accuracy());
+        q.press(KeyCode::F10, 2);
+        assert!(!q.accuracy_panel);
     }
 
     #[test]
@@ -343,9 +389,16 @@ mod tests {
         let mut views = Vec::new();
         for _ in 0..View::ALL.len() {
             views.push(q.view);
+            assert!(!q.error_view);
             q.press(KeyCode::F9, 1);
         }
         assert_eq!(views, View::ALL);
+        // After the renderer's views, the error view: the lit frame drawn.
+        assert!(q.error_view && q.wants_accuracy());
+        assert_eq!(q.render_options(Vec3::ZERO).view, View::Color);
+        assert!(q.describe().contains(&"F9 view error".to_owned()));
+        q.press(KeyCode::F9, 1);
+        assert!(!q.error_view);
         assert_eq!(q.view, View::Color);
         assert_eq!(q.encoding(Encoding::Srgb), Encoding::Srgb);
         q.view = View::Overdraw;

@@ -21,6 +21,12 @@ pub(crate) struct RenderKey {
     pub options: RenderOptions,
     /// The encoding of the presented words.
     pub encoding: Encoding,
+    /// Whether the error view is shown (the renderer draws the lit frame
+    /// either way).
+    pub error_view: bool,
+    /// Whether the error against the reference is wanted (the frame is
+    /// then kept for it).
+    pub accuracy: bool,
 }
 
 /// What the last rendered frame was rendered from, and what the frame
@@ -68,6 +74,8 @@ mod tests {
             size: (width, 8),
             options: RenderOptions::default(),
             encoding: Encoding::Srgb,
+            error_view: false,
+            accuracy: false,
         }
     }
 

@@ -16,8 +16,10 @@ use std::time::{Duration, Instant};
 use hecs::World;
 use umbra_assets::Outputs;
 use umbra_scene::{Camera, RenderSettings};
-use umbra_shade::FrameStats;
+use umbra_shade::{FrameStats, View};
 
+use crate::accuracy::{Accuracy, ReferenceKey, ReferenceProgress, reference_shadow_mode};
+use crate::budget::Budget;
 use crate::camera::active_camera;
 use crate::context::System;
 use crate::error::RuntimeError;
@@ -25,9 +27,9 @@ use crate::frame_log::FrameLog;
 use crate::frame_rate::FrameRate;
 use crate::input::{Input, KeyCode};
 use crate::outcome::FrameOutcome;
-use crate::overlay_lines::{OverlayFigures, OverlayLines};
+use crate::overlay_lines::{AccuracyFigures, OverlayFigures, OverlayLines};
 use crate::presented::PresentedImage;
-use crate::quality::{KeyAction, Quality, available_threads};
+use crate::quality::{KeyAction, Quality, available_threads, view_encoding};
 use crate::render_cache::{RenderCache, RenderKey};
 use crate::scene_image::SceneImage;
 use crate::simulation::Simulation;
@@ -64,6 +66,14 @@ pub struct Session {
     log: Option<FrameLog>,
     /// Whether a shadow map that could not get its memory was reported.
     warned_out_of_memory: bool,
+    /// The frame's error against the reference, for the accuracy panel
+    /// and the error view.
+    accuracy: Accuracy,
+    /// Whether the reference changed since the error view was last
+    /// drawn.
+    accuracy_changed: bool,
+    /// Quality for a frame budget (`--target-fps`, Tab), once asked for.
+    budget: Option<Budget>,
 }
 
 impl std::fmt::Debug for Session {
@@ -108,6 +118,9 @@ impl Session {
             frame: 0,
             log: None,
             warned_out_of_memory: false,
+            accuracy: Accuracy::default(),
+            accuracy_changed: false,
+            budget: None,
         }
     }
 
@@ -149,7 +162,20 @@ impl Session {
     /// A key went down (not a repeat): quality keys act at once; every key
     /// also reaches the systems through [`Input`].
     pub fn press(&mut self, key: KeyCode) -> KeyAction {
+        if key == KeyCode::Tab {
+            match &mut self.budget {
+                Some(budget) => budget.toggle(&mut self.quality),
+                None => self.budget = Some(Budget::new(DEFAULT_TARGET_FPS)),
+            }
+            return KeyAction::None;
+        }
         self.quality.press(key, self.max_threads)
+    }
+
+    /// Holds `fps` frames per second by choosing the settings
+    /// (`--target-fps`; see [`crate::budget`]).
+    pub fn set_target_fps(&mut self, fps: f64) {
+        self.budget = Some(Budget::new(fps));
     }
 
     /// Text scale for the overlay from the window's scale factor.
@@ -178,10 +204,14 @@ impl Session {
     /// image depends on changed since the last rendered frame — the
     /// components the renderer reads, the camera, the size or a quality
     /// setting ([`FrameInputs`](umbra_shade::FrameInputs)) — and otherwise
-    /// keeps the last image. The overlay is redrawn when its text changed.
-    /// The image is then [`Session::pixels`].
+    /// keeps the last image. The overlay is redrawn when its text changed,
+    /// and the error view when more of the reference came in. The image
+    /// is then [`Session::pixels`].
     pub fn render(&mut self, width: u32, height: u32) -> Result<FrameOutcome, RuntimeError> {
         let start = Instant::now();
+        if let Some(budget) = &mut self.budget {
+            budget.apply(&mut self.quality);
+        }
         let next = self.next_frame((width, height));
         self.camera = next.camera;
         let mut outcome = FrameOutcome::Unchanged;
@@ -206,16 +236,22 @@ impl Session {
                 );
             }
         }
+        let recompose = self.update_accuracy(&next, outcome == FrameOutcome::Rendered);
+        self.update_budget(outcome == FrameOutcome::Rendered);
         self.refresh_overlay_lines(next.key.size);
-        if outcome == FrameOutcome::Rendered || !self.presented.shows(&self.lines) {
+        if outcome == FrameOutcome::Rendered || recompose || !self.presented.shows(&self.lines) {
             let compose_start = Instant::now();
-            if outcome == FrameOutcome::Rendered {
+            if outcome == FrameOutcome::Rendered || recompose {
                 self.presented.compose(
                     self.scene.pixels_mut(),
                     next.key.size,
                     &self.lines,
                     self.ui_scale,
                 );
+                if outcome != FrameOutcome::Rendered {
+                    // The error view changed over the same frame.
+                    outcome = FrameOutcome::OverlayRedrawn;
+                }
             } else {
                 self.presented.redraw(&self.lines, self.ui_scale);
                 outcome = FrameOutcome::OverlayRedrawn;
@@ -233,8 +269,34 @@ impl Session {
         if !next.current {
             return false;
         }
+        if self.wants_accuracy() {
+            self.poll_accuracy(&next);
+            if self.quality.error_view && self.accuracy_changed {
+                return false;
+            }
+        }
         self.refresh_overlay_lines(next.key.size);
         self.presented.shows(&self.lines)
+    }
+
+    /// Traces the rest of the reference for the next frame at this size
+    /// now and waits for it, when the accuracy panel or the error view
+    /// wants it: the headless driver's last frame, so that its figures
+    /// and screenshot are those of the whole reference on every run.
+    pub fn complete_reference(&mut self, width: u32, height: u32) {
+        if !self.wants_accuracy() {
+            return;
+        }
+        let next = self.next_frame((width, height));
+        let key = self.reference_key(next.key.size);
+        self.accuracy.complete(
+            &self.simulation.world,
+            &next.camera,
+            key,
+            self.simulation.steps(),
+            self.max_threads,
+        );
+        self.accuracy_changed = true;
     }
 
     /// Counts a frame in which nothing changed without calling
@@ -315,8 +377,15 @@ impl Session {
             size,
             options: self.quality.render_options(self.settings.background),
             encoding: self.quality.encoding(self.settings.encoding),
+            error_view: self.quality.error_view,
+            accuracy: self.wants_accuracy(),
         };
-        let current = self.cache.is_current(&self.simulation.world, &camera, key);
+        // Calibrating a budget renders (and times) every frame.
+        let calibrating = self
+            .budget
+            .as_ref()
+            .is_some_and(|b| b.active && b.calibrating());
+        let current = self.cache.is_current(&self.simulation.world, &camera, key) && !calibrating;
         NextFrame {
             camera,
             key,
@@ -324,10 +393,114 @@ impl Session {
         }
     }
 
+    /// Whether anything shown needs the error against the reference: the
+    /// accuracy panel, the error view or an active budget.
+    fn wants_accuracy(&self) -> bool {
+        self.quality.wants_accuracy() || self.budget.as_ref().is_some_and(|b| b.active)
+    }
+
+    /// Milliseconds the last rendered frame took, encoding included.
+    fn frame_ms(&self) -> f64 {
+        let stats = self.scene.stats();
+        stats.timings_ms.iter().map(|(_, ms)| ms).sum::<f64>() + self.scene.encode_ms()
+    }
+
+    /// Tells the budget what the frame just rendered cost (and its error
+    /// once the reference is complete).
+    fn update_budget(&mut self, rendered: bool) {
+        let Some(budget) = &mut self.budget else {
+            return;
+        };
+        let complete = self.accuracy.progress() == ReferenceProgress::Complete;
+        if rendered {
+            let error = if complete {
+                self.accuracy.error().map(|e| e.mean)
+            } else {
+                None
+            };
+            let ms = {
+                let stats = self.scene.stats();
+                stats.timings_ms.iter().map(|(_, ms)| ms).sum::<f64>() + self.scene.encode_ms()
+            };
+            budget.rendered(ms, error);
+        }
+        if complete {
+            budget.reference_complete();
+        }
+    }
+
+    /// What the reference of a frame of `size` is traced from: the
+    /// scene's truth with the shadows the user asked for (under a budget,
+    /// those before it took over, so that its rungs are measured against
+    /// one reference).
+    fn reference_key(&self, size: (u32, u32)) -> ReferenceKey {
+        let shadows = self
+            .budget
+            .as_ref()
+            .and_then(Budget::user_shadows)
+            .unwrap_or(self.quality.shadows.quality);
+        ReferenceKey {
+            size,
+            shadows: reference_shadow_mode(shadows),
+            background: self.settings.background,
+            encoding: view_encoding(View::Color, self.settings.encoding),
+        }
+    }
+
+    /// Threads the reference is traced on: the cores the renderer leaves,
+    /// at least one.
+    fn reference_threads(&self) -> usize {
+        self.max_threads.saturating_sub(1).max(1)
+    }
+
+    /// Brings the reference up to date for `next` (see
+    /// [`Accuracy::poll`]), noting whether it changed.
+    fn poll_accuracy(&mut self, next: &NextFrame) {
+        let key = self.reference_key(next.key.size);
+        self.accuracy_changed |= self.accuracy.poll(
+            &self.simulation.world,
+            &next.camera,
+            key,
+            self.simulation.steps(),
+            self.reference_threads(),
+        );
+    }
+
+    /// The accuracy figures' part of a frame: gives the accuracy the frame
+    /// just rendered (if `rendered`), brings the reference up to date,
+    /// and in the error view writes the error image where the presented
+    /// image is composed from. Returns whether the presented image must
+    /// be composed again (the error view changed without a render).
+    fn update_accuracy(&mut self, next: &NextFrame, rendered: bool) -> bool {
+        if !self.wants_accuracy() {
+            self.accuracy.pause();
+            return false;
+        }
+        if rendered {
+            let lit = self.quality.view == View::Color;
+            self.accuracy
+                .set_frame(self.scene.pixels_mut(), next.key.size, lit);
+        }
+        self.poll_accuracy(next);
+        let redraw = self.quality.error_view && (rendered || self.accuracy_changed);
+        if redraw {
+            self.accuracy.write_error_view(self.scene.pixels_mut());
+        }
+        self.accuracy_changed = false;
+        redraw && !rendered
+    }
+
     /// Rebuilds `self.lines`, the overlay's text at `size`.
     /// Statistics are those of the last rendered frame, so an idle
     /// scene's text does not change.
     fn refresh_overlay_lines(&mut self, size: (u32, u32)) {
+        let accuracy = self.quality.accuracy_panel.then(|| AccuracyFigures {
+            error: self.accuracy.error(),
+            progress: self.accuracy.progress(),
+            lit: self.accuracy.frame_is_lit(),
+            frame_ms: self.frame_ms(),
+            threads: self.reference_threads(),
+        });
         let figures = OverlayFigures {
             title: &self.title,
             frame_rate: self.frame_rate.recent(),
@@ -337,6 +510,8 @@ impl Session {
             encode_ms: self.scene.encode_ms(),
             present_ms: self.present_ms,
             quality: &self.quality,
+            accuracy,
+            budget: self.budget.as_ref(),
         };
         self.lines.fill(&figures, &self.simulation.world);
     }
@@ -346,7 +521,23 @@ impl Session {
         if outcome != FrameOutcome::Rendered {
             self.frame_rate.kept();
         }
+        let wants_accuracy = self.wants_accuracy();
         if let Some(log) = &mut self.log {
+            let accuracy = wants_accuracy.then(|| {
+                let complete = self.accuracy.progress() == ReferenceProgress::Complete;
+                match self.accuracy.error() {
+                    Some(e) => serde_json::json!({
+                        "mean": e.mean,
+                        "p99": e.p99,
+                        "max": e.max,
+                        "over_one_percent": e.over_one_percent,
+                        "pixels": e.pixels,
+                        "reference_complete": complete,
+                    }),
+                    None => serde_json::json!({ "reference_complete": complete }),
+                }
+            });
+            let budget = self.budget.as_ref().map(Budget::to_json);
             let (scene, world) = (&self.scene, &self.simulation.world);
             let window_ms = serde_json::json!({
                 "encode": scene.encode_ms(),
@@ -358,12 +549,23 @@ impl Session {
                 // The window's own costs of the image shown: its encoding,
                 // the overlay and 0RGB conversion, the last present.
                 record["window_ms"] = window_ms;
+                if let Some(accuracy) = accuracy {
+                    // The error against the reference's rows done so far
+                    // (all of them on a scripted run's last frame).
+                    record["accuracy"] = accuracy;
+                }
+                if let Some(budget) = budget {
+                    record["budget"] = budget;
+                }
                 record
             });
         }
         self.frame += 1;
     }
 }
+
+/// The budget Tab starts when `--target-fps` did not set one.
+const DEFAULT_TARGET_FPS: f64 = 30.0;
 
 /// What [`Session::next_frame`] found.
 struct NextFrame {

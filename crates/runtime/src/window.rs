@@ -130,6 +130,11 @@ impl Driver<'_> {
         if let Some(dt) = self.args.fixed_dt {
             self.session.update(dt);
         }
+        if self.args.frames.is_some_and(|n| self.frames + 1 >= n) {
+            // A scripted run's last frame shows the whole reference, as
+            // the headless driver's does (when anything shows it).
+            self.session.complete_reference(width, height);
+        }
         if let Err(error) = self.session.render(width, height) {
             return self.fail(event_loop, error);
         }
