@@ -11,9 +11,11 @@
 //! cancelled; a new one starts once the scene has held still for
 //! [`STILL_STEPS`] fixed steps, so an orbiting camera costs nothing.
 //!
-//! The trace runs on its own thread with a rayon pool of the cores the
-//! renderer leaves (one per core but one, at least one) and never blocks
-//! the frame loop: the loop only takes the rows finished so far. Rows
+//! The trace runs on its own thread with a rayon pool of one thread fewer
+//! than the machine has (at least one) and never blocks the frame loop:
+//! the loop only takes the rows finished so far. It runs while the scene
+//! holds still, when the renderer is idle; once the scene moves it stops
+//! within a row per thread (each row checks the cancel flag). Rows
 //! come in the order of [`progressive_rows`], a batch at a time, so the
 //! error over the rows done estimates the whole image's from the first
 //! batch on. The built-in shapes are traced as their exact surfaces
@@ -104,6 +106,8 @@ struct Trace {
     shared: Arc<Shared>,
     thread: Option<JoinHandle<()>>,
     started: Instant,
+    /// Threads of its pool.
+    threads: usize,
 }
 
 impl Drop for Trace {
@@ -154,9 +158,10 @@ impl Accuracy {
     /// Brings the reference up to date for a frame of `world` seen by
     /// `camera` with `key` at fixed step `step`: drops it if what it
     /// depends on changed, starts a trace with `threads` threads once the
-    /// scene has held still, and takes the rows finished since the last
-    /// call. Returns whether anything the panel or the error view shows
-    /// changed.
+    /// scene has held still (and `may_start`; not again after a trace
+    /// failed, until something changes), and takes the rows finished
+    /// since the last call. Returns whether anything the panel or the
+    /// error view shows changed.
     pub(crate) fn poll(
         &mut self,
         world: &World,
@@ -164,6 +169,7 @@ impl Accuracy {
         key: ReferenceKey,
         step: u64,
         threads: usize,
+        may_start: bool,
     ) -> bool {
         let mut changed = false;
         self.scratch.capture(world, camera);
@@ -172,7 +178,9 @@ impl Accuracy {
             self.restart(key, step);
             changed = true;
         }
-        if self.trace.is_none()
+        if may_start
+            && self.trace.is_none()
+            && !self.failed
             && !self.is_complete()
             && step.saturating_sub(self.still_since) >= STILL_STEPS
         {
@@ -200,7 +208,12 @@ impl Accuracy {
         step: u64,
         threads: usize,
     ) {
-        self.poll(world, camera, key, step, threads);
+        self.poll(world, camera, key, step, threads, true);
+        if self.trace.as_ref().is_some_and(|t| t.threads < threads) {
+            // Waiting anyway: the rest on every thread asked for (the
+            // batch under way on the fewer is dropped).
+            self.trace = None;
+        }
         if self.trace.is_none() && !self.is_complete() {
             self.start(world, camera, threads);
         }
@@ -328,6 +341,7 @@ impl Accuracy {
             shared,
             thread: Some(thread),
             started: Instant::now(),
+            threads,
         });
     }
 
@@ -459,8 +473,8 @@ mod tests {
         let world = world();
         let camera = camera_at(Vec3::new(0.0, 0.5, 4.0));
         let mut accuracy = Accuracy::default();
-        assert!(accuracy.poll(&world, &camera, key((16, 12)), 0, 1));
-        assert!(!accuracy.poll(&world, &camera, key((16, 12)), 3, 1));
+        assert!(accuracy.poll(&world, &camera, key((16, 12)), 0, 1, true));
+        assert!(!accuracy.poll(&world, &camera, key((16, 12)), 3, 1, true));
         assert_eq!(accuracy.progress(), ReferenceProgress::Waiting);
         accuracy.complete(&world, &camera, key((16, 12)), STILL_STEPS - 1, 1);
         assert_eq!(accuracy.progress(), ReferenceProgress::Complete);
@@ -490,9 +504,9 @@ mod tests {
         // The camera moves: the reference is dropped and traced again only
         // after the scene holds still.
         let moved = camera_at(Vec3::new(0.0, 0.5, 5.0));
-        assert!(accuracy.poll(&world, &moved, key((16, 12)), 100, 1));
+        assert!(accuracy.poll(&world, &moved, key((16, 12)), 100, 1, true));
         assert_eq!(accuracy.progress(), ReferenceProgress::Waiting);
-        assert!(accuracy.poll(&world, &moved, key((16, 12)), 100 + STILL_STEPS, 1));
+        assert!(accuracy.poll(&world, &moved, key((16, 12)), 100 + STILL_STEPS, 1, true));
         assert!(matches!(
             accuracy.progress(),
             ReferenceProgress::Tracing { .. } | ReferenceProgress::Complete
@@ -506,7 +520,7 @@ mod tests {
         let world = world();
         let camera = camera_at(Vec3::new(0.0, 0.5, 4.0));
         let mut accuracy = Accuracy::default();
-        accuracy.poll(&world, &camera, key((8, 4)), 0, 1);
+        accuracy.poll(&world, &camera, key((8, 4)), 0, 1, true);
         accuracy.set_frame(&[0x0080_8080; 32], (8, 4), true);
         let mut view = Vec::new();
         accuracy.write_error_view(&mut view);

@@ -11,7 +11,11 @@
 //! budgeted run show the rungs in turn. Its error is the accuracy's:
 //! against the exact reference, once that is complete; the ladder is then
 //! calibrated once more with the errors, and from then on the choice is
-//! made on measured error, not on the ladder's order.
+//! made on measured error, not on the ladder's order. No reference is
+//! traced while the rungs' times are measured (nothing competes with the
+//! frames timed), and once every rung's error is measured the budget asks
+//! for no more references; a set left incomplete (the scene moved midway)
+//! is measured again at the next complete reference.
 //!
 //! While running, the chosen rung's frame time is measured on every
 //! rendered frame, and the other rungs' times are scaled by the ratio of
@@ -305,13 +309,20 @@ impl Budget {
                         with_errors,
                     },
                     (_, false) => {
-                        self.errors_measured |= with_errors;
+                        // Only a full set counts (the reference may have
+                        // been dropped, or the view was not lit, midway);
+                        // else the next complete reference measures again.
+                        self.errors_measured |=
+                            with_errors && self.points.iter().all(|p| p.error.is_some());
                         self.scale = 1.0;
                         Phase::Running
                     }
                 };
                 if self.phase == Phase::Running {
                     self.rechoose();
+                    // The last rung calibrated has its maps; any other
+                    // re-renders them on its first frame.
+                    self.switched = self.current != RUNGS.len() - 1;
                 }
             }
             Phase::Running if self.switched => self.switched = false,
@@ -379,6 +390,25 @@ impl Budget {
                 item(format_args!("- {why}"));
             }
         }
+    }
+
+    /// Whether the budget needs a reference: while on, until its rungs'
+    /// errors are measured.
+    pub(crate) fn wants_reference(&self) -> bool {
+        self.active && !self.errors_measured
+    }
+
+    /// Whether the rungs' times are being measured (no reference is traced
+    /// meanwhile, so that nothing competes with the frames timed).
+    pub(crate) fn timing(&self) -> bool {
+        self.active
+            && matches!(
+                self.phase,
+                Phase::Calibrating {
+                    with_errors: false,
+                    ..
+                }
+            )
     }
 
     /// The shadows asked for before the budget took over (what its rungs'
@@ -495,6 +525,35 @@ mod tests {
         assert_eq!(choose(&p, 1.0, 33.3, 0).0, 0);
         // Past 110 %: stepped down.
         assert_eq!(choose(&p, 1.2, 33.3, 1).0, 0);
+    }
+
+    /// An error calibration that missed a rung's error (the scene moved
+    /// midway) does not count: the next complete reference measures
+    /// again, and until then the budget still wants references.
+    #[test]
+    fn an_incomplete_set_of_errors_is_measured_again() {
+        let mut quality = Quality::new(2);
+        let mut budget = Budget::new(20.0);
+        let mut calibrate = |budget: &mut Budget, error: &dyn Fn(usize) -> Option<f64>| {
+            for i in 0..RUNGS.len() {
+                for frame in 0..2 {
+                    budget.apply(&mut quality);
+                    budget.rendered(if frame == 0 { 500.0 } else { 1.0 + i as f64 }, error(i));
+                }
+            }
+        };
+        assert!(budget.timing());
+        calibrate(&mut budget, &|_| None);
+        assert!(!budget.timing() && budget.wants_reference());
+        budget.reference_complete();
+        calibrate(&mut budget, &|i| (i != 3).then_some(1.0));
+        assert!(budget.wants_reference(), "rung 3's error is missing");
+        budget.reference_complete();
+        assert!(budget.calibrating());
+        calibrate(&mut budget, &|i| Some(8.0 - i as f64));
+        assert!(!budget.wants_reference() && !budget.calibrating());
+        budget.reference_complete();
+        assert!(!budget.calibrating(), "measured once is enough");
     }
 
     /// Calibration renders each rung twice and times the second; then the

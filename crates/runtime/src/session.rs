@@ -275,6 +275,16 @@ impl Session {
                 return false;
             }
         }
+        if let Some(budget) = &mut self.budget {
+            // A reference completed while idle: the budget measures its
+            // rungs' errors now, not at the next change.
+            if self.accuracy.progress() == ReferenceProgress::Complete {
+                budget.reference_complete();
+            }
+            if budget.active && budget.calibrating() {
+                return false;
+            }
+        }
         self.refresh_overlay_lines(next.key.size);
         self.presented.shows(&self.lines)
     }
@@ -396,7 +406,7 @@ impl Session {
     /// Whether anything shown needs the error against the reference: the
     /// accuracy panel, the error view or an active budget.
     fn wants_accuracy(&self) -> bool {
-        self.quality.wants_accuracy() || self.budget.as_ref().is_some_and(|b| b.active)
+        self.quality.wants_accuracy() || self.budget.as_ref().is_some_and(Budget::wants_reference)
     }
 
     /// Milliseconds the last rendered frame took, encoding included.
@@ -447,8 +457,9 @@ impl Session {
         }
     }
 
-    /// Threads the reference is traced on: the cores the renderer leaves,
-    /// at least one.
+    /// Threads the reference is traced on in the background: one fewer
+    /// than the machine has, at least one (it runs while the renderer is
+    /// idle, and the frame loop keeps a core).
     fn reference_threads(&self) -> usize {
         self.max_threads.saturating_sub(1).max(1)
     }
@@ -457,12 +468,14 @@ impl Session {
     /// [`Accuracy::poll`]), noting whether it changed.
     fn poll_accuracy(&mut self, next: &NextFrame) {
         let key = self.reference_key(next.key.size);
+        let timing = self.budget.as_ref().is_some_and(Budget::timing);
         self.accuracy_changed |= self.accuracy.poll(
             &self.simulation.world,
             &next.camera,
             key,
             self.simulation.steps(),
             self.reference_threads(),
+            !timing,
         );
     }
 

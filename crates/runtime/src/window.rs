@@ -285,7 +285,10 @@ impl ApplicationHandler for Driver<'_> {
         let dt = self.last_update.map_or(Duration::ZERO, |last| now - last);
         self.last_update = Some(now);
         self.session.update(dt);
-        if self.session.is_current(width, height) {
+        // A scripted run's last frame is always drawn (it may wait for the
+        // reference: see `frame`).
+        let last = self.args.frames.is_some_and(|n| self.frames + 1 >= n);
+        if !last && self.session.is_current(width, height) {
             // Idle: the window keeps showing the last frame.
             self.session.skip_frame();
             self.count_frame(event_loop);
