@@ -4,7 +4,7 @@
 //! at the very same depth) the first drawn still wins. `Auto` draws one
 //! only where it pays: after a frame with overdraw, on filtered shadows.
 
-mod common;
+use crate::common;
 
 use glam::Vec3;
 use umbra::raster::Framebuffer;

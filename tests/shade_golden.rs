@@ -12,7 +12,7 @@
 //! image to be looked at. Run with `UMBRA_BLESS=1` to accept new or changed
 //! images: the references are (re)written and the test passes.
 
-mod common;
+use crate::common;
 
 use common::golden::check_golden;
 use common::kernels::compare_kernels;

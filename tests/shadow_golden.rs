@@ -8,7 +8,7 @@
 //! of difference, `<name>.actual.png` and `<name>.diff.png` on a mismatch,
 //! `UMBRA_BLESS=1` to accept new or changed images.
 
-mod common;
+use crate::common;
 
 use common::golden::check_golden;
 use common::kernels::compare_kernels;

@@ -5,7 +5,7 @@
 //! converges to. README's soft-shadow budget table quotes these figures
 //! (its times come from `umbra bench --pcss-taps N`).
 
-mod common;
+use crate::common;
 
 use umbra::raster::Framebuffer;
 use umbra::scene::{Encoding, LightShadows};
