@@ -155,8 +155,10 @@ pub(crate) fn choose(
             .ms
             .is_some_and(|ms| ms * scale <= budget_ms * limit)
     };
-    let fitting: Vec<usize> = (0..points.len()).filter(|&i| fits(i)).collect();
-    if fitting.is_empty() {
+    // Called every rendered frame while a budget is on: iterators, not a
+    // list of the fitting rungs.
+    let fitting = || (0..points.len()).filter(|&i| fits(i));
+    let Some(highest) = fitting().next_back() else {
         let fastest = (0..points.len())
             .filter(|&i| points[i].ms.is_some())
             .min_by(|&a, &b| {
@@ -166,10 +168,10 @@ pub(crate) fn choose(
                     .unwrap_or(std::cmp::Ordering::Equal)
             });
         return (fastest.unwrap_or(0), Reason::NoneFits);
-    }
-    if fitting.iter().all(|&i| points[i].error.is_some()) {
+    };
+    if fitting().all(|i| points[i].error.is_some()) {
         // Least error; of equal errors the faster.
-        let best = fitting.iter().copied().min_by(|&a, &b| {
+        let best = fitting().min_by(|&a, &b| {
             let key = |i: usize| {
                 (
                     points[i].error.unwrap_or(f64::INFINITY),
@@ -182,7 +184,7 @@ pub(crate) fn choose(
         });
         return (best.unwrap_or(current), Reason::LeastErrorThatFits);
     }
-    (*fitting.last().unwrap_or(&current), Reason::HighestThatFits)
+    (highest, Reason::HighestThatFits)
 }
 
 /// Where calibration stands.

@@ -418,19 +418,19 @@ impl Session {
     /// Tells the budget what the frame just rendered cost (and its error
     /// once the reference is complete).
     fn update_budget(&mut self, rendered: bool) {
+        if self.budget.is_none() {
+            return;
+        }
+        let ms = rendered.then(|| self.frame_ms());
         let Some(budget) = &mut self.budget else {
             return;
         };
         let complete = self.accuracy.progress() == ReferenceProgress::Complete;
-        if rendered {
+        if let Some(ms) = ms {
             let error = if complete {
                 self.accuracy.error().map(|e| e.mean)
             } else {
                 None
-            };
-            let ms = {
-                let stats = self.scene.stats();
-                stats.timings_ms.iter().map(|(_, ms)| ms).sum::<f64>() + self.scene.encode_ms()
             };
             budget.rendered(ms, error);
         }

@@ -530,7 +530,9 @@ impl ShadowMap {
     }
 
     /// The blocker search of [`Self::pcss`]: lit where the pyramid shows
-    /// that no tap of the search can be occluded, else its taps.
+    /// that no tap of the search can be occluded, in umbra where it shows
+    /// that every tap is and the filter cannot reach past the search
+    /// ([`Self::pcss_filter_within_search`]), else its taps.
     pub(crate) fn pcss_search(
         &self,
         r: &Receiver,
@@ -539,7 +541,10 @@ impl ShadowMap {
         budget: u32,
     ) -> Step {
         let search = self.pcss_search_half(r.depth, r.texel, radius);
-        search_decision(self.occlusion(r, path, search), search, budget)
+        let first = self.occlusion(r, path, search);
+        let umbra = first.0 == Occlusion::All
+            && self.pcss_filter_within_search(r.depth, r.texel, radius, search);
+        search_decision(first, search, budget, umbra)
     }
 
     /// The half width in texels of the PCSS blocker search of a receiver
@@ -547,6 +552,15 @@ impl ShadowMap {
     /// nearest caster would throw, within [1, MAX_SEARCH_TEXELS].
     #[inline(always)]
     pub(crate) fn pcss_search_half(&self, depth: f32, texel: f32, radius: f32) -> f32 {
+        self.pcss_search_texels(depth, texel, radius)
+            .clamp(1.0, MAX_SEARCH_TEXELS)
+    }
+
+    /// [`Self::pcss_search_half`] before its clamp: `radius · gap`
+    /// (directional) or `radius · gap / nearest` in texels, where `gap`
+    /// is the receiver's distance past the map's nearest caster.
+    #[inline(always)]
+    fn pcss_search_texels(&self, depth: f32, texel: f32, radius: f32) -> f32 {
         let directional = matches!(self.projection, MapProjection::Ortho { .. });
         let gap = (depth - self.nearest).max(0.0);
         let search_world = if directional {
@@ -554,7 +568,36 @@ impl ShadowMap {
         } else {
             radius * gap / self.nearest.max(1e-6)
         };
-        (search_world / texel).clamp(1.0, MAX_SEARCH_TEXELS)
+        search_world / texel
+    }
+
+    /// Whether every filter that a blocker search over ±`search` texels
+    /// (of [`Self::pcss_search_half`]) can lead to lies within the search,
+    /// so that a search the pyramid shows fully occluded is umbra without
+    /// a tap taken: each filter tap then reads a texel of the search's
+    /// rectangle at an expected distance within the search's reach, so it
+    /// is occluded too (docs/MODEL.md §8.9).
+    ///
+    /// No blocker lies nearer than the map's nearest caster, so the
+    /// filter's half width [`Self::pcss_kernel`] is at most
+    /// `PCSS_BOX_FRACTION` of the unclamped search; `ETA` covers the
+    /// rounding of the blocker mean (a sum of at most `MAX_SEARCH_TAPS`²
+    /// distances, each relative error below 2⁻²⁴: far below 10⁻³).
+    #[inline(always)]
+    pub(crate) fn pcss_filter_within_search(
+        &self,
+        depth: f32,
+        texel: f32,
+        radius: f32,
+        search: f32,
+    ) -> bool {
+        const ETA: f32 = 1e-3;
+        let directional = matches!(self.projection, MapProjection::Ortho { .. });
+        // The gap grows by at most ETA · nearest when the mean rounds low;
+        // a cone's division by the mean shrinks by at most (1 − ETA).
+        let slack = radius * ETA * if directional { self.nearest.abs() } else { 1.0 } / texel;
+        let widest = PCSS_BOX_FRACTION * (self.pcss_search_texels(depth, texel, radius) + slack);
+        widest <= search * (1.0 - ETA)
     }
 
     /// The filter of [`Self::pcss`] after a search that found `count`
@@ -670,15 +713,19 @@ pub(crate) fn pcf_decision((occlusion, covered): (Occlusion, bool), half: f32, t
 }
 
 /// The step of a PCSS blocker search over ±`search` texels from what the
-/// pyramid tells of its taps: lit where none can be occluded.
+/// pyramid tells of its taps: lit where none can be occluded, umbra
+/// where `umbra` (every tap occluded, and the filter within the search),
+/// else the search's taps.
 #[inline(always)]
 pub(crate) fn search_decision(
     (occlusion, covered): (Occlusion, bool),
     search: f32,
     budget: u32,
+    umbra: bool,
 ) -> Step {
     match occlusion {
         Occlusion::None => Step::Done(1.0),
+        _ if umbra => Step::Done(0.0),
         _ => Step::Taps {
             half: search,
             taps: search_taps(budget),

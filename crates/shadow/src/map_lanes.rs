@@ -22,8 +22,8 @@ use crate::bias::ShadowBias;
 use crate::filter::ShadowFilter;
 use crate::fitting::MapProjection;
 use crate::map::{
-    ConvexReceiver, Receiver, ShadowMap, Step, TapPath, lit_fraction, pcf_decision, pcf_kernel,
-    search_decision, settle,
+    ConvexReceiver, Occlusion, Receiver, ShadowMap, Step, TapPath, lit_fraction, pcf_decision,
+    pcf_kernel, search_decision, settle,
 };
 use crate::plane_lanes::{
     Blockers, PlaneTaps, clamp_texel, indexable, read_in_windows, take_on_planes,
@@ -194,7 +194,13 @@ impl ShadowMap {
             }
             paths[l] = TapPath::Plane(self.plane_of(&planes, l));
             steps[l] = match self.filter {
-                ShadowFilter::Pcss { taps, .. } => search_decision(first[l], half[l], taps),
+                ShadowFilter::Pcss { taps, radius } => {
+                    let umbra = first[l].0 == Occlusion::All
+                        && receivers[l].is_some_and(|r| {
+                            self.pcss_filter_within_search(r.depth, r.texel, radius, half[l])
+                        });
+                    search_decision(first[l], half[l], taps, umbra)
+                }
                 _ => pcf_decision(first[l], kernel[l].0, kernel[l].1),
             };
         }

@@ -437,6 +437,7 @@ impl<'a> ShadowsOn<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::map::{Step, TapPath};
     use umbra_scene::{
         Attenuation, DirectionalLight, LightShadows, Material, Mesh, PointLight, SpotCone,
         SpotLight, Transform, shapes,
@@ -491,6 +492,76 @@ mod tests {
             .unwrap();
         for settings in [hard, pcf, pcss] {
             compare_windowed_with_whole(&world, &camera, settings);
+        }
+    }
+
+    /// A floor point under the middle of a wide box, lit by a small
+    /// soft spot and point light, is umbra by the pyramid alone: the
+    /// search proves every tap occluded and the filter within it, so no
+    /// tap is taken — and taking every tap of the search and the filter
+    /// (the reference) gives 0 too. Under the edge of the box's top (whose
+    /// shadow's edge lies at x = 1.5) the search must take its taps.
+    #[test]
+    fn pcss_in_umbra_takes_no_taps() {
+        let mut world = World::new();
+        world.spawn((
+            Transform::from_translation(Vec3::ZERO),
+            Mesh::new(shapes::plane(8.0, 4).unwrap()),
+            Material::default(),
+        ));
+        world.spawn((
+            Transform::from_translation(Vec3::new(0.0, 1.0, 0.0)),
+            Mesh::new(shapes::cube(2.0).unwrap()),
+            Material::default(),
+        ));
+        let camera =
+            Camera::perspective(Vec3::new(0.0, 3.0, 5.0), Vec3::ZERO, 45.0, 0.1, 100.0).unwrap();
+        let settings = LightShadows::new(true, 0.05)
+            .unwrap()
+            .with_filter(true, 9)
+            .unwrap()
+            .with_map_size(512)
+            .unwrap();
+        let lights = [
+            ShadowLight::spot(
+                &SpotLight::new(
+                    Vec3::new(0.0, 6.0, 0.0),
+                    Vec3::NEG_Y,
+                    Vec3::ONE,
+                    Attenuation::NONE,
+                    SpotCone::new(45.0, 2.0).unwrap(),
+                )
+                .unwrap(),
+            ),
+            ShadowLight::point(
+                &PointLight::new(Vec3::new(0.0, 6.0, 0.0), Vec3::ONE, Attenuation::NONE).unwrap(),
+            ),
+        ];
+        for light in lights.map(|light| light.expect("a shadowable light")) {
+            let entries = [ShadowLightEntry {
+                entity: None,
+                light: ShadowLight { settings, ..light },
+            }];
+            let mut maps = ShadowMaps::default();
+            maps.update(&world, &camera, 1.5, &entries, &mut Rasterizer::default());
+            let map = maps.map(0).expect("the box is in reach");
+            let ShadowFilter::Pcss { radius, taps } = map.filter() else {
+                panic!("a soft light's map filters with PCSS");
+            };
+            let step = |pos: Vec3| {
+                let r = map
+                    .receiver(pos, Vec3::Y, None)
+                    .expect("the floor faces the light");
+                let path = TapPath::Plane(map.texel_plane(&r));
+                map.pcss_search(&r, &path, radius, taps)
+            };
+            let middle = Vec3::new(0.1, 0.0, -0.1);
+            assert_eq!(step(middle), Step::Done(0.0), "{light:?}");
+            assert_eq!(map.visibility_reference(middle, Vec3::Y), 0.0);
+            assert!(
+                matches!(step(Vec3::new(1.5, 0.0, 0.2)), Step::Taps { .. }),
+                "{light:?}: under the slab's edge"
+            );
         }
     }
 
