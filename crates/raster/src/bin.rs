@@ -58,6 +58,11 @@ impl Bins {
         }
     }
 
+    /// Tiles per row of the current grid.
+    pub fn tiles_x(&self) -> u32 {
+        self.tiles_x
+    }
+
     /// The lists, in tile-major order.
     pub fn lists(&self) -> &[Vec<u32>] {
         &self.lists[..self.count]

@@ -3,8 +3,22 @@
 
 /// A depth comparison between an incoming and a stored depth.
 pub(crate) trait DepthCompare: Send + Sync {
+    /// The comparison, as a value: code on SIMD lanes matches on it (a
+    /// constant per type, so the match compiles away).
+    const OP: DepthOp;
+
     /// Whether a fragment at depth `incoming` passes against `stored`.
     fn passes(incoming: f32, stored: f32) -> bool;
+}
+
+/// The comparisons of [`DepthCompare`], one per type.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum DepthOp {
+    Always,
+    Less,
+    LessEqual,
+    Greater,
+    GreaterEqual,
 }
 
 /// Every fragment passes.
@@ -19,6 +33,8 @@ pub(crate) struct Greater;
 pub(crate) struct GreaterEqual;
 
 impl DepthCompare for Always {
+    const OP: DepthOp = DepthOp::Always;
+
     #[inline(always)]
     fn passes(_: f32, _: f32) -> bool {
         true
@@ -26,6 +42,8 @@ impl DepthCompare for Always {
 }
 
 impl DepthCompare for Less {
+    const OP: DepthOp = DepthOp::Less;
+
     #[inline(always)]
     fn passes(incoming: f32, stored: f32) -> bool {
         incoming < stored
@@ -33,6 +51,8 @@ impl DepthCompare for Less {
 }
 
 impl DepthCompare for LessEqual {
+    const OP: DepthOp = DepthOp::LessEqual;
+
     #[inline(always)]
     fn passes(incoming: f32, stored: f32) -> bool {
         incoming <= stored
@@ -40,6 +60,8 @@ impl DepthCompare for LessEqual {
 }
 
 impl DepthCompare for Greater {
+    const OP: DepthOp = DepthOp::Greater;
+
     #[inline(always)]
     fn passes(incoming: f32, stored: f32) -> bool {
         incoming > stored
@@ -47,6 +69,8 @@ impl DepthCompare for Greater {
 }
 
 impl DepthCompare for GreaterEqual {
+    const OP: DepthOp = DepthOp::GreaterEqual;
+
     #[inline(always)]
     fn passes(incoming: f32, stored: f32) -> bool {
         incoming >= stored

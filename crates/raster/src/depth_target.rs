@@ -17,7 +17,7 @@ use crate::texel_blocks::{BLOCK_SIDE, BLOCK_TEXELS, block_row_len, blocked_len};
 
 /// How a resolve lays its values out.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Order {
+pub(crate) enum Order {
     RowMajor,
     /// [`crate::texel_blocks`]' order.
     Blocks,
@@ -40,6 +40,14 @@ pub struct DepthTarget {
     /// pixel, so [`Self::resolve_into`] writes it out without converting
     /// it (half the faces of a cube map often see no caster).
     touched: Vec<bool>,
+    /// Per tile: whether its memory has been written since it was
+    /// allocated. A tile of a zeroed allocation is not: its pages are the
+    /// operating system's zero page until written, and a draw that read
+    /// them first (the depth test) would then write into a copy-on-write
+    /// page — a second fault and a TLB flush on every core, which doubled
+    /// the cost of a one-shot shadow pass. The draw writes such a tile's
+    /// clear value first, so its pages are faulted in once, for writing.
+    resident: Vec<bool>,
     /// The value of every pixel of an untouched tile.
     cleared_to: f32,
 }
@@ -83,6 +91,8 @@ impl DepthTarget {
         }
         self.touched.clear();
         self.touched.resize(tiles, false);
+        self.resident.clear();
+        self.resident.resize(tiles, clear.to_bits() != 0);
         self.cleared_to = clear;
         (self.width, self.height, self.tiles_x) = (width, height, tiles_x);
         Ok(())
@@ -102,6 +112,7 @@ impl DepthTarget {
     pub fn clear(&mut self, value: f32) {
         self.depth.fill(value);
         self.touched.fill(false);
+        self.resident.fill(true);
         self.cleared_to = value;
     }
 
@@ -116,8 +127,10 @@ impl DepthTarget {
         let inside = x < self.width && y < self.height;
         if inside {
             let index = self.index(x, y);
+            let tile = index / TILE_AREA;
+            self.make_resident(tile);
             self.depth[index] = depth;
-            self.touched[index / TILE_AREA] = true;
+            self.touched[tile] = true;
         }
         inside
     }
@@ -213,117 +226,55 @@ impl DepthTarget {
         untouched: f32,
         convert: impl Fn(u32, u32, &[f32], &mut [f32]) + Sync,
     ) -> Result<(), FramebufferError> {
-        let (x0, y0, x1, y1) = rect;
-        let tile = TILE_SIZE;
-        let aligned = |v: u32, limit: u32| v == limit || v % tile == 0;
-        let within = x0 <= x1 && y0 <= y1 && x1 <= self.width && y1 <= self.height;
-        let on_grid = [
-            (x0, self.width),
-            (y0, self.height),
-            (x1, self.width),
-            (y1, self.height),
-        ]
-        .into_iter()
-        .all(|(v, limit)| aligned(v, limit));
-        if !(within && on_grid) {
-            return Err(FramebufferError::Region {
-                rect,
-                width: self.width,
-                height: self.height,
-            });
-        }
+        let grid = ResolveGrid::new(rect, (self.width, self.height), order)?;
         let tiles_x = self.tiles_x as usize;
-        // An empty rectangle holds no tile, even at the target's edge.
-        let empty = x0 == x1 || y0 == y1;
-        let (tx0, ty0) = ((x0 / tile) as usize, (y0 / tile) as usize);
-        let (tx1, ty1) = if empty {
-            (tx0, ty0)
-        } else {
-            (x1.div_ceil(tile) as usize, y1.div_ceil(tile) as usize)
-        };
-        let outside = |index: usize| {
-            let (tx, ty) = (index % tiles_x, index / tiles_x);
-            !((tx0..tx1).contains(&tx) && (ty0..ty1).contains(&ty))
-        };
-        if (self.touched.iter().enumerate()).any(|(index, &touched)| touched && outside(index)) {
-            return Err(FramebufferError::Region {
-                rect,
-                width: self.width,
-                height: self.height,
-            });
+        if (self.touched.iter().enumerate())
+            .any(|(index, &touched)| touched && grid.outside(index, tiles_x))
+        {
+            return Err(grid.region_error());
         }
-        let width = (x1 - x0) as usize;
-        let expected = match order {
-            Order::RowMajor => width * (y1 - y0) as usize,
-            Order::Blocks => blocked_len(x1 - x0, y1 - y0),
-        };
-        if out.len() != expected {
-            return Err(FramebufferError::StorageLength {
-                expected,
-                actual: out.len(),
-            });
-        }
+        grid.check_len(out.len())?;
         // Untouched tiles hold `clear` only if that is what they were
         // cleared to.
         let skip_untouched = self.cleared_to.to_bits() == clear.to_bits();
-        let band_tiles = tiles_x * TILE_AREA;
-        let tile = tile as usize;
         if !skip_untouched {
             // A new clear value: the (untouched) tiles outside `rect` take
             // it too, so that every untouched tile holds it afterwards.
             for (index, depths) in self.depth.chunks_exact_mut(TILE_AREA).enumerate() {
-                if outside(index) {
+                if grid.outside(index, tiles_x) {
                     depths.fill(clear);
                 }
             }
         }
-        // A band of tile rows is a whole number of block rows (the tile
-        // side is a multiple of the block side), so the bands are disjoint
-        // chunks in either order.
-        const _: () = assert!(TILE_SIZE % BLOCK_SIDE == 0);
-        let band_len = match order {
-            Order::RowMajor => tile * width,
-            Order::Blocks => (tile / BLOCK_SIDE as usize) * block_row_len(x1 - x0),
-        };
-        if !empty {
-            out.par_chunks_mut(band_len)
-                .zip(self.depth.par_chunks_mut(band_tiles).skip(ty0))
-                .zip(self.touched.par_chunks_mut(tiles_x).skip(ty0))
+        if !grid.is_empty() {
+            let band_tiles = tiles_x * TILE_AREA;
+            out.par_chunks_mut(grid.band_len)
+                .zip(self.depth.par_chunks_mut(band_tiles).skip(grid.ty0))
+                .zip(self.touched.par_chunks_mut(tiles_x).skip(grid.ty0))
                 .enumerate()
                 .for_each(|(band, ((out_band, depth_band), touched_band))| {
-                    let ty = ty0 + band;
-                    let rows = (y1 as usize - ty * tile).min(tile);
-                    for tx in tx0..tx1 {
-                        let tile_depths = &mut depth_band[tx * TILE_AREA..(tx + 1) * TILE_AREA];
-                        let first = tx * tile;
-                        let columns = (x1 as usize - first).min(tile);
-                        let at = first - x0 as usize;
-                        let empty = skip_untouched && !touched_band[tx];
-                        let mut part = [0.0f32; TILE_SIZE as usize];
-                        for r in 0..rows {
-                            let out_row = match order {
-                                Order::RowMajor => {
-                                    &mut out_band[r * width + at..r * width + at + columns]
-                                }
-                                Order::Blocks => &mut part[..columns],
-                            };
-                            if empty {
-                                out_row.fill(untouched);
-                            } else {
-                                let depths = &mut tile_depths[r * tile..r * tile + columns];
-                                convert((ty * tile + r) as u32, first as u32, depths, out_row);
-                                depths.fill(clear);
-                            }
-                            if order == Order::Blocks {
-                                scatter_row(&part[..columns], r, at, x1 - x0, out_band);
-                            }
-                        }
+                    for tx in grid.tx0..grid.tx1 {
+                        let depths = &mut depth_band[tx * TILE_AREA..(tx + 1) * TILE_AREA];
+                        let drawn = !skip_untouched || touched_band[tx];
+                        let tile = grid.tile(band, tx);
+                        let depths = drawn.then_some(depths);
+                        tile.resolve(depths, Some(clear), out_band, untouched, &convert);
                         touched_band[tx] = false;
                     }
                 });
         }
         self.cleared_to = clear;
         Ok(())
+    }
+
+    /// Writes tile `tile`'s clear value into its memory if it was never
+    /// written ([`Self::resident`]'s reason).
+    fn make_resident(&mut self, tile: usize) {
+        if !self.resident[tile] {
+            let start = tile * TILE_AREA;
+            self.depth[start..start + TILE_AREA].fill(self.cleared_to);
+            self.resident[tile] = true;
+        }
     }
 
     /// Tile-major index of pixel (`x`, `y`).
@@ -334,18 +285,19 @@ impl DepthTarget {
     }
 
     /// The tiles as disjoint mutable chunks, with their pixel rectangles
-    /// `(x0, y0, x1, y1)` (ends exclusive, clipped to the image).
-    /// Each tile's flag is set: the caller draws into the tiles it takes.
+    /// `(x0, y0, x1, y1)` (ends exclusive, clipped to the image), each
+    /// with its [`TileDraw`] to call before drawing into it.
     pub(crate) fn tiles_mut(
         &mut self,
-    ) -> impl IndexedParallelIterator<Item = (usize, (u32, u32, u32, u32), &mut [f32], &mut bool)>
-    {
+    ) -> impl IndexedParallelIterator<Item = (usize, (u32, u32, u32, u32), TileDraw<'_>)> {
         let (width, height, tiles_x) = (self.width, self.height, self.tiles_x);
+        let cleared_to = self.cleared_to;
         self.depth
             .par_chunks_mut(TILE_AREA)
             .zip(self.touched.par_iter_mut())
+            .zip(self.resident.par_iter_mut())
             .enumerate()
-            .map(move |(index, (depth, touched))| {
+            .map(move |(index, ((depth, touched), resident))| {
                 let (tx, ty) = (index as u32 % tiles_x, index as u32 / tiles_x);
                 let (x0, y0) = (tx * TILE_SIZE, ty * TILE_SIZE);
                 let rect = (
@@ -354,8 +306,214 @@ impl DepthTarget {
                     (x0 + TILE_SIZE).min(width),
                     (y0 + TILE_SIZE).min(height),
                 );
-                (index, rect, depth, touched)
+                let draw = TileDraw {
+                    depth,
+                    touched,
+                    resident,
+                    cleared_to,
+                };
+                (index, rect, draw)
             })
+    }
+}
+
+/// One tile of a [`DepthTarget`] a draw may take.
+pub(crate) struct TileDraw<'t> {
+    depth: &'t mut [f32],
+    touched: &'t mut bool,
+    resident: &'t mut bool,
+    cleared_to: f32,
+}
+
+impl<'t> TileDraw<'t> {
+    /// The tile's depths, for drawing into: it is flagged touched, and
+    /// made resident ([`DepthTarget::resident`]'s reason) first.
+    pub(crate) fn begin(self) -> &'t mut [f32] {
+        if !*self.resident {
+            self.depth.fill(self.cleared_to);
+            *self.resident = true;
+        }
+        *self.touched = true;
+        self.depth
+    }
+}
+
+/// A resolve's rectangle, checked, as tiles and bands of tile rows of
+/// its output.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ResolveGrid {
+    rect: (u32, u32, u32, u32),
+    size: (u32, u32),
+    order: Order,
+    /// The tiles of the rectangle, `tx0..tx1` × `ty0..ty1`.
+    pub tx0: usize,
+    pub ty0: usize,
+    pub tx1: usize,
+    pub ty1: usize,
+    /// The output's values per band of tile rows.
+    pub band_len: usize,
+}
+
+impl ResolveGrid {
+    /// The grid of `rect` (`(x0, y0, x1, y1)`, ends exclusive, corners on
+    /// tile boundaries or the target's edges) in a target of `size`,
+    /// written in `order`: a [`FramebufferError::Region`] for a rectangle
+    /// off the grid or the target.
+    pub fn new(
+        rect: (u32, u32, u32, u32),
+        (width, height): (u32, u32),
+        order: Order,
+    ) -> Result<Self, FramebufferError> {
+        let (x0, y0, x1, y1) = rect;
+        let tile = TILE_SIZE;
+        let aligned = |v: u32, limit: u32| v == limit || v % tile == 0;
+        let within = x0 <= x1 && y0 <= y1 && x1 <= width && y1 <= height;
+        let on_grid = [(x0, width), (y0, height), (x1, width), (y1, height)]
+            .into_iter()
+            .all(|(v, limit)| aligned(v, limit));
+        if !(within && on_grid) {
+            return Err(FramebufferError::Region {
+                rect,
+                width,
+                height,
+            });
+        }
+        // An empty rectangle holds no tile, even at the target's edge.
+        let empty = x0 == x1 || y0 == y1;
+        let (tx0, ty0) = ((x0 / tile) as usize, (y0 / tile) as usize);
+        let (tx1, ty1) = if empty {
+            (tx0, ty0)
+        } else {
+            (x1.div_ceil(tile) as usize, y1.div_ceil(tile) as usize)
+        };
+        let columns = (x1 - x0) as usize;
+        // A band of tile rows is a whole number of block rows (the tile
+        // side is a multiple of the block side), so the bands are disjoint
+        // chunks in either order.
+        const _: () = assert!(TILE_SIZE % BLOCK_SIDE == 0);
+        let band_len = match order {
+            Order::RowMajor => TILE_SIZE as usize * columns,
+            Order::Blocks => (TILE_SIZE / BLOCK_SIDE) as usize * block_row_len(x1 - x0),
+        };
+        Ok(Self {
+            rect,
+            size: (width, height),
+            order,
+            tx0,
+            ty0,
+            tx1,
+            ty1,
+            band_len,
+        })
+    }
+
+    /// A [`FramebufferError::StorageLength`] unless an output of
+    /// `out_len` values is the rectangle's.
+    pub fn check_len(&self, out_len: usize) -> Result<(), FramebufferError> {
+        let (x0, y0, x1, y1) = self.rect;
+        let expected = match self.order {
+            Order::RowMajor => (x1 - x0) as usize * (y1 - y0) as usize,
+            Order::Blocks => blocked_len(x1 - x0, y1 - y0),
+        };
+        match out_len == expected {
+            true => Ok(()),
+            false => Err(FramebufferError::StorageLength {
+                expected,
+                actual: out_len,
+            }),
+        }
+    }
+
+    /// Whether the rectangle holds no tile.
+    pub fn is_empty(&self) -> bool {
+        self.tx0 == self.tx1 || self.ty0 == self.ty1
+    }
+
+    /// Whether tile `index` of a grid `tiles_x` tiles wide lies outside
+    /// the rectangle.
+    pub fn outside(&self, index: usize, tiles_x: usize) -> bool {
+        let (tx, ty) = (index % tiles_x, index / tiles_x);
+        !((self.tx0..self.tx1).contains(&tx) && (self.ty0..self.ty1).contains(&ty))
+    }
+
+    /// The error of a rectangle that leaves a drawn tile out.
+    pub fn region_error(&self) -> FramebufferError {
+        FramebufferError::Region {
+            rect: self.rect,
+            width: self.size.0,
+            height: self.size.1,
+        }
+    }
+
+    /// Tile `tx` of band `band` (the band's tile row, from `ty0`).
+    pub fn tile(&self, band: usize, tx: usize) -> ResolveTile {
+        let tile = TILE_SIZE as usize;
+        let (x0, _, x1, y1) = self.rect;
+        let ty = self.ty0 + band;
+        let first = tx * tile;
+        ResolveTile {
+            row0: ty * tile,
+            first,
+            at: first - x0 as usize,
+            rows: (y1 as usize - ty * tile).min(tile),
+            columns: (x1 as usize - first).min(tile),
+            width: x1 - x0,
+            order: self.order,
+        }
+    }
+}
+
+/// Where one tile of a resolve lands in its band of the output.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ResolveTile {
+    /// The tile's first row and column in the target.
+    row0: usize,
+    first: usize,
+    /// Its first column within the rectangle.
+    at: usize,
+    /// Its rows and columns within the rectangle.
+    rows: usize,
+    columns: usize,
+    /// The rectangle's width.
+    width: u32,
+    order: Order,
+}
+
+impl ResolveTile {
+    /// Writes the tile's part of `out_band`: through `convert` from its
+    /// tile-major `depths` (each row set to `refill` afterwards, when
+    /// given), or `untouched` everywhere where `depths` is `None`.
+    #[inline(always)]
+    pub fn resolve(
+        &self,
+        mut depths: Option<&mut [f32]>,
+        refill: Option<f32>,
+        out_band: &mut [f32],
+        untouched: f32,
+        convert: &impl Fn(u32, u32, &[f32], &mut [f32]),
+    ) {
+        let (tile, width) = (TILE_SIZE as usize, self.width as usize);
+        let (at, columns) = (self.at, self.columns);
+        let mut part = [0.0f32; TILE_SIZE as usize];
+        for r in 0..self.rows {
+            let out_row = match self.order {
+                Order::RowMajor => &mut out_band[r * width + at..r * width + at + columns],
+                Order::Blocks => &mut part[..columns],
+            };
+            match depths.as_deref_mut() {
+                None => out_row.fill(untouched),
+                Some(depths) => {
+                    let row = &mut depths[r * tile..r * tile + columns];
+                    convert((self.row0 + r) as u32, self.first as u32, row, out_row);
+                    if let Some(refill) = refill {
+                        row.fill(refill);
+                    }
+                }
+            }
+            if self.order == Order::Blocks {
+                scatter_row(&part[..columns], r, at, self.width, out_band);
+            }
+        }
     }
 }
 

@@ -25,6 +25,7 @@
 //! - `assembly`: a draw's triangles clipped and set up, in order;
 //! - `bin`: triangles listed per 64×64 tile;
 //! - `scanline`: one tile's triangles, row by row;
+//! - `depth_bins`: a binned depth-only draw, resolved tile by tile;
 //! - `rasterizer`: a draw, end to end, over the thread pool;
 //! - `triangulate`: polygons to triangles (on its own: used by loaders).
 #![warn(missing_docs)]
@@ -34,6 +35,7 @@ mod assembly;
 mod bin;
 mod clip;
 mod depth;
+mod depth_bins;
 mod depth_target;
 mod error;
 mod framebuffer;
@@ -51,7 +53,7 @@ pub use clip::ClipVertex;
 pub use depth_target::DepthTarget;
 pub use error::{DrawError, ThreadPoolError};
 pub use framebuffer::{Framebuffer, FramebufferError, MAX_FRAMEBUFFER_SIZE, TILE_SIZE};
-pub use rasterizer::{Rasterizer, Workers};
+pub use rasterizer::{BinnedDepth, Rasterizer, Workers};
 pub use setup::SUBPIXEL_BITS;
 pub use shader::{AttrPlanes, Fragment, FragmentBatch, FragmentShader, LANES};
 pub use state::{CullMode, DepthTest, DrawState, Interpolation};

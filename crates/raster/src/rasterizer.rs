@@ -9,9 +9,10 @@ use crate::assembly::{Chunked, Corner, MAX_DRAW_TRIANGLES, SETUP_CHUNK, SetupCon
 use crate::bin::Bins;
 use crate::clip::ClipVertex;
 use crate::depth::{Always, DepthCompare, Greater, GreaterEqual, Less, LessEqual};
-use crate::depth_target::DepthTarget;
+use crate::depth_bins::resolve_binned;
+use crate::depth_target::{DepthTarget, Order, ResolveGrid};
 use crate::error::{DrawError, ThreadPoolError};
-use crate::framebuffer::{Framebuffer, TILE_SIZE};
+use crate::framebuffer::{Framebuffer, FramebufferError, MAX_FRAMEBUFFER_SIZE, TILE_SIZE};
 use crate::scanline::{DrawInputs, TileCounts, raster_depth_tile, raster_tile};
 use crate::setup::Triangle;
 use crate::shader::FragmentShader;
@@ -160,6 +161,47 @@ impl Rasterizer {
         }))
     }
 
+    /// Sets up and bins a depth-only draw of a `width × height` target
+    /// that is never stored whole, as [`Self::draw_depth`] would draw it
+    /// (the same fragments pass, the same depths are kept):
+    /// [`BinnedDepth::resolve_into_blocks`] then draws it tile by tile,
+    /// each tile in a buffer of its own, and converts it out at once. A
+    /// target read once after one draw — a shadow map's face — so costs
+    /// no memory of its own and stays in the cache.
+    pub fn bin_depth(
+        &mut self,
+        (width, height): (u32, u32),
+        vertices: &[ClipVertex<0>],
+        triangles: &[[u32; 3]],
+        state: &DrawState,
+    ) -> Result<BinnedDepth<'_>, DrawError> {
+        validate_indices(vertices.len(), triangles)?;
+        let size_error = if width == 0 || height == 0 {
+            Some(FramebufferError::ZeroSize { width, height })
+        } else if width > MAX_FRAMEBUFFER_SIZE || height > MAX_FRAMEBUFFER_SIZE {
+            Some(FramebufferError::TooLarge { width, height })
+        } else {
+            None
+        };
+        let stats = match size_error {
+            Some(_) => {
+                self.scratch.bins.reset(0, 0);
+                self.scratch.chunk_count = 0;
+                DrawStats::default()
+            }
+            None => self.run_depth_only(|scratch, store| {
+                scratch.set_up_binned((width, height), vertices, triangles, state, store)
+            }),
+        };
+        Ok(BinnedDepth {
+            rasterizer: self,
+            size: (width, height),
+            test: state.depth_test,
+            stats,
+            size_error,
+        })
+    }
+
     /// Runs a depth-only draw on the rasterizer's threads with the
     /// attribute store of no attributes.
     fn run_depth_only(
@@ -174,6 +216,107 @@ impl Rasterizer {
         };
         scratch.attr_stores.push(store);
         stats
+    }
+}
+
+/// A depth-only draw set up and binned by [`Rasterizer::bin_depth`],
+/// waiting to be drawn and resolved.
+#[derive(Debug)]
+pub struct BinnedDepth<'r> {
+    rasterizer: &'r mut Rasterizer,
+    size: (u32, u32),
+    test: DepthTest,
+    stats: DrawStats,
+    /// The target's size was not one a target can have.
+    size_error: Option<FramebufferError>,
+}
+
+impl BinnedDepth<'_> {
+    /// Runs `work` on the rasterizer's threads ([`Rasterizer::install`]).
+    pub fn install<R: Send>(&self, work: impl FnOnce() -> R + Send) -> R {
+        self.rasterizer.install(work)
+    }
+
+    /// The smallest rectangle of whole tiles, `(x0, y0, x1, y1)` in pixels
+    /// (ends exclusive, clipped to the target), that holds every tile some
+    /// triangle may reach; `None` when none does — as
+    /// [`DepthTarget::touched_rect`] after the same draw.
+    pub fn rect(&self) -> Option<(u32, u32, u32, u32)> {
+        let bins = &self.rasterizer.scratch.bins;
+        let tiles_x = bins.tiles_x() as usize;
+        let (mut lo, mut hi) = ((usize::MAX, usize::MAX), (0, 0));
+        for (index, _) in (bins.lists().iter().enumerate()).filter(|(_, list)| !list.is_empty()) {
+            let (tx, ty) = (index % tiles_x, index / tiles_x);
+            lo = (lo.0.min(tx), lo.1.min(ty));
+            hi = (hi.0.max(tx + 1), hi.1.max(ty + 1));
+        }
+        let (width, height) = self.size;
+        (lo.0 != usize::MAX).then(|| {
+            let pixels = |tiles: usize, limit: u32| (tiles as u32 * TILE_SIZE).min(limit);
+            (
+                pixels(lo.0, width),
+                pixels(lo.1, height),
+                pixels(hi.0, width),
+                pixels(hi.1, height),
+            )
+        })
+    }
+
+    /// Draws the binned triangles tile by tile, each tile's depths
+    /// starting at `clear`, and writes `rect` of the result into `out` as
+    /// [`DepthTarget::resolve_rect_into_blocks`] writes it after the same
+    /// draw into a target cleared to `clear`: through `convert` for a tile
+    /// some triangle reached, `untouched` for the others. `rect` must hold
+    /// [`Self::rect`] (a [`FramebufferError::Region`] otherwise, with
+    /// nothing written). Returns the draw's counts, as
+    /// [`Rasterizer::draw_depth`] would.
+    pub fn resolve_into_blocks(
+        self,
+        rect: (u32, u32, u32, u32),
+        out: &mut [f32],
+        clear: f32,
+        untouched: f32,
+        convert: impl Fn(u32, u32, &[f32], &mut [f32]) + Sync,
+    ) -> Result<DrawStats, FramebufferError> {
+        if let Some(error) = self.size_error {
+            return Err(error);
+        }
+        let grid = ResolveGrid::new(rect, self.size, Order::Blocks)?;
+        let scratch = &self.rasterizer.scratch;
+        let (lists, tiles_x) = (scratch.bins.lists(), scratch.bins.tiles_x() as usize);
+        if (lists.iter().enumerate())
+            .any(|(index, list)| !list.is_empty() && grid.outside(index, tiles_x))
+        {
+            return Err(grid.region_error());
+        }
+        grid.check_len(out.len())?;
+        let triangles = scratch.triangles();
+        let run = |out: &mut [f32]| {
+            let args = (lists, tiles_x, self.size, triangles, &grid);
+            let (lists, tiles_x, size, triangles, grid) = args;
+            match self.test {
+                DepthTest::Off => resolve_binned::<Always>(
+                    lists, tiles_x, size, triangles, grid, out, clear, untouched, &convert,
+                ),
+                DepthTest::Less => resolve_binned::<Less>(
+                    lists, tiles_x, size, triangles, grid, out, clear, untouched, &convert,
+                ),
+                DepthTest::LessEqual => resolve_binned::<LessEqual>(
+                    lists, tiles_x, size, triangles, grid, out, clear, untouched, &convert,
+                ),
+                DepthTest::Greater => resolve_binned::<Greater>(
+                    lists, tiles_x, size, triangles, grid, out, clear, untouched, &convert,
+                ),
+                DepthTest::GreaterEqual => resolve_binned::<GreaterEqual>(
+                    lists, tiles_x, size, triangles, grid, out, clear, untouched, &convert,
+                ),
+            }
+        };
+        let counts = self.rasterizer.install(|| run(out));
+        let mut stats = self.stats;
+        stats.fragments_covered = counts.covered;
+        stats.fragments_shaded = counts.shaded;
+        Ok(stats)
     }
 }
 
@@ -246,11 +389,8 @@ impl Scratch {
         let mut stats = self.set_up_binned(size, vertices, triangles, state, store);
         let lists = self.bins.lists();
         let tiles = (target.tiles_mut())
-            .filter(|(index, _, _, _)| !lists[*index].is_empty())
-            .map(|(index, rect, depth, touched)| {
-                *touched = true;
-                (index, rect, depth)
-            });
+            .filter(|(index, _, _)| !lists[*index].is_empty())
+            .map(|(index, rect, tile)| (index, rect, tile.begin()));
         let counts = self.raster_depth_tiles(state.depth_test, tiles);
         stats.fragments_covered = counts.covered;
         stats.fragments_shaded = counts.shaded;

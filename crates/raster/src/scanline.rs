@@ -3,8 +3,10 @@
 //! with the depth test, attribute interpolation and the fragment shader.
 
 use crate::assembly::Chunked;
-use crate::depth::DepthCompare;
+use crate::depth::{DepthCompare, DepthOp};
+use crate::dispatch_lanes;
 use crate::framebuffer::{TILE_SIZE, TileMut};
+use crate::lanes::{Select, Simd, SimdBase, SimdMask, i32x8, load, splat};
 use crate::setup::{SUBPIXEL_ONE, Triangle};
 use glam::Vec4;
 
@@ -85,6 +87,11 @@ fn raster_triangle<
     attrs: &[[f32; N]; 3],
     shader: &S,
 ) -> TileCounts {
+    if N == 0
+        && let Some(color) = shader.triangle_color(tri.primitive)
+    {
+        return fill_triangle::<N, S, D, WRITE>(tile, tri, color, shader);
+    }
     let mut counts = TileCounts::default();
     let depth_dx = tri.depth_dx as f32;
     let edge_step: [f64; 3] = std::array::from_fn(|k| (tri.a(k) * SUBPIXEL_ONE) as f64);
@@ -169,6 +176,148 @@ fn raster_triangle<
         shade_batch(&mut *tile.color, &mut batch, &slots, shader);
     }
     counts
+}
+
+/// Fills one triangle of one colour, `color` (its shader's
+/// [`FragmentShader::triangle_color`]), into `tile`: per pixel of each
+/// span the depth test, the depth write and the blend of
+/// [`raster_triangle`], eight pixels at a time on SIMD lanes at the best
+/// level of this CPU ([`fill_span_scalar`] where there is none, and for
+/// a span's last pixels).
+#[inline(always)]
+fn fill_triangle<const N: usize, S: FragmentShader<N>, D: DepthCompare, const WRITE: bool>(
+    tile: &mut TileMut<'_>,
+    tri: &Triangle,
+    color: Vec4,
+    shader: &S,
+) -> TileCounts {
+    let blend = |dst: Vec4| shader.blend(dst, color);
+    dispatch_lanes!(
+        simd => fill_spans(tile, tri, |depths, colors, depth_first, depth_dx| {
+            fill_span_lanes::<_, D, WRITE>(simd, depths, colors, (depth_first, depth_dx), &blend)
+        }),
+        else => fill_spans(tile, tri, |depths, colors, depth_first, depth_dx| {
+            fill_span_scalar::<D, WRITE>(depths, colors, (depth_first, depth_dx), 0, &blend)
+        })
+    )
+}
+
+/// Calls `fill(depths, colors, depth_first, depth_dx)` for each span of
+/// `tri` in `tile` (its pixels' depths and colours, the depth at its
+/// first pixel and the step along it), which returns how many of its
+/// fragments passed the depth test.
+#[inline(always)]
+fn fill_spans(
+    tile: &mut TileMut<'_>,
+    tri: &Triangle,
+    mut fill: impl FnMut(&mut [f32], &mut [Vec4], f32, f32) -> u64,
+) -> TileCounts {
+    let mut counts = TileCounts::default();
+    let depth_dx = tri.depth_dx as f32;
+    let rect = (tile.x0, tile.y0, tile.x1, tile.y1);
+    for_each_span::<false>(tri, rect, |row, first, last| {
+        counts.covered += u64::from(last - first + 1);
+        let start = ((row - tile.y0) * TILE_SIZE + (first - tile.x0)) as usize;
+        let end = start + (last - first + 1) as usize;
+        let depth_first = depth_at(tri, first, row);
+        if let (Some(depths), Some(colors)) = (
+            tile.depth.get_mut(start..end),
+            tile.color.get_mut(start..end),
+        ) {
+            counts.shaded += fill(depths, colors, depth_first, depth_dx);
+        }
+    });
+    counts
+}
+
+/// The scalar reference of a span of one colour: pixel `k` of `depths`
+/// and `colors` (the span's pixel `k0 + k`) at depth `depth_first +
+/// depth_dx · (k0 + k)`, as [`raster_triangle`] computes it, depth-tested
+/// (and written, with `WRITE`) and blended with `blend` where it passes.
+/// Returns how many passed.
+#[inline(always)]
+fn fill_span_scalar<D: DepthCompare, const WRITE: bool>(
+    depths: &mut [f32],
+    colors: &mut [Vec4],
+    (depth_first, depth_dx): (f32, f32),
+    k0: usize,
+    blend: &impl Fn(Vec4) -> Vec4,
+) -> u64 {
+    let mut passed = 0;
+    for (k, (stored_depth, stored_color)) in depths.iter_mut().zip(colors).enumerate() {
+        let depth = depth_first + depth_dx * (k0 + k) as f32;
+        if D::passes(depth, *stored_depth) {
+            if WRITE {
+                *stored_depth = depth;
+            }
+            *stored_color = blend(*stored_color);
+            passed += 1;
+        }
+    }
+    passed
+}
+
+/// [`fill_span_scalar`] on SIMD lanes, eight pixels at a time: the same
+/// depths (a multiply and an add per pixel, no fused multiply-add), the
+/// same comparisons, the same bits.
+#[inline(always)]
+fn fill_span_lanes<S: Simd, D: DepthCompare, const WRITE: bool>(
+    simd: S,
+    depths: &mut [f32],
+    colors: &mut [Vec4],
+    (depth_first, depth_dx): (f32, f32),
+    blend: &impl Fn(Vec4) -> Vec4,
+) -> u64 {
+    let whole = depths.len() / LANES;
+    let mut depth_chunks = depths.chunks_exact_mut(LANES);
+    let mut color_chunks = colors.chunks_exact_mut(LANES);
+    let lane = load(simd, [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
+    let (first, dx) = (splat(simd, depth_first), splat(simd, depth_dx));
+    let mut passed = 0;
+    let chunks = depth_chunks.by_ref().zip(color_chunks.by_ref());
+    for (c, (stored_depths, stored_colors)) in chunks.enumerate() {
+        let Ok(stored_depths) = <&mut [f32; LANES]>::try_from(stored_depths) else {
+            continue; // a whole chunk: never
+        };
+        // Whole numbers below 2²⁴: exact, as the scalar `k as f32`.
+        let k = lane + splat(simd, (c * LANES) as f32);
+        let depth = first + dx * k;
+        let stored = load(simd, *stored_depths);
+        let pass = match D::OP {
+            DepthOp::Always => i32x8::splat(simd, 0).simd_eq(0),
+            DepthOp::Less => depth.simd_lt(stored),
+            DepthOp::LessEqual => depth.simd_le(stored),
+            DepthOp::Greater => depth.simd_gt(stored),
+            DepthOp::GreaterEqual => depth.simd_ge(stored),
+        };
+        if WRITE {
+            *stored_depths = pass.select(depth, stored).into();
+        }
+        // Lane i passed where bit i is set; a span of a nearer layer
+        // passes whole.
+        let bits = pass.to_bitmask();
+        passed += u64::from(bits.count_ones());
+        if bits == (1 << LANES) - 1 {
+            for color in stored_colors.iter_mut() {
+                *color = blend(*color);
+            }
+        } else if bits != 0 {
+            for (i, color) in stored_colors.iter_mut().enumerate() {
+                if bits >> i & 1 != 0 {
+                    *color = blend(*color);
+                }
+            }
+        }
+    }
+    let (depth_rest, color_rest) = (depth_chunks.into_remainder(), color_chunks.into_remainder());
+    let rest = fill_span_scalar::<D, WRITE>(
+        depth_rest,
+        color_rest,
+        (depth_first, depth_dx),
+        whole * LANES,
+        blend,
+    );
+    passed + rest
 }
 
 /// Shades `batch`, blends each fragment into `color` at its slot, and

@@ -237,6 +237,19 @@ pub trait FragmentShader<const N: usize>: Sync {
     /// The colour of `fragment`, in linear light.
     fn shade(&self, fragment: &Fragment<N>) -> Vec4;
 
+    /// The one colour [`Self::shade`] gives every fragment of triangle
+    /// `primitive`, for a shader whose colour does not vary over a
+    /// triangle (flat shading); `None`, the default, for the others. The
+    /// raster core then fills the triangle's spans with it — depth test,
+    /// depth write and [`Self::blend`] on whole runs of pixels, in vector
+    /// code — instead of calling the shader per fragment: the same
+    /// pixels, for a fraction of the time.
+    #[inline(always)]
+    fn triangle_color(&self, primitive: u32) -> Option<Vec4> {
+        let _ = primitive;
+        None
+    }
+
     /// The colours of the first `batch.len` fragments of `batch` into
     /// `out[..batch.len]` (what is left in the other lanes is ignored).
     ///

@@ -373,3 +373,97 @@ fn a_blocked_resolve_puts_each_texel_where_its_index_says() {
         assert!(addressed || value.is_nan(), "the padding was written");
     }
 }
+
+/// A depth-only draw resolved tile by tile (`Rasterizer::bin_depth`)
+/// writes, bit for bit, what the same draw into a `DepthTarget` resolves
+/// to — over the drawn rectangle and over the whole target, for any
+/// thread count — with the same counts, and refuses a rectangle that
+/// leaves a drawn tile out.
+#[test]
+fn a_draw_resolved_tile_by_tile_matches_the_target_it_never_stores() {
+    use umbra_raster::texel_blocks::blocked_len;
+    let (width, height) = (203, 131);
+    // Converted with the position, so that a texel landing in the wrong
+    // place shows.
+    let convert = |row: u32, first: u32, depths: &[f32], out: &mut [f32]| {
+        for (i, (depth, out)) in depths.iter().zip(out).enumerate() {
+            *out = depth * 3.0 + (row * 1000 + first + i as u32) as f32;
+        }
+    };
+    let len = |(x0, y0, x1, y1): (u32, u32, u32, u32)| blocked_len(x1 - x0, y1 - y0);
+    for (seed, depth_test, cull) in [
+        (5, DepthTest::Greater, CullMode::None),
+        (6, DepthTest::LessEqual, CullMode::Back),
+    ] {
+        // Some triangles only: tiles no triangle reaches stay in the
+        // rectangles.
+        let (vertices, triangles) = scene(seed, 60);
+        let state = DrawState {
+            cull,
+            depth_test,
+            depth_write: true,
+            interpolation: Interpolation::Perspective,
+        };
+        let clear = if depth_test == DepthTest::LessEqual {
+            1.0
+        } else {
+            0.0
+        };
+        let mut target = DepthTarget::new(width, height, clear).unwrap();
+        let mut rasterizer = Rasterizer::with_threads(1).unwrap();
+        let expected_stats =
+            (rasterizer.draw_depth(&mut target, &vertices, &triangles, &state)).unwrap();
+        let drawn = target.touched_rect().unwrap();
+        let whole = (0, 0, width, height);
+        let mut expected = Vec::new();
+        for rect in [drawn, whole] {
+            let mut target = target.clone();
+            let mut out = vec![f32::NAN; len(rect)];
+            (target.resolve_rect_into_blocks(rect, &mut out, clear, -1.0, convert)).unwrap();
+            expected.push(out);
+        }
+        for threads in [1, 2, 3] {
+            let mut rasterizer = Rasterizer::with_threads(threads).unwrap();
+            for (rect, expected) in [drawn, whole].into_iter().zip(&expected) {
+                let binned =
+                    (rasterizer.bin_depth((width, height), &vertices, &triangles, &state)).unwrap();
+                assert_eq!(binned.rect(), Some(drawn), "seed {seed}");
+                let mut out = vec![f32::NAN; len(rect)];
+                let stats =
+                    (binned.resolve_into_blocks(rect, &mut out, clear, -1.0, convert)).unwrap();
+                assert!(stats.fragments_shaded > 1000, "seed {seed}: a real test");
+                assert_eq!(stats, expected_stats, "seed {seed}, {threads} threads");
+                let differing = (out.iter().zip(expected))
+                    .filter(|(a, b)| a.to_bits() != b.to_bits())
+                    .count();
+                assert_eq!(differing, 0, "seed {seed}, {threads} threads, {rect:?}");
+            }
+            let binned =
+                (rasterizer.bin_depth((width, height), &vertices, &triangles, &state)).unwrap();
+            let short = (drawn.0 + 64, drawn.1, drawn.2, drawn.3);
+            let mut out = vec![f32::NAN; len(short)];
+            let refused = binned.resolve_into_blocks(short, &mut out, clear, -1.0, convert);
+            assert!(
+                matches!(refused, Err(FramebufferError::Region { .. })),
+                "{refused:?}"
+            );
+            assert!(out.iter().all(|v| v.is_nan()), "nothing written");
+        }
+    }
+    // No triangle: no rectangle, and a size no target can have is refused.
+    let mut rasterizer = Rasterizer::with_threads(1).unwrap();
+    let state = DrawState {
+        cull: CullMode::None,
+        depth_test: DepthTest::Greater,
+        depth_write: true,
+        interpolation: Interpolation::Perspective,
+    };
+    let binned = rasterizer.bin_depth((64, 64), &[], &[], &state).unwrap();
+    assert_eq!(binned.rect(), None);
+    let binned = rasterizer.bin_depth((0, 64), &[], &[], &state).unwrap();
+    let refused = binned.resolve_into_blocks((0, 0, 0, 0), &mut [], 0.0, 0.0, |_, _, _, _| {});
+    assert!(
+        matches!(refused, Err(FramebufferError::ZeroSize { .. })),
+        "{refused:?}"
+    );
+}

@@ -243,3 +243,93 @@ fn output_is_bit_identical_for_any_thread_count() {
         }
     }
 }
+
+/// One colour per triangle, blended additively, declared constant over
+/// each triangle (`triangle_color`) or not: the raster core's fill of a
+/// constant triangle must give what calling the shader per fragment
+/// gives, bit for bit, with every depth test, with and without the depth
+/// write, and the same counts.
+#[test]
+fn a_triangle_of_one_colour_fills_as_its_fragments_shade() {
+    struct PerTriangle {
+        constant: bool,
+    }
+    impl PerTriangle {
+        fn color(primitive: u32) -> Vec4 {
+            let k = primitive as f32;
+            Vec4::new(0.01 * (k % 7.0), 0.02 * (k % 5.0), 0.5, 0.25)
+        }
+    }
+    impl FragmentShader<0> for PerTriangle {
+        fn shade(&self, fragment: &Fragment<0>) -> Vec4 {
+            Self::color(fragment.primitive)
+        }
+        fn triangle_color(&self, primitive: u32) -> Option<Vec4> {
+            self.constant.then(|| Self::color(primitive))
+        }
+        fn blend(&self, dst: Vec4, src: Vec4) -> Vec4 {
+            dst * 0.5 + src
+        }
+    }
+    let (w, h) = (203u32, 131u32);
+    let mut rng = Rng::new(7);
+    let vertices: Vec<ClipVertex<0>> = (0..600)
+        .map(|_| {
+            let p = Vec4::new(
+                rng.range(-1.3, 1.3) as f32,
+                rng.range(-1.3, 1.3) as f32,
+                rng.range(-0.1, 1.1) as f32,
+                1.0,
+            ) * rng.range(0.2, 2.0) as f32;
+            ClipVertex::new(p, [])
+        })
+        .collect();
+    let triangles: Vec<[u32; 3]> = (0..400)
+        .map(|_| [0, 1, 2].map(|_| (rng.next_u64() % 600) as u32))
+        .collect();
+    let tests = [
+        DepthTest::Off,
+        DepthTest::Less,
+        DepthTest::LessEqual,
+        DepthTest::Greater,
+        DepthTest::GreaterEqual,
+    ];
+    for depth_test in tests {
+        for depth_write in [true, false] {
+            let state = DrawState {
+                cull: CullMode::None,
+                depth_test,
+                depth_write,
+                ..DrawState::default()
+            };
+            let render = |constant: bool| {
+                let mut fb = Framebuffer::new(w, h).unwrap();
+                fb.clear_depth(0.5);
+                let shader = PerTriangle { constant };
+                let stats = Rasterizer::with_threads(2)
+                    .unwrap()
+                    .draw(&mut fb, &vertices, &triangles, &state, &shader)
+                    .unwrap();
+                let color: Vec<[u32; 4]> = (fb.color_rows().iter())
+                    .map(|c| c.to_array().map(f32::to_bits))
+                    .collect();
+                let depth: Vec<u32> = fb.depth_rows().iter().map(|d| d.to_bits()).collect();
+                (color, depth, stats)
+            };
+            let (per_fragment, filled) = (render(false), render(true));
+            let case = format!("{depth_test:?}, write {depth_write}");
+            assert!(
+                per_fragment.2.fragments_shaded > 10_000,
+                "{case}: a real test"
+            );
+            assert!(
+                per_fragment.2.fragments_covered > per_fragment.2.fragments_shaded
+                    || depth_test == DepthTest::Off,
+                "{case}: some fail"
+            );
+            assert_eq!(filled.2, per_fragment.2, "{case}: counts");
+            assert!(filled.1 == per_fragment.1, "{case}: depths");
+            assert!(filled.0 == per_fragment.0, "{case}: colours");
+        }
+    }
+}

@@ -1,13 +1,14 @@
 //! Phase 1 (docs/MODEL.md §8): the casters' distances from the light, rendered by
 //! the raster core's depth-only path straight into a shadow map's texels.
 //!
-//! Per face: the texels are cleared to depth 0 (the reversed-Z far plane:
-//! a plain fill), every caster whose box meets the face's view volume is
-//! drawn depth only — no colour plane, no attributes, no shader — and then
-//! each texel's depth becomes the distance the lookups compare against
-//! (along the light's direction, or from the light), once per texel rather
-//! than once per fragment. The depth test keeps the nearest surface per
-//! texel, so converting the kept depth gives its distance.
+//! Per face, every caster whose box meets the face's view volume is drawn
+//! depth only — no colour plane, no attributes, no shader — in one draw,
+//! tile by tile ([`Rasterizer::bin_depth`]): each tile starts at depth 0
+//! (the reversed-Z far plane) in a buffer of its own, and once drawn each
+//! texel's depth becomes the distance the lookups compare against (along
+//! the light's direction, or from the light), once per texel rather than
+//! once per fragment. The depth test keeps the nearest surface per texel,
+//! so converting the kept depth gives its distance.
 
 use glam::{Mat4, Vec3};
 use umbra_raster::dispatch_lanes;
@@ -47,8 +48,9 @@ pub(crate) struct DepthPass {
     facing_ranges: Vec<Option<(usize, usize)>>,
     /// `(x_ndc · sx)²` per column of a radial face.
     column_terms: Vec<f32>,
-    /// The depth of one face, kept (and left cleared) between faces and
-    /// maps.
+    /// The depth of one face drawn in more than one draw (the reference's
+    /// one per caster, or vertices past u32 indices), kept (and left
+    /// cleared) between faces and maps; unallocated until such a face.
     target: DepthTarget,
     /// Draw each caster on its own, the back faces of solids included:
     /// the reference that the one draw per face of front faces is tested
@@ -140,9 +142,14 @@ impl DepthPass {
             depth_write: true,
             interpolation: Interpolation::Perspective,
         };
-        self.target.resize(size, size, 0.0)?;
         for (face, (view_projection, conversion)) in faces.enumerate() {
-            let target = &mut self.target;
+            // Drawn in one go and resolved tile by tile, unless the face
+            // takes more than one draw (the reference's one per caster,
+            // or indices past u32): those meet in the full-size target.
+            let mut into_target = self.reference_draws;
+            if into_target {
+                self.target.resize(size, size, 0.0)?;
+            }
             // All casters of the face in one draw (vertices after one
             // another, triangles offset to them): the depth test keeps the
             // largest depth per texel whatever the order, so this is the
@@ -159,9 +166,13 @@ impl DepthPass {
                 let world = &self.pos_world[self.starts[k]..self.starts[k + 1]];
                 if u32::try_from(self.vertices.len() + world.len()).is_err() {
                     // Indices past u32: draw what is gathered first.
+                    if !into_target {
+                        self.target.resize(size, size, 0.0)?;
+                        into_target = true;
+                    }
                     draw_batch(
                         rasterizer,
-                        target,
+                        &mut self.target,
                         &self.vertices,
                         &self.batch_triangles,
                         &state,
@@ -201,7 +212,7 @@ impl DepthPass {
                 if self.reference_draws {
                     draw_batch(
                         rasterizer,
-                        target,
+                        &mut self.target,
                         &self.vertices,
                         &self.batch_triangles,
                         &state,
@@ -210,31 +221,55 @@ impl DepthPass {
                     self.batch_triangles.clear();
                 }
             }
-            draw_batch(
-                rasterizer,
-                target,
-                &self.vertices,
-                &self.batch_triangles,
-                &state,
-            );
-            // Only the tiles the casters reached are stored.
-            let rect = if self.whole_faces {
-                (0, 0, size, size)
-            } else {
-                target.touched_rect().unwrap_or_default()
-            };
-            let texels = match rasterizer.install(|| out.push_face(rect)) {
-                Ok(texels) => texels,
-                Err(error) => {
-                    // The next map must not depth-test against these
-                    // casters.
-                    target.clear(0.0);
-                    return Err(error);
-                }
-            };
+            let whole = (0, 0, size, size);
             let columns = &mut self.column_terms;
-            rasterizer
-                .install(|| depth_to_distance(size, conversion, target, rect, texels, columns))?;
+            if into_target {
+                let target = &mut self.target;
+                draw_batch(
+                    rasterizer,
+                    target,
+                    &self.vertices,
+                    &self.batch_triangles,
+                    &state,
+                );
+                // Only the tiles the casters reached are stored.
+                let rect = match self.whole_faces {
+                    true => whole,
+                    false => target.touched_rect().unwrap_or_default(),
+                };
+                let texels = match rasterizer.install(|| out.push_face(rect)) {
+                    Ok(texels) => texels,
+                    Err(error) => {
+                        // The next map must not depth-test against these
+                        // casters.
+                        target.clear(0.0);
+                        return Err(error);
+                    }
+                };
+                with_conversion(size, conversion, columns, |convert| {
+                    let resolve = || {
+                        target.resolve_rect_into_blocks(rect, texels, 0.0, f32::INFINITY, convert)
+                    };
+                    rasterizer.install(resolve)
+                })?;
+            } else {
+                let draw = (&self.vertices, &self.batch_triangles);
+                let Ok(binned) = rasterizer.bin_depth((size, size), draw.0, draw.1, &state) else {
+                    // Indices come from validated meshes, offset within
+                    // u32: this cannot happen, and would only leave these
+                    // casters out (as `draw_batch` does).
+                    rasterizer.install(|| out.push_face((0, 0, 0, 0)))?;
+                    continue;
+                };
+                let rect = match self.whole_faces {
+                    true => whole,
+                    false => binned.rect().unwrap_or_default(),
+                };
+                let texels = binned.install(|| out.push_face(rect))?;
+                with_conversion(size, conversion, columns, |convert| {
+                    binned.resolve_into_blocks(rect, texels, 0.0, f32::INFINITY, convert)
+                })?;
+            }
         }
         Ok(())
     }
@@ -389,59 +424,44 @@ fn side_outcode(clip: glam::Vec4) -> u8 {
         | u8::from(clip.y < -clip.w) << 3
 }
 
-/// Writes the depths of one face's `rect` (holding every tile drawn into)
-/// out as distances (+∞ where the depth is the clear value 0: nothing
-/// drawn; a tile no caster reached is written as +∞ without converting
-/// it) and leaves `target` cleared for the next face. `column_terms` is
-/// scratch memory. Each row part is a plain map, so that it compiles to
-/// vector code.
-fn depth_to_distance(
+/// Calls `resolve` with the conversion of a face's depths, one tile's row
+/// part at a time, to the distances the lookups compare against
+/// (`conversion`, docs/MODEL.md §8): +∞ where nothing was drawn (depth 0,
+/// the reversed-Z far plane). `column_terms` is scratch memory. Each row
+/// part is a plain map, so that it compiles to vector code.
+fn with_conversion<R>(
     size: u32,
     conversion: DistanceFromDepth,
-    target: &mut DepthTarget,
-    rect: (u32, u32, u32, u32),
-    texels: &mut [f32],
     column_terms: &mut Vec<f32>,
-) -> Result<(), FramebufferError> {
+    resolve: impl FnOnce(&(dyn Fn(u32, u32, &[f32], &mut [f32]) + Sync)) -> R,
+) -> R {
     let ndc = |i: usize| (i as f32 + 0.5) * 2.0 / size as f32 - 1.0;
     match conversion {
-        DistanceFromDepth::Along { a, b } => target.resolve_rect_into_blocks(
-            rect,
-            texels,
-            0.0,
-            f32::INFINITY,
-            |_, _, depths, out| {
-                for (out, &depth) in out.iter_mut().zip(depths) {
-                    *out = if depth > 0.0 {
-                        b + a * depth
-                    } else {
-                        f32::INFINITY
-                    };
-                }
-            },
-        ),
+        DistanceFromDepth::Along { a, b } => resolve(&|_, _, depths, out| {
+            for (out, &depth) in out.iter_mut().zip(depths) {
+                *out = if depth > 0.0 {
+                    b + a * depth
+                } else {
+                    f32::INFINITY
+                };
+            }
+        }),
         DistanceFromDepth::Radial(radial) => {
             column_terms.clear();
             column_terms
                 .extend((0..size as usize).map(|i| (ndc(i) * radial.sx) * (ndc(i) * radial.sx)));
             let columns = &*column_terms;
-            target.resolve_rect_into_blocks(
-                rect,
-                texels,
-                0.0,
-                f32::INFINITY,
-                |row, first, depths, out| {
-                    // NDC y runs up while rows run down; squared, the sign
-                    // does not matter.
-                    let y = ndc(row as usize) * radial.sy;
-                    let row_term = 1.0 + y * y;
-                    let columns = &columns[first as usize..first as usize + depths.len()];
-                    dispatch_lanes!(
-                        simd => radial_lanes(simd, &radial, row_term, columns, depths, out),
-                        else => radial_scalar(&radial, row_term, columns, depths, out)
-                    );
-                },
-            )
+            resolve(&|row, first, depths, out| {
+                // NDC y runs up while rows run down; squared, the sign
+                // does not matter.
+                let y = ndc(row as usize) * radial.sy;
+                let row_term = 1.0 + y * y;
+                let columns = &columns[first as usize..first as usize + depths.len()];
+                dispatch_lanes!(
+                    simd => radial_lanes(simd, &radial, row_term, columns, depths, out),
+                    else => radial_scalar(&radial, row_term, columns, depths, out)
+                );
+            })
         }
     }
 }
@@ -560,14 +580,9 @@ mod tests {
                 }
             }
             let whole = (0, 0, size, size);
-            depth_to_distance(
-                size,
-                conversion,
-                &mut target,
-                whole,
-                &mut texels,
-                &mut columns,
-            )
+            with_conversion(size, conversion, &mut columns, |convert| {
+                target.resolve_rect_into_blocks(whole, &mut texels, 0.0, f32::INFINITY, convert)
+            })
             .unwrap();
             let mut worst = 0.0f32;
             // The texels are stored in blocks; `expected` is row-major.

@@ -24,8 +24,20 @@ impl<'a> FlatShader<'a> {
 impl FragmentShader<0> for FlatShader<'_> {
     #[inline(always)]
     fn shade(&self, fragment: &Fragment<0>) -> Vec4 {
-        self.triangle_colors
-            .get(fragment.primitive as usize)
+        self.color(fragment.primitive)
+    }
+
+    #[inline(always)]
+    fn triangle_color(&self, primitive: u32) -> Option<Vec4> {
+        Some(self.color(primitive))
+    }
+}
+
+impl FlatShader<'_> {
+    /// Triangle `primitive`'s colour (black past the end: never drawn).
+    #[inline(always)]
+    fn color(&self, primitive: u32) -> Vec4 {
+        (self.triangle_colors.get(primitive as usize))
             .copied()
             .unwrap_or(Vec4::ZERO)
     }
