@@ -141,22 +141,8 @@ impl DepthTarget {
     /// `None` when no tile was touched. Every pixel outside it holds the
     /// value the target was last cleared to.
     pub fn touched_rect(&self) -> Option<(u32, u32, u32, u32)> {
-        let tiles_x = self.tiles_x as usize;
-        let (mut lo, mut hi) = ((usize::MAX, usize::MAX), (0, 0));
-        for (index, _) in self.touched.iter().enumerate().filter(|&(_, &t)| t) {
-            let (tx, ty) = (index % tiles_x, index / tiles_x);
-            lo = (lo.0.min(tx), lo.1.min(ty));
-            hi = (hi.0.max(tx + 1), hi.1.max(ty + 1));
-        }
-        (lo.0 != usize::MAX).then(|| {
-            let pixels = |tiles: usize, limit: u32| (tiles as u32 * TILE_SIZE).min(limit);
-            (
-                pixels(lo.0, self.width),
-                pixels(lo.1, self.height),
-                pixels(hi.0, self.width),
-                pixels(hi.1, self.height),
-            )
-        })
+        let size = (self.width, self.height);
+        tile_bounds(self.touched.iter().copied(), self.tiles_x as usize, size)
     }
 
     /// Writes every depth out row-major into `out` (`width · height`
@@ -270,11 +256,9 @@ impl DepthTarget {
     /// Writes tile `tile`'s clear value into its memory if it was never
     /// written ([`Self::resident`]'s reason).
     fn make_resident(&mut self, tile: usize) {
-        if !self.resident[tile] {
-            let start = tile * TILE_AREA;
-            self.depth[start..start + TILE_AREA].fill(self.cleared_to);
-            self.resident[tile] = true;
-        }
+        let start = tile * TILE_AREA;
+        let depths = &mut self.depth[start..start + TILE_AREA];
+        make_resident(depths, &mut self.resident[tile], self.cleared_to);
     }
 
     /// Tile-major index of pixel (`x`, `y`).
@@ -329,13 +313,45 @@ impl<'t> TileDraw<'t> {
     /// The tile's depths, for drawing into: it is flagged touched, and
     /// made resident ([`DepthTarget::resident`]'s reason) first.
     pub(crate) fn begin(self) -> &'t mut [f32] {
-        if !*self.resident {
-            self.depth.fill(self.cleared_to);
-            *self.resident = true;
-        }
+        make_resident(self.depth, self.resident, self.cleared_to);
         *self.touched = true;
         self.depth
     }
+}
+
+/// Writes `cleared_to` into a tile's `depths` unless it is `resident`
+/// ([`DepthTarget::resident`]'s reason), which it is afterwards.
+fn make_resident(depths: &mut [f32], resident: &mut bool, cleared_to: f32) {
+    if !*resident {
+        depths.fill(cleared_to);
+        *resident = true;
+    }
+}
+
+/// The smallest rectangle of whole tiles, `(x0, y0, x1, y1)` in pixels
+/// (ends exclusive, clipped to a target of `size`), that holds every tile
+/// `flags` marks, in tile-major order over a grid `tiles_x` tiles wide;
+/// `None` when it marks none.
+pub(crate) fn tile_bounds(
+    flags: impl Iterator<Item = bool>,
+    tiles_x: usize,
+    (width, height): (u32, u32),
+) -> Option<(u32, u32, u32, u32)> {
+    let (mut lo, mut hi) = ((usize::MAX, usize::MAX), (0, 0));
+    for (index, _) in flags.enumerate().filter(|&(_, flag)| flag) {
+        let (tx, ty) = (index % tiles_x, index / tiles_x);
+        lo = (lo.0.min(tx), lo.1.min(ty));
+        hi = (hi.0.max(tx + 1), hi.1.max(ty + 1));
+    }
+    (lo.0 != usize::MAX).then(|| {
+        let pixels = |tiles: usize, limit: u32| (tiles as u32 * TILE_SIZE).min(limit);
+        (
+            pixels(lo.0, width),
+            pixels(lo.1, height),
+            pixels(hi.0, width),
+            pixels(hi.1, height),
+        )
+    })
 }
 
 /// A resolve's rectangle, checked, as tiles and bands of tile rows of

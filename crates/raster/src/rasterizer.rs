@@ -9,7 +9,7 @@ use crate::assembly::{Chunked, Corner, MAX_DRAW_TRIANGLES, SETUP_CHUNK, SetupCon
 use crate::bin::Bins;
 use crate::clip::ClipVertex;
 use crate::depth::{Always, DepthCompare, Greater, GreaterEqual, Less, LessEqual};
-use crate::depth_bins::resolve_binned;
+use crate::depth_bins::DepthBins;
 use crate::depth_target::{DepthTarget, Order, ResolveGrid};
 use crate::error::{DrawError, ThreadPoolError};
 use crate::framebuffer::{Framebuffer, FramebufferError, MAX_FRAMEBUFFER_SIZE, TILE_SIZE};
@@ -242,24 +242,18 @@ impl BinnedDepth<'_> {
     /// triangle may reach; `None` when none does — as
     /// [`DepthTarget::touched_rect`] after the same draw.
     pub fn rect(&self) -> Option<(u32, u32, u32, u32)> {
-        let bins = &self.rasterizer.scratch.bins;
-        let tiles_x = bins.tiles_x() as usize;
-        let (mut lo, mut hi) = ((usize::MAX, usize::MAX), (0, 0));
-        for (index, _) in (bins.lists().iter().enumerate()).filter(|(_, list)| !list.is_empty()) {
-            let (tx, ty) = (index % tiles_x, index / tiles_x);
-            lo = (lo.0.min(tx), lo.1.min(ty));
-            hi = (hi.0.max(tx + 1), hi.1.max(ty + 1));
+        self.bins().rect()
+    }
+
+    /// The draw's bins.
+    fn bins(&self) -> DepthBins<'_> {
+        let scratch = &self.rasterizer.scratch;
+        DepthBins {
+            lists: scratch.bins.lists(),
+            tiles_x: scratch.bins.tiles_x() as usize,
+            size: self.size,
+            triangles: scratch.triangles(),
         }
-        let (width, height) = self.size;
-        (lo.0 != usize::MAX).then(|| {
-            let pixels = |tiles: usize, limit: u32| (tiles as u32 * TILE_SIZE).min(limit);
-            (
-                pixels(lo.0, width),
-                pixels(lo.1, height),
-                pixels(hi.0, width),
-                pixels(hi.1, height),
-            )
-        })
     }
 
     /// Draws the binned triangles tile by tile, each tile's depths
@@ -282,37 +276,22 @@ impl BinnedDepth<'_> {
             return Err(error);
         }
         let grid = ResolveGrid::new(rect, self.size, Order::Blocks)?;
-        let scratch = &self.rasterizer.scratch;
-        let (lists, tiles_x) = (scratch.bins.lists(), scratch.bins.tiles_x() as usize);
-        if (lists.iter().enumerate())
-            .any(|(index, list)| !list.is_empty() && grid.outside(index, tiles_x))
-        {
+        let bins = self.bins();
+        let drawn = bins.lists.iter().map(|list| !list.is_empty());
+        if (drawn.enumerate()).any(|(index, drawn)| drawn && grid.outside(index, bins.tiles_x)) {
             return Err(grid.region_error());
         }
         grid.check_len(out.len())?;
-        let triangles = scratch.triangles();
-        let run = |out: &mut [f32]| {
-            let args = (lists, tiles_x, self.size, triangles, &grid);
-            let (lists, tiles_x, size, triangles, grid) = args;
-            match self.test {
-                DepthTest::Off => resolve_binned::<Always>(
-                    lists, tiles_x, size, triangles, grid, out, clear, untouched, &convert,
-                ),
-                DepthTest::Less => resolve_binned::<Less>(
-                    lists, tiles_x, size, triangles, grid, out, clear, untouched, &convert,
-                ),
-                DepthTest::LessEqual => resolve_binned::<LessEqual>(
-                    lists, tiles_x, size, triangles, grid, out, clear, untouched, &convert,
-                ),
-                DepthTest::Greater => resolve_binned::<Greater>(
-                    lists, tiles_x, size, triangles, grid, out, clear, untouched, &convert,
-                ),
-                DepthTest::GreaterEqual => resolve_binned::<GreaterEqual>(
-                    lists, tiles_x, size, triangles, grid, out, clear, untouched, &convert,
-                ),
+        let (grid, convert) = (&grid, &convert);
+        let counts = self.rasterizer.install(|| match self.test {
+            DepthTest::Off => bins.resolve::<Always>(grid, out, clear, untouched, convert),
+            DepthTest::Less => bins.resolve::<Less>(grid, out, clear, untouched, convert),
+            DepthTest::LessEqual => bins.resolve::<LessEqual>(grid, out, clear, untouched, convert),
+            DepthTest::Greater => bins.resolve::<Greater>(grid, out, clear, untouched, convert),
+            DepthTest::GreaterEqual => {
+                bins.resolve::<GreaterEqual>(grid, out, clear, untouched, convert)
             }
-        };
-        let counts = self.rasterizer.install(|| run(out));
+        });
         let mut stats = self.stats;
         stats.fragments_covered = counts.covered;
         stats.fragments_shaded = counts.shaded;
