@@ -6,7 +6,7 @@ use crate::assembly::Chunked;
 use crate::depth::{DepthCompare, DepthOp};
 use crate::dispatch_lanes;
 use crate::framebuffer::{TILE_SIZE, TileMut};
-use crate::lanes::{Select, Simd, SimdBase, SimdMask, i32x8, load, splat};
+use crate::lanes::{Select, Simd, SimdBase, SimdFrom, SimdMask, i32x8, load, splat};
 use crate::setup::{SUBPIXEL_ONE, Triangle};
 use glam::Vec4;
 
@@ -347,32 +347,138 @@ fn shade_batch<const N: usize, S: FragmentShader<N>>(
 ///
 /// The depth at a pixel is computed exactly as [`raster_tile`] computes
 /// it, so a depth-only draw keeps the very fragments a full draw keeps.
+/// On SIMD lanes, narrow triangles (most of a tessellated caster's in a
+/// shadow map) take [`narrow_depth_rows`]; the others, and every triangle
+/// without SIMD, their exact spans.
 pub(crate) fn raster_depth_tile<D: DepthCompare>(
     depth: &mut [f32],
-    (x0, y0, x1, y1): (u32, u32, u32, u32),
+    rect: (u32, u32, u32, u32),
     bin: &[u32],
     triangles: Chunked<'_, Triangle>,
 ) -> TileCounts {
-    let mut counts = TileCounts::default();
-    for &index in bin {
-        let tri = triangles.get(index);
-        let depth_dx = tri.depth_dx as f32;
-        for_each_span::<true>(tri, (x0, y0, x1, y1), |row, first, last| {
-            counts.covered += u64::from(last - first + 1);
-            let start = ((row - y0) * TILE_SIZE + (first - x0)) as usize;
-            let row_depths = &mut depth[start..=start + (last - first) as usize];
-            let depth_first = depth_at(tri, first, row);
-            let mut passed = 0;
-            for (k, stored) in row_depths.iter_mut().enumerate() {
-                let depth = depth_first + depth_dx * k as f32;
-                let pass = D::passes(depth, *stored);
-                *stored = if pass { depth } else { *stored };
-                passed += u64::from(pass);
+    dispatch_lanes!(
+        simd => {
+            let mut counts = TileCounts::default();
+            for &index in bin {
+                let tri = triangles.get(index);
+                counts = counts + match narrow_depth_rows::<_, D>(simd, depth, rect, tri) {
+                    Some(narrow) => narrow,
+                    None => depth_spans::<D>(depth, rect, tri),
+                };
             }
-            counts.shaded += passed;
-        });
-    }
+            counts
+        },
+        else => {
+            let mut counts = TileCounts::default();
+            for &index in bin {
+                counts = counts + depth_spans::<D>(depth, rect, triangles.get(index));
+            }
+            counts
+        }
+    )
+}
+
+/// One triangle of [`raster_depth_tile`] span by span.
+#[inline(always)]
+fn depth_spans<D: DepthCompare>(
+    depth: &mut [f32],
+    (x0, y0, x1, y1): (u32, u32, u32, u32),
+    tri: &Triangle,
+) -> TileCounts {
+    let mut counts = TileCounts::default();
+    let depth_dx = tri.depth_dx as f32;
+    for_each_span::<true>(tri, (x0, y0, x1, y1), |row, first, last| {
+        counts.covered += u64::from(last - first + 1);
+        let start = ((row - y0) * TILE_SIZE + (first - x0)) as usize;
+        let row_depths = &mut depth[start..=start + (last - first) as usize];
+        let depth_first = depth_at(tri, first, row);
+        let mut passed = 0;
+        for (k, stored) in row_depths.iter_mut().enumerate() {
+            let depth = depth_first + depth_dx * k as f32;
+            let pass = D::passes(depth, *stored);
+            *stored = if pass { depth } else { *stored };
+            passed += u64::from(pass);
+        }
+        counts.shaded += passed;
+    });
     counts
+}
+
+/// One triangle of [`raster_depth_tile`] whose pixels in the tile lie
+/// within eight columns ([`Triangle::narrow_edges`]), a row at a time on
+/// SIMD lanes: the three edge values of eight pixel centres, the depths
+/// of the covered ones as the span path computes them (from the row's
+/// first covered pixel, a multiply and an add per pixel), and the depth
+/// test — the same pixels, depths and counts, bit for bit, without the
+/// divisions that find a span's ends. `None` for a wider triangle.
+#[inline(always)]
+fn narrow_depth_rows<S: Simd, D: DepthCompare>(
+    simd: S,
+    depth: &mut [f32],
+    (x0, y0, x1, y1): (u32, u32, u32, u32),
+    tri: &Triangle,
+) -> Option<TileCounts> {
+    let mut counts = TileCounts::default();
+    let (px_min, px_max) = (tri.px_min(), tri.px_max());
+    let (row_first, row_last) = (px_min[1].max(y0), px_max[1].min(y1 - 1));
+    let (col_lo, col_hi) = (px_min[0].max(x0), px_max[0].min(x1 - 1));
+    if row_first > row_last || col_lo > col_hi {
+        return Some(counts);
+    }
+    if col_hi - col_lo >= LANES as u32 {
+        return None;
+    }
+    // The lanes' first column: the tile's rows hold TILE_SIZE values, so
+    // eight columns from here stay in the row.
+    const _: () = assert!(TILE_SIZE as usize >= LANES);
+    let c0 = col_lo.min(x0 + TILE_SIZE - LANES as u32);
+    let edges = tri.narrow_edges(c0, row_first)?;
+    let lane = i32x8::simd_from(simd, [0, 1, 2, 3, 4, 5, 6, 7]);
+    let lane_f = load(simd, [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
+    let columns = lane.simd_ge((col_lo - c0) as i32) & lane.simd_le((col_hi - c0) as i32);
+    let along: [i32x8<S>; 3] =
+        std::array::from_fn(|k| lane * i32x8::splat(simd, edges.per_column[k]));
+    let mut at = edges.at;
+    let dx = splat(simd, tri.depth_dx as f32);
+    for row in row_first..=row_last {
+        let [e0, e1, e2] = std::array::from_fn(|k| i32x8::splat(simd, at[k]) + along[k]);
+        let inside = e0.simd_ge(0) & e1.simd_ge(0) & e2.simd_ge(0) & columns;
+        for (value, step) in at.iter_mut().zip(edges.per_row) {
+            *value += step;
+        }
+        let covered = inside.to_bitmask();
+        if covered == 0 {
+            continue;
+        }
+        counts.covered += u64::from(covered.count_ones());
+        let first = covered.trailing_zeros();
+        let start = ((row - y0) * TILE_SIZE + (c0 - x0)) as usize;
+        let Some(stored) = depth
+            .get_mut(start..start + LANES)
+            .and_then(|row| <&mut [f32; LANES]>::try_from(row).ok())
+        else {
+            continue; // within the tile: never
+        };
+        // Pixel k of the span at `depth_first + depth_dx · k`, k a whole
+        // number below 8: exact in f32, as the span path's `k as f32`.
+        let depth_first = splat(simd, depth_at(tri, c0 + first, row));
+        let incoming = depth_first + dx * (lane_f - splat(simd, first as f32));
+        let previous = load(simd, *stored);
+        let pass = match D::OP {
+            DepthOp::Always => i32x8::splat(simd, 0).simd_eq(0),
+            DepthOp::Less => incoming.simd_lt(previous),
+            DepthOp::LessEqual => incoming.simd_le(previous),
+            DepthOp::Greater => incoming.simd_gt(previous),
+            DepthOp::GreaterEqual => incoming.simd_ge(previous),
+        };
+        let write = pass & inside;
+        let passed = write.to_bitmask();
+        counts.shaded += u64::from(passed.count_ones());
+        if passed != 0 {
+            *stored = write.select(incoming, previous).into();
+        }
+    }
+    Some(counts)
 }
 
 /// Calls `f(row, first, last)` for every row of the tile rectangle

@@ -124,6 +124,22 @@ pub(crate) struct Triangle {
     pub primitive: u32,
 }
 
+/// Pixels across that a [`Triangle::narrow_edges`] triangle may span:
+/// one row of SIMD lanes.
+pub(crate) const NARROW_COLUMNS: i64 = 8;
+
+/// Pixels down that a [`Triangle::narrow_edges`] triangle may span.
+pub(crate) const NARROW_ROWS: i64 = 512;
+
+/// The three edges of a narrow triangle at one pixel centre, with their
+/// steps ([`Triangle::narrow_edges`]): inside where every value is ≥ 0.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct NarrowEdges {
+    pub at: [i32; 3],
+    pub per_column: [i32; 3],
+    pub per_row: [i32; 3],
+}
+
 /// One edge's bound on the spans of successive rows ([`SpanWalker`]):
 /// its value at column 0 of the current row, and that value's quotient
 /// and remainder by the edge's step per column.
@@ -506,6 +522,36 @@ impl Triangle {
             let col = if self.a[k] > 0 { x0 } else { x1 };
             let row = if self.b[k] > 0 { y0 } else { y1 };
             self.biased_edge_at(k, col, row) >= 0
+        })
+    }
+
+    /// The edges of a narrow triangle on `i32`: `E_k + bias_k` at the
+    /// centre of pixel (`col`, `row`) and its steps per column and per
+    /// row (docs/MODEL.md §3.2), for a triangle whose vertices span at
+    /// most [`NARROW_COLUMNS`] pixels across and [`NARROW_ROWS`] down;
+    /// `None` for any other.
+    ///
+    /// Exact where it is used: at a pixel centre within the vertices' box
+    /// widened by [`NARROW_COLUMNS`] columns, `|E_k| ≤ |a_k| · (W +
+    /// 2⁸ · NARROW_COLUMNS) + |b_k| · H` with `|a_k| ≤ H`, `|b_k| ≤ W`
+    /// (W, H the box in fixed point): below 2³⁰, so the values and their
+    /// steps are the `i64` ones.
+    #[inline(always)]
+    pub fn narrow_edges(&self, col: u32, row: u32) -> Option<NarrowEdges> {
+        let extent = |v: &[i32; 3]| {
+            i64::from(v[0].max(v[1]).max(v[2])) - i64::from(v[0].min(v[1]).min(v[2]))
+        };
+        if extent(&self.x) > NARROW_COLUMNS * SUBPIXEL_ONE
+            || extent(&self.y) > NARROW_ROWS * SUBPIXEL_ONE
+        {
+            return None;
+        }
+        // Within the bounds above: the conversions are exact.
+        let edge = |k: usize| self.biased_edge_at(k, col, row) as i32;
+        Some(NarrowEdges {
+            at: [edge(0), edge(1), edge(2)],
+            per_column: self.a.map(|a| a * SUBPIXEL_ONE as i32),
+            per_row: self.b.map(|b| b * SUBPIXEL_ONE as i32),
         })
     }
 

@@ -82,6 +82,27 @@ fn scene(seed: u64, count: usize) -> (Vec<ClipVertex<0>>, Vec<[u32; 3]>) {
         }
         triangles.push([base, base + 1, base + 2]);
     }
+    // Narrow triangles (at most eight pixels across, one row of SIMD
+    // lanes), some tall: at a tile's last columns, straddling tile edges,
+    // and running off the right edge of a target that is no whole number
+    // of tiles wide (203 pixels: the last tile ends at column 203).
+    let px = |x: f32| x * 2.0 / 203.0 - 1.0;
+    let py = |y: f32| 1.0 - y * 2.0 / 131.0;
+    for i in 0..count / 2 {
+        let base = vertices.len() as u32;
+        let centre = [61.0, 63.5, 126.0, 191.5, 200.0, 202.5, 205.0][i % 7] + rng.range(-1.0, 1.0);
+        let (half_width, height) = (rng.range(0.5, 3.9), rng.range(0.5, 90.0));
+        let (top, z) = (rng.range(-10.0, 120.0), rng.range(0.1, 0.9));
+        for (x, y) in [
+            (centre - half_width, top),
+            (centre + rng.range(-half_width, half_width), top + height),
+            (centre + half_width, top + rng.range(0.0, height)),
+        ] {
+            let position = Vec4::new(px(x), py(y), z + rng.range(-0.05, 0.05), 1.0);
+            vertices.push(ClipVertex::new(position, []));
+        }
+        triangles.push([base, base + 1, base + 2]);
+    }
     // A regular grid of cells 3 pixels wide, two triangles each, with
     // every vertex on a pixel centre: many centres lie exactly on shared
     // edges, where only the fill rule decides.

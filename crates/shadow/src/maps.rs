@@ -566,39 +566,62 @@ mod tests {
     }
 
     fn compare_windowed_with_whole(world: &World, camera: &Camera, settings: LightShadows) {
-        let lights = [
-            ShadowLight::directional(
-                &DirectionalLight::new(Vec3::new(-0.9, -1.0, 0.1), Vec3::ONE).unwrap(),
-            ),
-            ShadowLight::spot(
-                &SpotLight::new(
-                    Vec3::new(3.0, 5.0, 1.6),
-                    Vec3::new(-3.3, -5.0, -0.8),
-                    Vec3::ONE,
-                    Attenuation::NONE,
-                    SpotCone::new(40.0, 2.0).unwrap(),
-                )
-                .unwrap(),
-            ),
-            ShadowLight::point(
-                &PointLight::new(Vec3::new(0.1, 2.4, 0.2), Vec3::ONE, Attenuation::NONE).unwrap(),
-            ),
-        ];
-        let entries: Vec<ShadowLightEntry> = lights
-            .into_iter()
-            .map(|light| ShadowLightEntry {
-                entity: None,
-                light: ShadowLight {
-                    settings,
-                    ..light.unwrap()
-                },
-            })
-            .collect();
+        // The lights, and (`moved`) the lights somewhere else, whose maps
+        // the windowed maps are first rendered for: so they are rendered
+        // again over an earlier render's texels, as a moving light's are
+        // every frame, and must come out as if fresh.
+        let lights = |moved: bool| {
+            let shift = if moved {
+                Vec3::new(1.3, -0.6, -0.9)
+            } else {
+                Vec3::ZERO
+            };
+            [
+                ShadowLight::directional(
+                    &DirectionalLight::new(Vec3::new(-0.9, -1.0, 0.1) + shift, Vec3::ONE).unwrap(),
+                ),
+                ShadowLight::spot(
+                    &SpotLight::new(
+                        Vec3::new(3.0, 5.0, 1.6) + shift,
+                        Vec3::new(-3.3, -5.0, -0.8),
+                        Vec3::ONE,
+                        Attenuation::NONE,
+                        SpotCone::new(40.0, 2.0).unwrap(),
+                    )
+                    .unwrap(),
+                ),
+                ShadowLight::point(
+                    &PointLight::new(
+                        Vec3::new(0.1, 2.4, 0.2) + shift,
+                        Vec3::ONE,
+                        Attenuation::NONE,
+                    )
+                    .unwrap(),
+                ),
+            ]
+        };
+        let entries_of = |moved: bool| -> Vec<ShadowLightEntry> {
+            lights(moved)
+                .into_iter()
+                .map(|light| ShadowLightEntry {
+                    entity: None,
+                    light: ShadowLight {
+                        settings,
+                        ..light.unwrap()
+                    },
+                })
+                .collect()
+        };
+        let entries = entries_of(false);
         let render = |reference: bool| {
             let mut maps = ShadowMaps::default();
             maps.pass.whole_faces = reference;
             maps.pass.reference_draws = reference;
-            let reports = maps.update(world, camera, 1.5, &entries, &mut Rasterizer::default());
+            let mut rasterizer = Rasterizer::default();
+            if !reference {
+                maps.update(world, camera, 1.5, &entries_of(true), &mut rasterizer);
+            }
+            let reports = maps.update(world, camera, 1.5, &entries, &mut rasterizer);
             assert!(
                 reports.iter().all(|r| r.outcome == PassOutcome::Rendered),
                 "{reports:?}"

@@ -84,11 +84,18 @@ impl Window {
 
 /// The distances of every face of a map of `size`² texels per face, each
 /// face stored as its [`Window`].
+///
+/// The storage outlives a render: a map rendered again (every frame, for
+/// a moving light) writes its faces over the last render's distances
+/// rather than clearing them first, since every texel of a window is
+/// written anyway — a 2048² face is 16 MB that need not be filled twice.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct FaceTexels {
     size: u32,
     windows: Vec<Window>,
+    /// The windows' texels, `..used`; past it, an earlier render's.
     stored: Vec<f32>,
+    used: usize,
 }
 
 impl FaceTexels {
@@ -97,43 +104,54 @@ impl FaceTexels {
     pub fn reset(&mut self, size: u32) {
         self.size = size;
         self.windows.clear();
-        self.stored.clear();
+        self.used = 0;
     }
 
     /// Adds the next face, storing the texels `x0..x1` × `y0..y1` (ends
     /// exclusive, within the face), and returns their storage (in blocks,
-    /// as [`Window`] says; +∞ until written). The padding of partial
-    /// blocks must stay +∞: the pyramid reads blocks whole. Filled on the
+    /// as [`Window`] says), which the caller must write whole: it holds
+    /// what an earlier render left there (or +∞ where nothing did), but
+    /// for the padding of partial blocks, which is +∞ and must stay so
+    /// (the pyramid reads blocks whole). New memory is filled on the
     /// calling pool's threads.
     pub fn push_face(
         &mut self,
         (x0, y0, x1, y1): (u32, u32, u32, u32),
     ) -> Result<&mut [f32], FramebufferError> {
         let (width, height) = (x1.saturating_sub(x0), y1.saturating_sub(y0));
-        let start = self.stored.len();
+        let start = self.used;
         let len = blocked_len(width, height);
-        // Exact: the memory budget counts a map at its texels, not at an
-        // amortized doubling of them.
-        self.stored
-            .try_reserve_exact(len)
-            .map_err(|_| FramebufferError::OutOfMemory { bytes: len * 4 })?;
-        if !headroom_left() {
-            // The map got its memory but left too little for the rest of
-            // the frame: give it back, and the light goes unshadowed
-            // rather than the process aborting on a later allocation.
-            self.stored.truncate(start);
-            self.stored.shrink_to(start);
-            return Err(FramebufferError::OutOfMemory { bytes: len * 4 });
+        let end = start + len;
+        if end > self.stored.len() {
+            // Exact: the memory budget counts a map at its texels, not at
+            // an amortized doubling of them.
+            let more = end - self.stored.len();
+            self.stored
+                .try_reserve_exact(more)
+                .map_err(|_| FramebufferError::OutOfMemory { bytes: more * 4 })?;
+            if !headroom_left() {
+                // The map got its memory but left too little for the rest
+                // of the frame: give it back, and the light goes
+                // unshadowed rather than the process aborting on a later
+                // allocation.
+                self.stored.truncate(start);
+                self.stored.shrink_to(start);
+                return Err(FramebufferError::OutOfMemory { bytes: more * 4 });
+            }
+            resize_in_parallel(&mut self.stored, end, f32::INFINITY);
         }
-        resize_in_parallel(&mut self.stored, start + len, f32::INFINITY);
-        self.windows.push(Window {
+        let window = Window {
             start,
             x0,
             y0,
             width,
             height,
-        });
-        Ok(&mut self.stored[start..])
+        };
+        self.windows.push(window);
+        self.used = end;
+        let texels = &mut self.stored[start..end];
+        fill_padding(texels, width, height);
+        Ok(texels)
     }
 
     /// Texels per side of a face.
@@ -154,7 +172,7 @@ impl FaceTexels {
 
     /// Every stored distance, window after window.
     pub fn stored(&self) -> &[f32] {
-        &self.stored
+        &self.stored[..self.used]
     }
 
     /// The distance of `face`'s texel (`x`, `y`): +∞ outside its window
@@ -163,7 +181,7 @@ impl FaceTexels {
     pub fn get(&self, face: usize, x: u32, y: u32) -> f32 {
         self.window(face)
             .index(x, y)
-            .and_then(|i| self.stored.get(i).copied())
+            .and_then(|i| self.stored().get(i).copied())
             .unwrap_or(f32::INFINITY)
     }
 
@@ -171,7 +189,7 @@ impl FaceTexels {
     /// within it) into `out`, a block's run at a time (the pyramid's path
     /// for a window that does not start on one of its blocks' corners).
     pub fn read_row(&self, window: &Window, dy: u32, dx: u32, out: &mut [f32]) {
-        let stored = &self.stored[window.start..];
+        let stored = &self.stored()[window.start..];
         let mut k = 0;
         while k < out.len() {
             let x = dx + k as u32;
@@ -185,7 +203,23 @@ impl FaceTexels {
     /// The distance at `index` in [`Self::stored`], +∞ past the end.
     #[inline(always)]
     pub fn at(&self, index: usize) -> f32 {
-        self.stored.get(index).copied().unwrap_or(f32::INFINITY)
+        self.stored().get(index).copied().unwrap_or(f32::INFINITY)
+    }
+}
+
+/// Sets to +∞ the padding of a `width × height` window's blocks
+/// ([`blocked_len`]): the texels past its last column and below its last
+/// row that its partial blocks hold.
+fn fill_padding(texels: &mut [f32], width: u32, height: u32) {
+    let (padded_width, padded_height) = (
+        width.next_multiple_of(BLOCK_SIDE),
+        height.next_multiple_of(BLOCK_SIDE),
+    );
+    for dy in 0..padded_height {
+        let columns = if dy < height { width } else { 0 };
+        for dx in columns..padded_width {
+            texels[blocked_index(dx, dy, width)] = f32::INFINITY;
+        }
     }
 }
 
@@ -234,6 +268,38 @@ mod tests {
             }
         }
         assert_eq!(texels.get(2, 3, 5), f32::INFINITY, "a face not added");
+    }
+
+    /// A map rendered again writes over its last render's texels rather
+    /// than filling them first: a face pushed after a reset holds the old
+    /// values where its texels lie (for the caller to overwrite) and +∞
+    /// in the padding of its partial blocks, whatever was there; the
+    /// stored texels end where the faces pushed since the reset end.
+    #[test]
+    fn a_face_pushed_again_keeps_old_texels_but_not_in_its_padding() {
+        let mut texels = FaceTexels::default();
+        texels.reset(16);
+        texels.push_face((0, 0, 16, 16)).unwrap().fill(1.0);
+        texels.reset(16);
+        // 5 × 3 texels: partial blocks across and down.
+        let (width, height) = (5, 3);
+        let face = texels.push_face((3, 2, 3 + width, 2 + height)).unwrap();
+        assert_eq!(face.len(), blocked_len(width, height));
+        for (i, &value) in face.iter().enumerate() {
+            let (x, y) = umbra_raster::texel_blocks::blocked_position(i, width);
+            let expected = if x < width && y < height {
+                1.0
+            } else {
+                f32::INFINITY
+            };
+            assert_eq!(value, expected, "({x}, {y})");
+        }
+        assert_eq!(texels.stored().len(), blocked_len(width, height));
+        assert_eq!(texels.get(0, 15, 15), f32::INFINITY, "outside the window");
+        // A face past the old texels gets new memory, +∞.
+        let wide = texels.push_face((0, 0, 16, 16)).unwrap();
+        assert!(wide[..256 - 32].iter().all(|&v| v == 1.0));
+        assert!(wide[256 - 32..].iter().all(|&v| v == f32::INFINITY));
     }
 
     /// A row read across partial blocks gives the texels of the row.
