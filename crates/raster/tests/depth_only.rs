@@ -83,15 +83,20 @@ fn scene(seed: u64, count: usize) -> (Vec<ClipVertex<0>>, Vec<[u32; 3]>) {
         triangles.push([base, base + 1, base + 2]);
     }
     // Narrow triangles (at most eight pixels across, one row of SIMD
-    // lanes), some tall: at a tile's last columns, straddling tile edges,
-    // and running off the right edge of a target that is no whole number
-    // of tiles wide (203 pixels: the last tile ends at column 203).
+    // lanes) and wider ones whose part in a tile is that narrow, some
+    // tall: at a tile's last columns, straddling tile edges, and running
+    // off the right edge of a target that is no whole number of tiles
+    // wide (203 pixels: the last tile ends at column 203).
     let px = |x: f32| x * 2.0 / 203.0 - 1.0;
     let py = |y: f32| 1.0 - y * 2.0 / 131.0;
     for i in 0..count / 2 {
         let base = vertices.len() as u32;
         let centre = [61.0, 63.5, 126.0, 191.5, 200.0, 202.5, 205.0][i % 7] + rng.range(-1.0, 1.0);
-        let (half_width, height) = (rng.range(0.5, 3.9), rng.range(0.5, 90.0));
+        let half_width = match i % 3 {
+            0 | 1 => rng.range(0.5, 3.9),
+            _ => rng.range(4.0, 34.0),
+        };
+        let height = rng.range(0.5, 150.0);
         let (top, z) = (rng.range(-10.0, 120.0), rng.range(0.1, 0.9));
         for (x, y) in [
             (centre - half_width, top),
