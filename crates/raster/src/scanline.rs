@@ -405,77 +405,165 @@ fn depth_spans<D: DepthCompare>(
 }
 
 /// One triangle of [`raster_depth_tile`] whose pixels in the tile lie
-/// within eight columns ([`Triangle::narrow_edges`]), a row at a time on
-/// SIMD lanes: the three edge values of eight pixel centres, the depths
-/// of the covered ones as the span path computes them (from the row's
-/// first covered pixel, a multiply and an add per pixel), and the depth
-/// test — the same pixels, depths and counts, bit for bit, without the
-/// divisions that find a span's ends. `None` for a wider triangle.
+/// within sixteen columns ([`Triangle::narrow_edges`]), a row at a time
+/// on one or two rows of SIMD lanes: the three edge values of each lane's
+/// pixel centre, the depths of the covered ones as the span path computes
+/// them (from the row's first covered pixel, a multiply and an add per
+/// pixel), and the depth test — the same pixels, depths and counts, bit
+/// for bit, without the divisions that find a span's ends. `None` for a
+/// wider triangle.
 #[inline(always)]
 fn narrow_depth_rows<S: Simd, D: DepthCompare>(
     simd: S,
     depth: &mut [f32],
-    (x0, y0, x1, y1): (u32, u32, u32, u32),
+    rect: (u32, u32, u32, u32),
     tri: &Triangle,
 ) -> Option<TileCounts> {
-    let mut counts = TileCounts::default();
+    let (x0, y0, x1, y1) = rect;
     let (px_min, px_max) = (tri.px_min(), tri.px_max());
-    let (row_first, row_last) = (px_min[1].max(y0), px_max[1].min(y1 - 1));
-    let (col_lo, col_hi) = (px_min[0].max(x0), px_max[0].min(x1 - 1));
-    if row_first > row_last || col_lo > col_hi {
-        return Some(counts);
+    let rows = (px_min[1].max(y0), px_max[1].min(y1 - 1));
+    let columns = (px_min[0].max(x0), px_max[0].min(x1 - 1));
+    if rows.0 > rows.1 || columns.0 > columns.1 {
+        return Some(TileCounts::default());
     }
-    if col_hi - col_lo >= LANES as u32 {
-        return None;
+    match columns.1 - columns.0 {
+        w if w < LANES as u32 => narrow_rows::<S, D, false>(simd, depth, rect, tri, rows, columns),
+        w if w < 2 * LANES as u32 => {
+            narrow_rows::<S, D, true>(simd, depth, rect, tri, rows, columns)
+        }
+        _ => None,
     }
+}
+
+/// One row of lanes of [`narrow_rows`]: the edges at its pixel centres
+/// (`at` in the row's first lane's column, `along` their steps to each
+/// lane) and `in_box`, which lanes lie in the triangle's box.
+struct LaneRow<S: Simd> {
+    along: [i32x8<S>; 3],
+    in_box: crate::lanes::Mask<S>,
+}
+
+impl<S: Simd> LaneRow<S> {
+    /// The row of lanes `offset` columns right of the first, for edges
+    /// stepping `per_column` and the box's columns `lo..=hi` (from the
+    /// first lane's column).
+    #[inline(always)]
+    fn new(simd: S, offset: i32, per_column: [i32; 3], (lo, hi): (i32, i32)) -> Self {
+        let lane = i32x8::simd_from(simd, [0, 1, 2, 3, 4, 5, 6, 7]) + i32x8::splat(simd, offset);
+        Self {
+            along: [
+                lane * i32x8::splat(simd, per_column[0]),
+                lane * i32x8::splat(simd, per_column[1]),
+                lane * i32x8::splat(simd, per_column[2]),
+            ],
+            in_box: lane.simd_ge(lo) & lane.simd_le(hi),
+        }
+    }
+
+    /// The lanes whose centres the triangle covers, for the edge values
+    /// `at` in the first lane's column.
+    #[inline(always)]
+    fn inside(&self, simd: S, at: [i32; 3]) -> crate::lanes::Mask<S> {
+        let e0 = i32x8::splat(simd, at[0]) + self.along[0];
+        let e1 = i32x8::splat(simd, at[1]) + self.along[1];
+        let e2 = i32x8::splat(simd, at[2]) + self.along[2];
+        e0.simd_ge(0) & e1.simd_ge(0) & e2.simd_ge(0) & self.in_box
+    }
+}
+
+/// The depth test and write of the `inside` lanes of eight stored depths,
+/// lane i at `depth_first + depth_dx · k_i` (`k`: each lane's whole
+/// number of pixels from the span's first); returns how many passed.
+#[inline(always)]
+fn depth_lanes<S: Simd, D: DepthCompare>(
+    simd: S,
+    stored: &mut [f32; LANES],
+    inside: crate::lanes::Mask<S>,
+    (depth_first, depth_dx, k): (
+        crate::lanes::Lanes<S>,
+        crate::lanes::Lanes<S>,
+        crate::lanes::Lanes<S>,
+    ),
+) -> u64 {
+    let incoming = depth_first + depth_dx * k;
+    let previous = load(simd, *stored);
+    let pass = match D::OP {
+        DepthOp::Always => i32x8::splat(simd, 0).simd_eq(0),
+        DepthOp::Less => incoming.simd_lt(previous),
+        DepthOp::LessEqual => incoming.simd_le(previous),
+        DepthOp::Greater => incoming.simd_gt(previous),
+        DepthOp::GreaterEqual => incoming.simd_ge(previous),
+    };
+    let write = pass & inside;
+    let passed = write.to_bitmask();
+    if passed != 0 {
+        *stored = write.select(incoming, previous).into();
+    }
+    u64::from(passed.count_ones())
+}
+
+/// [`narrow_depth_rows`] on one row of lanes, or two side by side
+/// (`TWO`), for the tile's rows `row_first..=row_last` and columns
+/// `col_lo..=col_hi` that the triangle's box holds.
+#[inline(always)]
+fn narrow_rows<S: Simd, D: DepthCompare, const TWO: bool>(
+    simd: S,
+    depth: &mut [f32],
+    (x0, y0, _, _): (u32, u32, u32, u32),
+    tri: &Triangle,
+    (row_first, row_last): (u32, u32),
+    (col_lo, col_hi): (u32, u32),
+) -> Option<TileCounts> {
+    let mut counts = TileCounts::default();
+    let width = if TWO { 2 * LANES } else { LANES };
     // The lanes' first column: the tile's rows hold TILE_SIZE values, so
-    // eight columns from here stay in the row.
-    const _: () = assert!(TILE_SIZE as usize >= LANES);
-    let c0 = col_lo.min(x0 + TILE_SIZE - LANES as u32);
+    // `width` columns from here stay in the row.
+    const _: () = assert!(TILE_SIZE as usize >= 2 * LANES);
+    let c0 = col_lo.min(x0 + TILE_SIZE - width as u32);
     let edges = tri.narrow_edges(c0, row_first)?;
-    let lane = i32x8::simd_from(simd, [0, 1, 2, 3, 4, 5, 6, 7]);
+    let in_box = ((col_lo - c0) as i32, (col_hi - c0) as i32);
+    let left = LaneRow::new(simd, 0, edges.per_column, in_box);
+    let right = LaneRow::new(simd, LANES as i32, edges.per_column, in_box);
     let lane_f = load(simd, [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
-    let columns = lane.simd_ge((col_lo - c0) as i32) & lane.simd_le((col_hi - c0) as i32);
-    let along: [i32x8<S>; 3] =
-        std::array::from_fn(|k| lane * i32x8::splat(simd, edges.per_column[k]));
-    let mut at = edges.at;
     let dx = splat(simd, tri.depth_dx as f32);
+    let mut at = edges.at;
     for row in row_first..=row_last {
-        let [e0, e1, e2] = std::array::from_fn(|k| i32x8::splat(simd, at[k]) + along[k]);
-        let inside = e0.simd_ge(0) & e1.simd_ge(0) & e2.simd_ge(0) & columns;
+        let inside_left = left.inside(simd, at);
+        let inside_right = if TWO {
+            right.inside(simd, at)
+        } else {
+            simd.splat_mask32x8(false)
+        };
         for (value, step) in at.iter_mut().zip(edges.per_row) {
             *value += step;
         }
-        let covered = inside.to_bitmask();
+        let (bits_left, bits_right) = (inside_left.to_bitmask(), inside_right.to_bitmask());
+        let covered = bits_left | bits_right << LANES;
         if covered == 0 {
             continue;
         }
         counts.covered += u64::from(covered.count_ones());
         let first = covered.trailing_zeros();
+        // Pixel k of the span at `depth_first + depth_dx · k`, k a whole
+        // number below 16: exact in f32, as the span path's `k as f32`.
+        let depth_first = splat(simd, depth_at(tri, c0 + first, row));
+        let k = lane_f - splat(simd, first as f32);
         let start = ((row - y0) * TILE_SIZE + (c0 - x0)) as usize;
-        let Some(stored) = depth
-            .get_mut(start..start + LANES)
-            .and_then(|row| <&mut [f32; LANES]>::try_from(row).ok())
-        else {
+        let Some(stored) = depth.get_mut(start..start + width) else {
             continue; // within the tile: never
         };
-        // Pixel k of the span at `depth_first + depth_dx · k`, k a whole
-        // number below 8: exact in f32, as the span path's `k as f32`.
-        let depth_first = splat(simd, depth_at(tri, c0 + first, row));
-        let incoming = depth_first + dx * (lane_f - splat(simd, first as f32));
-        let previous = load(simd, *stored);
-        let pass = match D::OP {
-            DepthOp::Always => i32x8::splat(simd, 0).simd_eq(0),
-            DepthOp::Less => incoming.simd_lt(previous),
-            DepthOp::LessEqual => incoming.simd_le(previous),
-            DepthOp::Greater => incoming.simd_gt(previous),
-            DepthOp::GreaterEqual => incoming.simd_ge(previous),
-        };
-        let write = pass & inside;
-        let passed = write.to_bitmask();
-        counts.shaded += u64::from(passed.count_ones());
-        if passed != 0 {
-            *stored = write.select(incoming, previous).into();
+        let (stored_left, stored_right) = stored.split_at_mut(LANES);
+        if bits_left != 0
+            && let Ok(stored) = <&mut [f32; LANES]>::try_from(stored_left)
+        {
+            counts.shaded += depth_lanes::<S, D>(simd, stored, inside_left, (depth_first, dx, k));
+        }
+        if TWO
+            && bits_right != 0
+            && let Ok(stored) = <&mut [f32; LANES]>::try_from(stored_right)
+        {
+            let k = k + splat(simd, LANES as f32);
+            counts.shaded += depth_lanes::<S, D>(simd, stored, inside_right, (depth_first, dx, k));
         }
     }
     Some(counts)

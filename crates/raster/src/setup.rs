@@ -125,7 +125,7 @@ pub(crate) struct Triangle {
 }
 
 /// Pixels across that a [`Triangle::narrow_edges`] triangle's vertices
-/// may span (its part in a tile must still fit one row of SIMD lanes).
+/// may span (its part in a tile must still fit two rows of SIMD lanes).
 pub(crate) const NARROW_COLUMNS: i64 = 64;
 
 /// Pixels down that a [`Triangle::narrow_edges`] triangle's vertices may
@@ -533,10 +533,10 @@ impl Triangle {
     /// `None` for any other.
     ///
     /// Exact where it is used: at a pixel centre within the vertices' box
-    /// widened by eight columns (one row of lanes) and one row, `|E_k| ≤
-    /// |a_k| · (W + 2¹¹ + 2⁷) + |b_k| · (H + 2⁸)` with `|a_k| ≤ H ≤ 2¹⁵`
-    /// and `|b_k| ≤ W ≤ 2¹⁴` (W, H the box in fixed point): below
-    /// 2³⁰ + 2²⁷, so the values and their steps are the `i64` ones.
+    /// widened by sixteen columns (two rows of lanes) and one row, `|E_k|
+    /// ≤ |a_k| · (W + 2¹² + 2⁷) + |b_k| · (H + 2⁸)` with `|a_k| ≤ H ≤
+    /// 2¹⁵` and `|b_k| ≤ W ≤ 2¹⁴` (W, H the box in fixed point): below
+    /// 2³⁰ + 2²⁸, so the values and their steps are the `i64` ones.
     #[inline(always)]
     pub fn narrow_edges(&self, col: u32, row: u32) -> Option<NarrowEdges> {
         let extent = |v: &[i32; 3]| {
