@@ -6,7 +6,7 @@ use crate::assembly::Chunked;
 use crate::depth::{DepthCompare, DepthOp};
 use crate::dispatch_lanes;
 use crate::framebuffer::{TILE_SIZE, TileMut};
-use crate::lanes::{Select, Simd, SimdBase, SimdFrom, SimdMask, i32x8, load, splat};
+use crate::lanes::{Lanes, Mask, Select, Simd, SimdBase, SimdFrom, SimdMask, i32x8, load, splat};
 use crate::setup::{SUBPIXEL_ONE, Triangle};
 use glam::Vec4;
 
@@ -283,13 +283,7 @@ fn fill_span_lanes<S: Simd, D: DepthCompare, const WRITE: bool>(
         let k = lane + splat(simd, (c * LANES) as f32);
         let depth = first + dx * k;
         let stored = load(simd, *stored_depths);
-        let pass = match D::OP {
-            DepthOp::Always => i32x8::splat(simd, 0).simd_eq(0),
-            DepthOp::Less => depth.simd_lt(stored),
-            DepthOp::LessEqual => depth.simd_le(stored),
-            DepthOp::Greater => depth.simd_gt(stored),
-            DepthOp::GreaterEqual => depth.simd_ge(stored),
-        };
+        let pass = passes_lanes::<S, D>(simd, depth, stored);
         if WRITE {
             *stored_depths = pass.select(depth, stored).into();
         }
@@ -318,6 +312,23 @@ fn fill_span_lanes<S: Simd, D: DepthCompare, const WRITE: bool>(
         blend,
     );
     passed + rest
+}
+
+/// [`DepthCompare::passes`] per lane: where `incoming` passes `D`'s test
+/// against `stored`.
+#[inline(always)]
+fn passes_lanes<S: Simd, D: DepthCompare>(
+    simd: S,
+    incoming: Lanes<S>,
+    stored: Lanes<S>,
+) -> Mask<S> {
+    match D::OP {
+        DepthOp::Always => i32x8::splat(simd, 0).simd_eq(0),
+        DepthOp::Less => incoming.simd_lt(stored),
+        DepthOp::LessEqual => incoming.simd_le(stored),
+        DepthOp::Greater => incoming.simd_gt(stored),
+        DepthOp::GreaterEqual => incoming.simd_ge(stored),
+    }
 }
 
 /// Shades `batch`, blends each fragment into `color` at its slot, and
@@ -440,7 +451,7 @@ fn narrow_depth_rows<S: Simd, D: DepthCompare>(
 /// lane) and `in_box`, which lanes lie in the triangle's box.
 struct LaneRow<S: Simd> {
     along: [i32x8<S>; 3],
-    in_box: crate::lanes::Mask<S>,
+    in_box: Mask<S>,
 }
 
 impl<S: Simd> LaneRow<S> {
@@ -463,7 +474,7 @@ impl<S: Simd> LaneRow<S> {
     /// The lanes whose centres the triangle covers, for the edge values
     /// `at` in the first lane's column.
     #[inline(always)]
-    fn inside(&self, simd: S, at: [i32; 3]) -> crate::lanes::Mask<S> {
+    fn inside(&self, simd: S, at: [i32; 3]) -> Mask<S> {
         let e0 = i32x8::splat(simd, at[0]) + self.along[0];
         let e1 = i32x8::splat(simd, at[1]) + self.along[1];
         let e2 = i32x8::splat(simd, at[2]) + self.along[2];
@@ -478,23 +489,12 @@ impl<S: Simd> LaneRow<S> {
 fn depth_lanes<S: Simd, D: DepthCompare>(
     simd: S,
     stored: &mut [f32; LANES],
-    inside: crate::lanes::Mask<S>,
-    (depth_first, depth_dx, k): (
-        crate::lanes::Lanes<S>,
-        crate::lanes::Lanes<S>,
-        crate::lanes::Lanes<S>,
-    ),
+    inside: Mask<S>,
+    (depth_first, depth_dx, k): (Lanes<S>, Lanes<S>, Lanes<S>),
 ) -> u64 {
     let incoming = depth_first + depth_dx * k;
     let previous = load(simd, *stored);
-    let pass = match D::OP {
-        DepthOp::Always => i32x8::splat(simd, 0).simd_eq(0),
-        DepthOp::Less => incoming.simd_lt(previous),
-        DepthOp::LessEqual => incoming.simd_le(previous),
-        DepthOp::Greater => incoming.simd_gt(previous),
-        DepthOp::GreaterEqual => incoming.simd_ge(previous),
-    };
-    let write = pass & inside;
+    let write = passes_lanes::<S, D>(simd, incoming, previous) & inside;
     let passed = write.to_bitmask();
     if passed != 0 {
         *stored = write.select(incoming, previous).into();
