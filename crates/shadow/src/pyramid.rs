@@ -346,30 +346,51 @@ impl DepthPyramid {
         if self.levels.is_empty() || face >= self.faces {
             return (f32::NEG_INFINITY, f32::INFINITY, Ownership::UNKNOWN);
         }
-        // The first level where the rectangle spans at most 2×2 blocks.
-        let mut level = 0;
-        while level + 1 < self.levels.len()
-            && ((x1 >> (level + FINEST_SHIFT)) - (x0 >> (level + FINEST_SHIFT)) > 1
-                || (y1 >> (level + FINEST_SHIFT)) - (y0 >> (level + FINEST_SHIFT)) > 1)
-        {
-            level += 1;
-        }
+        let level = summary_level(x0, y0, x1, y1).min(self.levels.len() - 1);
         let (start, side) = self.levels[level];
         let shift = level + FINEST_SHIFT;
-        let (bx0, by0) = ((x0 >> shift).min(side - 1), (y0 >> shift).min(side - 1));
-        let (bx1, by1) = ((x1 >> shift).min(side - 1), (y1 >> shift).min(side - 1));
+        let last = side - 1;
+        let (bx0, by0) = ((x0 >> shift).min(last), (y0 >> shift).min(last));
+        let (bx1, by1) = ((x1 >> shift).min(last), (y1 >> shift).min(last));
+        // At most 2 × 2 blocks (the last level is one block per face),
+        // read in rows as a loop over them would: where the rectangle
+        // spans one block across (or down), that block is read twice,
+        // which changes nothing — min, max and `Ownership::merge` are
+        // idempotent — and spares the loop's branches.
+        let first = start + (face * side + by0) * side + bx0;
+        let (across, down) = (usize::from(bx1 > bx0), if by1 > by0 { side } else { 0 });
+        let cells = [first, first + across, first + down, first + down + across];
         let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
         let mut owner = Ownership::NONE;
-        for by in by0..=by1 {
-            for bx in bx0..=bx1 {
-                let i = start + (face * side + by) * side + bx;
-                lo = lo.min(self.min[i]);
-                hi = hi.max(self.max[i]);
-                owner = owner.merge(self.owner[i]);
-            }
+        for i in cells {
+            lo = lo.min(self.min[i]);
+            hi = hi.max(self.max[i]);
+            owner = owner.merge(self.owner[i]);
         }
         (lo, hi, owner)
     }
+}
+
+/// The first pyramid level (0 the finest) where the texels `x0..=x1` ×
+/// `y0..=y1` (`x0 ≤ x1`, `y0 ≤ y1`) span at most 2 × 2 blocks, with no
+/// cap at the number of levels. Per axis, with `a`, `b` the finest blocks
+/// of the two ends and `d = b − a`, the rectangle spans at most two
+/// blocks at level k when `(b >> k) − (a >> k) ≤ 1`. That holds at
+/// `k = bits(d)` (then `d < 2^k`) and fails below `bits(d) − 1`
+/// (`(b >> k) − (a >> k) ≥ d >> k ≥ 2` there), so only `bits(d) − 1`
+/// needs a test.
+#[inline(always)]
+fn summary_level(x0: usize, y0: usize, x1: usize, y1: usize) -> usize {
+    let axis = |lo: usize, hi: usize| {
+        let (a, b) = (lo >> FINEST_SHIFT, hi >> FINEST_SHIFT);
+        let d = b.saturating_sub(a);
+        if d <= 1 {
+            return 0;
+        }
+        let k = (usize::BITS - d.leading_zeros()) as usize - 1;
+        if (b >> k) - (a >> k) <= 1 { k } else { k + 1 }
+    };
+    axis(x0, x1).max(axis(y0, y1))
 }
 
 /// Row `by` of the finest level (each block's least distance, and its
@@ -426,6 +447,33 @@ fn aligned_row(
 mod tests {
     use super::*;
     use umbra_raster::texel_blocks::blocked_index;
+
+    /// The closed form of the summary's level is the first level where
+    /// a loop over the levels finds the rectangle within 2 × 2 blocks,
+    /// for every rectangle of a 2048-texel face with its ends up to 600
+    /// texels apart, and for ends far apart.
+    #[test]
+    fn summary_level_is_the_first_level_within_two_by_two_blocks() {
+        let looped = |lo: usize, hi: usize| {
+            (0..)
+                .find(|&k| (hi >> (k + FINEST_SHIFT)) - (lo >> (k + FINEST_SHIFT)) <= 1)
+                .unwrap()
+        };
+        let mut checked = 0;
+        for lo in (0..2048).step_by(3) {
+            for hi in lo..(lo + 600).min(2048) {
+                let expected = looped(lo, hi);
+                assert_eq!(summary_level(lo, 0, hi, 0), expected, "{lo}..={hi}");
+                assert_eq!(summary_level(0, lo, 0, hi), expected, "{lo}..={hi}");
+                assert_eq!(summary_level(lo, lo, hi, lo), expected);
+                checked += 1;
+            }
+        }
+        assert!(checked > 300_000);
+        for (lo, hi) in [(0, usize::MAX), (1, 1 << 40), (7, 8), (8, 23), (8, 24)] {
+            assert_eq!(summary_level(lo, 5, hi, 5), looped(lo, hi), "{lo}..={hi}");
+        }
+    }
 
     /// Bounds over every rectangle of a small odd-sized three-face map
     /// contain the exact min and max of the rectangle: a face stored
