@@ -22,7 +22,11 @@ pub const MAX_PCSS_TEXELS: f32 = 24.0;
 pub const PCSS_BOX_FRACTION: f32 = 0.687 / 0.8;
 
 /// Widest PCSS blocker search, in texels either side of the receiver.
-const MAX_SEARCH_TEXELS: f32 = 16.0;
+pub(crate) const MAX_SEARCH_TEXELS: f32 = 16.0;
+
+/// The room [`ShadowMap::pcss_filter_within_search`] leaves for the
+/// rounding of the blocker mean.
+pub(crate) const ETA: f32 = 1e-3;
 
 /// Most taps per side of the PCSS blocker search: one per texel of the
 /// widest search.
@@ -441,7 +445,7 @@ impl ShadowMap {
     /// by docs/MODEL.md §8.8, where the receiver lies on the convex caster
     /// nearest the light in those texels and every other caster there
     /// lies beyond its farthest tap.
-    fn occlusion(&self, r: &Receiver, path: &TapPath, half: f32) -> (Occlusion, bool) {
+    pub(crate) fn occlusion(&self, r: &Receiver, path: &TapPath, half: f32) -> (Occlusion, bool) {
         let reach = TapReach::of(r.depth, r.g1, r.g2, r.bias, half);
         if reach.beyond_every_caster(self.nearest) {
             return (Occlusion::None, false);
@@ -591,7 +595,6 @@ impl ShadowMap {
         radius: f32,
         search: f32,
     ) -> bool {
-        const ETA: f32 = 1e-3;
         let directional = matches!(self.projection, MapProjection::Ortho { .. });
         // The gap grows by at most ETA · nearest when the mean rounds low;
         // a cone's division by the mean shrinks by at most (1 − ETA).

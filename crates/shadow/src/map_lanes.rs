@@ -1,11 +1,13 @@
 //! One map's lookups for a batch of [`LANES`] points: the receivers — the
 //! part of a lookup that is the same work for every filter (the ray to the
 //! light, the normal offset, the tangent frame and the bias;
-//! docs/MODEL.md §8) — on SIMD lanes, then each lane's filter: its steps
-//! (the pyramid's early-outs, the PCSS penumbra) one lane at a time, and
-//! the taps of all lanes together, on their tangent planes
-//! (`plane_lanes.rs`) or, for taps that leave a cube face, through the
-//! map's projection (`take_exact_lanes`).
+//! docs/MODEL.md §8) — on SIMD lanes, then the filter's first step for
+//! every lane at once (the pyramid's early-outs, `steps_lanes.rs`), which
+//! settles most batches outright. Where some lane must take taps, its
+//! further steps (the PCSS penumbra) run one lane at a time, and the
+//! taps of all lanes together, on their tangent planes (`plane_lanes.rs`)
+//! or, for taps that leave a cube face, through the map's projection
+//! (`take_exact_lanes`).
 //!
 //! Each operation is the scalar one lane by lane, in the same order, so a
 //! lane's receiver is the scalar receiver bit for bit and its filter
@@ -134,50 +136,55 @@ impl ShadowMap {
                 (wanted & receivers.valid).select(self.hard_lanes(&receivers), splat(simd, 1.0));
             return lit.into();
         }
-        self.filtered_lanes(&receivers, &receivers.lanes(), wanted)
+        self.filtered_lanes(&receivers, wanted)
     }
 
     /// [`ShadowMap::filtered`] of each wanted lane with a receiver, 1
-    /// elsewhere: each lane's steps as the scalar lookup takes them — the
-    /// tangent planes and the pyramid's early-out tests on SIMD lanes
-    /// (`steps_lanes.rs`), the PCSS blocker mean and penumbra lane by lane
-    /// through the scalar functions — and the taps of every lane on a
-    /// tangent plane on SIMD lanes together.
+    /// elsewhere: each lane's steps as the scalar lookup takes them. The
+    /// first step — the tangent planes, the reach of the taps and what the
+    /// pyramid tells of them (`steps_lanes.rs`) — runs on SIMD lanes for
+    /// the whole batch, and where it settles every lane (as it does for
+    /// most batches: lit, or in umbra) the visibility is known without
+    /// looking at a lane on its own. Otherwise the lanes that must take
+    /// taps do: the PCSS blocker mean and penumbra lane by lane through
+    /// the scalar functions, and the taps of every lane on a tangent
+    /// plane on SIMD lanes together.
     #[inline(always)]
     fn filtered_lanes<S: Simd>(
         &self,
         lanes: &ReceiverLanes<S>,
-        receivers: &[Option<Receiver>; LANES],
         wanted: [bool; LANES],
     ) -> [f32; LANES] {
         let simd = lanes.depth.simd;
-        let mut paths = [TapPath::Exact; LANES];
-        let mut steps = [Step::Done(1.0); LANES];
-        let mut active = [false; LANES];
-        // Per lane, the half width of the first test and its PCF kernel.
-        let mut half = [0.0f32; LANES];
-        let mut kernel = [(0.0f32, 1u32); LANES];
-        let mut own = [NO_OWNER; LANES];
-        for (l, receiver) in receivers.iter().enumerate() {
-            let (true, Some(r)) = (wanted[l], receiver) else {
-                continue;
-            };
-            own[l] = r.own;
-            match self.filter {
-                ShadowFilter::Hard => steps[l] = self.pcf_step(r, &paths[l], 0.0, 1),
-                ShadowFilter::Pcf { kernel: k } => {
-                    kernel[l] = pcf_kernel(0.5 * k as f32, k.max(1));
-                    half[l] = kernel[l].0;
-                    active[l] = true;
-                }
-                ShadowFilter::Pcss { radius, .. } => {
-                    half[l] = self.pcss_search_half(r.depth, r.texel, radius);
-                    active[l] = true;
-                }
-            }
+        let active = load(simd, wanted.map(f32::from)).simd_gt(0.0) & lanes.valid;
+        if active.to_bitmask() == 0 {
+            return [1.0; LANES];
         }
-        if !active.contains(&true) {
-            return self.settled(&steps, &[0; LANES]);
+        // Per lane, the half width of the first test and, for PCF, its
+        // kernel.
+        let (half, kernel, search_texels) = match self.filter {
+            // One tap: no plane, no pyramid (`visibility_in` takes it).
+            ShadowFilter::Hard => {
+                return active
+                    .select(self.hard_lanes(lanes), splat(simd, 1.0))
+                    .into();
+            }
+            ShadowFilter::Pcf { kernel: k } => {
+                let kernel = pcf_kernel(0.5 * k as f32, k.max(1));
+                (splat(simd, kernel.0), kernel, splat(simd, 0.0))
+            }
+            ShadowFilter::Pcss { radius, .. } => {
+                let (half, texels) = self.pcss_search_lanes(lanes.depth, lanes.texel, radius);
+                (half, (0.0, 1), texels)
+            }
+        };
+        let exempt = flags(simd, lanes.exempt);
+        let id = lanes.convex.map_or(NO_OWNER, |c| c.id);
+        let mut own = [NO_OWNER; LANES];
+        for (own, exempt) in own.iter_mut().zip(exempt) {
+            if exempt {
+                *own = id;
+            }
         }
         let planes = self.texel_planes_lanes(&lanes.pos, &lanes.e1, &lanes.e2, lanes.texel);
         let reach = ReachLanes {
@@ -187,26 +194,50 @@ impl ShadowMap {
             bias: lanes.bias,
             own,
         };
-        let first = self.occlusion_lanes(&planes, &reach, half, active);
+        let first = self.occlusion_masks(&planes, &reach, half, active);
+        // Settled by the first step: lit where no tap can be occluded; in
+        // umbra where every tap is (for PCSS, where the filter cannot
+        // reach past the search).
+        let umbra = match self.filter {
+            ShadowFilter::Pcss { radius, .. } => {
+                first.all
+                    & self.pcss_filter_within_search_lanes(search_texels, lanes.texel, radius, half)
+            }
+            _ => first.all,
+        };
+        let taps = active & !first.none & !umbra;
+        if taps.to_bitmask() == 0 {
+            return (active & !first.none & umbra)
+                .select(splat(simd, 0.0), splat(simd, 1.0))
+                .into();
+        }
+
+        let receivers = lanes.lanes();
+        let half: [f32; LANES] = half.into();
+        let (taps, umbra) = (flags(simd, taps), flags(simd, active & !first.none & umbra));
+        let covered = flags(simd, first.covered);
+        let mut paths = [TapPath::Exact; LANES];
+        let mut steps = [Step::Done(1.0); LANES];
         for l in 0..LANES {
-            if !active[l] {
+            if umbra[l] {
+                steps[l] = Step::Done(0.0);
+            }
+            if !taps[l] {
                 continue;
             }
             paths[l] = TapPath::Plane(self.plane_of(&planes, l));
             steps[l] = match self.filter {
-                ShadowFilter::Pcss { taps, radius } => {
-                    let umbra = first[l].0 == Occlusion::All
-                        && receivers[l].is_some_and(|r| {
-                            self.pcss_filter_within_search(r.depth, r.texel, radius, half[l])
-                        });
-                    search_decision(first[l], half[l], taps, umbra)
+                ShadowFilter::Pcss { taps, .. } => {
+                    search_decision((Occlusion::Some, covered[l]), half[l], taps, false)
                 }
-                _ => pcf_decision(first[l], kernel[l].0, kernel[l].1),
+                _ => pcf_decision((Occlusion::Some, covered[l]), kernel.0, kernel.1),
             };
         }
-        let (mut count, sum) = self.take_lanes(simd, receivers, &paths, &steps);
+        let (mut count, sum) = self.take_lanes(simd, &receivers, &paths, &steps);
         if let ShadowFilter::Pcss { radius, taps } = self.filter {
             let mut filter = [false; LANES];
+            let mut half = [0.0f32; LANES];
+            let mut kernels = [(0.0f32, 1u32); LANES];
             for (l, receiver) in receivers.iter().enumerate() {
                 let (Step::Taps { .. }, Some(r)) = (steps[l], receiver) else {
                     continue;
@@ -214,17 +245,17 @@ impl ShadowMap {
                 match self.pcss_kernel(r.depth, r.texel, radius, taps, count[l], sum[l]) {
                     None => steps[l] = Step::Done(1.0),
                     Some(k) => {
-                        (kernel[l], half[l], filter[l]) = (k, k.0, true);
+                        (kernels[l], half[l], filter[l]) = (k, k.0, true);
                     }
                 }
             }
             let second = self.occlusion_lanes(&planes, &reach, half, filter);
             for l in 0..LANES {
                 if filter[l] {
-                    steps[l] = pcf_decision(second[l], kernel[l].0, kernel[l].1);
+                    steps[l] = pcf_decision(second[l], kernels[l].0, kernels[l].1);
                 }
             }
-            (count, _) = self.take_lanes(simd, receivers, &paths, &steps);
+            (count, _) = self.take_lanes(simd, &receivers, &paths, &steps);
         }
         self.settled(&steps, &count)
     }
@@ -713,4 +744,194 @@ fn orthonormal_pair<S: Simd>(w: &Vec3Lanes<S>) -> (Vec3Lanes<S>, Vec3Lanes<S>) {
             z: -w.y,
         },
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::light::ShadowLight;
+    use crate::maps::{ShadowLightEntry, ShadowMaps};
+    use hecs::World;
+    use umbra_raster::Rasterizer;
+    use umbra_scene::{
+        Attenuation, Camera, DirectionalLight, LightShadows, Material, Mesh, PointLight, SpotCone,
+        SpotLight, Transform, shapes,
+    };
+
+    /// The first step of every filtered lookup on lanes — the PCSS
+    /// search's half width, whether its filter stays within it, and what
+    /// the pyramid tells of the taps within ±half (lit, umbra, unknown,
+    /// and whether the plane covers them) — is the scalar step's, lane by
+    /// lane, for each light kind: on the floor (across the map's edges and
+    /// cube faces) and on a sphere, exempt as convex receivers and not, at
+    /// half widths from one texel to the widest filter, the same in every
+    /// lane of a batch and mixed. The lookups' results cannot show all of
+    /// it: a wrong early-out whose taps would agree changes nothing there.
+    #[test]
+    fn first_steps_on_lanes_are_the_scalar_steps() {
+        let mut world = World::new();
+        let floor = world.spawn((
+            Transform::from_translation(Vec3::ZERO),
+            Mesh::new(shapes::plane(8.0, 8).unwrap()),
+            Material::default(),
+        ));
+        let sphere = world.spawn((
+            Transform::from_translation(Vec3::new(-0.8, 0.6, 0.3)),
+            Mesh::new(shapes::sphere(0.6, 24).unwrap()),
+            Material::default(),
+        ));
+        world.spawn((
+            Transform::from_translation(Vec3::new(0.9, 0.5, -0.4)),
+            Mesh::new(shapes::cube(0.5).unwrap()),
+            Material::default(),
+        ));
+        world.spawn((
+            Transform::from_translation(Vec3::new(0.4, 0.35, 1.2)),
+            Mesh::new(shapes::torus(0.5, 0.18, 32, 12).unwrap()),
+            Material::default(),
+        ));
+        // A box under the floor makes the floor a caster: points under it
+        // are in umbra up to the map's edges, where the taps' square is
+        // clamped (and a single-face map's umbra is not promised).
+        world.spawn((
+            Transform::from_translation(Vec3::new(0.2, -0.5, 0.1)),
+            Mesh::new(shapes::cube(0.3).unwrap()),
+            Material::default(),
+        ));
+        let camera =
+            Camera::perspective(Vec3::new(0.0, 3.0, 5.0), Vec3::ZERO, 45.0, 0.1, 100.0).unwrap();
+        let settings = LightShadows::new(true, 0.3)
+            .unwrap()
+            .with_filter(true, 9)
+            .unwrap()
+            .with_map_size(256)
+            .unwrap();
+        let lights = [
+            ShadowLight::directional(
+                &DirectionalLight::new(Vec3::new(0.5, -1.0, -0.3), Vec3::ONE).unwrap(),
+            ),
+            ShadowLight::spot(
+                &SpotLight::new(
+                    Vec3::new(0.5, 3.0, 0.5),
+                    Vec3::new(-0.1, -1.0, -0.1),
+                    Vec3::ONE,
+                    Attenuation::NONE,
+                    SpotCone::new(35.0, 2.0).unwrap(),
+                )
+                .unwrap(),
+            ),
+            ShadowLight::point(
+                &PointLight::new(Vec3::new(0.3, 1.8, 0.2), Vec3::ONE, Attenuation::NONE).unwrap(),
+            ),
+        ];
+        // The floor from edge to edge and just under it, and the sphere's
+        // surface.
+        let mut points = Vec::new();
+        for i in 0..48 * 48 {
+            let (x, z) = ((i % 48) as f32 / 47.0, (i / 48) as f32 / 47.0);
+            let pos = Vec3::new(-4.0 + 8.0 * x, 0.0, -4.0 + 8.0 * z);
+            points.push((pos, Vec3::Y, floor));
+            points.push((pos - 0.1 * Vec3::Y, Vec3::Y, floor));
+        }
+        for i in 0..400 {
+            let t = i as f32 * 2.399_963;
+            let y = 1.0 - 2.0 * (i as f32 + 0.5) / 400.0;
+            let r = (1.0 - y * y).sqrt();
+            let normal = Vec3::new(r * t.cos(), y, r * t.sin());
+            points.push((Vec3::new(-0.8, 0.6, 0.3) + 0.6 * normal, normal, sphere));
+        }
+        let mut compared = [0usize; 3];
+        for light in lights.map(|light| light.expect("a shadowable light")) {
+            let entries = [ShadowLightEntry {
+                entity: None,
+                light: ShadowLight { settings, ..light },
+            }];
+            let mut maps = ShadowMaps::default();
+            maps.update(&world, &camera, 1.5, &entries, &mut Rasterizer::default());
+            let map = maps.map(0).expect("the casters are in reach");
+            for exempt in [false, true] {
+                for half in [
+                    [1.0; LANES],
+                    [1.5; LANES],
+                    [3.5; LANES],
+                    [8.0; LANES],
+                    [24.0; LANES],
+                ]
+                .into_iter()
+                .chain([[1.0, 16.0, 2.5, 0.5, 7.0, 24.0, 3.5, 12.0]])
+                {
+                    for chunk in points.chunks(LANES) {
+                        compare_batch(&maps, map, chunk, exempt, half, &mut compared);
+                    }
+                }
+            }
+        }
+        // Each verdict is met, so that each is compared.
+        assert!(compared.iter().all(|&n| n > 500), "{compared:?}");
+    }
+
+    /// [`first_steps_on_lanes_are_the_scalar_steps`] for one batch.
+    fn compare_batch(
+        maps: &ShadowMaps,
+        map: &ShadowMap,
+        chunk: &[(Vec3, Vec3, hecs::Entity)],
+        exempt: bool,
+        half: [f32; LANES],
+        compared: &mut [usize; 3],
+    ) {
+        let lane = |l: usize| chunk[l.min(chunk.len() - 1)];
+        let convex = exempt
+            .then(|| maps.convex_receiver(lane(0).2, false))
+            .flatten();
+        let pos = Vec3Batch::from_vectors(std::array::from_fn(|l| lane(l).0));
+        let normal = Vec3Batch::from_vectors(std::array::from_fn(|l| lane(l).1));
+        let radius = 0.3;
+        let (lanes, search, within) = dispatch_lanes!(
+            simd => {
+                let pos = Vec3Lanes::from_batch(simd, &pos);
+                let normal = Vec3Lanes::from_batch(simd, &normal);
+                let r = map.receiver_lanes(&pos, &normal, convex, true);
+                let mut own = [NO_OWNER; LANES];
+                let exempt_lanes = flags(simd, r.exempt);
+                for (own, exempt) in own.iter_mut().zip(exempt_lanes) {
+                    if exempt {
+                        *own = convex.map_or(NO_OWNER, |c| c.id);
+                    }
+                }
+                let planes = map.texel_planes_lanes(&r.pos, &r.e1, &r.e2, r.texel);
+                let reach = ReachLanes { depth: r.depth, g1: r.g1, g2: r.g2, bias: r.bias, own };
+                let steps = map
+                    .occlusion_masks(&planes, &reach, load(simd, half), r.valid)
+                    .per_lane(simd);
+                let (search, texels) = map.pcss_search_lanes(r.depth, r.texel, radius);
+                let within = map.pcss_filter_within_search_lanes(texels, r.texel, radius, search);
+                let search: [f32; LANES] = search.into();
+                (steps, search, flags(simd, within))
+            },
+            else => panic!("no SIMD level on this machine")
+        );
+        for l in 0..LANES {
+            let (pos, normal, _) = lane(l);
+            let Some(r) = map.receiver(pos, normal, convex) else {
+                assert_eq!(lanes[l], (Occlusion::Some, false));
+                continue;
+            };
+            let path = TapPath::Plane(map.texel_plane(&r));
+            let scalar = map.occlusion(&r, &path, half[l]);
+            assert_eq!(
+                lanes[l], scalar,
+                "lane {l} at {pos} ({normal}), ±{}",
+                half[l]
+            );
+            let scalar_search = map.pcss_search_half(r.depth, r.texel, radius);
+            assert_eq!(search[l].to_bits(), scalar_search.to_bits());
+            let scalar_within = map.pcss_filter_within_search(r.depth, r.texel, radius, search[l]);
+            assert_eq!(within[l], scalar_within);
+            compared[match scalar.0 {
+                Occlusion::None => 0,
+                Occlusion::All => 1,
+                Occlusion::Some => 2,
+            }] += 1;
+        }
+    }
 }

@@ -7,6 +7,9 @@
 
 use rayon::prelude::*;
 
+use umbra_raster::lanes::{
+    LANES, Lanes, Mask, Select, Simd, SimdBase, SimdFrom, SimdMask, flags, i32x8, load, splat,
+};
 use umbra_raster::texel_blocks::{BLOCK_SIDE, BLOCK_TEXELS, block_row_len};
 
 use crate::texels::{FaceTexels, Window, resize_in_parallel};
@@ -368,6 +371,169 @@ impl DepthPyramid {
             owner = owner.merge(self.owner[i]);
         }
         (lo, hi, owner)
+    }
+}
+
+/// [`DepthPyramid::summary`] of a rectangle per lane: the least and
+/// largest stored distance, and the merged [`Ownership`]'s principal,
+/// `near` and `other` (owner ids as i32 bit patterns).
+pub(crate) struct SummaryLanes<S: Simd> {
+    pub lo: Lanes<S>,
+    pub hi: Lanes<S>,
+    pub owner: i32x8<S>,
+    pub other: Lanes<S>,
+}
+
+/// [`Ownership`] on lanes.
+#[derive(Clone, Copy)]
+struct OwnershipLanes<S: Simd> {
+    owner: i32x8<S>,
+    near: Lanes<S>,
+    other: Lanes<S>,
+}
+
+impl<S: Simd> OwnershipLanes<S> {
+    /// The same ownership in every lane.
+    #[inline(always)]
+    fn splat(simd: S, o: Ownership) -> Self {
+        Self {
+            owner: i32x8::splat(simd, o.owner as i32),
+            near: splat(simd, o.near),
+            other: splat(simd, o.other),
+        }
+    }
+
+    /// [`Ownership::merge`] lane by lane, its branches as selects (its
+    /// `min`s are `f32::min`, which `min_precise` is).
+    #[inline(always)]
+    fn merge(self, b: Self) -> Self {
+        let none = NO_OWNER as i32;
+        let (a_none, b_none) = (self.owner.simd_eq(none), b.owner.simd_eq(none));
+        let same = self.owner.simd_eq(b.owner);
+        let b_wins = b.near.simd_lt(self.near);
+        let pick = |x: Lanes<S>, y: Lanes<S>| b_wins.select(x, y);
+        let (principal_other, loser_other) = (pick(b.other, self.other), pick(self.other, b.other));
+        let loser_near = pick(self.near, b.near);
+        let apart = Self {
+            owner: b_wins.select(b.owner, self.owner),
+            near: pick(b.near, self.near),
+            other: principal_other
+                .min_precise(loser_other)
+                .min_precise(loser_near),
+        };
+        let merged = Self {
+            owner: apart.owner,
+            near: same.select(self.near.min_precise(b.near), apart.near),
+            other: same.select(self.other.min_precise(b.other), apart.other),
+        };
+        let or_b = |x: Lanes<S>, y: Lanes<S>, z: Lanes<S>| b_none.select(x, a_none.select(y, z));
+        Self {
+            owner: b_none.select(self.owner, a_none.select(b.owner, merged.owner)),
+            near: or_b(self.near, b.near, merged.near),
+            other: or_b(self.other, b.other, merged.other),
+        }
+    }
+}
+
+impl DepthPyramid {
+    /// [`Self::summary`] per lane where `wanted`, of `face` and the
+    /// rectangle `[x0, y0, x1, y1]` (each `x0 ≤ x1`, `y0 ≤ y1`, within
+    /// the face), bit for bit; the owners only where `owned` too (elsewhere
+    /// they are [`Ownership::NONE`]: a lookup not exempt under §8.8 does
+    /// not read them). Lanes not wanted hold garbage. The level and the
+    /// blocks are found on lanes; the blocks' bounds are read lane by lane
+    /// (there is no gather in the SIMD vocabulary) and reduced on lanes.
+    #[inline(always)]
+    pub fn summary_lanes<S: Simd>(
+        &self,
+        simd: S,
+        face: i32x8<S>,
+        [x0, y0, x1, y1]: [i32x8<S>; 4],
+        wanted: Mask<S>,
+        owned: Mask<S>,
+    ) -> SummaryLanes<S> {
+        let known = wanted & face.simd_lt(self.faces as i32) & face.simd_ge(0);
+        let unknown = SummaryLanes {
+            lo: splat(simd, f32::NEG_INFINITY),
+            hi: splat(simd, f32::INFINITY),
+            owner: i32x8::splat(simd, Ownership::UNKNOWN.owner as i32),
+            other: splat(simd, Ownership::UNKNOWN.other),
+        };
+        let Some(&(last_start, last_side)) = self.levels.last() else {
+            return unknown;
+        };
+        // The first level where each lane's rectangle spans at most 2 × 2
+        // blocks (the loop of `summary_level`, on lanes), the last level
+        // where none does.
+        let last_level = self.levels.len() - 1;
+        let (ax, bx) = (x0 >> FINEST_SHIFT as u32, x1 >> FINEST_SHIFT as u32);
+        let (ay, by) = (y0 >> FINEST_SHIFT as u32, y1 >> FINEST_SHIFT as u32);
+        let mut start = i32x8::splat(simd, last_start as i32);
+        let mut side = i32x8::splat(simd, last_side as i32);
+        let mut shift = i32x8::splat(simd, (last_level + FINEST_SHIFT) as i32);
+        let mut found = !known;
+        for (k, &(level_start, level_side)) in self.levels[..last_level].iter().enumerate() {
+            let k_bits = k as u32;
+            let fits = ((bx >> k_bits) - (ax >> k_bits)).simd_le(1)
+                & ((by >> k_bits) - (ay >> k_bits)).simd_le(1);
+            let here = fits & !found;
+            start = here.select(i32x8::splat(simd, level_start as i32), start);
+            side = here.select(i32x8::splat(simd, level_side as i32), side);
+            shift = here.select(i32x8::splat(simd, (k + FINEST_SHIFT) as i32), shift);
+            found |= fits;
+            if found.to_bitmask() == (1 << LANES) - 1 {
+                break;
+            }
+        }
+        let last = side - 1;
+        let (bx0, by0) = ((x0 >> shift).min(last), (y0 >> shift).min(last));
+        let (bx1, by1) = ((x1 >> shift).min(last), (y1 >> shift).min(last));
+        let first = start + (face * side + by0) * side + bx0;
+        let across = bx1
+            .simd_gt(bx0)
+            .select(i32x8::splat(simd, 1), i32x8::splat(simd, 0));
+        let down = by1.simd_gt(by0).select(side, i32x8::splat(simd, 0));
+        let cells: [[i32; LANES]; 4] = [
+            first.into(),
+            (first + across).into(),
+            (first + down).into(),
+            (first + down + across).into(),
+        ];
+        let (known_flags, owned_flags) = (flags(simd, known), flags(simd, known & owned));
+        let (mut lo, mut hi) = (splat(simd, f32::INFINITY), splat(simd, f32::NEG_INFINITY));
+        let mut owner = OwnershipLanes::splat(simd, Ownership::NONE);
+        for cell in cells {
+            let (mut cell_lo, mut cell_hi) = ([f32::INFINITY; LANES], [f32::NEG_INFINITY; LANES]);
+            let mut cell_owner = [Ownership::NONE.owner as i32; LANES];
+            let (mut near, mut other) = ([f32::INFINITY; LANES], [f32::INFINITY; LANES]);
+            for l in 0..LANES {
+                if !known_flags[l] {
+                    continue;
+                }
+                let i = cell[l] as usize;
+                if let (Some(&min), Some(&max)) = (self.min.get(i), self.max.get(i)) {
+                    (cell_lo[l], cell_hi[l]) = (min, max);
+                }
+                if owned_flags[l]
+                    && let Some(o) = self.owner.get(i)
+                {
+                    (cell_owner[l], near[l], other[l]) = (o.owner as i32, o.near, o.other);
+                }
+            }
+            lo = lo.min_precise(load(simd, cell_lo));
+            hi = hi.max_precise(load(simd, cell_hi));
+            owner = owner.merge(OwnershipLanes {
+                owner: i32x8::simd_from(simd, cell_owner),
+                near: load(simd, near),
+                other: load(simd, other),
+            });
+        }
+        SummaryLanes {
+            lo: known.select(lo, unknown.lo),
+            hi: known.select(hi, unknown.hi),
+            owner: known.select(owner.owner, unknown.owner),
+            other: known.select(owner.other, unknown.other),
+        }
     }
 }
 

@@ -1,9 +1,10 @@
 //! The filters' early-out tests for a batch of [`LANES`] lookups on SIMD
 //! lanes (docs/MODEL.md §8.9): each lane's tangent plane in texel space
 //! (`ShadowMap::texel_plane`), the square its taps read
-//! (`TexelPlane::footprint`) and what the taps' reach tells against the
-//! map's nearest caster, all lanes at once; only the pyramid's summary of
-//! each lane's rectangle is read lane by lane.
+//! (`TexelPlane::footprint`), what the taps' reach tells against the
+//! map's nearest caster and against the pyramid's summary of the square
+//! (`DepthPyramid::summary_lanes`: only the blocks' bounds are read lane
+//! by lane), and the PCSS search's width, all lanes at once.
 //!
 //! Every operation is the scalar one lane by lane, in the same order, so
 //! each lane's plane, footprint and verdict are the scalar lookup's bit
@@ -11,13 +12,14 @@
 
 use glam::{Mat4, Vec3};
 use umbra_raster::lanes::{
-    LANES, Lanes, Mask, Select, Simd, SimdBase, SimdCvtTruncate, SimdMask, Vec3Lanes, flags, i32x8,
-    splat,
+    LANES, Lanes, Mask, Select, Simd, SimdBase, SimdCvtTruncate, SimdFrom, SimdMask, Vec3Lanes,
+    flags, i32x8, load, splat,
 };
 
 use crate::fitting::MapProjection;
-use crate::map::{Occlusion, ShadowMap, TapReach};
-use crate::taps::{Footprint, TexelPlane};
+use crate::map::{ETA, MAX_SEARCH_TEXELS, Occlusion, PCSS_BOX_FRACTION, ShadowMap};
+use crate::pyramid::NO_OWNER;
+use crate::taps::TexelPlane;
 
 /// The tangent planes of a batch's receivers in the map's texel space:
 /// [`TexelPlane`]'s homogeneous coordinates per lane, and each lane's face.
@@ -103,8 +105,95 @@ impl ShadowMap {
     }
 
     /// `ShadowMap::occlusion` on the plane path for each lane where
-    /// `active`, the taps of lane `l` within ±`half[l]` texels; `(Some,
-    /// false)` elsewhere.
+    /// `active`, the taps of each lane within ±`half` texels of it, bit
+    /// for bit, all on lanes: the taps' reach, the square they read
+    /// ([`TexelPlane::footprint`]), the pyramid's summary of it
+    /// ([`DepthPyramid::summary_lanes`](crate::pyramid::DepthPyramid::summary_lanes))
+    /// and the verdict of `ShadowMap::occlusion_in`. Lanes not active are
+    /// `Some` (neither mask).
+    #[inline(always)]
+    pub(crate) fn occlusion_masks<S: Simd>(
+        &self,
+        planes: &PlaneLanes<S>,
+        receivers: &ReachLanes<S>,
+        half: Lanes<S>,
+        active: Mask<S>,
+    ) -> OcclusionLanes<S> {
+        let simd = receivers.depth.simd;
+        // TapReach::of per lane.
+        let spread = half * (receivers.g1.abs() + receivers.g2.abs());
+        let farthest = receivers.depth + spread - receivers.bias;
+        let nearest = receivers.depth - spread - receivers.bias;
+        let margin = splat(simd, 1e-5) * (receivers.depth.abs() + spread + receivers.bias.abs());
+        let far = farthest + margin;
+        let beyond = active & far.simd_le(self.nearest);
+        let rect = self.footprint_lanes(planes, half);
+        let looked_up = active & !beyond & rect.known;
+        let own = i32x8::simd_from(simd, receivers.own.map(|o| o as i32));
+        let owned = own.simd_ne(NO_OWNER as i32);
+        let face = i32x8::simd_from(simd, planes.face.map(|f| f as i32));
+        let summary = self
+            .pyramid
+            .summary_lanes(simd, face, rect.edges, looked_up, owned);
+        // `occlusion_in`: the receiver's own texels and texels beyond its
+        // taps, then every tap beyond the texels.
+        let none = far.simd_le(summary.lo)
+            | (owned & summary.owner.simd_eq(own) & far.simd_le(summary.other));
+        let all = !none & rect.inside & (nearest - margin).simd_gt(summary.hi);
+        OcclusionLanes {
+            none: beyond | (looked_up & none),
+            all: looked_up & all,
+            covered: active & !beyond & rect.covered,
+        }
+    }
+
+    /// [`ShadowMap::pcss_search_half`] per lane, and the search before
+    /// its clamp (`pcss_search_texels`).
+    #[inline(always)]
+    pub(crate) fn pcss_search_lanes<S: Simd>(
+        &self,
+        depth: Lanes<S>,
+        texel: Lanes<S>,
+        radius: f32,
+    ) -> (Lanes<S>, Lanes<S>) {
+        let simd = depth.simd;
+        let directional = matches!(self.projection, MapProjection::Ortho { .. });
+        // `f32::max` with 0 gives 0 for NaN, as `max` on lanes does with
+        // the 0 second.
+        let gap = (depth - splat(simd, self.nearest)).max(0.0);
+        let search_world = if directional {
+            gap * radius
+        } else {
+            gap * radius / self.nearest.max(1e-6)
+        };
+        let texels = search_world / texel;
+        // `f32::clamp` keeps a NaN.
+        let clamped = texels.max(1.0).min(MAX_SEARCH_TEXELS);
+        (texels.simd_eq(texels).select(clamped, texels), texels)
+    }
+
+    /// [`ShadowMap::pcss_filter_within_search`] per lane, from the
+    /// unclamped search `texels` of [`Self::pcss_search_lanes`].
+    #[inline(always)]
+    pub(crate) fn pcss_filter_within_search_lanes<S: Simd>(
+        &self,
+        texels: Lanes<S>,
+        texel: Lanes<S>,
+        radius: f32,
+        search: Lanes<S>,
+    ) -> Mask<S> {
+        let simd = texel.simd;
+        let directional = matches!(self.projection, MapProjection::Ortho { .. });
+        let slack = splat(
+            simd,
+            radius * ETA * if directional { self.nearest.abs() } else { 1.0 },
+        ) / texel;
+        let widest = (texels + slack) * PCSS_BOX_FRACTION;
+        widest.simd_le(search * (1.0 - ETA))
+    }
+
+    /// [`Self::occlusion_masks`] as one `(Occlusion, covered)` per lane;
+    /// `(Some, false)` where not `active`.
     #[inline(always)]
     pub(crate) fn occlusion_lanes<S: Simd>(
         &self,
@@ -114,44 +203,17 @@ impl ShadowMap {
         active: [bool; LANES],
     ) -> [(Occlusion, bool); LANES] {
         let simd = receivers.depth.simd;
-        let half_lanes = umbra_raster::lanes::load(simd, half);
-        // TapReach::of per lane.
-        let spread = half_lanes * (receivers.g1.abs() + receivers.g2.abs());
-        let farthest = receivers.depth + spread - receivers.bias;
-        let nearest = receivers.depth - spread - receivers.bias;
-        let margin = splat(simd, 1e-5) * (receivers.depth.abs() + spread + receivers.bias.abs());
-        let beyond = flags(simd, (farthest + margin).simd_le(self.nearest));
-        let footprints = self.footprint_lanes(planes, half_lanes);
-        let (farthest, nearest, margin): ([f32; LANES], [f32; LANES], [f32; LANES]) =
-            (farthest.into(), nearest.into(), margin.into());
-        let mut out = [(Occlusion::Some, false); LANES];
-        for (l, out) in out.iter_mut().enumerate() {
-            if !active[l] {
-                continue;
-            }
-            if beyond[l] {
-                *out = (Occlusion::None, false);
-                continue;
-            }
-            let reach = TapReach {
-                farthest: farthest[l],
-                nearest: nearest[l],
-                margin: margin[l],
-            };
-            *out = self.occlusion_in(&reach, receivers.own[l], planes.face[l], footprints[l]);
-        }
-        out
+        let active_mask = load(simd, active.map(f32::from)).simd_gt(0.0);
+        let masks = self.occlusion_masks(planes, receivers, load(simd, half), active_mask);
+        masks.per_lane(simd)
     }
 
     /// [`TexelPlane::footprint`] per lane, each over ±`extent` of its
     /// lane: the four corners of the tap square in the scalar's order of
-    /// operations, the extremes over the corners, and the rectangle.
+    /// operations, the extremes over the corners, and the rectangle of
+    /// `Footprint::from_extremes`.
     #[inline(always)]
-    fn footprint_lanes<S: Simd>(
-        &self,
-        planes: &PlaneLanes<S>,
-        extent: Lanes<S>,
-    ) -> [Footprint; LANES] {
+    fn footprint_lanes<S: Simd>(&self, planes: &PlaneLanes<S>, extent: Lanes<S>) -> RectLanes<S> {
         let simd = extent.simd;
         let size = self.size as f32;
         let [h0, h1, h2] = &planes.h;
@@ -179,33 +241,77 @@ impl ShadowMap {
             (lo_y, hi_y) = (lo_y.min(y), hi_y.max(y));
         }
         let cube = matches!(self.projection, MapProjection::Cube { .. });
-        let covered = flags(simd, in_front & in_range);
-        let known = flags(simd, in_front & finite);
-        // The scalar truncates to i64; truncating values first clamped
-        // into [−4, size + 4] (where i32 holds them) gives the same
-        // clamped rectangle and the same inside test.
-        let (lo_x, lo_y, hi_x, hi_y) = (
-            rect_edge(lo_x, size),
-            rect_edge(lo_y, size),
-            rect_edge(hi_x, size),
-            rect_edge(hi_y, size),
+        // `Footprint::from_extremes`: a single-face map's taps are always
+        // "covered" (a tap outside reads nothing); a rectangle where the
+        // corners are in front, finite and covered, 2 texels wider each
+        // way, clamped into the face. The scalar truncates to i64;
+        // truncating values first clamped into [−4, size + 4] (where i32
+        // holds them) gives the same clamped rectangle and inside test.
+        let covered = if cube {
+            in_front & in_range
+        } else {
+            simd.splat_mask32x8(true)
+        };
+        let known = in_front & finite & covered;
+        let last = self.size as i32 - 1;
+        let (x0, y0) = (rect_edge(lo_x, size) - 2, rect_edge(lo_y, size) - 2);
+        let (x1, y1) = (rect_edge(hi_x, size) + 2, rect_edge(hi_y, size) + 2);
+        let inside = if cube {
+            simd.splat_mask32x8(true)
+        } else {
+            x0.simd_ge(0) & y0.simd_ge(0) & x1.simd_le(last) & y1.simd_le(last)
+        };
+        let clamp = |v: i32x8<S>| v.max(0).min(last.max(0));
+        RectLanes {
+            edges: [clamp(x0), clamp(y0), clamp(x1), clamp(y1)],
+            known,
+            inside,
+            covered,
+        }
+    }
+}
+
+/// What the pyramid tells of each lane's taps ([`Occlusion`] as masks):
+/// none can be occluded, or all are (else some may be), and whether the
+/// lane's tangent plane covers them.
+pub(crate) struct OcclusionLanes<S: Simd> {
+    pub none: Mask<S>,
+    pub all: Mask<S>,
+    pub covered: Mask<S>,
+}
+
+impl<S: Simd> OcclusionLanes<S> {
+    /// One `(Occlusion, covered)` per lane.
+    #[inline(always)]
+    pub fn per_lane(&self, simd: S) -> [(Occlusion, bool); LANES] {
+        let (none, all, covered) = (
+            flags(simd, self.none),
+            flags(simd, self.all),
+            flags(simd, self.covered),
         );
-        // A loop, not `array::from_fn`: its closure is not inlined.
-        let mut out = [Footprint {
-            covered: false,
-            rect: None,
-        }; LANES];
+        let mut out = [(Occlusion::Some, false); LANES];
         for (l, out) in out.iter_mut().enumerate() {
-            let extremes = [
-                i64::from(lo_x[l]),
-                i64::from(lo_y[l]),
-                i64::from(hi_x[l]),
-                i64::from(hi_y[l]),
-            ];
-            *out = Footprint::from_extremes(covered[l], known[l], extremes, self.size, cube);
+            let occlusion = if none[l] {
+                Occlusion::None
+            } else if all[l] {
+                Occlusion::All
+            } else {
+                Occlusion::Some
+            };
+            *out = (occlusion, covered[l]);
         }
         out
     }
+}
+
+/// The rectangles of [`ShadowMap::footprint_lanes`]: `[x0, y0, x1, y1]`
+/// (inclusive, within the face) where `known`; `inside` where the
+/// widened rectangle needed no clamp (always on a cube map).
+struct RectLanes<S: Simd> {
+    edges: [i32x8<S>; 4],
+    known: Mask<S>,
+    inside: Mask<S>,
+    covered: Mask<S>,
 }
 
 /// `TexelPlane::new`'s `h0`, `h1`, `h2` per lane: the raster core's
@@ -262,8 +368,8 @@ fn clip_row<S: Simd>(view_projection: &Mat4, c: usize, v: &Vec3Lanes<S>, w: f32)
 /// A rectangle edge per lane: truncated toward zero after clamping into
 /// [−4, size + 4], where i32 holds it.
 #[inline(always)]
-fn rect_edge<S: Simd>(v: Lanes<S>, size: f32) -> [i32; LANES] {
-    i32x8::truncate_from(v.max(-4.0).min(size + 4.0)).into()
+fn rect_edge<S: Simd>(v: Lanes<S>, size: f32) -> i32x8<S> {
+    i32x8::truncate_from(v.max(-4.0).min(size + 4.0))
 }
 
 /// Whether each lane's magnitude is below +∞ (NaN is not).
