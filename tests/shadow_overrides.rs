@@ -226,10 +226,21 @@ fn the_map_cache_follows_the_overrides() {
         renderer.shadows().map(0).map(|m| m.size()),
         Some(LightShadows::MIN_MAP_SIZE)
     );
-    // A filter needs no new map, and applies at once.
+    // A map for the hard tap goes without the summaries filters read
+    // (docs/MODEL.md §8.2): a filter renders it once more, with them; a
+    // map with them serves the hard tap as it is, and a filter applies at
+    // once.
     assert_eq!(
         frame(&mut renderer, quality(ShadowQuality::Hard)),
         all("rendered")
+    );
+    assert_eq!(
+        frame(&mut renderer, quality(ShadowQuality::Pcf)),
+        all("rendered")
+    );
+    assert_eq!(
+        frame(&mut renderer, quality(ShadowQuality::Hard)),
+        all("cached")
     );
     assert_eq!(
         frame(&mut renderer, quality(ShadowQuality::Pcf)),

@@ -199,19 +199,23 @@ impl ShadowMaps {
             .iter()
             .position(|m| m.entity == entry.entity && (m.entity.is_some() || m.slot == slot))
             .map(|i| self.spare.swap_remove(i));
+        let filter = ShadowFilter::from_settings(&entry.light.settings);
+        // The one hard tap reads neither the pyramid nor the claims
+        // (`ShadowMap::occlusion` on its exact path): a hard map goes
+        // without them, and with them once a filter wants them.
+        let summaries = filter != ShadowFilter::Hard;
         self.key.set(
             entry.light.shape,
             size,
             projection,
-            &self.scene.objects,
-            &self.casters,
+            (&self.scene.objects, &self.casters),
+            summaries,
         );
-        let filter = ShadowFilter::from_settings(&entry.light.settings);
         if let Some(mut owned) = previous {
             owned.slot = slot;
             owned.map.filter = filter;
             owned.map.bias = self.bias;
-            if owned.map.key == self.key {
+            if owned.map.key.serves(&self.key) {
                 return (
                     Some(owned),
                     ShadowPassReport {
@@ -268,8 +272,13 @@ impl ShadowMaps {
         map.projection = projection;
         map.size = size;
         map.texels.reset(size);
+        let summaries = map.key.summaries;
         let owners = &mut self.owners;
-        rasterizer.install(|| owners.reset(size, projection.faces()));
+        if summaries {
+            rasterizer.install(|| owners.reset(size, projection.faces()));
+        } else {
+            owners.disable();
+        }
         self.pass.render(
             rasterizer,
             size,
@@ -281,6 +290,13 @@ impl ShadowMaps {
             &mut map.texels,
             &mut self.owners,
         )?;
+        if !summaries {
+            // No early-outs: every lookup takes its tap, and none is
+            // "beyond every caster".
+            map.pyramid.clear();
+            map.nearest = f32::NEG_INFINITY;
+            return Ok(());
+        }
         let ShadowMap {
             texels, pyramid, ..
         } = map;
@@ -563,6 +579,60 @@ mod tests {
                 "{light:?}: under the slab's edge"
             );
         }
+    }
+
+    /// A map for the one hard tap keeps neither the pyramid nor the
+    /// claims (they cost a pass over its texels), and its lookups are the
+    /// tap-by-tap reference's; a filter that reads them renders the map
+    /// again with them, and a map with them serves the hard tap as it is.
+    #[test]
+    fn a_hard_map_goes_without_summaries_until_a_filter_wants_them() {
+        let mut world = World::new();
+        world.spawn((
+            Transform::from_translation(Vec3::ZERO),
+            Mesh::new(shapes::plane(8.0, 4).unwrap()),
+            Material::default(),
+        ));
+        world.spawn((
+            Transform::from_translation(Vec3::new(-0.8, 0.6, 0.3)),
+            Mesh::new(shapes::sphere(0.6, 24).unwrap()),
+            Material::default(),
+        ));
+        let camera =
+            Camera::perspective(Vec3::new(0.0, 3.0, 5.0), Vec3::ZERO, 45.0, 0.1, 100.0).unwrap();
+        let light = ShadowLight::point(
+            &PointLight::new(Vec3::new(0.1, 2.4, 0.2), Vec3::ONE, Attenuation::NONE).unwrap(),
+        )
+        .expect("a shadowable light");
+        let pcf = LightShadows::default().with_map_size(256).unwrap();
+        let hard = pcf.with_filter(false, 1).unwrap();
+        assert_eq!(ShadowFilter::from_settings(&hard), ShadowFilter::Hard);
+        assert_ne!(ShadowFilter::from_settings(&pcf), ShadowFilter::Hard);
+        let entry = |settings| {
+            [ShadowLightEntry {
+                entity: None,
+                light: ShadowLight { settings, ..light },
+            }]
+        };
+        let mut maps = ShadowMaps::default();
+        let mut rasterizer = Rasterizer::default();
+        let mut update = |maps: &mut ShadowMaps, settings| {
+            maps.update(&world, &camera, 1.5, &entry(settings), &mut rasterizer);
+            let map = maps.map(0).expect("the sphere is in reach");
+            (maps.reports()[0].outcome, map.pyramid.nearest().is_some())
+        };
+        assert_eq!(update(&mut maps, hard), (PassOutcome::Rendered, false));
+        let map = maps.map(0).unwrap();
+        for i in 0..400 {
+            let (x, z) = ((i % 20) as f32 / 19.0, (i / 20) as f32 / 19.0);
+            let pos = Vec3::new(-3.0 + 6.0 * x, 0.0, -3.0 + 6.0 * z);
+            let fast = map.visibility(pos, Vec3::Y);
+            assert_eq!(fast, map.visibility_reference(pos, Vec3::Y), "{pos}");
+        }
+        assert_eq!(update(&mut maps, hard), (PassOutcome::Cached, false));
+        assert_eq!(update(&mut maps, pcf), (PassOutcome::Rendered, true));
+        assert_eq!(update(&mut maps, pcf), (PassOutcome::Cached, true));
+        assert_eq!(update(&mut maps, hard), (PassOutcome::Cached, true));
     }
 
     fn compare_windowed_with_whole(world: &World, camera: &Camera, settings: LightShadows) {

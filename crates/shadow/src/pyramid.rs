@@ -109,6 +109,18 @@ pub(crate) struct OwnerGrid {
 }
 
 impl OwnerGrid {
+    /// Knows nothing of any block and takes no claim, for a map without
+    /// summaries (keeping its memory).
+    pub fn disable(&mut self) {
+        self.known = false;
+        self.faces = 0;
+    }
+
+    /// Whether the grid takes claims.
+    pub fn active(&self) -> bool {
+        self.known
+    }
+
     /// Empties the grid for `faces` faces of `size`² texels (keeping its
     /// memory).
     pub fn reset(&mut self, size: u32, faces: usize) {
@@ -311,6 +323,12 @@ impl DepthPyramid {
             }
             source_side = side;
         }
+    }
+
+    /// Empties the pyramid (keeping its memory): no early-outs.
+    pub fn clear(&mut self) {
+        self.levels.clear();
+        self.faces = 0;
     }
 
     /// The smallest stored distance of every face (+∞ when nothing is

@@ -204,9 +204,11 @@ impl DepthPass {
                     a & b & c == 0
                 }));
                 let (texel_pos, triangles) = (&self.texel_pos, &self.face_triangles);
-                claim(
-                    owners, face, size, measure, object, world, texel_pos, triangles,
-                );
+                if owners.active() {
+                    claim(
+                        owners, face, size, measure, object, world, texel_pos, triangles,
+                    );
+                }
                 self.batch_triangles
                     .extend(self.face_triangles.iter().map(|t| t.map(|i| i + base)));
                 if self.reference_draws {
