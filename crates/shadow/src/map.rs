@@ -42,7 +42,9 @@ pub struct ShadowMap {
     /// only within each face's window of drawn tiles.
     pub(crate) texels: FaceTexels,
     /// The smallest stored distance (the nearest caster), for the PCSS
-    /// blocker search.
+    /// search and the filters' "beyond every caster" early-out; −∞ in a
+    /// map for the hard tap, which keeps no summaries (then nothing is
+    /// beyond it).
     pub(crate) nearest: f32,
     /// Nearest and farthest distance per block, for early-outs.
     pub(crate) pyramid: DepthPyramid,

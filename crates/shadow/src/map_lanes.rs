@@ -124,23 +124,15 @@ impl ShadowMap {
         wanted: [bool; LANES],
         receiver: Option<ConvexReceiver>,
     ) -> [f32; LANES] {
-        let hard = self.filter == ShadowFilter::Hard;
-        let receivers = self.receiver_lanes(pos_world, normal_world, receiver, !hard);
-        if hard {
-            // One tap per lane: all on lanes, gathers aside.
-            // Lanes not wanted or without a receiver are lit: a select on
-            // lanes rather than a loop over two arrays of flags.
-            let simd = receivers.depth.simd;
-            let wanted = load(simd, wanted.map(f32::from)).simd_gt(0.0);
-            let lit =
-                (wanted & receivers.valid).select(self.hard_lanes(&receivers), splat(simd, 1.0));
-            return lit.into();
-        }
+        // The hard tap needs no tangent frame.
+        let tangents = self.filter != ShadowFilter::Hard;
+        let receivers = self.receiver_lanes(pos_world, normal_world, receiver, tangents);
         self.filtered_lanes(&receivers, wanted)
     }
 
     /// [`ShadowMap::filtered`] of each wanted lane with a receiver, 1
-    /// elsewhere: each lane's steps as the scalar lookup takes them. The
+    /// elsewhere: each lane's steps as the scalar lookup takes them (the
+    /// hard tap: one read per lane, [`Self::hard_lanes`]). The
     /// first step — the tangent planes, the reach of the taps and what the
     /// pyramid tells of them (`steps_lanes.rs`) — runs on SIMD lanes for
     /// the whole batch, and where it settles every lane (as it does for
@@ -163,7 +155,9 @@ impl ShadowMap {
         // Per lane, the half width of the first test and, for PCF, its
         // kernel.
         let (half, kernel, search_texels) = match self.filter {
-            // One tap: no plane, no pyramid (`visibility_in` takes it).
+            // One tap per lane, all on lanes: no plane, no pyramid. Lanes
+            // not wanted or without a receiver are lit: a select on lanes
+            // rather than a loop over two arrays of flags.
             ShadowFilter::Hard => {
                 return active
                     .select(self.hard_lanes(lanes), splat(simd, 1.0))

@@ -454,6 +454,7 @@ impl<'a> ShadowsOn<'a> {
 mod tests {
     use super::*;
     use crate::map::{Step, TapPath};
+    use umbra_raster::lanes::{LANES, Vec3Batch};
     use umbra_scene::{
         Attenuation, DirectionalLight, LightShadows, Material, Mesh, PointLight, SpotCone,
         SpotLight, Transform, shapes,
@@ -498,8 +499,8 @@ mod tests {
         ));
         let camera =
             Camera::perspective(Vec3::new(0.0, 3.0, 5.0), Vec3::ZERO, 45.0, 0.1, 100.0).unwrap();
-        let hard = LightShadows::default().with_map_size(256).unwrap();
-        let pcf = hard.with_filter(false, 3).unwrap();
+        let pcf = LightShadows::default().with_map_size(256).unwrap();
+        let hard = pcf.with_filter(false, 1).unwrap();
         let pcss = LightShadows::new(true, 0.3)
             .unwrap()
             .with_filter(true, 1)
@@ -622,13 +623,27 @@ mod tests {
             (maps.reports()[0].outcome, map.pyramid.nearest().is_some())
         };
         assert_eq!(update(&mut maps, hard), (PassOutcome::Rendered, false));
+        // The hard tap on SIMD lanes (the scalar one is the reference's
+        // exact path) on a map without summaries.
         let map = maps.map(0).unwrap();
-        for i in 0..400 {
-            let (x, z) = ((i % 20) as f32 / 19.0, (i / 20) as f32 / 19.0);
-            let pos = Vec3::new(-3.0 + 6.0 * x, 0.0, -3.0 + 6.0 * z);
-            let fast = map.visibility(pos, Vec3::Y);
-            assert_eq!(fast, map.visibility_reference(pos, Vec3::Y), "{pos}");
+        let mut shadowed = 0;
+        for row in 0..24 {
+            let points: [Vec3; LANES] = std::array::from_fn(|l| {
+                let (x, z) = ((row * LANES + l) % 16, (row * LANES + l) / 16);
+                Vec3::new(-3.0 + 0.4 * x as f32, 0.0, -3.0 + 0.5 * z as f32)
+            });
+            let lanes = map.visibility_lanes(
+                &Vec3Batch::from_vectors(points),
+                &Vec3Batch::from_vectors([Vec3::Y; LANES]),
+                [true; LANES],
+                None,
+            );
+            for (pos, lane) in points.into_iter().zip(lanes) {
+                assert_eq!(lane, map.visibility_reference(pos, Vec3::Y), "{pos}");
+                shadowed += usize::from(lane == 0.0);
+            }
         }
+        assert!(shadowed > 3, "the sphere's shadow is among the points");
         assert_eq!(update(&mut maps, hard), (PassOutcome::Cached, false));
         assert_eq!(update(&mut maps, pcf), (PassOutcome::Rendered, true));
         assert_eq!(update(&mut maps, pcf), (PassOutcome::Cached, true));

@@ -458,7 +458,8 @@ impl DepthPyramid {
     /// rectangle `[x0, y0, x1, y1]` (each `x0 ≤ x1`, `y0 ≤ y1`, within
     /// the face), bit for bit; the owners only where `owned` too (elsewhere
     /// they are [`Ownership::NONE`]: a lookup not exempt under §8.8 does
-    /// not read them). Lanes not wanted hold garbage. The level and the
+    /// not read them). Lanes not wanted hold the summary of an empty
+    /// pyramid (nothing known). The level and the
     /// blocks are found on lanes; the blocks' bounds are read lane by lane
     /// (there is no gather in the SIMD vocabulary) and reduced on lanes.
     #[inline(always)]
@@ -481,7 +482,8 @@ impl DepthPyramid {
             return unknown;
         };
         // The first level where each lane's rectangle spans at most 2 × 2
-        // blocks (the loop of `summary_level`, on lanes), the last level
+        // blocks (`summary_level` as a loop over the levels, on lanes),
+        // the last level
         // where none does.
         let last_level = self.levels.len() - 1;
         let (ax, bx) = (x0 >> FINEST_SHIFT as u32, x1 >> FINEST_SHIFT as u32);

@@ -158,9 +158,9 @@ impl ShadowMap {
     ) -> (Lanes<S>, Lanes<S>) {
         let simd = depth.simd;
         let directional = matches!(self.projection, MapProjection::Ortho { .. });
-        // `f32::max` with 0 gives 0 for NaN, as `max` on lanes does with
-        // the 0 second.
-        let gap = (depth - splat(simd, self.nearest)).max(0.0);
+        // `f32::max` gives 0 for NaN, as `max_precise` does (plain `max`
+        // on lanes is the CPU's: NaN on NEON).
+        let gap = (depth - splat(simd, self.nearest)).max_precise(0.0);
         let search_world = if directional {
             gap * radius
         } else {
