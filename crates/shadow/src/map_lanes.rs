@@ -52,12 +52,26 @@ struct ReceiverLanes<S: Simd> {
 }
 
 impl<S: Simd> ReceiverLanes<S> {
+    /// Per lane, the convex object whose texels its lookup may pass over
+    /// (docs/MODEL.md §8.8), else [`NO_OWNER`].
+    #[inline(always)]
+    pub fn own(&self) -> [u32; LANES] {
+        let exempt = flags(self.depth.simd, self.exempt);
+        let id = self.convex.map_or(NO_OWNER, |c| c.id);
+        let mut own = [NO_OWNER; LANES];
+        for (own, exempt) in own.iter_mut().zip(exempt) {
+            if exempt {
+                *own = id;
+            }
+        }
+        own
+    }
+
     /// The receiver of lane `i`, if it has one.
     #[inline(always)]
     pub fn lanes(&self) -> [Option<Receiver>; LANES] {
         let valid = flags(self.depth.simd, self.valid);
-        let exempt = flags(self.depth.simd, self.exempt);
-        let id = self.convex.map_or(NO_OWNER, |c| c.id);
+        let own = self.own();
         let mut receivers = [None; LANES];
         for (i, receiver) in receivers.iter_mut().enumerate() {
             if !valid[i] {
@@ -72,7 +86,7 @@ impl<S: Simd> ReceiverLanes<S> {
                 g1: self.g1[i],
                 g2: self.g2[i],
                 bias: self.bias[i],
-                own: if exempt[i] { id } else { NO_OWNER },
+                own: own[i],
             });
         }
         receivers
@@ -172,14 +186,7 @@ impl ShadowMap {
                 (half, (0.0, 1), texels)
             }
         };
-        let exempt = flags(simd, lanes.exempt);
-        let id = lanes.convex.map_or(NO_OWNER, |c| c.id);
-        let mut own = [NO_OWNER; LANES];
-        for (own, exempt) in own.iter_mut().zip(exempt) {
-            if exempt {
-                *own = id;
-            }
-        }
+        let own = lanes.own();
         let planes = self.texel_planes_lanes(&lanes.pos, &lanes.e1, &lanes.e2, lanes.texel);
         let reach = ReachLanes {
             depth: lanes.depth,
@@ -199,16 +206,15 @@ impl ShadowMap {
             }
             _ => first.all,
         };
+        // (`all` holds only for active lanes, and never with `none`.)
         let taps = active & !first.none & !umbra;
         if taps.to_bitmask() == 0 {
-            return (active & !first.none & umbra)
-                .select(splat(simd, 0.0), splat(simd, 1.0))
-                .into();
+            return umbra.select(splat(simd, 0.0), splat(simd, 1.0)).into();
         }
 
         let receivers = lanes.lanes();
         let half: [f32; LANES] = half.into();
-        let (taps, umbra) = (flags(simd, taps), flags(simd, active & !first.none & umbra));
+        let (taps, umbra) = (flags(simd, taps), flags(simd, umbra));
         let covered = flags(simd, first.covered);
         let mut paths = [TapPath::Exact; LANES];
         let mut steps = [Step::Done(1.0); LANES];
@@ -744,12 +750,11 @@ fn orthonormal_pair<S: Simd>(w: &Vec3Lanes<S>) -> (Vec3Lanes<S>, Vec3Lanes<S>) {
 mod tests {
     use super::*;
     use crate::light::ShadowLight;
+    use crate::maps::tests::every_kind_of_caster;
     use crate::maps::{ShadowLightEntry, ShadowMaps};
-    use hecs::World;
     use umbra_raster::Rasterizer;
     use umbra_scene::{
-        Attenuation, Camera, DirectionalLight, LightShadows, Material, Mesh, PointLight, SpotCone,
-        SpotLight, Transform, shapes,
+        Attenuation, Camera, DirectionalLight, LightShadows, PointLight, SpotCone, SpotLight,
     };
 
     /// The first step of every filtered lookup on lanes — the PCSS
@@ -763,35 +768,10 @@ mod tests {
     /// it: a wrong early-out whose taps would agree changes nothing there.
     #[test]
     fn first_steps_on_lanes_are_the_scalar_steps() {
-        let mut world = World::new();
-        let floor = world.spawn((
-            Transform::from_translation(Vec3::ZERO),
-            Mesh::new(shapes::plane(8.0, 8).unwrap()),
-            Material::default(),
-        ));
-        let sphere = world.spawn((
-            Transform::from_translation(Vec3::new(-0.8, 0.6, 0.3)),
-            Mesh::new(shapes::sphere(0.6, 24).unwrap()),
-            Material::default(),
-        ));
-        world.spawn((
-            Transform::from_translation(Vec3::new(0.9, 0.5, -0.4)),
-            Mesh::new(shapes::cube(0.5).unwrap()),
-            Material::default(),
-        ));
-        world.spawn((
-            Transform::from_translation(Vec3::new(0.4, 0.35, 1.2)),
-            Mesh::new(shapes::torus(0.5, 0.18, 32, 12).unwrap()),
-            Material::default(),
-        ));
-        // A box under the floor makes the floor a caster: points under it
-        // are in umbra up to the map's edges, where the taps' square is
+        // The box under the floor makes the floor a caster: points under
+        // it are in umbra up to the map's edges, where the taps' square is
         // clamped (and a single-face map's umbra is not promised).
-        world.spawn((
-            Transform::from_translation(Vec3::new(0.2, -0.5, 0.1)),
-            Mesh::new(shapes::cube(0.3).unwrap()),
-            Material::default(),
-        ));
+        let (world, floor, sphere) = every_kind_of_caster(8);
         let camera =
             Camera::perspective(Vec3::new(0.0, 3.0, 5.0), Vec3::ZERO, 45.0, 0.1, 100.0).unwrap();
         let settings = LightShadows::new(true, 0.3)
@@ -885,13 +865,7 @@ mod tests {
                 let pos = Vec3Lanes::from_batch(simd, &pos);
                 let normal = Vec3Lanes::from_batch(simd, &normal);
                 let r = map.receiver_lanes(&pos, &normal, convex, true);
-                let mut own = [NO_OWNER; LANES];
-                let exempt_lanes = flags(simd, r.exempt);
-                for (own, exempt) in own.iter_mut().zip(exempt_lanes) {
-                    if exempt {
-                        *own = convex.map_or(NO_OWNER, |c| c.id);
-                    }
-                }
+                let own = r.own();
                 let planes = map.texel_planes_lanes(&r.pos, &r.e1, &r.e2, r.texel);
                 let reach = ReachLanes { depth: r.depth, g1: r.g1, g2: r.g2, bias: r.bias, own };
                 let steps = map

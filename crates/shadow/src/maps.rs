@@ -451,7 +451,7 @@ impl<'a> ShadowsOn<'a> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::map::{Step, TapPath};
     use umbra_raster::lanes::{LANES, Vec3Batch};
@@ -469,34 +469,7 @@ mod tests {
     /// nothing), and the solids' back faces are left out.
     #[test]
     fn windows_store_the_whole_map_in_a_fraction_of_its_texels() {
-        let mut world = World::new();
-        world.spawn((
-            Transform::from_translation(Vec3::ZERO),
-            Mesh::new(shapes::plane(8.0, 4).unwrap()),
-            Material::default(),
-        ));
-        world.spawn((
-            Transform::from_translation(Vec3::new(-0.8, 0.6, 0.3)),
-            Mesh::new(shapes::sphere(0.6, 24).unwrap()),
-            Material::default(),
-        ));
-        world.spawn((
-            Transform::from_translation(Vec3::new(0.9, 0.5, -0.4)),
-            Mesh::new(shapes::cube(0.5).unwrap()),
-            Material::default(),
-        ));
-        // A torus: solid but not convex, so it shadows itself.
-        world.spawn((
-            Transform::from_translation(Vec3::new(0.4, 0.35, 1.2)),
-            Mesh::new(shapes::torus(0.5, 0.18, 32, 12).unwrap()),
-            Material::default(),
-        ));
-        // A box under the floor keeps the floor a caster too.
-        world.spawn((
-            Transform::from_translation(Vec3::new(0.2, -0.5, 0.1)),
-            Mesh::new(shapes::cube(0.3).unwrap()),
-            Material::default(),
-        ));
+        let (world, _, _) = every_kind_of_caster(4);
         let camera =
             Camera::perspective(Vec3::new(0.0, 3.0, 5.0), Vec3::ZERO, 45.0, 0.1, 100.0).unwrap();
         let pcf = LightShadows::default().with_map_size(256).unwrap();
@@ -580,6 +553,40 @@ mod tests {
                 "{light:?}: under the slab's edge"
             );
         }
+    }
+
+    /// A floor of `floor_subdivisions` (8 × 8 world units) with a sphere
+    /// (convex), a cube, a torus (solid but not convex, so it shadows
+    /// itself) and, under the floor, a box that keeps the floor a caster
+    /// too; and the floor's and the sphere's entities.
+    pub(crate) fn every_kind_of_caster(floor_subdivisions: u32) -> (World, Entity, Entity) {
+        let mut world = World::new();
+        let floor = world.spawn((
+            Transform::from_translation(Vec3::ZERO),
+            Mesh::new(shapes::plane(8.0, floor_subdivisions).unwrap()),
+            Material::default(),
+        ));
+        let sphere = world.spawn((
+            Transform::from_translation(Vec3::new(-0.8, 0.6, 0.3)),
+            Mesh::new(shapes::sphere(0.6, 24).unwrap()),
+            Material::default(),
+        ));
+        world.spawn((
+            Transform::from_translation(Vec3::new(0.9, 0.5, -0.4)),
+            Mesh::new(shapes::cube(0.5).unwrap()),
+            Material::default(),
+        ));
+        world.spawn((
+            Transform::from_translation(Vec3::new(0.4, 0.35, 1.2)),
+            Mesh::new(shapes::torus(0.5, 0.18, 32, 12).unwrap()),
+            Material::default(),
+        ));
+        world.spawn((
+            Transform::from_translation(Vec3::new(0.2, -0.5, 0.1)),
+            Mesh::new(shapes::cube(0.3).unwrap()),
+            Material::default(),
+        ));
+        (world, floor, sphere)
     }
 
     /// A map for the one hard tap keeps neither the pyramid nor the

@@ -483,8 +483,7 @@ impl DepthPyramid {
         };
         // The first level where each lane's rectangle spans at most 2 × 2
         // blocks (`summary_level` as a loop over the levels, on lanes),
-        // the last level
-        // where none does.
+        // the last level where none does.
         let last_level = self.levels.len() - 1;
         let (ax, bx) = (x0 >> FINEST_SHIFT as u32, x1 >> FINEST_SHIFT as u32);
         let (ay, by) = (y0 >> FINEST_SHIFT as u32, y1 >> FINEST_SHIFT as u32);
