@@ -250,15 +250,15 @@ pub(crate) fn read_in_windows<S: Simd>(
 /// past the end.
 #[inline(always)]
 fn read_texels(texels: &[f32], index: [i32; LANES]) -> [f32; LANES] {
-    let mut stored = [f32::INFINITY; LANES];
-    for (stored, index) in stored.iter_mut().zip(index) {
-        if let Ok(index) = usize::try_from(index)
-            && let Some(&texel) = texels.get(index)
-        {
-            *stored = texel;
-        }
-    }
-    stored
+    // A negative index, as u32, is 2³¹ or more: past the end of the
+    // stored texels, which the lanes index only when they number fewer
+    // ([`indexable`]).
+    index.map(|i| {
+        texels
+            .get(i as u32 as usize)
+            .copied()
+            .unwrap_or(f32::INFINITY)
+    })
 }
 
 /// A texel coordinate clamped into [0, size − 1] as `f32::clamp` clamps

@@ -460,8 +460,9 @@ impl DepthPyramid {
     /// they are [`Ownership::NONE`]: a lookup not exempt under §8.8 does
     /// not read them). Lanes not wanted hold the summary of an empty
     /// pyramid (nothing known). The level and the
-    /// blocks are found on lanes; the blocks' bounds are read lane by lane
-    /// (there is no gather in the SIMD vocabulary) and reduced on lanes.
+    /// blocks are found on lanes; a block every lane reads is read once,
+    /// others lane by lane (there is no gather in the SIMD vocabulary),
+    /// and the bounds are reduced on lanes.
     #[inline(always)]
     pub fn summary_lanes<S: Simd>(
         &self,
@@ -521,7 +522,36 @@ impl DepthPyramid {
         let (known_flags, owned_flags) = (flags(simd, known), flags(simd, known & owned));
         let (mut lo, mut hi) = (splat(simd, f32::INFINITY), splat(simd, f32::NEG_INFINITY));
         let mut owner = OwnershipLanes::splat(simd, Ownership::NONE);
+        let Some(first_known) = known_flags.iter().position(|&k| k) else {
+            return unknown;
+        };
+        let all = (1 << LANES) - 1;
+        let any_owned = (known & owned).to_bitmask() != 0;
         for cell in cells {
+            // The lanes of a batch are neighbouring pixels, whose
+            // rectangles mostly share their blocks: a block every known
+            // lane reads is read once (the same values, so the same
+            // result as the reads lane by lane).
+            let key = cell[first_known];
+            let shared = i32x8::simd_from(simd, cell).simd_eq(key) | !known;
+            if shared.to_bitmask() == all {
+                let i = key as usize;
+                if let (Some(&min), Some(&max)) = (self.min.get(i), self.max.get(i)) {
+                    lo = lo.min_precise(splat(simd, min));
+                    hi = hi.max_precise(splat(simd, max));
+                }
+                if any_owned && let Some(&o) = self.owner.get(i) {
+                    let none = OwnershipLanes::splat(simd, Ownership::NONE);
+                    let o = OwnershipLanes::splat(simd, o);
+                    let mine = known & owned;
+                    owner = owner.merge(OwnershipLanes {
+                        owner: mine.select(o.owner, none.owner),
+                        near: mine.select(o.near, none.near),
+                        other: mine.select(o.other, none.other),
+                    });
+                }
+                continue;
+            }
             let (mut cell_lo, mut cell_hi) = ([f32::INFINITY; LANES], [f32::NEG_INFINITY; LANES]);
             let mut cell_owner = [Ownership::NONE.owner as i32; LANES];
             let (mut near, mut other) = ([f32::INFINITY; LANES], [f32::INFINITY; LANES]);
