@@ -412,6 +412,63 @@ mesh = { shape = "sphere" }
     assert_eq!(stats.plan.light_object_pairs_skipped, 1, "{:?}", stats.plan);
 }
 
+/// A bright point light whose range (docs/MODEL.md §4.2) ends short of the
+/// sphere adds nothing to it, so the planner skips it there — and the frame
+/// equals the exhaustive one; moved within range, it is evaluated and lights
+/// the sphere.
+#[test]
+fn a_point_light_out_of_its_range_is_skipped() {
+    let scene_with = |x: f32| {
+        scene_text(&format!(
+            r#"
+[camera]
+eye = [0, 0, 5]
+target = [0, 0, 0]
+
+[[light]]
+kind = "directional"
+direction = [0, -1, -1]
+intensity = 0.5
+
+[[light]]
+kind = "point"
+position = [{x}, 0, 0]
+intensity = 4
+range = 3
+
+[[object]]
+mesh = {{ shape = "sphere" }}
+"#
+        ))
+    };
+    let far = scene_with(5.0);
+    let (image, stats) = render(&far, &far.camera, &RenderOptions::default());
+    assert_eq!(
+        (
+            stats.plan.light_object_pairs_evaluated,
+            stats.plan.light_object_pairs_skipped
+        ),
+        (1, 1),
+        "{:?}",
+        stats.plan
+    );
+    let exhaustive = RenderOptions {
+        exhaustive: true,
+        ..RenderOptions::default()
+    };
+    let (every_pair, _) = render(&far, &far.camera, &exhaustive);
+    assert_eq!(image, every_pair);
+    // Within range (the sphere's near side is 1 from the light): lit.
+    let near = scene_with(2.0);
+    let (lit, stats) = render(&near, &near.camera, &RenderOptions::default());
+    assert_eq!(
+        stats.plan.light_object_pairs_evaluated, 2,
+        "{:?}",
+        stats.plan
+    );
+    assert_ne!(lit, image);
+}
+
 /// A double-sided plane seen from below is drawn, and lit by a light
 /// below it (its normal turned towards the eye); a one-sided one is
 /// culled, leaving the background.

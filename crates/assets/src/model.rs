@@ -58,6 +58,24 @@ pub(crate) enum LightComponent {
 }
 
 impl LightComponent {
+    /// The same light with its intensity times `k` (finite, ≥ 0).
+    pub fn scaled(self, k: f32) -> Self {
+        match self {
+            Self::Directional(mut l) => {
+                l.intensity *= k;
+                Self::Directional(l)
+            }
+            Self::Point(mut l) => {
+                l.intensity *= k;
+                Self::Point(l)
+            }
+            Self::Spot(mut l) => {
+                l.intensity *= k;
+                Self::Spot(l)
+            }
+        }
+    }
+
     /// Spawns the light as an entity named `name`.
     pub fn spawn(self, world: &mut hecs::World, name: umbra_scene::Name) -> hecs::Entity {
         match self {

@@ -389,6 +389,9 @@ pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetErr
     let mut parts = Vec::new();
     let mut face_cursor = 0;
     let mut degenerate: Vec<FaceRecord> = Vec::new();
+    // Faces that cross themselves in every projection, with the triangles
+    // each lost.
+    let mut crossed: Vec<(FaceRecord, usize)> = Vec::new();
     let mut dropped: Vec<Dropped> = Vec::new();
     let mut repaired_normals = 0;
     for model in &models {
@@ -445,20 +448,25 @@ pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetErr
                 .iter()
                 .map(|&i| positions.get(i as usize).copied().unwrap_or(Vec3::NAN))
                 .collect();
-            let mapped: Option<Vec<[u32; 3]>> = umbra_raster::triangulate_polygon_3d(&points)
-                .ok()
-                .and_then(|local| {
-                    local
-                        .iter()
-                        .map(|t| {
-                            let [a, b, c] = t.map(|k| corners.get(k as usize).copied());
-                            Some([a?, b?, c?])
-                        })
-                        .collect()
-                });
-            match mapped {
-                Some(mapped) => triangles.extend(mapped),
-                None => degenerate.extend(record.filter(|r| r.corners == arity)),
+            let face = umbra_raster::triangulate_face_3d(&points).ok();
+            let mapped: Option<Vec<[u32; 3]>> = face.as_ref().and_then(|face| {
+                face.triangles
+                    .iter()
+                    .map(|t| {
+                        let [a, b, c] = t.map(|k| corners.get(k as usize).copied());
+                        Some([a?, b?, c?])
+                    })
+                    .collect()
+            });
+            let record = record.filter(|r| r.corners == arity);
+            match (mapped, face) {
+                (Some(mapped), Some(face)) => {
+                    triangles.extend(mapped);
+                    if face.missing() > 0 {
+                        crossed.extend(record.map(|r| (r, face.missing())));
+                    }
+                }
+                _ => degenerate.extend(record),
             }
         }
 
@@ -510,6 +518,16 @@ pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetErr
             file.display(),
             first.line,
             degenerate.len(),
+            first.number
+        ));
+    }
+    if let Some((first, _)) = crossed.first() {
+        let lost: usize = crossed.iter().map(|&(_, lost)| lost).sum();
+        warnings.push(format!(
+            "{}:{}: {} face(s) cross themselves and lost {lost} triangle(s) (the parts that wind against the rest of the face); the first is face {}",
+            file.display(),
+            first.line,
+            crossed.len(),
             first.number
         ));
     }
@@ -613,6 +631,34 @@ mod tests {
             [format!(
                 "{}: dropped 1 part(s) with nothing to draw: part \"flat\" (all 2 of its faces \
                  have zero area)",
+                file.display()
+            )]
+        );
+    }
+
+    /// Step 10's report: a quad from a public scan lost one of its two
+    /// triangles without a word. It is bent, and along its normal's
+    /// largest axis it crossed itself; now it keeps both, and a face that
+    /// crosses itself in its own plane says what it lost.
+    #[test]
+    fn bent_faces_keep_their_triangles_and_crossed_ones_say_what_they_lose() {
+        let scan_quad = "v 11.424191 227.11412 46.411819\nv 11.773045 227.911987 46.302418\nv 11.707062 227.626556 46.342155\nv 11.41707 226.8853 46.168762\nf 1 2 3 4\n";
+        // A bow tie: its two lobes wind against each other.
+        let bow_tie = "v 0 0 0\nv 2 2 0\nv 2 0 0\nv 0 1 0\nf 1 2 3 4\n";
+        let dir = crate::tests::scratch_dir("obj-bent-faces");
+        let file = dir.join("case.obj");
+        std::fs::write(&file, scan_quad).unwrap();
+        let model = load(&file, &LoadOptions::default()).unwrap();
+        assert_eq!(model.parts[0].mesh.triangles().len(), 2);
+        assert!(model.warnings.is_empty(), "{:?}", model.warnings);
+
+        std::fs::write(&file, bow_tie).unwrap();
+        let model = load(&file, &LoadOptions::default()).unwrap();
+        assert_eq!(model.parts[0].mesh.triangles().len(), 1);
+        assert_eq!(
+            model.warnings,
+            vec![format!(
+                "{}:5: 1 face(s) cross themselves and lost 1 triangle(s) (the parts that wind against the rest of the face); the first is face 1",
                 file.display()
             )]
         );

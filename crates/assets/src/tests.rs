@@ -529,6 +529,11 @@ fn khr_lights_and_cameras_map_onto_umbra_lights() {
     // Its own lights, no rig.
     assert!(names(&scene).iter().all(|n| !n.starts_with("default rig")));
 
+    // Exposed together (gltf_file/lights.rs): every intensity times
+    // 1 / Σ illuminance at the model's centre — the sun's 2 lux (its
+    // colour's brightest channel is 1), the bulb's 100 cd at 4, the
+    // torch's 50 cd at √18.
+    let exposure = 1.0 / (2.0 + 100.0 / 16.0 + 50.0 / 18.0);
     let mut suns = scene.world.query::<(&Name, &DirectionalLight)>();
     let (name, sun) = suns.iter().next().unwrap();
     assert_eq!(name.0, "sun");
@@ -537,16 +542,20 @@ fn khr_lights_and_cameras_map_onto_umbra_lights() {
         "{}",
         sun.direction
     );
-    assert!((sun.intensity - Vec3::new(2.0, 1.8, 1.6)).length() < 1e-5);
+    assert!((sun.intensity - exposure * Vec3::new(2.0, 1.8, 1.6)).length() < 1e-5);
     drop(suns);
 
     // The bulb is 4 above the ground's centre: d_ref = 4, C_2 = 4 / d_ref,
-    // and at d_ref it delivers 100 cd / 4² as glTF's inverse square does.
+    // and at d_ref it delivers 100 cd / 4² as glTF's inverse square does
+    // (exposed).
     let mut bulbs = scene.world.query::<&PointLight>();
     let bulb = bulbs.iter().next().unwrap();
     assert!((bulb.position - Vec3::new(0.0, 4.0, 0.0)).length() < 1e-5);
     assert!((bulb.attenuation.c2() - 1.0).abs() < 1e-5);
-    assert!((bulb.intensity.x * bulb.attenuation.factor(4.0) - 100.0 / 16.0).abs() < 1e-3);
+    assert!(
+        (bulb.intensity.x * bulb.attenuation.factor(4.0) - exposure * 100.0 / 16.0).abs() < 1e-5
+    );
+    assert_eq!(bulb.attenuation.range(), None);
     drop(bulbs);
 
     let mut torches = scene.world.query::<&SpotLight>();
@@ -559,8 +568,17 @@ fn khr_lights_and_cameras_map_onto_umbra_lights() {
     );
     assert!((torch.cone.cutoff_deg() - 45.0).abs() < 1e-3);
     assert!((torch.cone.exponent() - 8.76).abs() < 0.01);
+    // Its range of 20 windows the fall-off (docs/MODEL.md §4.2), as glTF's
+    // does: (1 − (d / 20)⁴)² at d, nothing from 20 on.
     let d = 18f32.sqrt();
-    assert!((torch.intensity.x * torch.attenuation.factor(d) - 50.0 / (d * d)).abs() < 1e-3);
+    let window = (1.0 - (d / 20.0).powi(4)).powi(2);
+    assert_eq!(torch.attenuation.range(), Some(20.0));
+    assert!(
+        (torch.intensity.x * torch.attenuation.factor(d) - exposure * window * 50.0 / (d * d))
+            .abs()
+            < 1e-5
+    );
+    assert_eq!(torch.attenuation.factor(20.0), 0.0);
 }
 
 #[test]

@@ -58,4 +58,7 @@ pub use setup::SUBPIXEL_BITS;
 pub use shader::{AttrPlanes, Fragment, FragmentBatch, FragmentShader, LANES};
 pub use state::{CullMode, DepthTest, DrawState, Interpolation};
 pub use stats::DrawStats;
-pub use triangulate::{TriangulateError, triangulate_polygon_2d, triangulate_polygon_3d};
+pub use triangulate::{
+    FaceTriangles, TriangulateError, triangulate_face_3d, triangulate_polygon_2d,
+    triangulate_polygon_3d,
+};

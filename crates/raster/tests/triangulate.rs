@@ -14,7 +14,9 @@ use common::polygons::{
 };
 use glam::{DQuat, DVec2, DVec3, Vec3};
 use proptest::prelude::*;
-use umbra_raster::{TriangulateError, triangulate_polygon_2d, triangulate_polygon_3d};
+use umbra_raster::{
+    TriangulateError, triangulate_face_3d, triangulate_polygon_2d, triangulate_polygon_3d,
+};
 
 // ---------------------------------------------------------------------------
 // The assertion helper
@@ -811,12 +813,14 @@ proptest! {
 // 3D
 // ---------------------------------------------------------------------------
 
-/// Area vector (Newell) of a 3D polygon, in f64.
+/// Twice the area vector (Newell) of a 3D polygon, in f64, taken from its
+/// first corner (the same vector, without the cancellation far from the
+/// origin).
 fn newell(points: &[Vec3]) -> DVec3 {
     let n = points.len();
-    (0..n)
-        .map(|i| points[i].as_dvec3().cross(points[(i + 1) % n].as_dvec3()))
-        .sum::<DVec3>()
+    let origin = points[0].as_dvec3();
+    let at = |i: usize| points[i % n].as_dvec3() - origin;
+    (0..n).map(|i| at(i).cross(at(i + 1))).sum::<DVec3>()
 }
 
 fn triangle_normal(points: &[Vec3], [a, b, c]: [u32; 3]) -> DVec3 {
@@ -829,13 +833,24 @@ fn triangle_normal(points: &[Vec3], [a, b, c]: [u32; 3]) -> DVec3 {
 }
 
 /// A face's triangulation: indices in range, `triangles` of them, every
-/// normal on the Newell normal's side, and (for planar faces) areas summing
-/// to the face's area.
+/// normal on the Newell normal's side, the triangles' area vectors summing
+/// to the face's (which holds for any tiling of a face, planar or not: the
+/// area vector depends only on the boundary), and (for planar faces) their
+/// areas summing to the face's area.
 fn assert_face(name: &str, points: &[Vec3], triangles: usize, planar: bool) {
     let result = triangulate_polygon_3d(points)
         .unwrap_or_else(|error| panic!("{name}: unexpected error {error}"));
     assert_eq!(result.len(), triangles, "{name}: triangle count");
     let normal = newell(points);
+    let vector_sum: DVec3 = result.iter().map(|&t| triangle_normal(points, t)).sum();
+    let scale: f64 = result
+        .iter()
+        .map(|&t| triangle_normal(points, t).length())
+        .sum();
+    assert!(
+        (vector_sum - normal).length() <= 1e-9 * scale,
+        "{name}: area vector {vector_sum} vs {normal}"
+    );
     let mut area_sum = 0.0;
     for &triangle in &result {
         assert!(
@@ -1012,6 +1027,233 @@ fn non_planar_faces_still_triangulate() {
         .map(|p| DVec3::new(p.x, p.y, 0.3 * p.x.max(2.0)).as_vec3())
         .collect();
     assert_face("bent hexagon", &bent, 4, false);
+}
+
+/// Step 10's report: a quad from a public scan, bent so that along its
+/// Newell normal's largest axis (x) two of its corners turn the wrong way
+/// and the projection crosses itself; one of its two triangles was lost
+/// there. Seen along its normal it is a plain quad.
+#[test]
+// The corners as the file writes them, rounded to f32 as a loader reads them.
+#[allow(clippy::excessive_precision)]
+fn a_bent_scan_quad_keeps_both_triangles() {
+    let quad = vec![
+        Vec3::new(11.424191, 227.11412, 46.411819),
+        Vec3::new(11.773045, 227.911987, 46.302418),
+        Vec3::new(11.707062, 227.626556, 46.342155),
+        Vec3::new(11.41707, 226.8853, 46.168762),
+    ];
+    assert_face("scan quad", &quad, 2, false);
+    assert_face("scan quad, reversed", &reversed_3d(&quad), 2, false);
+    let face = triangulate_face_3d(&quad).expect("a quad");
+    assert_eq!((face.corners, face.missing()), (4, 0));
+}
+
+/// A face that crosses itself in its own plane (a bow tie) keeps the lobe
+/// that winds with the face and says how many triangles it lost.
+#[test]
+fn a_crossed_face_says_what_it_loses() {
+    let bow_tie = vec![
+        Vec3::new(0.0, 0.0, 0.0),
+        Vec3::new(2.0, 2.0, 0.0),
+        Vec3::new(2.0, 0.0, 0.0),
+        Vec3::new(0.0, 1.0, 0.0),
+    ];
+    let face = triangulate_face_3d(&bow_tie).expect("nonzero area");
+    assert_eq!(
+        (face.triangles.len(), face.corners, face.missing()),
+        (1, 4, 1)
+    );
+}
+
+/// Whether the closed polygon `points` is simple, with a margin: no two
+/// edges that do not share a corner come within `1e-9` (relative) of
+/// crossing. `None` when some pair is too close to tell.
+fn simple_with_margin(points: &[DVec2]) -> Option<bool> {
+    let n = points.len();
+    let size = points
+        .iter()
+        .fold(0.0f64, |m, p| m.max((*p - points[0]).length()));
+    let tiny = 1e-9 * size * size;
+    let orient = |a: DVec2, b: DVec2, c: DVec2| (b - a).perp_dot(c - a);
+    for i in 0..n {
+        for j in i + 1..n {
+            if j == i + 1 || (i == 0 && j == n - 1) {
+                continue;
+            }
+            let (a, b) = (points[i], points[(i + 1) % n]);
+            let (c, d) = (points[j], points[(j + 1) % n]);
+            let o = [
+                orient(a, b, c),
+                orient(a, b, d),
+                orient(c, d, a),
+                orient(c, d, b),
+            ];
+            if o.iter().any(|v| v.abs() < tiny) {
+                return None;
+            }
+            if (o[0] > 0.0) != (o[1] > 0.0) && (o[2] > 0.0) != (o[3] > 0.0) {
+                return Some(false);
+            }
+        }
+    }
+    Some(true)
+}
+
+/// A face projected onto the plane at right angles to its Newell normal,
+/// and along the axis of the normal's largest component.
+fn projections(face: &[Vec3]) -> (Vec<DVec2>, Vec<DVec2>) {
+    let n = newell(face).normalize();
+    let helper = if n.x.abs() < 0.5 { DVec3::X } else { DVec3::Y };
+    let u = helper.cross(n).normalize();
+    let v = n.cross(u);
+    let origin = face[0].as_dvec3();
+    let on_normal = face
+        .iter()
+        .map(|p| {
+            let p = p.as_dvec3() - origin;
+            DVec2::new(p.dot(u), p.dot(v))
+        })
+        .collect();
+    let a = n.abs();
+    let along_axis = face
+        .iter()
+        .map(|p| {
+            let p = p.as_dvec3();
+            if a.z >= a.x && a.z >= a.y {
+                DVec2::new(p.x, p.y)
+            } else if a.x >= a.y {
+                DVec2::new(p.y, p.z)
+            } else {
+                DVec2::new(p.z, p.x)
+            }
+        })
+        .collect();
+    (on_normal, along_axis)
+}
+
+/// Bent slivers, as a scan's long thin quads are: convex n-gons of length
+/// 1 and width 10⁻³ to 10⁻¹, their corners lifted off their plane by up to
+/// twice the width, turned and moved at random. Every one that is simple
+/// seen along its normal gives n − 2 triangles that keep its area; and
+/// many of them cross themselves along their normal's largest axis (what
+/// lost the scan quad's triangle), which the test requires, so that it
+/// covers the projection onto the normal's plane.
+#[test]
+fn bent_slivers_keep_their_triangles() {
+    let mut rng = SplitMix(17);
+    let (mut checked, mut folded) = (0, 0);
+    for case in 0..4000 {
+        let n = 4 + rng.below(5);
+        let width = 10f64.powf(rng.range(-3.0, -1.0));
+        let bend = rng.range(0.0, 2.0) * width;
+        let axis = DVec3::new(
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+        );
+        let Some(axis) = axis.try_normalize() else {
+            continue;
+        };
+        let rotation = DQuat::from_axis_angle(axis, rng.range(0.0, TAU));
+        let offset = DVec3::new(
+            rng.range(-100.0, 100.0),
+            rng.range(-100.0, 100.0),
+            rng.range(-100.0, 100.0),
+        );
+        let face: Vec<Vec3> = (0..n)
+            .map(|i| {
+                let theta = TAU * (i as f64 + rng.range(-0.25, 0.25)) / n as f64;
+                let p = DVec3::new(
+                    0.5 * theta.cos(),
+                    0.5 * width * theta.sin(),
+                    bend * rng.range(-1.0, 1.0),
+                );
+                (rotation * p + offset).as_vec3()
+            })
+            .collect();
+        let (on_normal, along_axis) = projections(&face);
+        if simple_with_margin(&on_normal) != Some(true) {
+            continue;
+        }
+        checked += 1;
+        if simple_with_margin(&along_axis) == Some(false) {
+            folded += 1;
+        }
+        assert_face(&format!("bent sliver {case}"), &face, n - 2, false);
+        let triangulated = triangulate_face_3d(&face).expect("a face");
+        assert_eq!(triangulated.missing(), 0, "bent sliver {case}");
+    }
+    assert!(
+        checked > 2000 && folded > checked / 50,
+        "{checked} checked, {folded} folded along the axis"
+    );
+}
+
+fn reversed_3d(points: &[Vec3]) -> Vec<Vec3> {
+    points.iter().rev().copied().collect()
+}
+
+/// A convex polygon of `n` corners, bent off its plane, squashed towards
+/// a line and turned and moved at random: near-planar, nearly degenerate
+/// and non-planar faces, each simple seen along its normal.
+///
+/// The corners lie on an ellipse of axes 1 and `squash` at angles spread
+/// evenly with a jitter of a quarter of their spacing, heights up to
+/// `bend` · `squash` (so that the bend stays below what turns a corner:
+/// a corner stands about `squash` · (1 − cos(spacing / 2)) off the chord
+/// of its neighbours), then scaled, turned and moved up to a hundred times
+/// its size (where its f32 corners round by less than 10⁻⁵ of it).
+fn bent_convex_face() -> impl Strategy<Value = Vec<Vec3>> {
+    (4usize..=12)
+        .prop_flat_map(|n| {
+            (
+                prop::collection::vec((-0.25f64..0.25, -1.0f64..1.0), n),
+                1e-3f64..1.0,
+                0.0f64..0.1,
+                (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0, 0.0f64..TAU),
+                (-100.0f64..100.0, -100.0f64..100.0, -100.0f64..100.0),
+                0.01f64..100.0,
+                any::<bool>(),
+            )
+        })
+        .prop_filter("a rotation axis", |(_, _, _, (x, y, z, _), ..)| {
+            DVec3::new(*x, *y, *z).length() > 0.1
+        })
+        .prop_map(
+            |(corners, squash, bend, (x, y, z, angle), (ox, oy, oz), scale, clockwise)| {
+                let n = corners.len() as f64;
+                let rotation = DQuat::from_axis_angle(DVec3::new(x, y, z).normalize(), angle);
+                let offset = DVec3::new(ox, oy, oz) * scale;
+                let mut face: Vec<Vec3> = corners
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &(jitter, height))| {
+                        let theta = TAU * (i as f64 + jitter) / n;
+                        let p =
+                            DVec3::new(theta.cos(), squash * theta.sin(), bend * squash * height);
+                        (rotation * (scale * p) + offset).as_vec3()
+                    })
+                    .collect();
+                if clockwise {
+                    face.reverse();
+                }
+                face
+            },
+        )
+}
+
+proptest! {
+    #![proptest_config(proptest_config(512))]
+
+    /// Every such face gives n − 2 triangles, each facing the Newell
+    /// normal's way, whose area vectors sum to the face's.
+    #[test]
+    fn bent_and_squashed_convex_faces_keep_their_area(face in bent_convex_face()) {
+        assert_face("bent convex face", &face, face.len() - 2, false);
+        let triangulated = triangulate_face_3d(&face).expect("a face");
+        prop_assert_eq!(triangulated.missing(), 0);
+    }
 }
 
 #[test]

@@ -27,6 +27,8 @@ pub(crate) struct Light {
     pub intensity: DVec3,
     pub c1: f64,
     pub c2: f64,
+    /// 1 / range, 0 without one (docs/MODEL.md §4.2).
+    pub inverse_range: f64,
     /// Whether the light casts shadows.
     pub shadowed: bool,
     /// The radius of its sphere (for a directional light the tangent of
@@ -70,7 +72,12 @@ impl Light {
     /// What arrives at `x` (docs/MODEL.md §4.1–4.3), `None` where nothing
     /// does (at the light itself, outside a spot's cone).
     pub fn arriving(&self, x: DVec3) -> Option<Arriving> {
-        let attenuated = |r: f64| self.intensity / (self.c1 + self.c2 * r);
+        // docs/MODEL.md §4.2: the window w(r) (1 without a range).
+        let attenuated = |r: f64| {
+            let t = r * self.inverse_range;
+            let w = (1.0 - (t * t * t * t).min(1.0)).max(0.0);
+            w * w * self.intensity / (self.c1 + self.c2 * r)
+        };
         match self.kind {
             LightKind::Directional { to_light } => Some(Arriving {
                 to_light,
@@ -131,6 +138,7 @@ mod tests {
             intensity: DVec3::ONE,
             c1: 1.0,
             c2: 0.5,
+            inverse_range: 0.0,
             shadowed: false,
             radius: 0.0,
         };
@@ -138,6 +146,19 @@ mod tests {
         assert_eq!(a.to_light, DVec3::Y);
         assert!((a.intensity.x - 1.0 / 3.0).abs() < 1e-15 && a.distance == 4.0);
         assert!(point.arriving(DVec3::new(0.0, 4.0, 0.0)).is_none());
+
+        // A range windows the fall-off: (1 − (r / R)⁴)², zero at R.
+        let ranged = Light {
+            inverse_range: 1.0 / 8.0,
+            ..point
+        };
+        let a = ranged.arriving(DVec3::ZERO).unwrap();
+        assert!((a.intensity.x - (15.0f64 / 16.0).powi(2) / 3.0).abs() < 1e-15);
+        let at_range = Light {
+            inverse_range: 1.0 / 4.0,
+            ..point
+        };
+        assert_eq!(at_range.arriving(DVec3::ZERO).unwrap().intensity.x, 0.0);
 
         let spot = Light {
             kind: LightKind::Spot {

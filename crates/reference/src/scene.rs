@@ -286,6 +286,7 @@ fn gather_lights(world: &World, mode: ShadowMode) -> (Vec<Light>, DVec3) {
             intensity: sanitized(light.intensity),
             c1: 1.0,
             c2: 0.0,
+            inverse_range: 0.0,
             shadowed,
             radius,
         });
@@ -302,6 +303,7 @@ fn gather_lights(world: &World, mode: ShadowMode) -> (Vec<Light>, DVec3) {
             intensity: sanitized(light.intensity),
             c1: f64::from(light.attenuation.c1()),
             c2: f64::from(light.attenuation.c2()),
+            inverse_range: f64::from(light.attenuation.inverse_range()),
             shadowed,
             radius,
         });
@@ -324,6 +326,7 @@ fn gather_lights(world: &World, mode: ShadowMode) -> (Vec<Light>, DVec3) {
             intensity: sanitized(light.intensity),
             c1: f64::from(light.attenuation.c1()),
             c2: f64::from(light.attenuation.c2()),
+            inverse_range: f64::from(light.attenuation.inverse_range()),
             shadowed,
             radius,
         });

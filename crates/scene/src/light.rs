@@ -172,19 +172,28 @@ impl DirectionalLight {
     }
 }
 
-/// The distance fall-off `I(r) = I_0 / (C_1 + C_2 · r)` (docs/MODEL.md §4).
+/// The distance fall-off `I(r) = w(r) · I_0 / (C_1 + C_2 · r)` (docs/MODEL.md
+/// §4.2), where the window `w` is 1 without a range and, with a range `R`,
+/// `w(r) = clamp(1 − (r / R)⁴, 0, 1)²`: 1 at the light, smoothly 0 at `R`
+/// and beyond (the window glTF's `KHR_lights_punctual` suggests).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Attenuation {
     c1: f32,
     c2: f32,
+    /// 1 / R; 0 without a range, where the window is 1 exactly.
+    inverse_range: f32,
 }
 
 impl Attenuation {
-    /// No fall-off: C_1 = 1, C_2 = 0.
-    pub const NONE: Self = Self { c1: 1.0, c2: 0.0 };
+    /// No fall-off: C_1 = 1, C_2 = 0, no range.
+    pub const NONE: Self = Self {
+        c1: 1.0,
+        c2: 0.0,
+        inverse_range: 0.0,
+    };
 
     /// Attenuation with C_1 ≥ 1 (keeps the denominator away from zero) and
-    /// C_2 ≥ 0.
+    /// C_2 ≥ 0, without a range.
     pub fn new(c1: f32, c2: f32) -> Result<Self, FieldError> {
         if finite("C_1", c1)? < 1.0 {
             return Err(FieldError::new("C_1", c1, "must be at least 1"));
@@ -192,7 +201,28 @@ impl Attenuation {
         if finite("C_2", c2)? < 0.0 {
             return Err(FieldError::new("C_2", c2, "must be non-negative"));
         }
-        Ok(Self { c1, c2 })
+        Ok(Self {
+            c1,
+            c2,
+            inverse_range: 0.0,
+        })
+    }
+
+    /// This fall-off, windowed to zero at the distance `range` (finite and
+    /// above 0, with a reciprocal that is a normal number).
+    pub fn with_range(self, range: f32) -> Result<Self, FieldError> {
+        let inverse_range = 1.0 / finite("range", range)?;
+        if !(range > 0.0 && inverse_range.is_normal()) {
+            return Err(FieldError::new(
+                "range",
+                range,
+                "must be above 0 (and below 10³⁸)",
+            ));
+        }
+        Ok(Self {
+            inverse_range,
+            ..self
+        })
     }
 
     /// C_1.
@@ -205,9 +235,31 @@ impl Attenuation {
         self.c2
     }
 
-    /// The factor `1 / (C_1 + C_2 · r)` at distance `r ≥ 0`.
+    /// The range R, if the light has one.
+    pub fn range(&self) -> Option<f32> {
+        (self.inverse_range > 0.0).then(|| 1.0 / self.inverse_range)
+    }
+
+    /// 1 / R, or 0 without a range (for kernels that evaluate the window
+    /// on many points: [`Self::window`] with it).
+    pub fn inverse_range(&self) -> f32 {
+        self.inverse_range
+    }
+
+    /// The window `w(r)` at distance `r ≥ 0`: 1 without a range (exactly),
+    /// `clamp(1 − (r / R)⁴, 0, 1)²` with one.
+    #[inline]
+    pub fn window(&self, r: f32) -> f32 {
+        let t = r * self.inverse_range;
+        let t2 = t * t;
+        let w = (1.0 - (t2 * t2).min(1.0)).max(0.0);
+        w * w
+    }
+
+    /// The factor `w(r) / (C_1 + C_2 · r)` at distance `r ≥ 0`.
+    #[inline]
     pub fn factor(&self, r: f32) -> f32 {
-        1.0 / (self.c1 + self.c2 * r)
+        self.window(r) / (self.c1 + self.c2 * r)
     }
 }
 
@@ -338,7 +390,12 @@ mod tests {
 
     #[test]
     fn out_of_range_parameters_name_their_field() {
-        let cases: [(Result<(), FieldError>, &str); 14] = [
+        let ranged = |range: f32| Attenuation::NONE.with_range(range).map(drop);
+        let cases: [(Result<(), FieldError>, &str); 18] = [
+            (ranged(0.0), "range"),
+            (ranged(-1.0), "range"),
+            (ranged(f32::NAN), "range"),
+            (ranged(f32::INFINITY), "range"),
             (
                 LightShadows::default().with_pcss_taps(1).map(drop),
                 "pcss_taps",
@@ -378,6 +435,33 @@ mod tests {
         for (result, field) in cases {
             assert_eq!(result.unwrap_err().field, field);
         }
+    }
+
+    /// docs/MODEL.md §4.2: without a range the factor is exactly
+    /// 1 / (C_1 + C_2 · r); with one it is windowed by (1 − (r / R)⁴)²,
+    /// which is 1 at the light and 0 from R on.
+    #[test]
+    fn a_range_windows_the_fall_off() {
+        let plain = Attenuation::new(1.0, 0.5).unwrap();
+        for r in [0.0f32, 0.1, 1.0, 3.7, 1e6] {
+            assert_eq!(plain.factor(r), 1.0 / (1.0 + 0.5 * r));
+        }
+        assert_eq!(plain.range(), None);
+        let ranged = plain.with_range(8.0).unwrap();
+        assert_eq!(ranged.range(), Some(8.0));
+        let cases = [
+            (0.0f32, 1.0f32),
+            (4.0, (15.0f32 / 16.0).powi(2)),
+            (8.0, 0.0),
+            (20.0, 0.0),
+        ];
+        for (r, window) in cases {
+            assert!((ranged.window(r) - window).abs() < 1e-6, "w({r})");
+            assert!((ranged.factor(r) - window / (1.0 + 0.5 * r)).abs() < 1e-6);
+        }
+        // Smooth at the range: the window's slope there is 0.
+        let h = 1e-2;
+        assert!(ranged.window(8.0 - h) < 1e-3);
     }
 
     #[test]

@@ -10,6 +10,7 @@
 //! lookups stay scalar, one call per lane that the light reaches.
 
 use glam::Vec3;
+use umbra_scene::Attenuation;
 use umbra_shadow::ShadowsOn;
 
 use crate::lights::{LightList, LightSet, MIN_LIGHT_DISTANCE};
@@ -85,7 +86,7 @@ pub(crate) fn illuminate_lanes<S: Simd>(
         for &i in list.points {
             if let Some(light) = lights.points().get(i as usize) {
                 let (to_light, r, arrives) = towards(simd, &surface.pos_world, light.pos_world);
-                let factor = attenuation(simd, r, light.attenuation.c1(), light.attenuation.c2());
+                let factor = attenuation(simd, r, &light.attenuation);
                 let arriving = Arriving {
                     to_light,
                     intensity: Vec3Lanes::splat(simd, light.intensity).scale(factor),
@@ -102,7 +103,7 @@ pub(crate) fn illuminate_lanes<S: Simd>(
                 let inside = cos_theta.simd_ge(light.cos_cutoff);
                 let powered = pow(clamp_cos(cos_theta), light.exponent);
                 let cone = inside.select(powered, splat(simd, 0.0));
-                let factor = attenuation(simd, r, light.attenuation.c1(), light.attenuation.c2());
+                let factor = attenuation(simd, r, &light.attenuation);
                 let intensity = Vec3Lanes::splat(simd, light.intensity)
                     .scale(factor)
                     .scale(cone);
@@ -170,10 +171,16 @@ fn add_light<S: Simd>(
     *color = color.add(&Vec3Lanes::select(arriving.arrives, &added, &nothing));
 }
 
-/// `I(r) / I_0 = 1 / (C_1 + C_2 · r)` per lane (docs/MODEL.md §4).
+/// `I(r) / I_0 = w(r) / (C_1 + C_2 · r)` per lane (docs/MODEL.md §4.2).
 #[inline(always)]
-fn attenuation<S: Simd>(simd: S, r: Lanes<S>, c1: f32, c2: f32) -> Lanes<S> {
-    splat(simd, 1.0) / (r * c2 + c1)
+fn attenuation<S: Simd>(simd: S, r: Lanes<S>, attenuation: &Attenuation) -> Lanes<S> {
+    // The window as `Attenuation::window` computes it, with f32::min's and
+    // f32::max's NaN rule (1 exactly without a range).
+    let t = r * attenuation.inverse_range();
+    let t2 = t * t;
+    let w =
+        (splat(simd, 1.0) - (t2 * t2).min_precise(splat(simd, 1.0))).max_precise(splat(simd, 0.0));
+    (w * w) / (r * attenuation.c2() + attenuation.c1())
 }
 
 /// C_d + C_s of one light per lane (docs/MODEL.md §6), zero where

@@ -18,7 +18,19 @@
 //!   `I_0 = color · I_v · 5 / d_ref²`, the light delivers exactly
 //!   `color · I_v / d_ref²` at `d_ref` (like glTF), falls off like `1/r`
 //!   beyond it and saturates at `I_0` close to the light. `range` is
-//!   otherwise ignored (docs/MODEL.md §4 has no cut-off distance).
+//!   A `range` windows the fall-off to zero there (docs/MODEL.md §4.2,
+//!   the window glTF suggests).
+//! - **Exposure**: photometric intensities span orders of magnitude (a
+//!   15 cd desk lamp, a 1000 cd Blender export, a 100 000 lux sun), and
+//!   Umbra's image is linear up to white, with no tone mapping. So the
+//!   file's lights are exposed together, as a camera meters a scene: each
+//!   light's illuminance at the centre of the model's bounds is taken
+//!   (directional: `E`; point and spot: `I_v / d_ref²`, the brightest
+//!   channel of its colour), and every intensity is multiplied by
+//!   `1 / Σ` of them, so that a surface there facing all the lights at once
+//!   would receive full white. Their ratios, and so their colours, are
+//!   kept (an unexposed 180 cd lamp at 1 m is 180 times white, and every
+//!   colour clips to white).
 //! - **Spot cone**: the cut-off α is the outer cone angle. glTF fades from
 //!   full intensity at the inner angle to none at the outer one, as the
 //!   square of a linear ramp in cos θ; docs/MODEL.md §4 uses `cos(θ)^c`. The exponent
@@ -76,22 +88,39 @@ pub(crate) fn spot_exponent(inner_rad: f32, outer_rad: f32) -> f32 {
     }
 }
 
-/// Maps a `KHR_lights_punctual` light placed by the world matrix `world`.
+/// A light of the file before its exposure: the light, and its
+/// illuminance at the model's centre (the brightest channel; see the
+/// module docs).
+pub(crate) struct MappedLight {
+    pub light: LightComponent,
+    pub illuminance: f32,
+}
+
+/// Maps a `KHR_lights_punctual` light placed by the world matrix `world`,
+/// before exposure ([`expose`]).
 pub(crate) fn map_light(
     light: &gltf::khr_lights_punctual::Light<'_>,
     world: Mat4,
     centre: Vec3,
     radius: f32,
-) -> Result<LightComponent, FieldError> {
+) -> Result<MappedLight, FieldError> {
     let colour = Vec3::from(light.color()) * light.intensity();
     let position = world.transform_point3(Vec3::ZERO);
     let direction = world.transform_vector3(Vec3::NEG_Z);
+    let d = reference_distance(position, centre, radius, light.range());
     let punctual = || {
-        let d = reference_distance(position, centre, radius, light.range());
         let attenuation = Attenuation::new(1.0, 4.0 / d)?;
+        let attenuation = match light.range() {
+            Some(range) => attenuation.with_range(range)?,
+            None => attenuation,
+        };
         Ok::<_, FieldError>((colour * 5.0 / (d * d), attenuation))
     };
-    Ok(match light.kind() {
+    let illuminance = match light.kind() {
+        Kind::Directional => colour.max_element(),
+        Kind::Point | Kind::Spot { .. } => colour.max_element() / (d * d),
+    };
+    let light = match light.kind() {
         Kind::Directional => LightComponent::Directional(DirectionalLight::new(direction, colour)?),
         Kind::Point => {
             let (intensity, attenuation) = punctual()?;
@@ -115,7 +144,24 @@ pub(crate) fn map_light(
                 cone,
             )?)
         }
-    })
+    };
+    Ok(MappedLight { light, illuminance })
+}
+
+/// The file's lights, exposed together (module docs): every intensity
+/// times `1 / Σ illuminance`; unchanged when that sum is zero or not a
+/// number (no light, or only black ones).
+pub(crate) fn expose(lights: Vec<MappedLight>) -> Vec<LightComponent> {
+    let total: f32 = lights.iter().map(|l| l.illuminance).sum();
+    let exposure = if total.is_finite() && total > 0.0 {
+        1.0 / total
+    } else {
+        1.0
+    };
+    lights
+        .into_iter()
+        .map(|l| l.light.scaled(exposure))
+        .collect()
 }
 
 /// Maps a glTF camera placed by the world matrix `world`.

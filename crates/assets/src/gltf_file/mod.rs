@@ -118,6 +118,37 @@ pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetErr
 /// existing accessor, and that every camera has the projection its type
 /// names.
 fn precheck(root: &gltf::json::Root) -> Result<(), String> {
+    // First: a file that requires an extension this loader cannot read
+    // (Draco compression, say) breaks the rules without it — a compressed
+    // mesh's accessors have no buffer views — and the gltf crate would name
+    // those consequences before their cause.
+    let unsupported: Vec<&str> = root
+        .extensions_required
+        .iter()
+        .map(String::as_str)
+        .filter(|name| !gltf::json::extensions::ENABLED_EXTENSIONS.contains(name))
+        .collect();
+    if let Some(first) = unsupported.first() {
+        let what = match *first {
+            "KHR_draco_mesh_compression" => {
+                " (Draco-compressed meshes; export the file without Draco compression)"
+            }
+            "EXT_meshopt_compression" => {
+                " (meshopt-compressed buffers; export the file without compression)"
+            }
+            "KHR_mesh_quantization" => " (quantized vertex attributes)",
+            "EXT_mesh_gpu_instancing" => " (instanced meshes)",
+            "KHR_texture_basisu" => " (Basis Universal textures)",
+            _ => "",
+        };
+        let more = match unsupported.len() {
+            1 => String::new(),
+            n => format!(" (and {} more: {})", n - 1, unsupported[1..].join(", ")),
+        };
+        return Err(format!(
+            "the file requires the extension \"{first}\"{what}, which Umbra cannot read{more}"
+        ));
+    }
     for (m, mesh) in root.meshes.iter().enumerate() {
         for (p, primitive) in mesh.primitives.iter().enumerate() {
             for index in primitive.attributes.values() {
@@ -609,10 +640,7 @@ impl<'a> Loader<'a> {
                     .or(light.name())
                     .filter(|n| !n.is_empty())
                     .map_or_else(|| format!("light[{}]", light.index()), str::to_owned);
-                lights.push(ModelLight {
-                    name,
-                    light: component,
-                });
+                lights.push((name, component));
             }
             if let Some(gltf_camera) = node.camera() {
                 cameras += 1;
@@ -630,6 +658,12 @@ impl<'a> Loader<'a> {
                 }
             }
         }
+        let (names, mapped): (Vec<String>, Vec<lights::MappedLight>) = lights.into_iter().unzip();
+        let lights: Vec<ModelLight> = names
+            .into_iter()
+            .zip(lights::expose(mapped))
+            .map(|(name, light)| ModelLight { name, light })
+            .collect();
         if cameras > 1 {
             if let Some((label, _)) = &camera {
                 self.warnings.push(format!(
@@ -817,7 +851,18 @@ pub(crate) mod tests {
                     one,
                     r#", "extensionsRequired": ["KHR_draco_mesh_compression"], "extensionsUsed": ["KHR_draco_mesh_compression"]"#,
                 ),
-                "\"KHR_draco_mesh_compression\": required extension not supported",
+                "the file requires the extension \"KHR_draco_mesh_compression\" (Draco-compressed meshes; export the file without Draco compression), which Umbra cannot read",
+            ),
+            // As a Draco file really is: the compressed mesh's accessors
+            // have no buffer view, which the gltf crate would report first.
+            (
+                triangle_gltf(
+                    "[{\"mesh\": 0}]",
+                    one,
+                    r#", "extensionsRequired": ["KHR_draco_mesh_compression", "EXT_meshopt_compression"], "extensionsUsed": ["KHR_draco_mesh_compression", "EXT_meshopt_compression"]"#,
+                )
+                .replace("\"bufferView\": 0, ", ""),
+                "invalid glTF: the file requires the extension \"KHR_draco_mesh_compression\" (Draco-compressed meshes; export the file without Draco compression), which Umbra cannot read (and 1 more: EXT_meshopt_compression)",
             ),
             (
                 triangle_gltf("[{}]", one, ""),

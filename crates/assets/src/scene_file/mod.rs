@@ -567,10 +567,11 @@ impl Builder<'_> {
         let def = light.get_ref();
         let kind = *def.kind.get_ref();
         let entity = format!("light[{index}]");
-        let keys: [(&str, Option<Range<usize>>); 11] = [
+        let keys: [(&str, Option<Range<usize>>); 12] = [
             ("direction", def.direction.as_ref().map(S::span)),
             ("position", def.position.as_ref().map(S::span)),
             ("attenuation", def.attenuation.as_ref().map(S::span)),
+            ("range", def.range.as_ref().map(S::span)),
             ("cutoff_deg", def.cutoff_deg.as_ref().map(S::span)),
             ("exponent", def.exponent.as_ref().map(S::span)),
             ("shadows", def.shadows.as_ref().map(S::span)),
@@ -594,7 +595,7 @@ impl Builder<'_> {
                 &[("direction", "the direction the light travels")],
             ),
             LightKind::Point => (
-                &["position", "attenuation"],
+                &["position", "attenuation", "range"],
                 &[("position", "where the light is")],
             ),
             LightKind::Spot => (
@@ -602,6 +603,7 @@ impl Builder<'_> {
                     "position",
                     "direction",
                     "attenuation",
+                    "range",
                     "cutoff_deg",
                     "exponent",
                 ],
@@ -660,6 +662,10 @@ impl Builder<'_> {
         let attenuation = value(&def.attenuation)
             .map_or(Ok(Attenuation::NONE), |Pair([c1, c2])| {
                 Attenuation::new(c1, c2)
+            })
+            .and_then(|a| match value(&def.range) {
+                Some(range) => a.with_range(range),
+                None => Ok(a),
             });
         let defaults = LightShadows::default();
         let kernel = value(&def.pcf_kernel).unwrap_or(defaults.pcf_kernel);

@@ -191,6 +191,16 @@ fn broken_snippets_name_the_line_entity_and_key() {
             &["light[0].attenuation: C_2 = -2", "non-negative"],
         ),
         (
+            format!("{cube}[[light]]\nkind = \"point\"\nposition = [0, 1, 0]\nrange = 0\n"),
+            "snippet.toml:6:",
+            &["light[0]: range = 0 is invalid: must be above 0"],
+        ),
+        (
+            format!("{cube}[[light]]\nkind = \"directional\"\ndirection = [0, -1, 0]\nrange = 4\n"),
+            "snippet.toml:6:",
+            &["light[0].range: not allowed for a directional light"],
+        ),
+        (
             format!(
                 "{cube}[[light]]\nkind = \"spot\"\nposition = [0, 1, 0]\ndirection = [0, -1, 0]\ncutoff_deg = 120\n"
             ),

@@ -68,8 +68,8 @@ use glam::{DVec2, Vec3};
 
 pub use error::TriangulateError;
 
-use plane::NewellProjection;
-use ring::{Ring, Shape};
+use plane::{FaceProjection, NewellProjection};
+use ring::{Ring, Shape, Winding};
 use workspace::{Workspace, with_workspace};
 
 /// Triangulates a polygon in the plane (docs/MODEL.md §2).
@@ -139,10 +139,14 @@ pub fn triangulate_polygon_2d(points: &[DVec2]) -> Result<Vec<[u32; 3]>, Triangu
 /// corners, in the plane of its Newell normal (docs/MODEL.md §2).
 ///
 /// The face is projected along the axis where its Newell normal is largest
-/// and triangulated there as by [`triangulate_polygon_2d`]. Every output
-/// triangle's normal points the same way as the Newell normal, so the face
-/// keeps its front side. A non-planar face still gives a valid triangulation:
-/// one that tiles its projection (n − 2 triangles when that is simple).
+/// and triangulated there as by [`triangulate_polygon_2d`], so that every
+/// triangle's normal has the Newell normal's sign along that axis and the
+/// face keeps its front side. A face that is not planar can fold in that
+/// projection: lose triangles, or give some that face against its normal.
+/// It is then projected onto the plane at right angles to its Newell
+/// normal instead, and the better of the two is kept — fewer triangles
+/// missing, then fewer facing away ([`triangulate_face_3d`] says how many,
+/// if any, are still missing). A planar face never folds.
 ///
 /// # Errors
 ///
@@ -166,16 +170,91 @@ pub fn triangulate_polygon_2d(points: &[DVec2]) -> Result<Vec<[u32; 3]>, Triangu
 /// # Ok::<(), umbra_raster::TriangulateError>(())
 /// ```
 pub fn triangulate_polygon_3d(points: &[Vec3]) -> Result<Vec<[u32; 3]>, TriangulateError> {
+    triangulate_face_3d(points).map(|face| face.triangles)
+}
+
+/// A face's triangles ([`triangulate_face_3d`]) and how many it should have.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FaceTriangles {
+    /// Index triples into the face's points, as
+    /// [`triangulate_polygon_3d`] gives them.
+    pub triangles: Vec<[u32; 3]>,
+    /// The face's corners once repeats are merged and the tips of
+    /// zero-width spikes dropped: a simple face gives `corners − 2`
+    /// triangles.
+    pub corners: usize,
+}
+
+impl FaceTriangles {
+    /// Triangles the face should have but did not get: zero for a face
+    /// that is simple in one of its projections; a face that crosses
+    /// itself in both loses the parts that wind the other way.
+    pub fn missing(&self) -> usize {
+        self.corners
+            .saturating_sub(2)
+            .saturating_sub(self.triangles.len())
+    }
+}
+
+/// [`triangulate_polygon_3d`], with the number of corners the triangles
+/// came from, so that a caller can tell (and say) when a face lost part of
+/// its area ([`FaceTriangles::missing`]).
+///
+/// # Errors
+///
+/// As for [`triangulate_polygon_3d`].
+pub fn triangulate_face_3d(points: &[Vec3]) -> Result<FaceTriangles, TriangulateError> {
     check_count(points.len())?;
     let projection = NewellProjection::new(points)?;
     with_workspace(|workspace| {
-        let ring = Ring::new(
-            points.len(),
-            |i| projection.project(points[i]),
-            Some(projection.winding),
-            &mut workspace.vertices,
-        )?;
-        Ok(triangulate_ring(ring, workspace))
+        let along_axis =
+            triangulate_projected(points, &projection, FaceProjection::Axis, workspace)?;
+        let flaws = |face: &FaceTriangles| {
+            (
+                face.missing(),
+                projection.facing_away(points, &face.triangles),
+            )
+        };
+        let axis_flaws = flaws(&along_axis);
+        if axis_flaws == (0, 0) {
+            return Ok(along_axis);
+        }
+        // Folded along the axis (plane.rs): it lost triangles, or gave
+        // some that face against the normal. Project onto the plane at
+        // right angles to the normal, and keep whichever is better: fewer
+        // triangles missing, then fewer facing away.
+        let normal = projection.normal_basis(points[0]);
+        Ok(
+            match triangulate_projected(points, &projection, normal, workspace) {
+                Ok(on_normal) if flaws(&on_normal) < axis_flaws => on_normal,
+                _ => along_axis,
+            },
+        )
+    })
+}
+
+/// The triangles of `points` in one of its projections.
+fn triangulate_projected(
+    points: &[Vec3],
+    projection: &NewellProjection,
+    face: FaceProjection,
+    workspace: &mut Workspace,
+) -> Result<FaceTriangles, TriangulateError> {
+    let winding = match face {
+        FaceProjection::Axis => projection.winding,
+        // u × v is along the normal: the projected face winds positively.
+        FaceProjection::Normal { .. } => Winding::CounterClockwise,
+    };
+    let ring = Ring::new(
+        points.len(),
+        |i| projection.project_by(&face, points[i]),
+        Some(winding),
+        &mut workspace.vertices,
+    )?;
+    let corners = ring.len;
+    Ok(FaceTriangles {
+        triangles: triangulate_ring(ring, workspace),
+        corners,
     })
 }
 

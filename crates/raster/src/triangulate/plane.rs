@@ -6,13 +6,28 @@
 //! the length of twice its area. Its component along an axis is twice the
 //! signed area of the face projected along that axis.
 //!
-//! A face is triangulated in projection along the axis where that component
-//! is largest: the projection that shrinks the face least. Dropping a
-//! coordinate is exact (no rounding, unlike projecting onto an orthonormal
-//! basis), so corners that are collinear in 3D stay exactly collinear. The
-//! projected polygon is then triangulated with the winding the normal's sign
-//! gives it, so every output triangle's normal points the same way as the
-//! Newell normal: triangles keep the face's front side.
+//! A face is first triangulated in projection along the axis where that
+//! component is largest: the projection that shrinks the face least.
+//! Dropping a coordinate is exact (no rounding, unlike projecting onto an
+//! orthonormal basis), so corners that are collinear in 3D stay exactly
+//! collinear. The projected polygon is then triangulated with the winding
+//! the normal's sign gives it, so every output triangle's normal points the
+//! same way as the Newell normal: triangles keep the face's front side.
+//!
+//! A planar face projects along any axis it does not contain without
+//! folding, but a face that is not planar can fold: the projection along an
+//! axis keeps each triangle's area along that axis, and a triangle tilted
+//! far from the Newell normal (the fold of a bent quad, as a scan's quads
+//! are) can have that area of the opposite sign. The fold then makes the
+//! projected polygon cross itself, and part of the face would be lost — or
+//! merely turn a corner the wrong way, and give a triangle that faces
+//! against the normal. So a face whose axis projection does not give its
+//! full n − 2 triangles, all facing along the normal, is projected again
+//! onto the plane at right angles to the Newell normal itself
+//! ([`FaceProjection::Normal`]), which keeps each triangle's area along
+//! that normal: a bent face that is simple seen from its normal comes out
+//! whole, every triangle facing its way. That projection rounds (in
+//! `f64`), which only matters where the exact one failed.
 
 use glam::{DVec2, DVec3, Vec3};
 
@@ -34,6 +49,20 @@ pub(crate) struct NewellProjection {
     /// The winding of the projected face; counter-clockwise when the Newell
     /// normal points along the positive dropped axis.
     pub winding: Winding,
+    /// The Newell normal, for [`FaceProjection::Normal`].
+    normal: DVec3,
+}
+
+/// One of the two projections of a face ([`NewellProjection`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum FaceProjection {
+    /// Along the axis of the Newell normal's largest component: exact.
+    Axis,
+    /// Onto the plane at right angles to the Newell normal, in the
+    /// orthonormal basis `(u, v)` with `u × v` along the normal, taken
+    /// from `origin` (a corner of the face, so that far-off faces keep
+    /// their precision): rounded, but it does not fold a bent face.
+    Normal { origin: DVec3, u: DVec3, v: DVec3 },
 }
 
 impl NewellProjection {
@@ -64,7 +93,59 @@ impl NewellProjection {
         Ok(Self {
             dropped,
             winding: Winding::of_sign(along_dropped),
+            normal,
         })
+    }
+
+    /// The basis of [`FaceProjection::Normal`]: `u`, `v` orthonormal and at
+    /// right angles to the Newell normal, `u × v` along it, so that the
+    /// projected face winds counter-clockwise; coordinates taken from
+    /// `origin`.
+    pub(crate) fn normal_basis(&self, origin: Vec3) -> FaceProjection {
+        let n = self.normal.normalize();
+        // Any vector not along n: the axis of its smallest component.
+        let a = n.abs();
+        let helper = if a.x <= a.y && a.x <= a.z {
+            DVec3::X
+        } else if a.y <= a.z {
+            DVec3::Y
+        } else {
+            DVec3::Z
+        };
+        let u = helper.cross(n).normalize();
+        let v = n.cross(u);
+        FaceProjection::Normal {
+            origin: origin.as_dvec3(),
+            u,
+            v,
+        }
+    }
+
+    /// How many of `triangles` (indices into `points`) face against the
+    /// Newell normal: their own normal's component along it is not
+    /// positive (in `f64`, where the corners' differences are exact).
+    pub(crate) fn facing_away(&self, points: &[Vec3], triangles: &[[u32; 3]]) -> usize {
+        triangles
+            .iter()
+            .filter(|t| {
+                let [a, b, c] = t.map(|i| points[i as usize].as_dvec3());
+                (b - a).cross(c - a).dot(self.normal) <= 0.0
+            })
+            .count()
+    }
+
+    /// The face corner `p` in the plane of `projection`; the winding of
+    /// the projected face is [`Self::winding`] along the axis and
+    /// counter-clockwise on the normal's plane.
+    #[inline]
+    pub(crate) fn project_by(&self, projection: &FaceProjection, p: Vec3) -> DVec2 {
+        match projection {
+            FaceProjection::Axis => self.project(p),
+            FaceProjection::Normal { origin, u, v } => {
+                let p = p.as_dvec3() - *origin;
+                DVec2::new(p.dot(*u), p.dot(*v))
+            }
+        }
     }
 
     /// The face corner `p` in the projection plane. The two kept coordinates
