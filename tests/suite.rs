@@ -18,6 +18,7 @@ mod cli;
 mod depth_prepass;
 mod example_logic;
 mod hostile_input;
+mod model_golden;
 mod planner;
 mod readme_scenes;
 mod reference;

@@ -5,6 +5,7 @@ models/lights.gltf  ground quad, a camera and three KHR_lights_punctual lights
 models/lamp.gltf    ground quad and a point light, no camera (gets framed)
 models/split.gltf   one triangle whose buffer is an external, percent-encoded
                     file ("split data.bin")
+models/two_sided.gltf  a doubleSided ground seen and lit from below
 bad/*.gltf, *.glb   broken files, each of which must fail with a clean error
 """
 import base64, json, math, os, random, struct
@@ -98,6 +99,17 @@ def main():
     ]
     write("models/lights.gltf", document(lights))
     write("models/lamp.gltf", document(lights[1:2], camera=False))
+
+    # A double-sided ground seen from below and lit by a lamp under it: drawn
+    # (a one-sided ground would be culled) and lit from its underside.
+    two = document([({"type": "point", "name": "under", "intensity": 20},
+                     {"name": "under", "translation": [0.8, -1.5, 0.5]})])
+    two["materials"][0]["doubleSided"] = True
+    angle = math.atan2(2, 6)
+    camera = next(n for n in two["nodes"] if n.get("name") == "camera")
+    camera["translation"] = [0, -2, 6]
+    camera["rotation"] = [math.sin(angle / 2), 0, 0, math.cos(angle / 2)]
+    write("models/two_sided.gltf", two)
 
     # One triangle with an external buffer whose name needs percent-encoding.
     tri = pack("f", [0, 0, 0, 1, 0, 0, 0, 1, 0])

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use hecs::World;
-use umbra_scene::{Name, RenderSettings, Shading, ShadowFlags, Transform};
+use umbra_scene::{DoubleSided, Name, RenderSettings, Shading, ShadowFlags, Transform};
 
 use crate::error::AssetError;
 use crate::format::{self, Format};
@@ -69,7 +69,7 @@ fn bare_model(path: &Path, model: Model) -> Result<LoadedScene, AssetError> {
                 mesh: part.name.clone(),
                 error,
             })?;
-        world.spawn((
+        let entity = world.spawn((
             Name::new(part.name.clone()),
             transform,
             mesh,
@@ -77,6 +77,11 @@ fn bare_model(path: &Path, model: Model) -> Result<LoadedScene, AssetError> {
             Shading::default(),
             ShadowFlags::default(),
         ));
+        if part.double_sided {
+            world
+                .insert_one(entity, DoubleSided)
+                .expect("the entity was spawned just above");
+        }
     }
     let bounds = framing::world_bounds(&world).unwrap_or(framing::FALLBACK_BOUNDS);
     if model.lights.is_empty() {

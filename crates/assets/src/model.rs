@@ -33,6 +33,9 @@ pub(crate) struct Part {
     pub mesh: Mesh,
     /// Its material.
     pub material: Material,
+    /// Whether its surface has two sides (glTF `doubleSided`): drawn with
+    /// [`DoubleSided`](umbra_scene::DoubleSided).
+    pub double_sided: bool,
     /// Part space to model space (glTF node transforms; identity for OBJ).
     pub local: Mat4,
 }
@@ -349,6 +352,7 @@ mod tests {
             name: "p".into(),
             mesh: Mesh::new(umbra_scene::shapes::cube(1.0).unwrap()),
             material: Material::default(),
+            double_sided: false,
             local,
         }
     }

@@ -30,6 +30,7 @@ mod tests {
             name: name.into(),
             mesh: Mesh::new(umbra_scene::shapes::cube(1.0).unwrap()),
             material: Material::default(),
+            double_sided: false,
             local: glam::Mat4::IDENTITY,
         }
     }

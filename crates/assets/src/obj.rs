@@ -509,6 +509,7 @@ pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetErr
             name,
             mesh: Mesh::new(data),
             material,
+            double_sided: false,
             local: Mat4::IDENTITY,
         });
     }

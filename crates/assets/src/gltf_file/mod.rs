@@ -584,6 +584,7 @@ impl<'a> Loader<'a> {
                     continue;
                 };
                 let material = self.material(primitive.material());
+                let double_sided = primitive.material().double_sided();
                 let name = if primitive_count == 1 {
                     node_name.clone()
                 } else {
@@ -605,6 +606,7 @@ impl<'a> Loader<'a> {
                     name,
                     mesh,
                     material,
+                    double_sided,
                     local,
                 });
             }
@@ -685,6 +687,10 @@ impl<'a> Loader<'a> {
                 file.display()
             ));
         }
+        if let Some(ignored) = ignored_features(document) {
+            self.warnings
+                .push(format!("{}: ignored: {ignored}", file.display()));
+        }
         if document.skins().len() > 0
             || document.animations().len() > 0
             || document.meshes().any(|m| m.weights().is_some())
@@ -701,6 +707,53 @@ impl<'a> Loader<'a> {
             warnings: self.warnings,
         })
     }
+}
+
+/// What the file uses that the loader does not draw (beyond textures,
+/// animations and the extensions it requires, which have warnings or
+/// errors of their own), for one warning: nothing real files use may be
+/// dropped silently.
+fn ignored_features(document: &gltf::Document) -> Option<String> {
+    let materials: Vec<gltf::Material<'_>> = document.materials().collect();
+    let count =
+        |test: &dyn Fn(&gltf::Material<'_>) -> bool| materials.iter().filter(|m| test(m)).count();
+    let emissive = count(&|m| m.emissive_factor().iter().any(|&c| c > 0.0));
+    let alpha = count(&|m| m.alpha_mode() != gltf::material::AlphaMode::Opaque);
+    let coloured = document
+        .meshes()
+        .flat_map(|m| m.primitives())
+        .filter(|p| {
+            p.attributes()
+                .any(|(semantic, _)| matches!(semantic, gltf::Semantic::Colors(_)))
+        })
+        .count();
+    let mut ignored = Vec::new();
+    let plural = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
+    if emissive > 0 {
+        ignored.push(format!("emission ({})", plural(emissive, "material")));
+    }
+    if alpha > 0 {
+        ignored.push(format!(
+            "alpha MASK and BLEND, drawn opaque ({})",
+            plural(alpha, "material")
+        ));
+    }
+    if coloured > 0 {
+        ignored.push(format!(
+            "vertex colours COLOR_0 ({})",
+            plural(coloured, "primitive")
+        ));
+    }
+    // Extensions used (not required: those are errors) that nothing here
+    // reads; the lights are read.
+    let unread: Vec<&str> = document
+        .extensions_used()
+        .filter(|name| *name != "KHR_lights_punctual")
+        .collect();
+    if !unread.is_empty() {
+        ignored.push(format!("the extensions {}", unread.join(", ")));
+    }
+    (!ignored.is_empty()).then(|| ignored.join("; "))
 }
 
 /// Triangles from an index list in the given mode (triangle lists, strips
@@ -780,6 +833,43 @@ pub(crate) mod tests {
         let path = dir.join(name);
         std::fs::write(&path, text).unwrap();
         load(&path, &LoadOptions::default())
+    }
+
+    /// What a file uses and the loader does not draw is named in one
+    /// warning, never dropped silently.
+    #[test]
+    fn unread_features_are_named_in_a_warning() {
+        let one = r#"[{"nodes": [0]}]"#;
+        let text = triangle_gltf(
+            "[{\"mesh\": 0}]",
+            one,
+            r#", "materials": [{"emissiveFactor": [1, 0.5, 0]}, {"alphaMode": "MASK"}, {"alphaMode": "BLEND", "emissiveFactor": [0, 0, 1]}], "extensionsUsed": ["KHR_materials_clearcoat", "KHR_lights_punctual"]"#,
+        )
+        .replace(
+            r#""attributes": {"POSITION": 0}}"#,
+            r#""attributes": {"POSITION": 0, "COLOR_0": 0}, "material": 2}"#,
+        );
+        let model = load_text("case.gltf", text.as_bytes()).unwrap();
+        let ignored: Vec<&String> = model
+            .warnings
+            .iter()
+            .filter(|w| w.contains("ignored: "))
+            .collect();
+        assert_eq!(ignored.len(), 1, "{:?}", model.warnings);
+        assert!(
+            ignored[0].ends_with(
+                "case.gltf: ignored: emission (2 materials); alpha MASK and BLEND, drawn opaque (2 materials); vertex colours COLOR_0 (1 primitive); the extensions KHR_materials_clearcoat"
+            ),
+            "{}",
+            ignored[0]
+        );
+        // A file that uses none of them has no such warning.
+        let plain = load_text(
+            "case.gltf",
+            triangle_gltf("[{\"mesh\": 0}]", one, "").as_bytes(),
+        )
+        .unwrap();
+        assert!(plain.warnings.iter().all(|w| !w.contains("ignored: ")));
     }
 
     #[test]

@@ -373,6 +373,7 @@ impl Builder<'_> {
                 name: kind.name().to_owned(),
                 mesh: Mesh::new(data),
                 material: Material::default(),
+                double_sided: false,
                 local: glam::Mat4::IDENTITY,
             }],
             lights: Vec::new(),
@@ -507,7 +508,8 @@ impl Builder<'_> {
             casts: value(&def.casts_shadows).unwrap_or(true),
             receives: value(&def.receives_shadows).unwrap_or(true),
         };
-        let double_sided = value(&def.double_sided).unwrap_or(false);
+        // The object's own key, else each part's (glTF `doubleSided`).
+        let double_sided = value(&def.double_sided);
         let name = def
             .name
             .as_ref()
@@ -537,7 +539,7 @@ impl Builder<'_> {
                 shading,
                 flags,
             ));
-            if double_sided {
+            if double_sided.unwrap_or(part.double_sided) {
                 self.world
                     .insert_one(entity, DoubleSided)
                     .expect("the entity was spawned just above");
