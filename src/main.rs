@@ -174,9 +174,8 @@ struct BenchArgs {
     turntable: Option<f32>,
     #[command(flatten)]
     render: RenderFlags,
-    /// Allow paths in scene files that are absolute or leave the file's folder.
-    #[arg(long)]
-    allow_outside_paths: bool,
+    #[command(flatten)]
+    files: FileFlags,
 }
 
 #[derive(clap::Args)]
@@ -184,9 +183,8 @@ struct ViewArgs {
     /// Scene (.toml) or model (.obj, .gltf, .glb); the built-in showcase
     /// scene when omitted.
     scene: Option<PathBuf>,
-    /// Allow paths in scene files that are absolute or leave the file's folder.
-    #[arg(long)]
-    allow_outside_paths: bool,
+    #[command(flatten)]
+    files: FileFlags,
     #[command(flatten)]
     run: umbra::runtime::RunArgs,
 }
@@ -219,9 +217,8 @@ struct RenderArgs {
     /// Write frame statistics as JSON to this file.
     #[arg(long)]
     stats: Option<PathBuf>,
-    /// Allow paths in scene files that are absolute or leave the file's folder.
-    #[arg(long)]
-    allow_outside_paths: bool,
+    #[command(flatten)]
+    files: FileFlags,
 }
 
 #[derive(clap::Args)]
@@ -232,9 +229,8 @@ struct InfoArgs {
     /// (default: half of the machine's).
     #[arg(long, value_name = "SIZE", value_parser = parse_memory_limit)]
     memory_limit: Option<u64>,
-    /// Allow paths in scene files that are absolute or leave the file's folder.
-    #[arg(long)]
-    allow_outside_paths: bool,
+    #[command(flatten)]
+    files: FileFlags,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -323,14 +319,34 @@ fn memory_limit(flag: Option<u64>) -> u64 {
     flag.unwrap_or_else(assets::default_memory_limit)
 }
 
-fn load(
-    scene: Option<&Path>,
+/// How the scene or model is read: the flags every command that loads one
+/// takes.
+#[derive(clap::Args, Clone, Copy)]
+pub(crate) struct FileFlags {
+    /// Allow paths in scene files that are absolute or leave the file's folder.
+    #[arg(long)]
     allow_outside_paths: bool,
-    memory_limit: u64,
-) -> Result<LoadedScene, String> {
+    /// Which axis of a model file (OBJ, glTF) points up: `z` turns a Z-up
+    /// scan or CAD file upright (a scene file says it per object, `up = "z"`).
+    #[arg(long, value_enum, default_value_t = UpArg::Y)]
+    up: UpArg,
+}
+
+/// `--up`.
+#[derive(Clone, Copy, ValueEnum)]
+enum UpArg {
+    Y,
+    Z,
+}
+
+fn load(scene: Option<&Path>, files: &FileFlags, memory_limit: u64) -> Result<LoadedScene, String> {
     let options = LoadOptions {
-        allow_outside_paths,
+        allow_outside_paths: files.allow_outside_paths,
         memory_limit,
+        up: match files.up {
+            UpArg::Y => assets::UpAxis::Y,
+            UpArg::Z => assets::UpAxis::Z,
+        },
     };
     let loaded = match scene {
         Some(path) => assets::load(path, &options),
@@ -388,7 +404,7 @@ fn render(args: &RenderArgs) -> Result<(), String> {
     }
     say("loading");
     let limit = memory_limit(args.render.memory_limit);
-    let scene = load(args.scene.as_deref(), args.allow_outside_paths, limit)?;
+    let scene = load(args.scene.as_deref(), &args.files, limit)?;
     for warning in &scene.warnings {
         warn(warning);
     }
@@ -446,7 +462,7 @@ fn render(args: &RenderArgs) -> Result<(), String> {
 
 fn view(args: ViewArgs) -> Result<(), String> {
     let limit = memory_limit(args.run.memory_limit);
-    let scene = load(args.scene.as_deref(), args.allow_outside_paths, limit)?;
+    let scene = load(args.scene.as_deref(), &args.files, limit)?;
     let title = match &args.scene {
         Some(path) => format!("umbra view {}", path.display()),
         None => "umbra view showcase".to_owned(),
@@ -468,7 +484,7 @@ const BENCH_FRAME_SECONDS: f32 = 1.0 / 30.0;
 
 fn bench(args: &BenchArgs) -> Result<(), String> {
     let limit = memory_limit(args.render.memory_limit);
-    let scene = load(args.scene.as_deref(), args.allow_outside_paths, limit)?;
+    let scene = load(args.scene.as_deref(), &args.files, limit)?;
     for warning in &scene.warnings {
         warn(warning);
     }
@@ -527,7 +543,7 @@ fn bench(args: &BenchArgs) -> Result<(), String> {
 fn info(args: &InfoArgs) -> Result<(), String> {
     let scene = load(
         Some(&args.file),
-        args.allow_outside_paths,
+        &args.files,
         memory_limit(args.memory_limit),
     )?;
     use umbra::scene::{AmbientLight, DirectionalLight, Material, Mesh, PointLight, SpotLight};

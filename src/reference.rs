@@ -50,9 +50,8 @@ pub(crate) struct ReferenceArgs {
     compare: bool,
     #[command(flatten)]
     render: RenderFlags,
-    /// Allow paths in scene files that are absolute or leave the file's folder.
-    #[arg(long)]
-    allow_outside_paths: bool,
+    #[command(flatten)]
+    files: crate::FileFlags,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -69,7 +68,7 @@ fn shadow_mode(shadows: ShadowsArg) -> ShadowMode {
 
 pub(crate) fn reference(args: &ReferenceArgs) -> Result<(), String> {
     let limit = memory_limit(args.render.memory_limit);
-    let scene = load(args.scene.as_deref(), args.allow_outside_paths, limit)?;
+    let scene = load(args.scene.as_deref(), &args.files, limit)?;
     for warning in &scene.warnings {
         warn(warning);
     }

@@ -252,6 +252,7 @@ fn load_and_render(files: &[PathBuf], renderer: &mut Renderer) -> Outcome {
     let options = LoadOptions {
         allow_outside_paths: false,
         memory_limit: MEMORY_LIMIT,
+        ..LoadOptions::default()
     };
     let mut outcome = Outcome::Refused;
     for file in files {

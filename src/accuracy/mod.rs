@@ -54,9 +54,8 @@ pub(crate) struct AccuracyArgs {
     /// of the machine's).
     #[arg(long, value_name = "SIZE", value_parser = umbra::runtime::parse_memory_limit)]
     memory_limit: Option<u64>,
-    /// Allow paths in scene files that are absolute or leave the file's folder.
-    #[arg(long)]
-    allow_outside_paths: bool,
+    #[command(flatten)]
+    files: crate::FileFlags,
 }
 
 /// The built-in shapes' meshes as loaded, to re-tessellate from and to
@@ -175,7 +174,7 @@ fn time_frames(
 
 pub(crate) fn accuracy(args: &AccuracyArgs) -> Result<(), String> {
     let limit = memory_limit(args.memory_limit);
-    let mut scene = load(args.scene.as_deref(), args.allow_outside_paths, limit)?;
+    let mut scene = load(args.scene.as_deref(), &args.files, limit)?;
     for warning in &scene.warnings {
         warn(warning);
     }

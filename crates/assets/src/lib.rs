@@ -71,7 +71,7 @@ pub use error::{AssetError, Location, PathRefusal};
 pub use load::{load, load_scene_str};
 pub use loaded_scene::LoadedScene;
 pub use memory::{FALLBACK_MEMORY_LIMIT, default_memory_limit};
-pub use options::LoadOptions;
+pub use options::{LoadOptions, UpAxis};
 pub use output::{Outputs, same_destination, write_png, write_text};
 
 #[cfg(test)]

@@ -10,7 +10,7 @@ use crate::error::AssetError;
 use crate::format::{self, Format};
 use crate::loaded_scene::LoadedScene;
 use crate::model::{self, Model};
-use crate::options::LoadOptions;
+use crate::options::{LoadOptions, UpAxis};
 use crate::{framing, scene_file};
 
 /// Loads a scene file (`.toml`) or a bare model (`.obj`, `.gltf`, `.glb`).
@@ -36,7 +36,7 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<LoadedScene, AssetErro
                     what: format!("{} part(s) of mesh", model.parts.len()),
                 });
             }
-            bare_model(path, model)
+            bare_model(path, model, options.up)
         }
     }
 }
@@ -58,16 +58,19 @@ pub fn load_scene_str(
 /// A scene of one model: its parts, its lights or the rig, its camera or a
 /// framing one. A part that cannot be placed (its vertices leave f32 under
 /// the file's own transforms) is an error, as it is in a scene file.
-fn bare_model(path: &Path, model: Model) -> Result<LoadedScene, AssetError> {
+/// Parts, lights and camera are turned so that `up` points along +Y.
+fn bare_model(path: &Path, model: Model, up: UpAxis) -> Result<LoadedScene, AssetError> {
     let mut world = World::new();
     let settings = RenderSettings::default();
     let warnings = model.warnings;
     for part in &model.parts {
         let (transform, mesh) =
-            model::place(&Transform::default(), part).map_err(|error| AssetError::Mesh {
-                file: path.to_owned(),
-                mesh: part.name.clone(),
-                error,
+            model::place(&Transform::default(), &part.upright(up)).map_err(|error| {
+                AssetError::Mesh {
+                    file: path.to_owned(),
+                    mesh: part.name.clone(),
+                    error,
+                }
             })?;
         let entity = world.spawn((
             Name::new(part.name.clone()),
@@ -88,10 +91,13 @@ fn bare_model(path: &Path, model: Model) -> Result<LoadedScene, AssetError> {
         framing::spawn_default_rig(&mut world, &bounds);
     }
     for light in &model.lights {
-        light.light.spawn(&mut world, Name::new(light.name.clone()));
+        light
+            .light
+            .upright(up)
+            .spawn(&mut world, Name::new(light.name.clone()));
     }
     let camera = match model.camera {
-        Some((_, camera)) => camera,
+        Some((_, camera)) => model::upright_camera(camera, up),
         None => framing::framing_camera(&bounds, settings.aspect()),
     };
     Ok(LoadedScene {

@@ -9,6 +9,7 @@ use umbra_scene::{
 };
 
 use crate::error::AssetError;
+use crate::options::UpAxis;
 
 /// The contents of one model file.
 #[derive(Debug, Clone)]
@@ -40,6 +41,35 @@ pub(crate) struct Part {
     pub local: Mat4,
 }
 
+impl Part {
+    /// The part turned so that `up` points along +Y (its local transform
+    /// preceded by [`UpAxis::matrix`]).
+    pub fn upright(&self, up: UpAxis) -> Part {
+        Part {
+            local: up.matrix() * self.local,
+            ..self.clone()
+        }
+    }
+}
+
+/// `camera` turned so that `up` points along +Y (a quarter turn keeps
+/// every check the camera passed).
+pub(crate) fn upright_camera(camera: Camera, up: UpAxis) -> Camera {
+    if up == UpAxis::Y {
+        return camera;
+    }
+    let m = up.matrix();
+    Camera::new(
+        m.transform_point3(camera.eye()),
+        m.transform_point3(camera.target()),
+        m.transform_vector3(camera.up()),
+        camera.projection(),
+        camera.near(),
+        camera.far(),
+    )
+    .unwrap_or(camera)
+}
+
 /// A light a model file brings, named.
 #[derive(Debug, Clone)]
 pub(crate) struct ModelLight {
@@ -61,6 +91,26 @@ pub(crate) enum LightComponent {
 }
 
 impl LightComponent {
+    /// The same light turned so that `up` points along +Y.
+    pub fn upright(self, up: UpAxis) -> Self {
+        let m = up.matrix();
+        match self {
+            Self::Directional(mut l) => {
+                l.direction = m.transform_vector3(l.direction);
+                Self::Directional(l)
+            }
+            Self::Point(mut l) => {
+                l.position = m.transform_point3(l.position);
+                Self::Point(l)
+            }
+            Self::Spot(mut l) => {
+                l.position = m.transform_point3(l.position);
+                l.direction = m.transform_vector3(l.direction);
+                Self::Spot(l)
+            }
+        }
+    }
+
     /// The same light with its intensity times `k` (finite, ≥ 0).
     pub fn scaled(self, k: f32) -> Self {
         match self {

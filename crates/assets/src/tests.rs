@@ -823,3 +823,44 @@ fn every_table_of_the_format_names_itself_in_unknown_key_errors() {
         );
     }
 }
+
+/// A Z-up model (a scan, a CAD file) stands upright with `--up z`
+/// (`LoadOptions::up`) or a scene object's `up = "z"`: its +Z along +Y and
+/// its +Y along −Z; by default it lies as it is.
+#[test]
+fn a_z_up_model_is_turned_upright() {
+    let dir = scratch_dir("z-up");
+    // A thin wedge 3 tall along +Z, 1 deep along +Y.
+    std::fs::write(
+        dir.join("post.obj"),
+        "v 0 0 0\nv 0.2 0 0\nv 0 1 0\nv 0 0 3\nf 1 2 4\nf 1 4 3\n",
+    )
+    .unwrap();
+    let extent = |scene: &LoadedScene| {
+        let b = crate::framing::world_bounds(&scene.world).unwrap();
+        (b.min, b.max)
+    };
+    let as_is = load(&dir.join("post.obj"), &LoadOptions::default()).unwrap();
+    let (min, max) = extent(&as_is);
+    assert!((max - Vec3::new(0.2, 1.0, 3.0)).length() < 1e-6 && min.length() < 1e-6);
+    let options = LoadOptions {
+        up: crate::UpAxis::Z,
+        ..LoadOptions::default()
+    };
+    let upright = load(&dir.join("post.obj"), &options).unwrap();
+    let (min, max) = extent(&upright);
+    assert!(
+        (min - Vec3::new(0.0, 0.0, -1.0)).length() < 1e-6
+            && (max - Vec3::new(0.2, 3.0, 0.0)).length() < 1e-6,
+        "{min} {max}"
+    );
+    // The scene key, per object.
+    let scene = load_scene_str(
+        "[[object]]\nmesh = \"post.obj\"\nup = \"z\"\n",
+        &dir,
+        "scene.toml",
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(extent(&scene), (min, max));
+}

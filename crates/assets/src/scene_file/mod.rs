@@ -28,7 +28,7 @@ use crate::format::{self, Format};
 use crate::framing;
 use crate::loaded_scene::LoadedScene;
 use crate::model::{self, Model, Part};
-use crate::options::LoadOptions;
+use crate::options::{LoadOptions, UpAxis};
 use crate::paths::{self, FileKind, Reference};
 use budget::{ShapeKey, ShapeParams};
 use schema::*;
@@ -508,6 +508,10 @@ impl Builder<'_> {
             casts: value(&def.casts_shadows).unwrap_or(true),
             receives: value(&def.receives_shadows).unwrap_or(true),
         };
+        let up = match value(&def.up) {
+            None | Some(UpDef::Y) => UpAxis::Y,
+            Some(UpDef::Z) => UpAxis::Z,
+        };
         // The object's own key, else each part's (glTF `doubleSided`).
         let double_sided = value(&def.double_sided);
         let name = def
@@ -521,7 +525,7 @@ impl Builder<'_> {
                 None => part.material,
             };
             let (placed, mesh) =
-                model::place(&transform, part).map_err(|error| AssetError::Mesh {
+                model::place(&transform, &part.upright(up)).map_err(|error| AssetError::Mesh {
                     file: self.file.to_owned(),
                     mesh: format!("object[{index}]/{}", part.name),
                     error,

@@ -139,7 +139,16 @@ pub(crate) struct ObjectDef {
     pub casts_shadows: Option<S<bool>>,
     pub receives_shadows: Option<S<bool>>,
     pub double_sided: Option<S<bool>>,
+    pub up: Option<S<UpDef>>,
     pub material: Option<S<MaterialDef>>,
+}
+
+/// `up = "y" | "z"`: which axis of the object's mesh points up.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum UpDef {
+    Y,
+    Z,
 }
 
 /// `shading = "flat" | "gouraud" | "phong"`.
@@ -417,6 +426,7 @@ pub(crate) const TABLES: &[(&str, &[&str])] = &[
             "casts_shadows",
             "receives_shadows",
             "double_sided",
+            "up",
             "material",
         ],
     ),
