@@ -58,3 +58,14 @@ fn a_double_sided_gltf_material_is_drawn_from_behind() {
         panic!("{failure}");
     }
 }
+
+/// An OBJ without normals (a cube and a cylinder): the normals computed
+/// at load are split at the 60° crease angle, so the cube's faces are flat
+/// and its edges hard while the cylinder is shaded round, with hard rims.
+#[test]
+fn an_obj_without_normals_keeps_its_hard_edges() {
+    let rgb = render_model("crease.obj");
+    if let Some(failure) = check_golden("model_crease", &rgb, WIDTH, HEIGHT) {
+        panic!("{failure}");
+    }
+}

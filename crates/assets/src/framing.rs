@@ -2,16 +2,22 @@
 //! bare model (an `.obj`, or a glTF file without its own camera or lights)
 //! and a scene file without `[camera]` or lights are given.
 //!
-//! Both are placed from the bounding sphere of the scene (centre `c`, radius
-//! `r`, the half diagonal of the world-space bounding box):
-//!
-//! - **Camera**: perspective, vertical field of view
-//!   [`FRAMING_FOV_Y_DEG`], looking at `c` from azimuth 35° (from +z towards
-//!   +x) and elevation 25° — a three-quarter view from above and in front.
-//!   The distance `d = 1.05 · r / sin(φ)`, where φ is half the smaller of the
-//!   vertical and horizontal fields of view, fits the whole sphere into the
-//!   image with a 5 % margin. `near = max((d − r) / 2, d / 10⁴)`, `far = d +
-//!   2r`.
+//! - **Camera** ([`framing_camera_for_world`]): perspective, vertical field
+//!   of view [`FRAMING_FOV_Y_DEG`], seen from azimuth 35° (from +z towards
+//!   +x) and elevation 25° — a three-quarter view from above and in front —
+//!   fitted to the scene's **projected extent**: with the view's right,
+//!   up and forward axes `r`, `u`, `f` and each mesh vertex `q` taken from
+//!   the bounds' centre `c`, the target is `c` shifted by the middle of the
+//!   vertices' extent along `r` and `u` (`s_x`, `s_y`), and the distance is
+//!   the least `d` at which every vertex lies within the image with a 5 %
+//!   margin, `d = max(|q·r − s_x| · k_x, |q·u − s_y| · k_y) − q·f` over the
+//!   vertices, `k = 1.05 / tan(half field of view)` (and at least far
+//!   enough that every vertex is in front). A tall figure fills the
+//!   image's height rather than a sphere around it. `near` is half the
+//!   nearest vertex's depth, `far` 1.1 times the farthest's.
+//!   [`framing_camera`] fits a box's eight corners the same way.
+//! - The light rig is placed from the bounding sphere of the scene (centre
+//!   `c`, radius `r`, the half diagonal of the world-space bounding box):
 //! - **Light rig** ([`spawn_default_rig`]): an ambient light of 0.12 (grey);
 //!   a warm *key* directional light of intensity (0.85, 0.82, 0.78) shining
 //!   from azimuth −25°, elevation 55° (upper left of the camera) with shadows
@@ -20,7 +26,7 @@
 //!   10°), with no fall-off and no shadows. They are named
 //!   `default rig/ambient`, `default rig/key` and `default rig/fill`.
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use hecs::World;
 use umbra_scene::{
     Aabb, AmbientLight, Attenuation, Camera, DirectionalLight, LightShadows, Mesh, Name,
@@ -50,11 +56,163 @@ fn sphere(bounds: &Aabb) -> (Vec3, f32) {
     }
 }
 
+/// A perspective camera that shows every mesh vertex of `world` in an image
+/// of the given aspect ratio (width / height), fitted to their projected
+/// extent from a three-quarter view above (module docs); the fallback box's
+/// framing when the world has no finite vertex.
+pub fn framing_camera_for_world(world: &World, aspect: f32) -> Camera {
+    let mut query = world.query::<(&Transform, &Mesh)>();
+    let vertices: usize = query.iter().map(|(_, mesh)| mesh.positions().len()).sum();
+    // The fit passes over its points a dozen times: past a million
+    // vertices (a scene of many large meshes), each mesh's box corners
+    // stand in for its vertices.
+    let mut world_points = Vec::new();
+    for (transform, mesh) in query.iter() {
+        let matrix = transform.matrix();
+        if vertices <= MAX_FRAMED_VERTICES {
+            world_points.extend(mesh.positions().iter().map(|p| matrix.transform_point3(*p)));
+        } else if let Some(bounds) = mesh.bounds() {
+            world_points.extend(bounds.corners().map(|c| matrix.transform_point3(c)));
+        }
+    }
+    drop(query);
+    fit_extent(&world_points, aspect).unwrap_or_else(|| framing_camera(&FALLBACK_BOUNDS, aspect))
+}
+
+/// Most mesh vertices [`framing_camera_for_world`] fits one by one.
+const MAX_FRAMED_VERTICES: usize = 1 << 20;
+
 /// A perspective camera that shows all of `bounds` in an image of the given
-/// aspect ratio (width / height), looking at the box's centre from a
-/// three-quarter view above (see the module docs for the exact placement).
-/// Empty, flat or non-finite boxes are framed as a unit sphere.
+/// aspect ratio (width / height), fitted to its corners' projected extent
+/// from a three-quarter view above (module docs). Empty, flat or
+/// non-finite boxes are framed as a unit sphere.
 pub fn framing_camera(bounds: &Aabb, aspect: f32) -> Camera {
+    if let Some(camera) = fit_extent(&bounds.corners(), aspect) {
+        return camera;
+    }
+    sphere_framing(bounds, aspect)
+}
+
+/// The camera of the module docs for `points` (non-finite ones left out),
+/// or `None` when they have no finite point, or no extent to fit.
+fn fit_extent(points: &[Vec3], aspect: f32) -> Option<Camera> {
+    let aspect = if aspect.is_finite() && aspect > 0.0 {
+        aspect
+    } else {
+        1.0
+    };
+    let (mut lo, mut hi) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
+    for &p in points {
+        if p.is_finite() {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+    }
+    let extent = (hi - lo).max_element();
+    if !(extent.is_finite() && extent > 1e-6) {
+        return None;
+    }
+    let centre = 0.5 * (lo + hi);
+    let back = direction(35.0, 25.0);
+    let forward = -back;
+    let right = forward.cross(Vec3::Y).normalize();
+    let up = right.cross(forward);
+    // The extent across the view, and the nearest point's depth ahead of
+    // the centre.
+    let (mut x_lo, mut x_hi, mut y_lo, mut y_hi) = (
+        f32::INFINITY,
+        f32::NEG_INFINITY,
+        f32::INFINITY,
+        f32::NEG_INFINITY,
+    );
+    let mut z_lo = f32::INFINITY;
+    for &p in points {
+        if p.is_finite() {
+            let q = p - centre;
+            let (x, y) = (q.dot(right), q.dot(up));
+            (x_lo, x_hi, y_lo, y_hi) = (x_lo.min(x), x_hi.max(x), y_lo.min(y), y_hi.max(y));
+            z_lo = z_lo.min(q.dot(forward));
+        }
+    }
+    let half_fov_y = 0.5 * FRAMING_FOV_Y_DEG.to_radians();
+    let (tan_y, tan_x) = (half_fov_y.tan(), half_fov_y.tan() * aspect);
+    let (k_x, k_y) = (1.05 / tan_x, 1.05 / tan_y);
+    // The least distance at which every point lies within the margin (and
+    // in front by at least 5 % of the extent) for a target shifted by
+    // `shift` across the view; and there, per axis, the points whose
+    // projections lie farthest either way, as (offset across the view,
+    // depth).
+    type Extreme = (f32, f32, f32); // (projection, offset, depth)
+    let fit = |shift: Vec2| {
+        let mut distance = 0.05 * extent - z_lo;
+        for &p in points {
+            if p.is_finite() {
+                let q = p - centre;
+                let across =
+                    ((q.dot(right) - shift.x).abs() * k_x).max((q.dot(up) - shift.y).abs() * k_y);
+                distance = distance.max(across - q.dot(forward));
+            }
+        }
+        let (mut lo, mut hi): ([Extreme; 2], [Extreme; 2]) = (
+            [(f32::INFINITY, 0.0, 1.0); 2],
+            [(f32::NEG_INFINITY, 0.0, 1.0); 2],
+        );
+        let mut z_hi = f32::NEG_INFINITY;
+        for &p in points {
+            if p.is_finite() {
+                let q = p - centre;
+                let depth = q.dot(forward) + distance;
+                let offsets = [q.dot(right), q.dot(up)];
+                for axis in 0..2 {
+                    let at = (offsets[axis] - shift[axis]) / depth;
+                    if at < lo[axis].0 {
+                        lo[axis] = (at, offsets[axis], depth);
+                    }
+                    if at > hi[axis].0 {
+                        hi[axis] = (at, offsets[axis], depth);
+                    }
+                }
+                z_hi = z_hi.max(q.dot(forward));
+            }
+        }
+        (distance, lo, hi, z_hi)
+    };
+    // The middle of the extent across the view, then a few times: the
+    // shift that puts the two outermost points of each axis at equal
+    // angles either side, (o_hi / D_hi + o_lo / D_lo) / (1 / D_hi + 1 / D_lo)
+    // for offsets o and depths D, which perspective needs (the near side
+    // of a figure looks larger than the far side).
+    let mut shift = Vec2::new(0.5 * (x_lo + x_hi), 0.5 * (y_lo + y_hi));
+    let mut fitted = fit(shift);
+    for _ in 0..4 {
+        let (_, lo, hi, _) = fitted;
+        for axis in 0..2 {
+            let ((_, o_lo, d_lo), (_, o_hi, d_hi)) = (lo[axis], hi[axis]);
+            let balanced = (o_hi / d_hi + o_lo / d_lo) / (1.0 / d_hi + 1.0 / d_lo);
+            if balanced.is_finite() {
+                shift[axis] = balanced;
+            }
+        }
+        fitted = fit(shift);
+    }
+    let (distance, _, _, z_hi) = fitted;
+    let (shift_x, shift_y) = (shift.x, shift.y);
+    if !distance.is_finite() {
+        return None;
+    }
+    let target = centre + right * shift_x + up * shift_y;
+    let eye = target + back * distance;
+    let near = (0.5 * (distance + z_lo)).max(distance * 1e-4);
+    let far = 1.1 * (distance + z_hi);
+    let projection = Projection::Perspective {
+        fov_y_deg: FRAMING_FOV_Y_DEG,
+    };
+    Camera::new(eye, target, Vec3::Y, projection, near, far).ok()
+}
+
+/// The framing of the bounding sphere of `bounds`: for boxes with no
+/// extent to fit (a point, or nothing finite).
+fn sphere_framing(bounds: &Aabb, aspect: f32) -> Camera {
     let (centre, radius) = sphere(bounds);
     let aspect = if aspect.is_finite() && aspect > 0.0 {
         aspect
@@ -146,8 +304,10 @@ mod tests {
         camera.view_projection(aspect).project_point3(p)
     }
 
+    /// The box's corners fill the image: every one within it, and the
+    /// outermost at the 5 % margin along the tighter of width and height.
     #[test]
-    fn the_framing_camera_centres_the_bounds_and_keeps_every_corner_in_view() {
+    fn the_framing_camera_fits_the_corners_projected_extent() {
         let cases = [
             (boxed(Vec3::ZERO, Vec3::ONE), 4.0 / 3.0),
             (
@@ -163,17 +323,55 @@ mod tests {
         ];
         for (bounds, aspect) in cases {
             let camera = framing_camera(&bounds, aspect);
-            let centre = ndc(&camera, aspect, bounds.center());
-            assert!(centre.x.abs() < 1e-4 && centre.y.abs() < 1e-4, "{centre}");
+            let mut outermost = 0.0f32;
             for corner in bounds.corners() {
                 let p = ndc(&camera, aspect, corner);
                 assert!(p.x.abs() <= 1.0 && p.y.abs() <= 1.0, "{corner} → {p}");
                 assert!((0.0..=1.0).contains(&p.z), "{corner} depth {}", p.z);
+                outermost = outermost.max(p.x.abs()).max(p.y.abs());
+            }
+            // A point has no extent: it is framed as a unit sphere.
+            if bounds.min != bounds.max {
+                assert!(
+                    (outermost - 1.0 / 1.05).abs() < 1e-3,
+                    "{bounds:?}: {outermost}"
+                );
             }
             // From above and in front.
             let view = camera.eye() - camera.target();
             assert!(view.y > 0.0 && view.z > 0.0 && view.x > 0.0, "{view}");
         }
+    }
+
+    /// A tall, thin figure fills the image's height (its bounding sphere
+    /// would leave it a sliver in the middle), and a world's vertices are
+    /// framed, not its boxes' corners.
+    #[test]
+    fn a_tall_figure_fills_the_height_of_the_image() {
+        let figure = umbra_scene::shapes::cube(1.0).unwrap();
+        let mut world = World::new();
+        let transform = Transform {
+            scale: Vec3::new(0.4, 1.8, 0.25),
+            ..Transform::default()
+        };
+        world.spawn((transform, Mesh::new(figure)));
+        let aspect = 16.0 / 9.0;
+        let camera = framing_camera_for_world(&world, aspect);
+        let (mut lo, mut hi) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
+        for (transform, mesh) in world.query::<(&Transform, &Mesh)>().iter() {
+            for p in mesh.positions() {
+                let q = ndc(&camera, aspect, transform.matrix().transform_point3(*p));
+                lo = lo.min(q);
+                hi = hi.max(q);
+            }
+        }
+        assert!(lo.y >= -1.0 && hi.y <= 1.0 && lo.x >= -1.0 && hi.x <= 1.0);
+        // The height, less the margin, is filled; centred both ways.
+        assert!(hi.y - lo.y > 1.85, "{lo} {hi}");
+        assert!(
+            (hi.y + lo.y).abs() < 0.02 && (hi.x + lo.x).abs() < 0.02,
+            "{lo} {hi}"
+        );
     }
 
     #[test]

@@ -35,6 +35,7 @@
 //! - `model`: what a model file holds, whatever its format, and placing
 //!   its parts in a world.
 //! - `names`: part names made unique within a model.
+//! - `crease`: normals for a mesh without them, split at a crease angle.
 //! - [`framing`]: the framing camera, the default light rig and the bounds
 //!   they are placed around.
 //! - `mtl`: checking MTL libraries and mapping their materials.
@@ -51,6 +52,7 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+mod crease;
 mod error;
 mod format;
 pub mod framing;

@@ -98,7 +98,7 @@ fn bare_model(path: &Path, model: Model, up: UpAxis) -> Result<LoadedScene, Asse
     }
     let camera = match model.camera {
         Some((_, camera)) => model::upright_camera(camera, up),
-        None => framing::framing_camera(&bounds, settings.aspect()),
+        None => framing::framing_camera_for_world(&world, settings.aspect()),
     };
     Ok(LoadedScene {
         world,

@@ -11,7 +11,8 @@
 //! plane of the face's Newell normal, so concave faces come out right —
 //! tobj's own fan does not). Faces that cannot be triangulated (zero area,
 //! fewer than three distinct corners) are skipped with one warning per file.
-//! Missing normals are computed smooth by [`MeshData::new`]. The MTL mapping
+//! Missing normals are computed smooth, split where faces meet at more than
+//! a crease angle of 60° (`crease.rs`). The MTL mapping
 //! is described in the `mtl` module (and `SCENE_FORMAT.md`).
 
 use std::cell::RefCell;
@@ -20,6 +21,7 @@ use std::path::Path;
 use glam::{Mat4, Vec2, Vec3};
 use umbra_scene::{Material, Mesh, MeshData};
 
+use crate::crease::{self, DEFAULT_CREASE_DEG};
 use crate::error::{AssetError, Location};
 use crate::model::{self, Dropped, Model, Part};
 use crate::mtl;
@@ -49,6 +51,11 @@ struct Scan {
     short_faces: usize,
     /// Polyline (`l`) statements, which are skipped.
     polylines: usize,
+    /// Faces whose corners refer to a normal past the end of the file's
+    /// normals: read without their normals (which are then computed).
+    past_normals: Vec<FaceRecord>,
+    /// The file's normals, for that warning.
+    normal_count: usize,
     /// `usemtl` names with their lines.
     used_materials: Vec<(usize, String)>,
 }
@@ -141,6 +148,7 @@ fn scan(text: &str) -> Result<Scan, (Location, String)> {
         text: String::with_capacity(text.len() + 64),
         ..Scan::default()
     };
+    out.normal_count = totals.normals;
     let mut so_far = Counts::default();
     let mut face_number = 0;
     for (index, raw_line) in text.lines().enumerate() {
@@ -195,7 +203,9 @@ fn scan(text: &str) -> Result<Scan, (Location, String)> {
             "f" => {
                 face_number += 1;
                 let mut corners = 0;
-                for corner in words {
+                let mut normal_past_end = false;
+                let corner_words: Vec<&str> = words.collect();
+                for &corner in &corner_words {
                     corners += 1;
                     let parts: Vec<&str> = corner.split('/').collect();
                     if parts.len() > 3 {
@@ -217,24 +227,48 @@ fn scan(text: &str) -> Result<Scan, (Location, String)> {
                             format!("face {face_number}: corner \"{corner}\" has no vertex index"),
                         ));
                     }
-                    for (part, (what, so_far, total)) in parts.iter().zip(kinds) {
-                        if !part.is_empty() {
-                            resolve_index(part, so_far, total, face_number, what)
-                                .map_err(|e| (at, e))?;
+                    for (k, (part, (what, so_far, total))) in parts.iter().zip(kinds).enumerate() {
+                        if part.is_empty() {
+                            continue;
                         }
+                        // A normal index past the end (a common exporter
+                        // slip) costs the face its normals, not the file.
+                        if k == 2 && part.parse::<u64>().is_ok_and(|v| v as usize > total) {
+                            normal_past_end = true;
+                            continue;
+                        }
+                        resolve_index(part, so_far, total, face_number, what)
+                            .map_err(|e| (at, e))?;
                     }
                 }
+                let record = FaceRecord {
+                    line: line_number,
+                    number: face_number,
+                    corners,
+                };
                 if corners < 3 {
                     out.short_faces += 1;
                     out.text.push_str("# ");
                 } else {
-                    out.faces.push(FaceRecord {
-                        line: line_number,
-                        number: face_number,
-                        corners,
-                    });
+                    out.faces.push(record);
                 }
-                out.text.push_str(line);
+                if normal_past_end {
+                    // The face again, each corner without its normal.
+                    out.past_normals.push(record);
+                    out.text.push('f');
+                    for corner in &corner_words {
+                        let mut parts = corner.split('/');
+                        let (v, vt) = (parts.next().unwrap_or(""), parts.next().unwrap_or(""));
+                        out.text.push(' ');
+                        out.text.push_str(v);
+                        if !vt.is_empty() {
+                            out.text.push('/');
+                            out.text.push_str(vt);
+                        }
+                    }
+                } else {
+                    out.text.push_str(line);
+                }
             }
             "l" => {
                 out.polylines += 1;
@@ -377,6 +411,16 @@ pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetErr
             ));
         }
     }
+    if let Some(first) = scan.past_normals.first() {
+        warnings.push(format!(
+            "{}:{}: {} face(s) refer to normals past the end (the file has {}); they are read without normals, which are computed; the first is face {}",
+            file.display(),
+            first.line,
+            scan.past_normals.len(),
+            scan.normal_count,
+            first.number
+        ));
+    }
     if scan.short_faces > 0 || scan.polylines > 0 {
         warnings.push(format!(
             "{}: skipped {} face(s) with fewer than three corners and {} polyline(s): only surfaces are drawn",
@@ -483,6 +527,29 @@ pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetErr
         let name = match material_name {
             Some(m) => format!("{base}/{m}"),
             None => base,
+        };
+        // Without normals: smooth ones, split at the crease angle
+        // (crease.rs), so hard edges stay hard. (Indices out of range are
+        // left to MeshData's error.)
+        let in_range = triangles
+            .iter()
+            .all(|t| t.iter().all(|&i| (i as usize) < positions.len()));
+        let (positions, normals, uvs, triangles) = match normals {
+            None if in_range => {
+                let creased = crease::crease_normals(
+                    &positions,
+                    uvs.as_deref(),
+                    &triangles,
+                    DEFAULT_CREASE_DEG,
+                );
+                (
+                    creased.positions,
+                    Some(creased.normals),
+                    creased.uvs,
+                    creased.triangles,
+                )
+            }
+            normals => (positions, normals, uvs, triangles),
         };
         let data = MeshData::new(positions, normals, uvs, triangles).map_err(|error| {
             AssetError::Mesh {
@@ -634,6 +701,41 @@ mod tests {
                  have zero area)",
                 file.display()
             )]
+        );
+    }
+
+    /// A face whose normal index points past the end of the file's
+    /// normals (an exporter's slip) is read without normals, which are
+    /// computed, with a warning — not an error for the whole file.
+    #[test]
+    fn a_normal_index_past_the_end_costs_the_face_its_normals() {
+        let dir = crate::tests::scratch_dir("obj-normal-past-end");
+        let file = dir.join("case.obj");
+        let text =
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 0 0 -1\nf 1//1 2//1 3//1\nf 2//9 4//9 3//1\n";
+        std::fs::write(&file, text).unwrap();
+        let model = load(&file, &LoadOptions::default()).unwrap();
+        let mesh = &model.parts[0].mesh;
+        assert_eq!(mesh.triangles().len(), 2);
+        assert_eq!(
+            model.warnings,
+            vec![
+                format!(
+                    "{}:7: 1 face(s) refer to normals past the end (the file has 1); they are read without normals, which are computed; the first is face 2",
+                    file.display()
+                ),
+                format!(
+                    "{}: object \"unnamed_object\" gives normals for only some corners; all its normals are computed instead",
+                    file.display()
+                ),
+            ]
+        );
+        // Computed: the counter-clockwise faces face +z (the file's one
+        // normal said −z).
+        assert!(
+            mesh.normals()
+                .iter()
+                .all(|n| (*n - Vec3::Z).length() < 1e-6)
         );
     }
 

@@ -376,19 +376,27 @@ fn load_scene_str_resolves_paths_against_its_base_folder() {
     assert!(message.starts_with("<showcase>:2:8: "), "{message}");
 }
 
-/// Checks what every bare model gets: a framing camera that looks at the
-/// centre of its bounds, and the default rig unless it has lights.
+/// Checks what every bare model gets: a framing camera fitted to its
+/// vertices' projected extent — every one in view, the extent centred and
+/// filling the image along one side, less the 5 % margin.
 fn assert_framed(scene: &LoadedScene) {
-    let bounds = crate::framing::world_bounds(&scene.world).unwrap();
-    let centre = ndc(scene, bounds.center());
-    assert!(centre.x.abs() < 1e-4 && centre.y.abs() < 1e-4, "{centre}");
-    for corner in bounds.corners() {
-        let p = ndc(scene, corner);
-        assert!(
-            p.x.abs() <= 1.0 && p.y.abs() <= 1.0 && (0.0..=1.0).contains(&p.z),
-            "{p}"
-        );
+    let (mut lo, mut hi) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
+    for (transform, mesh) in scene.world.query::<(&Transform, &Mesh)>().iter() {
+        for p in mesh.positions() {
+            let p = ndc(scene, transform.matrix().transform_point3(*p));
+            assert!(
+                p.x.abs() <= 1.0 && p.y.abs() <= 1.0 && (0.0..=1.0).contains(&p.z),
+                "{p}"
+            );
+            (lo, hi) = (lo.min(p), hi.max(p));
+        }
     }
+    assert!(
+        (lo.x + hi.x).abs() < 0.02 && (lo.y + hi.y).abs() < 0.02,
+        "{lo} {hi}"
+    );
+    let filled = (hi.x - lo.x).max(hi.y - lo.y);
+    assert!(filled > 1.85, "{lo} {hi}");
 }
 
 fn assert_default_rig(scene: &LoadedScene) {

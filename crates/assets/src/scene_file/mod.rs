@@ -101,10 +101,7 @@ pub(crate) fn build(
     let bounds = framing::world_bounds(&builder.world);
     let camera = match &doc.camera {
         Some(camera) => builder.camera(camera)?,
-        None => framing::framing_camera(
-            &bounds.unwrap_or(framing::FALLBACK_BOUNDS),
-            settings.aspect(),
-        ),
+        None => framing::framing_camera_for_world(&builder.world, settings.aspect()),
     };
     if doc.ambient.is_none() && doc.light.is_empty() {
         if let Some(bounds) = bounds {

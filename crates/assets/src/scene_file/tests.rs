@@ -501,7 +501,20 @@ fn defaults_fill_what_a_scene_leaves_out() {
             fov_y_deg: crate::framing::FRAMING_FOV_Y_DEG
         }
     );
-    assert!(scene.camera.target().length() < 1e-5);
+    // Fitted to the torus's projected extent: all of it in view, centred.
+    let aspect = scene.settings.aspect();
+    let (mut lo, mut hi) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
+    for mesh in scene.world.query::<&umbra_scene::Mesh>().iter() {
+        for p in mesh.positions() {
+            let p = scene.camera.view_projection(aspect).project_point3(*p);
+            (lo, hi) = (lo.min(p), hi.max(p));
+        }
+    }
+    assert!(lo.x >= -1.0 && hi.x <= 1.0 && lo.y >= -1.0 && hi.y <= 1.0);
+    assert!(
+        (lo.x + hi.x).abs() < 0.02 && (lo.y + hi.y).abs() < 0.02,
+        "{lo} {hi}"
+    );
     let mut lights = scene.world.query::<(&Name, &DirectionalLight)>();
     let (name, light) = lights.iter().next().unwrap();
     assert_eq!(name.0, "light[0]");
