@@ -331,7 +331,20 @@ fn load_library(
             at: None,
         };
         let written = written.to_string_lossy();
-        let mtl_file = reference.resolve(&written, options)?;
+        // A library that is not there (a model shared without its .mtl,
+        // common) leaves the default material, with a word; a path the
+        // rules refuse is still an error.
+        let mtl_file = match reference.resolve(&written, options) {
+            Err(AssetError::MissingFile { resolved, .. }) => {
+                libraries.borrow_mut().warnings.push(format!(
+                    "{}: mtllib \"{written}\": no such material library (looked for {}); its materials are the default material",
+                    obj_file.display(),
+                    resolved.display()
+                ));
+                return Ok(Default::default());
+            }
+            resolved => resolved?,
+        };
         // The library's own errors name it; the chain names the OBJ too.
         let referenced = |inner: AssetError| AssetError::Referenced {
             file: obj_file.to_owned(),
@@ -436,6 +449,9 @@ pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetErr
     // Faces that cross themselves in every projection, with the triangles
     // each lost.
     let mut crossed: Vec<(FaceRecord, usize)> = Vec::new();
+    // Faces kept whole with a triangle facing against the rest (quads
+    // folded past every projection).
+    let mut folded: Vec<FaceRecord> = Vec::new();
     let mut dropped: Vec<Dropped> = Vec::new();
     let mut repaired_normals = 0;
     for model in &models {
@@ -508,6 +524,9 @@ pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetErr
                     triangles.extend(mapped);
                     if face.missing() > 0 {
                         crossed.extend(record.map(|r| (r, face.missing())));
+                    }
+                    if face.facing_away > 0 {
+                        folded.extend(record);
                     }
                 }
                 _ => degenerate.extend(record),
@@ -586,6 +605,15 @@ pub(crate) fn load(file: &Path, options: &LoadOptions) -> Result<Model, AssetErr
             file.display(),
             first.line,
             degenerate.len(),
+            first.number
+        ));
+    }
+    if let Some(first) = folded.first() {
+        warnings.push(format!(
+            "{}:{}: {} face(s) are folded so far that one of their triangles faces against the rest of the face (kept, so the surface stays whole); the first is face {}",
+            file.display(),
+            first.line,
+            folded.len(),
             first.number
         ));
     }
@@ -746,8 +774,8 @@ mod tests {
     #[test]
     fn bent_faces_keep_their_triangles_and_crossed_ones_say_what_they_lose() {
         let scan_quad = "v 11.424191 227.11412 46.411819\nv 11.773045 227.911987 46.302418\nv 11.707062 227.626556 46.342155\nv 11.41707 226.8853 46.168762\nf 1 2 3 4\n";
-        // A bow tie: its two lobes wind against each other.
-        let bow_tie = "v 0 0 0\nv 2 2 0\nv 2 0 0\nv 0 1 0\nf 1 2 3 4\n";
+        // A pentagon whose two lobes wind against each other.
+        let crossed = "v 0 0 0\nv 3 3 0\nv 3 1 0\nv 3 -1 0\nv 0 2 0\nf 1 2 3 4 5\n";
         let dir = crate::tests::scratch_dir("obj-bent-faces");
         let file = dir.join("case.obj");
         std::fs::write(&file, scan_quad).unwrap();
@@ -755,14 +783,31 @@ mod tests {
         assert_eq!(model.parts[0].mesh.triangles().len(), 2);
         assert!(model.warnings.is_empty(), "{:?}", model.warnings);
 
-        std::fs::write(&file, bow_tie).unwrap();
+        // The folded quad of `a_quad_folded_past_every_projection_keeps_its_surface`
+        // (crates/raster/tests/triangulate.rs): both triangles, and a word.
+        let folded = "v 12.880048 236.295380 43.735176\nv 12.819249 236.278671 43.792137\nv 12.944972 236.356552 42.972511\nv 12.883921 236.197540 42.910332\nf 1 2 3 4\n";
+        std::fs::write(&file, folded).unwrap();
         let model = load(&file, &LoadOptions::default()).unwrap();
-        assert_eq!(model.parts[0].mesh.triangles().len(), 1);
+        assert_eq!(model.parts[0].mesh.triangles().len(), 2);
         assert_eq!(
             model.warnings,
             vec![format!(
-                "{}:5: 1 face(s) cross themselves and lost 1 triangle(s) (the parts that wind against the rest of the face); the first is face 1",
+                "{}:5: 1 face(s) are folded so far that one of their triangles faces against the rest of the face (kept, so the surface stays whole); the first is face 1",
                 file.display()
+            )]
+        );
+
+        std::fs::write(&file, crossed).unwrap();
+        let model = load(&file, &LoadOptions::default()).unwrap();
+        let kept = model.parts[0].mesh.triangles().len();
+        // Of its 3 triangles, what winds against the face is lost — and said.
+        assert!((1..3).contains(&kept), "{kept}");
+        assert_eq!(
+            model.warnings,
+            vec![format!(
+                "{}:6: 1 face(s) cross themselves and lost {} triangle(s) (the parts that wind against the rest of the face); the first is face 1",
+                file.display(),
+                3 - kept
             )]
         );
     }

@@ -872,3 +872,34 @@ fn a_z_up_model_is_turned_upright() {
     .unwrap();
     assert_eq!(extent(&scene), (min, max));
 }
+
+/// An OBJ shared without its material library still loads, in the default
+/// material, and says so (once for the library, once per `usemtl`).
+#[test]
+fn a_missing_material_library_leaves_the_default_material() {
+    let dir = scratch_dir("missing-mtl");
+    std::fs::write(
+        dir.join("bug.obj"),
+        "mtllib absent.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl paint\nf 1 2 3\n",
+    )
+    .unwrap();
+    let scene = load(&dir.join("bug.obj"), &LoadOptions::default()).unwrap();
+    let mut materials = scene.world.query::<&Material>();
+    assert!(materials.iter().all(|m| *m == Material::default()));
+    drop(materials);
+    let file = dir.join("bug.obj");
+    assert_eq!(
+        scene.warnings,
+        vec![
+            format!(
+                "{}: mtllib \"absent.mtl\": no such material library (looked for {}); its materials are the default material",
+                file.display(),
+                dir.join("absent.mtl").display()
+            ),
+            format!(
+                "{}:5: usemtl \"paint\": no such material in the file's material libraries; using the default material",
+                file.display()
+            ),
+        ]
+    );
+}

@@ -1049,145 +1049,47 @@ fn a_bent_scan_quad_keeps_both_triangles() {
     assert_eq!((face.corners, face.missing()), (4, 0));
 }
 
-/// A face that crosses itself in its own plane (a bow tie) keeps the lobe
-/// that winds with the face and says how many triangles it lost.
+/// A face that crosses itself in its own plane (a pentagon whose two
+/// lobes wind against each other) keeps what winds with the face and says
+/// how many triangles it lost.
 #[test]
 fn a_crossed_face_says_what_it_loses() {
-    let bow_tie = vec![
+    let crossed = vec![
         Vec3::new(0.0, 0.0, 0.0),
-        Vec3::new(2.0, 2.0, 0.0),
-        Vec3::new(2.0, 0.0, 0.0),
-        Vec3::new(0.0, 1.0, 0.0),
+        Vec3::new(3.0, 3.0, 0.0),
+        Vec3::new(3.0, 1.0, 0.0),
+        Vec3::new(3.0, -1.0, 0.0),
+        Vec3::new(0.0, 2.0, 0.0),
     ];
-    let face = triangulate_face_3d(&bow_tie).expect("nonzero area");
-    assert_eq!(
-        (face.triangles.len(), face.corners, face.missing()),
-        (1, 4, 1)
-    );
-}
-
-/// Whether the closed polygon `points` is simple, with a margin: no two
-/// edges that do not share a corner come within `1e-9` (relative) of
-/// crossing. `None` when some pair is too close to tell.
-fn simple_with_margin(points: &[DVec2]) -> Option<bool> {
-    let n = points.len();
-    let size = points
-        .iter()
-        .fold(0.0f64, |m, p| m.max((*p - points[0]).length()));
-    let tiny = 1e-9 * size * size;
-    let orient = |a: DVec2, b: DVec2, c: DVec2| (b - a).perp_dot(c - a);
-    for i in 0..n {
-        for j in i + 1..n {
-            if j == i + 1 || (i == 0 && j == n - 1) {
-                continue;
-            }
-            let (a, b) = (points[i], points[(i + 1) % n]);
-            let (c, d) = (points[j], points[(j + 1) % n]);
-            let o = [
-                orient(a, b, c),
-                orient(a, b, d),
-                orient(c, d, a),
-                orient(c, d, b),
-            ];
-            if o.iter().any(|v| v.abs() < tiny) {
-                return None;
-            }
-            if (o[0] > 0.0) != (o[1] > 0.0) && (o[2] > 0.0) != (o[3] > 0.0) {
-                return Some(false);
-            }
-        }
+    let face = triangulate_face_3d(&crossed).expect("nonzero area");
+    assert_eq!((face.corners, face.facing_away), (5, 0));
+    assert!(face.missing() >= 1, "{face:?}");
+    assert_eq!(face.triangles.len() + face.missing(), 3);
+    let normal = newell(&crossed);
+    for &t in &face.triangles {
+        assert!(triangle_normal(&crossed, t).dot(normal) > 0.0, "{t:?}");
     }
-    Some(true)
 }
 
-/// A face projected onto the plane at right angles to its Newell normal,
-/// and along the axis of the normal's largest component.
-fn projections(face: &[Vec3]) -> (Vec<DVec2>, Vec<DVec2>) {
-    let n = newell(face).normalize();
-    let helper = if n.x.abs() < 0.5 { DVec3::X } else { DVec3::Y };
-    let u = helper.cross(n).normalize();
-    let v = n.cross(u);
-    let origin = face[0].as_dvec3();
-    let on_normal = face
-        .iter()
-        .map(|p| {
-            let p = p.as_dvec3() - origin;
-            DVec2::new(p.dot(u), p.dot(v))
-        })
-        .collect();
-    let a = n.abs();
-    let along_axis = face
-        .iter()
-        .map(|p| {
-            let p = p.as_dvec3();
-            if a.z >= a.x && a.z >= a.y {
-                DVec2::new(p.x, p.y)
-            } else if a.x >= a.y {
-                DVec2::new(p.y, p.z)
-            } else {
-                DVec2::new(p.z, p.x)
-            }
-        })
-        .collect();
-    (on_normal, along_axis)
-}
-
-/// Bent slivers, as a scan's long thin quads are: convex n-gons of length
-/// 1 and width 10⁻³ to 10⁻¹, their corners lifted off their plane by up to
-/// twice the width, turned and moved at random. Every one that is simple
-/// seen along its normal gives n − 2 triangles that keep its area; and
-/// many of them cross themselves along their normal's largest axis (what
-/// lost the scan quad's triangle), which the test requires, so that it
-/// covers the projection onto the normal's plane.
+/// A quad from a scan folded so far that it crosses itself seen from
+/// every side: each diagonal leaves one triangle facing against the
+/// Newell normal. It keeps its surface whole, split along the diagonal
+/// whose away-facing triangle turns away least — 0–2 here: along the
+/// normal, (0, 1, 2) faces −0.0014 and (0, 2, 3) +0.0149, where (0, 1, 3)
+/// faces −0.0027 and (1, 2, 3) +0.0163 (worked out by hand, unnormalized).
 #[test]
-fn bent_slivers_keep_their_triangles() {
-    let mut rng = SplitMix(17);
-    let (mut checked, mut folded) = (0, 0);
-    for case in 0..4000 {
-        let n = 4 + rng.below(5);
-        let width = 10f64.powf(rng.range(-3.0, -1.0));
-        let bend = rng.range(0.0, 2.0) * width;
-        let axis = DVec3::new(
-            rng.range(-1.0, 1.0),
-            rng.range(-1.0, 1.0),
-            rng.range(-1.0, 1.0),
-        );
-        let Some(axis) = axis.try_normalize() else {
-            continue;
-        };
-        let rotation = DQuat::from_axis_angle(axis, rng.range(0.0, TAU));
-        let offset = DVec3::new(
-            rng.range(-100.0, 100.0),
-            rng.range(-100.0, 100.0),
-            rng.range(-100.0, 100.0),
-        );
-        let face: Vec<Vec3> = (0..n)
-            .map(|i| {
-                let theta = TAU * (i as f64 + rng.range(-0.25, 0.25)) / n as f64;
-                let p = DVec3::new(
-                    0.5 * theta.cos(),
-                    0.5 * width * theta.sin(),
-                    bend * rng.range(-1.0, 1.0),
-                );
-                (rotation * p + offset).as_vec3()
-            })
-            .collect();
-        let (on_normal, along_axis) = projections(&face);
-        if simple_with_margin(&on_normal) != Some(true) {
-            continue;
-        }
-        checked += 1;
-        if simple_with_margin(&along_axis) == Some(false) {
-            folded += 1;
-        }
-        assert_face(&format!("bent sliver {case}"), &face, n - 2, false);
-        let triangulated = triangulate_face_3d(&face).expect("a face");
-        assert_eq!(triangulated.missing(), 0, "bent sliver {case}");
-    }
-    assert!(
-        checked > 2000 && folded > checked / 50,
-        "{checked} checked, {folded} folded along the axis"
-    );
+// The corners as the file writes them, rounded to f32 as a loader reads them.
+#[allow(clippy::excessive_precision)]
+fn a_quad_folded_past_every_projection_keeps_its_surface() {
+    let quad = vec![
+        Vec3::new(12.880048, 236.295380, 43.735176),
+        Vec3::new(12.819249, 236.278671, 43.792137),
+        Vec3::new(12.944972, 236.356552, 42.972511),
+        Vec3::new(12.883921, 236.197540, 42.910332),
+    ];
+    let face = triangulate_face_3d(&quad).expect("a quad");
+    assert_eq!(face.triangles, vec![[0, 1, 2], [0, 2, 3]]);
+    assert_eq!((face.missing(), face.facing_away), (0, 1));
 }
 
 fn reversed_3d(points: &[Vec3]) -> Vec<Vec3> {

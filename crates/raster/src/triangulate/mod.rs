@@ -146,7 +146,9 @@ pub fn triangulate_polygon_2d(points: &[DVec2]) -> Result<Vec<[u32; 3]>, Triangu
 /// It is then projected onto the plane at right angles to its Newell
 /// normal instead, and the better of the two is kept — fewer triangles
 /// missing, then fewer facing away ([`triangulate_face_3d`] says how many,
-/// if any, are still missing). A planar face never folds.
+/// if any, are still missing). A quad that crosses itself in both is split
+/// along the diagonal whose away-facing triangle turns away least, so its
+/// surface stays whole. A planar face never folds.
 ///
 /// # Errors
 ///
@@ -183,6 +185,11 @@ pub struct FaceTriangles {
     /// zero-width spikes dropped: a simple face gives `corners − 2`
     /// triangles.
     pub corners: usize,
+    /// How many of the triangles face against the face's Newell normal:
+    /// zero for a face that is simple seen along its normal; a quad folded
+    /// so far that it crosses itself seen from every side keeps its surface
+    /// whole with one.
+    pub facing_away: usize,
 }
 
 impl FaceTriangles {
@@ -209,12 +216,7 @@ pub fn triangulate_face_3d(points: &[Vec3]) -> Result<FaceTriangles, Triangulate
     with_workspace(|workspace| {
         let along_axis =
             triangulate_projected(points, &projection, FaceProjection::Axis, workspace)?;
-        let flaws = |face: &FaceTriangles| {
-            (
-                face.missing(),
-                projection.facing_away(points, &face.triangles),
-            )
-        };
+        let flaws = |face: &FaceTriangles| (face.missing(), face.facing_away);
         let axis_flaws = flaws(&along_axis);
         if axis_flaws == (0, 0) {
             return Ok(along_axis);
@@ -224,12 +226,23 @@ pub fn triangulate_face_3d(points: &[Vec3]) -> Result<FaceTriangles, Triangulate
         // right angles to the normal, and keep whichever is better: fewer
         // triangles missing, then fewer facing away.
         let normal = projection.normal_basis(points[0]);
-        Ok(
-            match triangulate_projected(points, &projection, normal, workspace) {
-                Ok(on_normal) if flaws(&on_normal) < axis_flaws => on_normal,
-                _ => along_axis,
-            },
-        )
+        let best = match triangulate_projected(points, &projection, normal, workspace) {
+            Ok(on_normal) if flaws(&on_normal) < axis_flaws => on_normal,
+            _ => along_axis,
+        };
+        // A quad folded so far that it crosses itself seen from every side
+        // (a scan's quads can be): rather than lose a lobe, split it along
+        // the diagonal whose worse triangle faces the normal's way most,
+        // keeping its surface whole (one triangle then faces away).
+        if best.missing() > 0 && points.len() == 4 && best.corners == 4 {
+            let triangles = projection.folded_quad(points).to_vec();
+            return Ok(FaceTriangles {
+                facing_away: projection.facing_away(points, &triangles),
+                triangles,
+                corners: 4,
+            });
+        }
+        Ok(best)
     })
 }
 
@@ -252,8 +265,10 @@ fn triangulate_projected(
         &mut workspace.vertices,
     )?;
     let corners = ring.len;
+    let triangles = triangulate_ring(ring, workspace);
     Ok(FaceTriangles {
-        triangles: triangulate_ring(ring, workspace),
+        facing_away: projection.facing_away(points, &triangles),
+        triangles,
         corners,
     })
 }

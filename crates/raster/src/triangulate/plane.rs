@@ -134,6 +134,24 @@ impl NewellProjection {
             .count()
     }
 
+    /// The two triangles of a quad `points` split along the diagonal whose
+    /// triangle facing least along the Newell normal faces it most (0–2,
+    /// on a tie), in the quad's order.
+    pub(crate) fn folded_quad(&self, points: &[Vec3]) -> [[u32; 3]; 2] {
+        let along = |[a, b, c]: [u32; 3]| {
+            let [a, b, c] = [a, b, c].map(|i| points[i as usize].as_dvec3());
+            (b - a).cross(c - a).normalize_or_zero().dot(self.normal)
+        };
+        let first = [[0, 1, 2], [0, 2, 3]];
+        let second = [[0, 1, 3], [1, 2, 3]];
+        let worst = |pair: &[[u32; 3]; 2]| along(pair[0]).min(along(pair[1]));
+        if worst(&second) > worst(&first) {
+            second
+        } else {
+            first
+        }
+    }
+
     /// The face corner `p` in the plane of `projection`; the winding of
     /// the projected face is [`Self::winding`] along the axis and
     /// counter-clockwise on the normal's plane.
