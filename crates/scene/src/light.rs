@@ -246,10 +246,14 @@ impl Attenuation {
         self.inverse_range
     }
 
-    /// The window `w(r)` at distance `r ≥ 0`: 1 without a range (exactly),
+    /// The window `w(r)` at distance `r ≥ 0`: 1 without a range (not
+    /// computed),
     /// `clamp(1 − (r / R)⁴, 0, 1)²` with one.
     #[inline]
     pub fn window(&self, r: f32) -> f32 {
+        if self.inverse_range == 0.0 {
+            return 1.0;
+        }
         let t = r * self.inverse_range;
         let t2 = t * t;
         let w = (1.0 - (t2 * t2).min(1.0)).max(0.0);

@@ -174,13 +174,19 @@ fn add_light<S: Simd>(
 /// `I(r) / I_0 = w(r) / (C_1 + C_2 · r)` per lane (docs/MODEL.md §4.2).
 #[inline(always)]
 fn attenuation<S: Simd>(simd: S, r: Lanes<S>, attenuation: &Attenuation) -> Lanes<S> {
+    let fall_off = r * attenuation.c2() + attenuation.c1();
+    // Without a range (every light but a glTF file's) the window is 1:
+    // not computed, per light rather than per lane.
+    if attenuation.inverse_range() == 0.0 {
+        return splat(simd, 1.0) / fall_off;
+    }
     // The window as `Attenuation::window` computes it, with f32::min's and
-    // f32::max's NaN rule (1 exactly without a range).
+    // f32::max's NaN rule.
     let t = r * attenuation.inverse_range();
     let t2 = t * t;
     let w =
         (splat(simd, 1.0) - (t2 * t2).min_precise(splat(simd, 1.0))).max_precise(splat(simd, 0.0));
-    (w * w) / (r * attenuation.c2() + attenuation.c1())
+    (w * w) / fall_off
 }
 
 /// C_d + C_s of one light per lane (docs/MODEL.md §6), zero where

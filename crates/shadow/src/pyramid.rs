@@ -526,7 +526,9 @@ impl DepthPyramid {
             return unknown;
         };
         let all = (1 << LANES) - 1;
-        let any_owned = (known & owned).to_bitmask() != 0;
+        let mine = known & owned;
+        let any_owned = mine.to_bitmask() != 0;
+        let none = OwnershipLanes::splat(simd, Ownership::NONE);
         for cell in cells {
             // The lanes of a batch are neighbouring pixels, whose
             // rectangles mostly share their blocks: a block every known
@@ -541,9 +543,7 @@ impl DepthPyramid {
                     hi = hi.max_precise(splat(simd, max));
                 }
                 if any_owned && let Some(&o) = self.owner.get(i) {
-                    let none = OwnershipLanes::splat(simd, Ownership::NONE);
                     let o = OwnershipLanes::splat(simd, o);
-                    let mine = known & owned;
                     owner = owner.merge(OwnershipLanes {
                         owner: mine.select(o.owner, none.owner),
                         near: mine.select(o.near, none.near),

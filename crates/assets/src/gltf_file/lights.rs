@@ -97,7 +97,7 @@ pub(crate) struct MappedLight {
 }
 
 /// Maps a `KHR_lights_punctual` light placed by the world matrix `world`,
-/// before exposure ([`expose`]).
+/// before exposure ([`exposure`]).
 pub(crate) fn map_light(
     light: &gltf::khr_lights_punctual::Light<'_>,
     world: Mat4,
@@ -148,20 +148,16 @@ pub(crate) fn map_light(
     Ok(MappedLight { light, illuminance })
 }
 
-/// The file's lights, exposed together (module docs): every intensity
-/// times `1 / Σ illuminance`; unchanged when that sum is zero or not a
+/// What the file's lights are exposed by, together (module docs): every
+/// intensity times `1 / Σ illuminance`; 1 when that sum is zero or not a
 /// number (no light, or only black ones).
-pub(crate) fn expose(lights: Vec<MappedLight>) -> Vec<LightComponent> {
-    let total: f32 = lights.iter().map(|l| l.illuminance).sum();
-    let exposure = if total.is_finite() && total > 0.0 {
+pub(crate) fn exposure(illuminances: impl Iterator<Item = f32>) -> f32 {
+    let total: f32 = illuminances.sum();
+    if total.is_finite() && total > 0.0 {
         1.0 / total
     } else {
         1.0
-    };
-    lights
-        .into_iter()
-        .map(|l| l.light.scaled(exposure))
-        .collect()
+    }
 }
 
 /// Maps a glTF camera placed by the world matrix `world`.

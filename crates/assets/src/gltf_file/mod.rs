@@ -660,11 +660,13 @@ impl<'a> Loader<'a> {
                 }
             }
         }
-        let (names, mapped): (Vec<String>, Vec<lights::MappedLight>) = lights.into_iter().unzip();
-        let lights: Vec<ModelLight> = names
+        let exposure = lights::exposure(lights.iter().map(|(_, mapped)| mapped.illuminance));
+        let lights: Vec<ModelLight> = lights
             .into_iter()
-            .zip(lights::expose(mapped))
-            .map(|(name, light)| ModelLight { name, light })
+            .map(|(name, mapped)| ModelLight {
+                name,
+                light: mapped.light.scaled(exposure),
+            })
             .collect();
         if cameras > 1 {
             if let Some((label, _)) = &camera {
